@@ -1,0 +1,32 @@
+#pragma once
+/// \file cell.hpp
+/// A grid cell and the integer time base.
+#include <compare>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+namespace mitl {
+
+/// Discrete time. One tick is the smallest time step; a scenario's `ticks_per_unit` says how
+/// many ticks make one time unit of the formulas.
+using Tick = std::int64_t;
+
+/// A grid cell, row 0 is the top row, col 0 the left column.
+struct Cell {
+  int row = 0;
+  int col = 0;
+  friend auto operator<=>(const Cell&, const Cell&) = default;
+};
+
+/// "(row,col)", the form formulas and decompositions print cells in.
+std::string to_string(const Cell& c);
+
+}  // namespace mitl
+
+template <>
+struct std::hash<mitl::Cell> {
+  std::size_t operator()(const mitl::Cell& c) const noexcept {
+    return std::hash<long long>{}((static_cast<long long>(c.row) << 32) ^ static_cast<unsigned>(c.col));
+  }
+};

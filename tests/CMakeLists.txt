@@ -1,0 +1,28 @@
+# One GoogleTest executable per tests/unit/<module>_test.cpp, label "unit".
+include(GoogleTest)
+file(GLOB MITL_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
+foreach(src ${MITL_UNIT_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE mitl::core GTest::gtest GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json)
+  target_compile_definitions(${name} PRIVATE MITL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             MITL_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endforeach()
+
+# Integration tests run the real executables (label "integration").
+file(GLOB MITL_INTEGRATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp)
+foreach(src ${MITL_INTEGRATION_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE mitl::core GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_compile_definitions(${name} PRIVATE MITL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             MITL_BINARY_DIR="${PROJECT_BINARY_DIR}"
+                                             MITL_CLI="$<TARGET_FILE:mitl>")
+  add_dependencies(${name} mitl)
+  gtest_discover_tests(${name} PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
+endforeach()
+
+if(MITL_FUZZ)
+  add_subdirectory(fuzz)
+endif()
