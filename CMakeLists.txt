@@ -37,6 +37,16 @@ find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
 
 add_subdirectory(core)
+if(MITL_WITH_DDS)
+  # Only transport/ (and the per-process executables built on it) include DDS headers.
+  add_subdirectory(idl)
+  add_subdirectory(transport)
+  foreach(dir world agents)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+      add_subdirectory(${dir})
+    endif()
+  endforeach()
+endif()
 add_subdirectory(tools)
 
 include(CTest)

@@ -1,0 +1,37 @@
+#pragma once
+/// \file bus.hpp
+/// The ports between the world arbiter and the agents. Core defines them; adapters live
+/// outside core: InMemoryBus (one process, calls agents directly) and FastDdsBus (one OS
+/// process per robot). The world logic is the same over both, so both runs give one trace.
+#include <map>
+#include <optional>
+#include <string>
+
+#include "mitl/message.hpp"
+
+namespace mitl {
+
+/// World side: one lockstep round.
+class AgentBus {
+ public:
+  virtual ~AgentBus() = default;
+  /// Sends every robot in `observations` its observation for tick `tick` and returns the
+  /// decisions received for that tick. A robot missing from the result missed its deadline or
+  /// was lost; the world then declares it dropped.
+  virtual std::map<std::string, Decision> round(Tick tick, const std::map<std::string, Observation>& observations) = 0;
+  /// Tells every robot that the run is over (final tick). Called once.
+  virtual void finish(Tick final_tick) = 0;
+};
+
+/// Agent side: the stream of observations for one robot.
+class WorldLink {
+ public:
+  virtual ~WorldLink() = default;
+  /// The next observation, or nullopt when the run has ended, the robot was dropped, or the
+  /// world disappeared. Blocks (adapters bound the wait).
+  virtual std::optional<Observation> next() = 0;
+  /// Sends the decision for the observation last returned by next().
+  virtual void reply(const Decision& decision) = 0;
+};
+
+}  // namespace mitl

@@ -1,0 +1,57 @@
+#pragma once
+/// \file message.hpp
+/// What agents and the world exchange each tick (DESIGN.md §3). These are the core types;
+/// transport/ converts them to and from the IDL wire types.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mitl/cell.hpp"
+
+namespace mitl {
+
+/// One request ϕi,j for robot `target`, issued by robot `origin`. `formula` is a conjunction of
+/// `F[a,b] target@(r,c)` / `G[a,b] target@(r,c)` terms in absolute time units, cells as (row,col).
+struct Request {
+  std::string origin;
+  std::string target;
+  std::string formula;
+  friend bool operator==(const Request&, const Request&) = default;
+};
+
+enum class MessageKind : std::uint8_t {
+  Requests = 1,  ///< carries `requests` (heavy → agile: collect; agile → heavy: deliver)
+  Ack = 2,       ///< acknowledges message `ack_seq` of the recipient; `accepted` per request
+};
+
+/// A radio message. (sender, seq) identifies it: receivers ignore duplicates, senders retry
+/// until acknowledged. The world delivers it only over a link at the tick it was sent.
+struct RadioMessage {
+  std::string sender;
+  std::string recipient;
+  std::uint32_t seq = 0;
+  MessageKind kind = MessageKind::Requests;
+  std::vector<Request> requests;   ///< Requests
+  std::uint32_t ack_seq = 0;       ///< Ack: the acknowledged message's seq
+  std::vector<bool> accepted;      ///< Ack of a delivery: per request, accepted by the replan
+  friend bool operator==(const RadioMessage&, const RadioMessage&) = default;
+};
+
+/// What the world tells one robot at tick `tick`.
+struct Observation {
+  Tick tick = 0;
+  Cell cell;                          ///< the robot's own cell at `tick`
+  std::vector<std::string> linked;    ///< robots it can talk to at `tick` (sorted)
+  std::vector<RadioMessage> inbox;    ///< messages delivered at `tick`
+  friend bool operator==(const Observation&, const Observation&) = default;
+};
+
+/// A robot's answer for tick `tick`: where it is at tick + 1 and what it sends now.
+struct Decision {
+  Tick tick = 0;
+  Cell next;                          ///< cell at tick + 1 (equal to the current cell to idle)
+  std::vector<RadioMessage> outbox;   ///< sent at tick + 1, delivered over the links of tick + 1
+  friend bool operator==(const Decision&, const Decision&) = default;
+};
+
+}  // namespace mitl

@@ -1,0 +1,1 @@
+# generated-code target: see the DDS commit
