@@ -46,11 +46,26 @@ struct Observation {
   friend bool operator==(const Observation&, const Observation&) = default;
 };
 
+/// Something an agent did that the world records in the trace (it cannot see it otherwise).
+struct AgentReport {
+  enum class Kind : std::uint8_t {
+    Plan = 1,        ///< initial synthesis of the independent task (accepted = feasible)
+    Replan = 2,      ///< update after a delivery (accepted = switched to the new run)
+    NoSolution = 3,  ///< the independent task is infeasible; `mission` lists the conflict
+  };
+  Kind kind = Kind::Plan;
+  bool accepted = false;
+  std::string mission;                ///< the formula now followed (or the conflicting terms)
+  std::vector<std::string> requests;  ///< Replan: the delivered requests considered
+  friend bool operator==(const AgentReport&, const AgentReport&) = default;
+};
+
 /// A robot's answer for tick `tick`: where it is at tick + 1 and what it sends now.
 struct Decision {
   Tick tick = 0;
   Cell next;                          ///< cell at tick + 1 (equal to the current cell to idle)
   std::vector<RadioMessage> outbox;   ///< sent at tick + 1, delivered over the links of tick + 1
+  std::vector<AgentReport> reports;   ///< recorded by the world as events at `tick`
   friend bool operator==(const Decision&, const Decision&) = default;
 };
 

@@ -1,0 +1,34 @@
+# Shared by deploy/test.sh and deploy/demo.sh: install what is missing, configure, build.
+# Sourced, not executed.
+set -euo pipefail
+MITL_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+MITL_BUILD="${MITL_BUILD:-$MITL_ROOT/build}"
+MITL_JOBS="${MITL_JOBS:-$(nproc)}"
+
+MITL_PACKAGES=(
+  build-essential cmake ninja-build clang libclang-rt-14-dev
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libspdlog-dev libfmt-dev libeigen3-dev
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools cyclonedds-dev cyclonedds-tools
+  iproute2 procps python3
+)
+
+mitl_install_deps() {
+  local missing=()
+  for p in "${MITL_PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${#missing[@]} -eq 0 ]; then return 0; fi
+  echo "== installing: ${missing[*]}"
+  local sudo=""
+  if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+}
+
+# mitl_build DIR [cmake args...]
+mitl_build() {
+  local dir="$1"; shift
+  cmake -S "$MITL_ROOT" -B "$dir" -G Ninja "$@" >/dev/null
+  cmake --build "$dir" -j "$MITL_JOBS"
+}

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds, runs every test (ctest), the unit tests again under
+# ASan + UBSan, and the fuzz targets briefly. The exit code is the truth.
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+mitl_install_deps
+
+echo "== build ($MITL_BUILD)"
+mitl_build "$MITL_BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMITL_WERROR=ON
+echo "== ctest"
+ctest --test-dir "$MITL_BUILD" --output-on-failure -j "$MITL_JOBS" --timeout 600
+
+echo "== unit tests under AddressSanitizer + UndefinedBehaviorSanitizer"
+mitl_build "$MITL_ROOT/build-asan" -DCMAKE_BUILD_TYPE=Debug -DMITL_SANITIZE=ON -DMITL_WITH_DDS=OFF -DMITL_BUILD_BENCH=OFF
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir "$MITL_ROOT/build-asan" -L unit --output-on-failure -j "$MITL_JOBS" --timeout 900
+
+echo "== fuzz targets (libFuzzer, short runs)"
+CC=clang CXX=clang++ mitl_build "$MITL_ROOT/build-fuzz" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMITL_FUZZ=ON \
+  -DMITL_WITH_DDS=OFF -DMITL_BUILD_BENCH=OFF
+ctest --test-dir "$MITL_ROOT/build-fuzz" -R '_smoke$' --output-on-failure --timeout 300
+echo "== all tests passed"

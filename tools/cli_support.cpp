@@ -1,0 +1,43 @@
+#include "cli_support.hpp"
+
+#include "command.hpp"
+
+namespace mitl::cli {
+
+Scenario load_or_fail(const std::string& path) {
+  auto sc = load_scenario_file(path);
+  if (!sc) fail(sc.error());
+  return std::move(sc).value();
+}
+
+const RobotSpec& robot_or_fail(const Scenario& sc, const std::string& name) {
+  const RobotSpec* r = sc.robot(name);
+  if (!r) {
+    std::string known;
+    for (const auto& x : sc.robots) known += (known.empty() ? "" : ", ") + x.name;
+    fail("--robot: no robot named '" + name + "' in " + sc.file + " (robots: " + known + ")");
+  }
+  return *r;
+}
+
+Mission mission_or_fail(const Scenario& sc, const std::string& robot, const std::string& text, bool from_scenario) {
+  auto m = analyze_mission(sc, robot, text, from_scenario);
+  if (!m) fail(m.error());
+  return std::move(m).value();
+}
+
+nlohmann::json cells_json(const std::vector<Cell>& cells) {
+  auto out = nlohmann::json::array();
+  for (const Cell& c : cells) out.push_back({c.row, c.col});
+  return out;
+}
+
+std::string term_text(const MissionTerm& t) {
+  std::vector<Formula> atoms;
+  for (const auto& a : t.atoms) atoms.push_back(make_atom(a.robot, a.cell));
+  Formula psi = make_conjunction(atoms);
+  Formula f = t.kind == TermKind::Eventually ? make_eventually(t.interval, psi) : make_always(t.interval, psi);
+  return to_string(f);
+}
+
+}  // namespace mitl::cli

@@ -1,0 +1,24 @@
+#pragma once
+/// \file cli_support.hpp
+/// Small helpers shared by the subcommands: load-or-exit-2 wrappers and JSON of cells.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "mitl/mission.hpp"
+#include "mitl/scenario.hpp"
+
+namespace mitl::cli {
+
+/// Loads and validates the scenario, or ends with exit 2 and the diagnostic.
+Scenario load_or_fail(const std::string& path);
+/// The robot's spec, or exit 2 naming the unknown robot.
+const RobotSpec& robot_or_fail(const Scenario& sc, const std::string& name);
+/// Analyzes a mission, or exit 2 with the diagnostic.
+Mission mission_or_fail(const Scenario& sc, const std::string& robot, const std::string& text, bool from_scenario);
+/// [[row, col], ...]
+nlohmann::json cells_json(const std::vector<Cell>& cells);
+/// The text of one term, cells as (row,col): "G[7,10] R1@(1,3)".
+std::string term_text(const MissionTerm& t);
+
+}  // namespace mitl::cli

@@ -1,0 +1,84 @@
+// `mitl plan`: single-robot synthesis of an own-terms-only mission.
+#include <chrono>
+#include <iostream>
+
+#include "cli_support.hpp"
+#include "command.hpp"
+#include "mitl/synth.hpp"
+#include "mitl/wts.hpp"
+
+namespace mitl::cli {
+namespace {
+
+struct PlanOptions {
+  std::string scenario;
+  std::string robot;
+  std::string mission;
+  bool region_only = false;
+  bool json = false;
+};
+
+int run_plan(const PlanOptions& o) {
+  const Scenario sc = load_or_fail(o.scenario);
+  const RobotSpec& r = robot_or_fail(sc, o.robot);
+  if (r.kind != RobotKind::Heavy) fail("--robot: " + r.name + " is the agile robot; only heavy robots have missions");
+  const bool from_scenario = o.mission.empty();
+  const std::string text = from_scenario ? r.mission : o.mission;
+  if (text.empty()) fail("robot " + r.name + " has no mission in " + sc.file + "; give one with --mission");
+  const Mission m = mission_or_fail(sc, r.name, text, from_scenario);
+  for (const auto& t : m.terms)
+    if (t.cls != TermClass::Own)
+      fail((from_scenario ? sc.file + ": key 'robots." + r.name + ".mission': " : std::string("--mission: ")) +
+           "term " + term_text(t) + " is a " + std::string(to_string(t.cls)) + " term; `mitl plan` synthesizes " +
+           "own terms only (use `mitl decompose` or `mitl sim` for the whole method)");
+
+  std::vector<bool> mask;
+  if (o.region_only) mask = sc.region(r.region)->mask(sc.grid);
+  const Wts wts = Wts::from_grid(sc.grid, r.step_ticks, o.region_only ? &mask : nullptr);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  auto terms = timed_terms(m.terms, wts);
+  Result<Plan, Infeasible> plan = terms ? synthesize({&wts, *wts.find(r.start), 0, terms.value()})
+                                        : Result<Plan, Infeasible>::failure(terms.error());
+  const auto us = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0).count();
+
+  std::vector<Cell> path;
+  std::vector<std::string> conflict;
+  if (plan) {
+    for (StateId s : plan->path) path.push_back(wts.label(s));
+  } else {
+    for (int i : plan.error().conflict) conflict.push_back(term_text(m.terms.at(static_cast<std::size_t>(i))));
+  }
+  if (o.json) {
+    nlohmann::json j = {{"robot", r.name},     {"feasible", plan.ok()}, {"start_tick", 0},
+                        {"path", cells_json(path)}, {"conflict", conflict},  {"synthesis_us", us}};
+    std::cout << j.dump() << "\n";
+  } else if (plan) {
+    std::cout << r.name << ": feasible" << (o.region_only ? " inside " + r.region : std::string()) << ", "
+              << plan->moves << " moves, path over ticks 0.." << path.size() - 1 << " (" << us << " us)\n";
+    Cell prev = path.front();
+    std::cout << "  t=0 " << to_string(prev) << "\n";
+    for (std::size_t k = 1; k < path.size(); ++k)
+      if (path[k] != prev) std::cout << "  t=" << k << " " << to_string(prev = path[k]) << "\n";
+  } else {
+    std::cout << r.name << ": infeasible: " << plan.error().reason << "\n  conflicting terms:";
+    for (const auto& c : conflict) std::cout << "\n    " << c;
+    std::cout << "\n";
+  }
+  return plan ? 0 : 1;
+}
+
+}  // namespace
+
+Runner add_plan(CLI::App& app) {
+  auto o = std::make_shared<PlanOptions>();
+  CLI::App* sub = app.add_subcommand("plan", "Synthesize a timed run for one robot's own terms");
+  sub->add_option("scenario", o->scenario, "Scenario YAML file")->required();
+  sub->add_option("--robot", o->robot, "Heavy robot to plan for")->required();
+  sub->add_option("--mission", o->mission, "Mission formula (default: the robot's mission in the scenario)");
+  sub->add_flag("--region-only", o->region_only, "Stay inside the robot's work region");
+  sub->add_flag("--json", o->json, "Print JSON");
+  return [o] { return run_plan(*o); };
+}
+
+}  // namespace mitl::cli
