@@ -28,5 +28,7 @@ using Runner = std::function<int()>;
 
 Runner add_check(CLI::App& app);
 Runner add_plan(CLI::App& app);
+Runner add_decompose(CLI::App& app);
+Runner add_sim(CLI::App& app);
 
 }  // namespace mitl::cli

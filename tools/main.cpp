@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   };
   add(&mitl::cli::add_check);
   add(&mitl::cli::add_plan);
+  add(&mitl::cli::add_decompose);
+  add(&mitl::cli::add_sim);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

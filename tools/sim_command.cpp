@@ -1,0 +1,64 @@
+// `mitl sim`: the whole decentralized method in one process over the in-memory bus.
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "cli_support.hpp"
+#include "command.hpp"
+#include "mitl/simulation.hpp"
+#include "mitl/trace.hpp"
+#include "run_summary.hpp"
+
+namespace mitl::cli {
+namespace {
+
+struct SimOptions {
+  std::string scenario;
+  std::string out;
+  std::string exchange;
+  double loss = 0;
+  std::uint64_t seed = 1;
+};
+
+int run_sim(const SimOptions& o) {
+  Scenario sc = load_or_fail(o.scenario);
+  for (const RobotSpec& r : sc.robots)
+    if (!r.mission.empty()) (void)mission_or_fail(sc, r.name, r.mission, true);
+  if (!o.exchange.empty()) sc = with_exchange(sc, o.exchange == "eager" ? ExchangeMode::Eager : ExchangeMode::Paper);
+  std::error_code ec;
+  std::filesystem::create_directories(o.out, ec);
+  if (ec) fail("--out: cannot create directory " + o.out + ": " + ec.message());
+
+  const auto t0 = std::chrono::steady_clock::now();
+  WorldFaults faults;
+  faults.loss = o.loss;
+  faults.seed = o.seed;
+  World world(sc, faults);
+  InMemoryBus bus = InMemoryBus::for_scenario(sc);
+  run_world(world, bus);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  nlohmann::ordered_json run = {{"transport", "in-memory"}, {"processes", 1}, {"wall_s", wall}};
+  const std::string path = (std::filesystem::path(o.out) / "trace.json").string();
+  std::ofstream f(path);
+  f << write_trace(sc, world.recording(), RunInfo{run.dump()});
+  if (!f) fail("--out: cannot write " + path);
+  return print_run_summary(std::cout, sc, world.recording(), path, wall);
+}
+
+}  // namespace
+
+Runner add_sim(CLI::App& app) {
+  auto o = std::make_shared<SimOptions>();
+  CLI::App* sub = app.add_subcommand("sim", "Run the decentralized method in one process and write a trace");
+  sub->add_option("scenario", o->scenario, "Scenario YAML file")->required();
+  sub->add_option("--out", o->out, "Output directory for trace.json")->required();
+  sub->add_option("--exchange", o->exchange, "Request exchange: paper (two rounds) or eager")
+      ->check(CLI::IsMember({"paper", "eager"}));
+  sub->add_option("--loss", o->loss, "Fraction of radio messages the world drops")->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--seed", o->seed, "Seed of the loss fault");
+  return [o] { return run_sim(*o); };
+}
+
+}  // namespace mitl::cli
