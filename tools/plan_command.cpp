@@ -4,6 +4,7 @@
 
 #include "cli_support.hpp"
 #include "command.hpp"
+#include "mitl/central_scenario.hpp"
 #include "mitl/synth.hpp"
 #include "mitl/wts.hpp"
 
@@ -16,9 +17,46 @@ struct PlanOptions {
   std::string mission;
   bool region_only = false;
   bool json = false;
+  bool central = false;
+  double deadline_s = 60;
 };
 
+// Centralized baseline: all heavy robots jointly. Exit 0 found, 1 infeasible, 3 out of budget.
+int run_central(const PlanOptions& o) {
+  const Scenario sc = load_or_fail(o.scenario);
+  auto setup = central_setup(sc);
+  if (!setup) fail(setup.error());
+  CentralOptions opt;
+  opt.deadline_s = o.deadline_s;
+  const CentralResult res = synthesize_central(setup->problem, opt);
+  const bool found = res.status == CentralStatus::Found;
+  const bool over_budget = res.status == CentralStatus::TimedOut || res.status == CentralStatus::OutOfMemory;
+  nlohmann::ordered_json paths = nlohmann::ordered_json::object();
+  if (found)
+    for (std::size_t i = 0; i < res.paths.size(); ++i) {
+      const CentralRobot& r = setup->problem.robots[i];
+      std::vector<Cell> cells;
+      for (StateId s : res.paths[i]) cells.push_back(r.wts->label(s));
+      paths[r.name] = cells_json(cells);
+    }
+  if (o.json) {
+    nlohmann::ordered_json j = {{"feasible", found},
+                                {"timed_out", res.status == CentralStatus::TimedOut},
+                                {"out_of_memory", res.status == CentralStatus::OutOfMemory},
+                                {"paths", paths},
+                                {"synthesis_us", static_cast<long long>(res.synthesis_us)},
+                                {"states_explored", res.states_explored}};
+    std::cout << j.dump() << "\n";
+  } else {
+    std::cout << "centralized: " << to_string(res.status) << " after " << res.states_explored << " joint states, "
+              << static_cast<long long>(res.synthesis_us) << " us\n";
+  }
+  return found ? 0 : over_budget ? 3 : 1;
+}
+
 int run_plan(const PlanOptions& o) {
+  if (o.central) return run_central(o);
+  if (o.robot.empty()) fail("plan: --robot is required (or --central for the joint baseline)");
   const Scenario sc = load_or_fail(o.scenario);
   const RobotSpec& r = robot_or_fail(sc, o.robot);
   if (r.kind != RobotKind::Heavy) fail("--robot: " + r.name + " is the agile robot; only heavy robots have missions");
@@ -74,10 +112,13 @@ Runner add_plan(CLI::App& app) {
   auto o = std::make_shared<PlanOptions>();
   CLI::App* sub = app.add_subcommand("plan", "Synthesize a timed run for one robot's own terms");
   sub->add_option("scenario", o->scenario, "Scenario YAML file")->required();
-  sub->add_option("--robot", o->robot, "Heavy robot to plan for")->required();
+  sub->add_option("--robot", o->robot, "Heavy robot to plan for (required unless --central)");
   sub->add_option("--mission", o->mission, "Mission formula (default: the robot's mission in the scenario)");
   sub->add_flag("--region-only", o->region_only, "Stay inside the robot's work region");
   sub->add_flag("--json", o->json, "Print JSON");
+  sub->add_flag("--central", o->central, "Centralized baseline: all heavy robots jointly, no communication limits");
+  sub->add_option("--deadline-s", o->deadline_s, "Wall-clock budget of --central in seconds")
+      ->check(CLI::Range(0.001, 1e6));
   return [o] { return run_plan(*o); };
 }
 

@@ -25,16 +25,18 @@ void check_region(const Grid& grid, const Region& r) {
 
 /// Lane offsets from the start edge (0 = the start edge's row), see the file comment of sweep.hpp.
 std::vector<int> lane_offsets(int height, const SweepParams& p) {
-  const int k = lane_reach(p.sensing_radius);
   // Reach beyond the region is meaningless and would overflow 2k + 1 for huge radii.
-  const int kk = std::min(k, height - 1);
-  const int s = static_cast<int>(std::min<long long>(p.hatch, 2LL * kk + 1));
-  const int first = kk;
-  const int span = height - 1 - 2 * kk;  // rows the first and the last band cannot both reach
+  const int k = std::min(lane_reach(p.sensing_radius), height - 1);
+  const int ke = std::min(robust_reach(p), height - 1);
+  const int s = static_cast<int>(std::min<long long>(p.hatch, 2LL * k + 1));
+  const int span = height - 1 - 2 * ke;  // rows between the two edge lanes' positions
   const int n = span <= 0 ? 1 : 1 + (span + s - 1) / s;
+  // One lane reaches both edges from anywhere in [H-1-ke, ke]; the middle row is the farthest
+  // from both edges, so it also leaves a heavy robot the least room (and a huge r0 no oddity).
+  if (n == 1) return {(height - 1) / 2};
   std::vector<int> out;
   out.reserve(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) out.push_back(std::min(first + i * s, height - 1));
+  for (int i = 0; i < n; ++i) out.push_back(std::min(ke + i * s, height - 1));
   return out;
 }
 
@@ -152,9 +154,8 @@ bool within_range(Cell a, Cell b, double r, SensingMetric m) {
   const long long dr = std::llabs(static_cast<long long>(a.row) - b.row);
   const long long dc = std::llabs(static_cast<long long>(a.col) - b.col);
   if (m == SensingMetric::Chebyshev) return static_cast<double>(std::max(dr, dc)) <= r;
-  // Integers squared exactly; the slack only matters for radii that are squares of
-  // integers written with rounding (sqrt(2) as 1.4142135623730951 squares to 2.0000000000000004
-  // but sqrt(5) as 2.23606797749979 squares to 4.999999999999999).
+  // dr^2 + dc^2 is an exact integer. The slack lets a radius written as a rounded decimal
+  // reach the distance it stands for: sqrt(5) as 2.23606797749979 squares to 4.999999999999999.
   const double d2 = static_cast<double>(dr * dr + dc * dc);
   return d2 <= r * r * (1 + 1e-9);
 }
@@ -164,6 +165,20 @@ int lane_reach(double sensing_radius) {
     throw InvalidArgument("sweep: sensing radius must be finite and >= 0, got " + std::to_string(sensing_radius));
   // A reach beyond any grid side is as good as that side; clamp before converting to int.
   return static_cast<int>(std::floor(std::min(sensing_radius, 1e9)));
+}
+
+int robust_reach(const SweepParams& params) {
+  const double r = params.sensing_radius;
+  const int k = lane_reach(r);
+  auto wide = [&](int d) { return within_range({0, 0}, {d, 1}, r, params.metric); };
+  if (!wide(0)) return 0;  // r0 < 1: the disc is one column wide on every row
+  if (params.metric == SensingMetric::Chebyshev) return k;
+  // Euclidean: d^2 + 1 <= r0^2; the closed form seeds the search, within_range() has the last
+  // word so the slack there and here agree (the disc narrows with d, so both loops stop).
+  int d = static_cast<int>(std::min<double>(k, std::floor(std::sqrt(r * r - 1))));
+  while (d < k && wide(d + 1)) ++d;
+  while (d > 0 && !wide(d)) --d;
+  return d;
 }
 
 std::vector<int> lane_rows(const Region& region, const SweepParams& params) {
@@ -267,7 +282,6 @@ SweepBounds sweep_bounds(const Grid& grid, const std::vector<Region>& regions, c
   Tick per_round = 0;
   for (std::size_t i = 0; i < regions.size(); ++i) {
     const Region& reg = regions[i];
-    b.eq8_required_ratio = std::max(b.eq8_required_ratio, reg.width() - 1 + params.hatch);
 
     // Lemma IV-3 and the start cells R0 may head for (first cells of the four serpentines).
     Tick moves = 0;
@@ -309,6 +323,7 @@ SweepBounds sweep_bounds(const Grid& grid, const std::vector<Region>& regions, c
     b.t_transfer.push_back(t_transfer);
     per_round += t_pe + t_transfer;
   }
+  b.eq8_required_ratio = eq8_min_ratio(regions, params.hatch);
   b.eq8_actual_ratio = static_cast<double>(heavy_step_ticks) / agile_step_ticks;
   b.eq8_holds = b.eq8_actual_ratio >= b.eq8_required_ratio;
   b.t_total = per_round * rounds;

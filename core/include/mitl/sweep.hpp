@@ -3,26 +3,34 @@
 /// The agile robot's serpentine (boustrophedon) sweep of a work region and the time bounds of
 /// Sec. IV-3 (Lemmas IV-3/4/5, Eq. 8) of the paper.
 ///
-/// Lane placement (the one rule everything here follows). Let H be the region's height,
-/// k = floor(r0) the vertical reach of a lane (a lane cell (L, c) is at distance |r - L| from
-/// (r, c) in both metrics, and every lane spans all columns, so a lane covers exactly the rows
-/// L-k..L+k), and s = min(h_a, 2k + 1) the lane spacing (at most h_a apart as the hatch demands,
-/// and never further apart than two bands can touch, so no row falls between them). Counting
-/// rows from the start edge (the top for a top start, the bottom for a bottom start), lane i
-/// sits at offset min(k, H - 1) + i*s for i = 0..n-2, and the last lane at
-/// min(min(k, H - 1) + (n-1)*s, H - 1), with
-///     n = 1                               when H - 1 <= 2k,
-///     n = 1 + ceil((H - 1 - 2k) / s)      otherwise.
-/// That n is the fewest lanes possible: the first lane must be within k of the start edge, the
-/// last within k of the far edge, and consecutive lanes at most s apart. A bottom start is the
+/// Lane placement (the one rule everything here follows). Let H be the region's height and
+///   k  = floor(r0), the coverage reach: every lane spans all columns and a lane cell (L, c) is
+///        at distance |r - L| from (r, c) in both metrics, so a lane covers rows L-k..L+k;
+///   ke = the robust reach, the largest d <= k at which the sensing disc still spans three
+///        columns ((d, 1) within r0 of (0, 0)): Chebyshev ke = k, Euclidean ke = floor(sqrt(r0^2 - 1))
+///        (0 when r0 < 1). A row the disc touches in one column only (Euclidean r0 = 2, offset 2)
+///        is covered for a standing robot, but a heavy robot on it slips past with one sideways
+///        move timed with R0's pass. Interior such rows lie inside the neighbouring lane's band;
+///        the two region edges have no neighbour, so the edge lanes sit within ke of them;
+///   s  = min(h_a, 2k + 1), the lane spacing: at most h_a as the hatch demands, and never so far
+///        apart that a row falls between two bands.
+/// Counting rows from the start edge (the top for a top start, the bottom for a bottom start),
+/// lane i sits at offset ke' + i*s with ke' = min(ke, H - 1), the last lane clamped to H - 1, and
+///     n = 1                               when H - 1 <= 2ke,
+///     n = 1 + ceil((H - 1 - 2ke) / s)     otherwise.
+/// A single lane (n = 1) sits on the middle row instead, offset floor((H - 1) / 2).
+/// That n is the fewest lanes possible: the first lane must be within ke of the start edge, the
+/// last within ke of the far edge, and consecutive lanes at most s apart. A bottom start is the
 /// mirror image of a top start, so all four starts give sweeps of the same length (flying).
+/// Paper case (10x10, r0 = 2, h_a = 2): Euclidean lanes at offsets 1, 3, 5, 7, 9 (53 moves);
+/// Chebyshev 2, 4, 6, 8 (42 moves, the authors' lanes "inset by r0").
 ///
-/// Detection caveat (found with an exact pursuit check in tests/unit/sweep_test.cpp): Eq. 8
-/// alone does not make a heavy robot impossible to miss. To slip from ahead of the sweep band
-/// to behind it the heavy robot must cross the overlap of two consecutive lane bands,
-/// 2k + 2 - s moves, while the time between two lane passes over one column is below two heavy
-/// steps (at most 2 heavy moves). The guarantee therefore needs s <= 2k - 1, i.e.
-/// h_a <= 2*floor(r0) - 1 (the paper's r0 = 2, h_a = 2 satisfies it).
+/// Detection under Eq. 8 (checked exactly in tests/unit/sweep_test.cpp: no heavy trajectory,
+/// one move per heavy step at most, escapes a full flying serpentine, for every region up to 12x12,
+/// r0 in {1, 2, 3}, both metrics) holds when h_a <= 2*floor(r0) - 1, the paper's r0 = 2,
+/// h_a = 2 included. For a larger h_a a heavy robot can cross the overlap of two consecutive
+/// lane bands (2k + 2 - s rows) between two lane passes over its column, which are less than two
+/// heavy steps apart, so Eq. 8 is then not sufficient.
 #include <array>
 #include <vector>
 
@@ -52,6 +60,10 @@ bool within_range(Cell a, Cell b, double r, SensingMetric m);
 /// k = floor(r0): how many rows above and below a full-width lane it covers.
 /// Throws InvalidArgument when r0 is negative or not finite.
 int lane_reach(double sensing_radius);
+
+/// ke: the robust reach of the file comment (rows a lane covers over at least three columns).
+/// Throws InvalidArgument as lane_reach().
+int robust_reach(const SweepParams& params);
 
 /// The lane rows of `region` in sweep order for a top start (a bottom start uses the mirror
 /// rows, see the file comment). Throws InvalidArgument for an empty region or bad params.
@@ -101,8 +113,8 @@ struct SweepBounds {
   /// Lemma IV-3, per region: moves of the full serpentine times agile_step_ticks, the longest
   /// over the four start corners (they are equal when flying).
   std::vector<Tick> t_pe;
-  /// Eq. 8: max over regions of (width - 1 + h_a), the same value as eq8_min_ratio(); 0 with
-  /// no regions.
+  /// Eq. 8: eq8_min_ratio(regions, h_a), i.e. max over regions of (width - 1 + h_a), 1 with no
+  /// regions.
   int eq8_required_ratio = 0;
   /// heavy_step_ticks / agile_step_ticks.
   double eq8_actual_ratio = 0;
