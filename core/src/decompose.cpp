@@ -135,7 +135,12 @@ Result<Decomposition, NoSolution> decompose(const Scenario& sc, const Mission& m
       }
       found = hi;
     }
-    if (found < 0) break;  // reported below by the final synthesis
+    if (found < 0) {
+      // Not even the weakest promise G[b,b] fits: the final synthesis below names the conflict.
+      d.independent[slot] = candidate(n);
+      active[slot] = true;
+      break;
+    }
     d.independent[slot] = candidate(found);
     active[slot] = true;
     // The partner's request narrows to the promise window: F[a',b] Rj@c.
