@@ -1,6 +1,10 @@
 # One GoogleTest executable per tests/unit/<module>_test.cpp, label "unit".
 include(GoogleTest)
 file(GLOB MITL_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
+# transport_* and dds_* tests need the DDS transport (transport/tests.cmake links it to them).
+if(NOT MITL_WITH_DDS)
+  list(FILTER MITL_UNIT_TESTS EXCLUDE REGEX "/(transport|dds)_[^/]*$")
+endif()
 foreach(src ${MITL_UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
@@ -12,6 +16,9 @@ endforeach()
 
 # Integration tests run the real executables (label "integration").
 file(GLOB MITL_INTEGRATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp)
+if(NOT MITL_WITH_DDS)
+  list(FILTER MITL_INTEGRATION_TESTS EXCLUDE REGEX "/(transport|dds|launch)_[^/]*$")
+endif()
 foreach(src ${MITL_INTEGRATION_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
