@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds, and runs the paper's case study: check, decompose,
+# the whole method, pictures. Prints the verdict and where the trace and pictures are.
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+mitl_install_deps
+echo "== build ($MITL_BUILD)"
+mitl_build "$MITL_BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+MITL="$MITL_BUILD/tools/mitl"
+SCENARIO="$MITL_ROOT/deploy/scenarios/paper_case_study.yaml"
+OUT="${1:-$MITL_ROOT/out/paper_case_study}"
+mkdir -p "$OUT"
+
+echo "== mitl check"
+"$MITL" check "$SCENARIO"
+echo "== mitl decompose (Table I of the paper)"
+"$MITL" decompose "$SCENARIO"
+echo "== mitl sim"
+set +e
+"$MITL" sim "$SCENARIO" --out "$OUT"
+verdict=$?
+set -e
+echo "== mitl render"
+"$MITL" render "$OUT/trace.json" --out "$OUT/pictures"
+echo
+echo "trace:    $OUT/trace.json"
+echo "pictures: $OUT/pictures/"
+exit $verdict
