@@ -30,5 +30,6 @@ Runner add_check(CLI::App& app);
 Runner add_plan(CLI::App& app);
 Runner add_decompose(CLI::App& app);
 Runner add_sim(CLI::App& app);
+Runner add_launch(CLI::App& app);
 
 }  // namespace mitl::cli

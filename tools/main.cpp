@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   add(&mitl::cli::add_plan);
   add(&mitl::cli::add_decompose);
   add(&mitl::cli::add_sim);
+  add(&mitl::cli::add_launch);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -124,6 +124,8 @@ class Parser {
     if (!items.back().f) return {};
     while (lex_.peek().kind == Tok::Implies) {
       arrows.push_back(lex_.next());
+      // The fold below nests one level per arrow; stop before collecting an unbounded chain.
+      if (static_cast<int>(arrows.size()) > limits_.max_depth) return too_deep(arrows.back().begin, arrows.back().end);
       items.push_back(parse_or());
       if (!items.back().f) return {};
     }
@@ -234,41 +236,48 @@ class Parser {
       return fail(at, "expected '@' after robot name " + quoted(robot.text) + ", found " + quoted_or_end(at));
     }
     lex_.next();
-    std::optional<CellRef> cell = parse_cell();
-    if (!cell) return {};
+    auto n = node(Op::Atom, robot.begin, robot.end);
+    if (!parse_cell(n->cell)) return {};
     const int end = lex_.position();
-    auto n = node(Op::Atom, robot.begin, end);
+    n->range.end = end;
     n->robot = std::string(robot.text);
-    n->cell = std::move(*cell);
     return {std::move(n), 0, robot.begin, end};
   }
 
-  std::optional<CellRef> parse_cell() {
+  /// Fills `out` in place (a returned std::variant trips a false -Wmaybe-uninitialized in g++ 12).
+  bool parse_cell(CellRef& out) {
     const Token t = lex_.next();
     if (t.kind == Tok::LParen) {
       std::optional<std::int64_t> row = parse_whole("row", INT_MAX);
-      if (!row) return std::nullopt;
-      if (!expect(Tok::Comma, "',' between row and column")) return std::nullopt;
+      if (!row) return false;
+      if (!expect(Tok::Comma, "',' between row and column")) return false;
       std::optional<std::int64_t> col = parse_whole("column", INT_MAX);
-      if (!col) return std::nullopt;
-      if (!expect(Tok::RParen, "')' after the column")) return std::nullopt;
-      return CellRef{CellRef::Coord{Cell{static_cast<int>(*row), static_cast<int>(*col)}}};
+      if (!col) return false;
+      if (!expect(Tok::RParen, "')' after the column")) return false;
+      out.ref.emplace<CellRef::Coord>(CellRef::Coord{Cell{static_cast<int>(*row), static_cast<int>(*col)}});
+      return true;
     }
     if (t.is_word()) {
       const Token dot = lex_.peek();
-      if (dot.kind != Tok::Dot || dot.begin != t.end) return CellRef{CellRef::Named{std::string(t.text)}};
+      if (dot.kind != Tok::Dot || dot.begin != t.end) {
+        out.ref.emplace<CellRef::Named>().name = std::string(t.text);
+        return true;
+      }
       lex_.next();
       const Token num = lex_.peek();
       if (num.kind != Tok::Number || num.begin != dot.end) {
         fail(num, "expected a cell index right after " + quoted(std::string(t.text) + "."));
-        return std::nullopt;
+        return false;
       }
       std::optional<std::int64_t> index = parse_whole("region index", INT64_MAX);
-      if (!index) return std::nullopt;
-      return CellRef{CellRef::RegionIndex{std::string(t.text), *index}};
+      if (!index) return false;
+      auto& ri = out.ref.emplace<CellRef::RegionIndex>();
+      ri.region = std::string(t.text);
+      ri.index = *index;
+      return true;
     }
     fail(t, "expected a cell after '@': (row,col), REGION.INDEX or NAME, found " + quoted_or_end(t));
-    return std::nullopt;
+    return false;
   }
 
   /// A non-negative whole number no larger than `max`.

@@ -175,6 +175,65 @@ NestingScan scan_flow_nesting(std::string_view text, int limit) {
   return scan;
 }
 
+namespace {
+
+bool is_document_marker(std::string_view line) {
+  if (line.size() < 3 || (line.substr(0, 3) != "---" && line.substr(0, 3) != "...")) return false;
+  return line.size() == 3 || line[3] == ' ' || line[3] == '\t' || line[3] == '\r';
+}
+
+// True when `line` (a marker's tail or a whole line) carries more than blanks and a comment.
+bool line_has_content(std::string_view line) {
+  const std::size_t first = line.find_first_not_of(" \t\r");
+  return first != std::string_view::npos && line[first] != '#';
+}
+
+template <class Visit>
+void for_each_line(std::string_view text, Visit visit) {
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    std::size_t end = text.find('\n', begin);
+    if (end == std::string_view::npos) end = text.size();
+    if (!visit(text.substr(begin, end - begin), begin)) return;
+    begin = end + 1;
+  }
+}
+
+}  // namespace
+
+std::size_t find_second_document(std::string_view text) {
+  bool content = false;
+  std::size_t found = std::string_view::npos;
+  for_each_line(text, [&](std::string_view line, std::size_t offset) {
+    if (is_document_marker(line)) {
+      if (content) {
+        found = offset;
+        return false;
+      }
+      content = line_has_content(line.substr(3));
+    } else if (!content && !line.empty() && line.front() == '%') {
+      // a directive (%YAML, %TAG) belongs to the document that follows
+    } else if (line_has_content(line)) {
+      content = true;
+    }
+    return true;
+  });
+  return found;
+}
+
+bool has_content(std::string_view text) {
+  bool content = false;
+  for_each_line(text, [&](std::string_view line, std::size_t) {
+    if (is_document_marker(line)) {
+      content = line_has_content(line.substr(3));
+    } else if (line.empty() || line.front() != '%') {
+      content = line_has_content(line);
+    }
+    return !content;
+  });
+  return content;
+}
+
 std::vector<Field> read_map(const YamlSource& src, const Field& f, std::initializer_list<std::string_view> allowed) {
   if (f.is_null() || !f.node.IsMap())
     src.fail(f, "must be a mapping of keys to values, got " + kind_of(f.node));

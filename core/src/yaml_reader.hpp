@@ -85,6 +85,14 @@ struct NestingScan {
 };
 NestingScan scan_flow_nesting(std::string_view text, int limit);
 
+/// Byte offset of the first document marker ("---" or "..." at the start of a line) that
+/// follows content, i.e. where a second YAML document would begin; npos when there is none.
+/// The loader parses a single document with YAML::Load and refuses further ones up front,
+/// because yaml-cpp 0.7's LoadAll never returns on some inputs (a lone ",").
+std::size_t find_second_document(std::string_view text);
+/// True when the text holds anything besides blank lines, comments, directives and markers.
+bool has_content(std::string_view text);
+
 /// Entries of the mapping `f` in file order. Every key must be a scalar, appear once, and
 /// (unless `allowed` is empty, meaning user-chosen names) be one of `allowed`.
 std::vector<Field> read_map(const YamlSource& src, const Field& f, std::initializer_list<std::string_view> allowed);

@@ -1,0 +1,87 @@
+// mitl-heavy / mitl-agile: one robot as its own OS process. Loads the scenario, keeps only its
+// own mission, and runs the same deterministic agent as `mitl sim` behind a DDS WorldLink.
+// main() only wires things.
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <iostream>
+#include <unistd.h>
+
+#include "mitl/agent.hpp"
+#include "mitl/mission.hpp"
+#include "mitl/transport/fastdds_world_link.hpp"
+
+int main(int argc, char** argv) {
+  const std::string kind = MITL_AGENT_KIND;
+  CLI::App app{"mitl-" + kind + ": one " + kind + " robot of a mitl-coord run, over DDS"};
+  std::string scenario_path, robot, profile;
+  int domain = 0;
+  std::uint64_t run_id = 0;
+  int startup_ms = 20000, idle_ms = 10000;
+  app.add_option("--scenario", scenario_path, "Scenario YAML file")->required();
+  app.add_option("--robot", robot, "Robot name")->required();
+  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--profile", profile, "Fast DDS XML profile (default: $MITL_DDS_PROFILE or built-in QoS)");
+  app.add_option("--run-id", run_id, "Run to follow (default: adopt the world's)");
+  app.add_option("--startup-timeout-ms", startup_ms, "How long to wait for the world")->check(CLI::Range(100, 600000));
+  app.add_option("--idle-timeout-ms", idle_ms, "How long to wait between ticks")->check(CLI::Range(100, 600000));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << "mitl-" << kind << ": " << e.what() << "\n";
+    return 2;
+  }
+  auto sc = mitl::load_scenario_file(scenario_path);
+  if (!sc) {
+    std::cerr << sc.error().format() << "\n";
+    return 2;
+  }
+  const mitl::RobotSpec* spec = sc->robot(robot);
+  if (!spec || (spec->kind == mitl::RobotKind::Heavy) != (kind == "heavy")) {
+    std::cerr << "mitl-" << kind << ": --robot " << robot << " is not a " << kind << " robot of " << scenario_path << "\n";
+    return 2;
+  }
+  if (spec->kind == mitl::RobotKind::Heavy && !spec->mission.empty()) {
+    auto m = mitl::analyze_mission(sc.value(), robot, spec->mission);
+    if (!m) {
+      std::cerr << m.error().format() << "\n";
+      return 2;
+    }
+  }
+  try {
+    auto agent = mitl::make_agent(sc.value(), robot);  // keeps only this robot's mission
+    mitl::transport::LinkOptions opt;
+    opt.dds.domain_id = domain;
+    opt.dds.profile_file = profile;
+    for (const auto& r : sc->robots) opt.roster.push_back(r.name);
+    opt.robot = robot;
+    opt.grid = {sc->grid.rows(), sc->grid.cols()};
+    if (run_id != 0) opt.run_id = run_id;
+    opt.startup_timeout = std::chrono::milliseconds(startup_ms);
+    opt.idle_timeout = std::chrono::milliseconds(idle_ms);
+    mitl::transport::FastDdsWorldLink link(opt);
+    long ticks = 0;
+    while (auto obs = link.next()) {
+      link.reply(agent->step(*obs));
+      ++ticks;
+    }
+    using mitl::transport::LinkEnd;
+    switch (link.end_reason()) {
+      case LinkEnd::Ended:
+        return 0;
+      case LinkEnd::Dropped:
+        std::cerr << "mitl-" << kind << " " << robot << ": the world dropped this robot after " << ticks
+                  << " ticks; exiting\n";
+        return 4;
+      case LinkEnd::WorldLost:
+        std::cerr << "mitl-" << kind << " " << robot << ": the world disappeared; exiting\n";
+        return 5;
+      default:
+        std::cerr << "mitl-" << kind << " " << robot << ": no observation from the world in time; exiting\n";
+        return 5;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "mitl-" << kind << " " << robot << ": " << e.what() << "\n";
+    return 70;
+  }
+}

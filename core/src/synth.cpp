@@ -1,0 +1,541 @@
+/// \file synth.cpp
+/// Exact single-robot synthesis for conjunctions of `F[lo,hi] s` / `G[lo,hi] s` terms.
+///
+/// Epochs. With S = step_ticks, epoch e is ticks [e*S, (e+1)*S); the state is constant inside
+/// an epoch, so a run is a label sequence x_e for e >= e0 (the epoch of start_tick). Clipping a
+/// window to [max(lo, start_tick), hi] and mapping both ends to epochs [a, b] is exact: every
+/// epoch meeting the clipped window meets it at ticks >= start_tick. F: x_e = s for some e in
+/// [a, b]; G: for all of them. Departures happen at boundaries >= start_tick: epochs >= e_dep.
+///
+/// Visits. A run is a chain of visits (state, arrival epoch r, last epoch L). A transition
+/// (u -> x, w) begun at epoch L - w + 1 keeps the label u for w epochs, so it needs
+/// L >= r + w - 1 and L >= e_dep + w - 1, and the visit of x starts at L + 1. Hence from a
+/// visit of u that arrived at r and must last through tau, the earliest arrival at v != u is
+///   A(u, r, tau, v) = min over (u -> x, w) of max(r + w, tau + 1, e_dep + w) + D(x, v),
+/// D being the shortest distance in steps (intermediate visits last exactly one edge each).
+/// A is monotone in r and tau. With weights > 1 both r and tau matter (a robot may start a
+/// long edge in the middle of a G it still satisfies), so neither alone is a sufficient state.
+///
+/// Simplification. G terms with an empty clipped window are vacuous, F terms with one are
+/// infeasible. G ranges on one state that touch merge; any overlap left is then between
+/// different states: a conflict. An F whose range meets a G range on its state is implied, and
+/// so is an F whose range contains that of another F on the same state.
+///
+/// DP (exactness). Give each remaining F its first satisfying epoch and each G its range: these
+/// events are disjoint in time (an F epoch inside a G range would be on G's state, and those F
+/// were dropped), so sorted by time the G events come in the fixed order of their ranges. The
+/// DP runs over keys (F-set done, G count done) and last event, keeping the Pareto set of
+/// (r, tau): arrival of the visit holding the last event and the epoch it must last through.
+/// An event on another state uses A; one on the same state stays in the visit (leaving and
+/// coming back never helps: no event constrains the epochs in between). Completeness: along a
+/// real run's sorted events, by induction some kept pair is <= the run's own pair
+/// componentwise, because every rule is monotone. Soundness: rebuilding a chain as "stay until
+/// the latest departure the pair allows, then follow a shortest path" puts every event inside
+/// its visit, visits in time order, and covers each G range by one visit on its state.
+///
+/// Search. A bounded depth-first pass (earliest event first) finds easy runs without the
+/// table; when it gives up, the DP decides. Both drop a label as dead when a pending F or the
+/// next G cannot be reached in time even directly (A bounds every detour from below).
+///
+/// Limits (InvalidArgument): more than kMaxEventually F terms left after simplification, more
+/// than kMaxLabels DP entries (many F terms with wide windows: the DP is exponential in F terms,
+/// G terms cost a linear factor), or a horizon beyond kMaxPathTicks ticks (the plan is per tick).
+#include <algorithm>
+#include <cassert>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <queue>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "mitl/error.hpp"
+#include "mitl/synth.hpp"
+
+namespace mitl {
+namespace {
+
+constexpr std::int64_t kInf = std::numeric_limits<std::int64_t>::max() / 4;
+constexpr int kMaxEventually = 20;
+constexpr Tick kMaxPathTicks = Tick{1} << 31;
+constexpr std::size_t kMaxLabels = std::size_t{1} << 22;
+constexpr long kQuickBudget = 4096;
+constexpr int kMaxQuickDepth = 256;
+constexpr int kQuickMinEventually = 7;  // below this the DP is cheap and exact at once
+
+Tick floor_div(Tick a, Tick b) { return a / b - ((a % b != 0) && ((a < 0) != (b < 0)) ? 1 : 0); }
+
+/// Shortest paths (in steps) *to* one target: dist[y] and the first edge of a shortest path
+/// from y (next state, its steps).
+struct TreeTo {
+  std::vector<std::int64_t> dist;
+  std::vector<StateId> next;
+  std::vector<int> next_steps;
+};
+
+/// Reverse Dijkstra from `target` over `rev` (rev[v] = edges u -> v as (u, steps)); plain BFS
+/// when every transition lasts one step.
+TreeTo shortest_paths_to(const std::vector<std::vector<Transition>>& rev, StateId target, bool unit) {
+  const std::size_t n = rev.size();
+  TreeTo tree{std::vector<std::int64_t>(n, kInf), std::vector<StateId>(n, -1), std::vector<int>(n, 0)};
+  tree.dist[static_cast<std::size_t>(target)] = 0;
+  if (unit) {
+    std::vector<StateId> queue{target};
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const StateId v = queue[head];
+      for (const Transition& e : rev[static_cast<std::size_t>(v)]) {
+        const auto u = static_cast<std::size_t>(e.to);
+        if (tree.dist[u] < kInf) continue;
+        tree.dist[u] = tree.dist[static_cast<std::size_t>(v)] + 1;
+        tree.next[u] = v;
+        tree.next_steps[u] = 1;
+        queue.push_back(e.to);
+      }
+    }
+    return tree;
+  }
+  using Item = std::pair<std::int64_t, StateId>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+  heap.emplace(0, target);
+  while (!heap.empty()) {
+    const auto [dv, v] = heap.top();
+    heap.pop();
+    if (dv > tree.dist[static_cast<std::size_t>(v)]) continue;
+    for (const Transition& e : rev[static_cast<std::size_t>(v)]) {
+      const auto u = static_cast<std::size_t>(e.to);
+      if (dv + e.steps >= tree.dist[u]) continue;
+      tree.dist[u] = dv + e.steps;
+      tree.next[u] = v;
+      tree.next_steps[u] = e.steps;
+      heap.emplace(tree.dist[u], e.to);
+    }
+  }
+  return tree;
+}
+
+/// A remaining term in epochs, after simplification.
+struct EpochTerm {
+  StateId state = 0;
+  Tick a = 0;  ///< first epoch
+  Tick b = 0;  ///< last epoch
+};
+
+/// One DP entry: the last event `last` (an F index, or nf for "the G just counted") was met in
+/// a visit that arrived at epoch r and must last through epoch tau.
+struct Label {
+  std::int64_t r = 0;
+  std::int64_t tau = 0;
+  int last = 0;
+  int parent = -1;  ///< index in the predecessor key's label list
+};
+
+/// A visit of `state` arriving at r that must last through tau, in time order.
+struct Visit {
+  StateId state = 0;
+  std::int64_t r = 0;
+  std::int64_t tau = 0;
+};
+
+/// A transition to the next event: the key it leads to and the new label.
+struct Step {
+  std::uint64_t key = 0;
+  Label label;
+};
+
+/// The terms of one subset after simplification.
+struct Reduced {
+  std::vector<EpochTerm> fs;  ///< F terms left
+  std::vector<EpochTerm> gs;  ///< merged G ranges in time order
+  [[nodiscard]] int nf() const { return static_cast<int>(fs.size()); }
+  [[nodiscard]] std::uint64_t ng() const { return gs.size(); }
+  [[nodiscard]] std::uint64_t full() const { return (std::uint64_t{1} << nf()) - 1; }
+  [[nodiscard]] std::uint64_t goal() const { return (ng() << nf()) | full(); }
+};
+
+/// Shared state of one synthesize() call: shortest-path data and the epoch frame.
+class Solver {
+ public:
+  explicit Solver(const SynthesisProblem& p);
+
+  /// Steps from `from` to the term state `to`.
+  [[nodiscard]] std::int64_t dist(StateId from, StateId to) const {
+    return tree(to).dist[static_cast<std::size_t>(from)];
+  }
+
+  /// A(u, r, tau, v) of the file comment, and the first edge achieving it (slow: scans edges).
+  [[nodiscard]] std::int64_t arrival(StateId u, std::int64_t r, std::int64_t tau, StateId v,
+                                     const Transition** first = nullptr) const;
+
+  /// The visits of a satisfying run for the terms in `subset`; nullopt when none exists.
+  [[nodiscard]] std::optional<std::vector<Visit>> solve(const std::vector<int>& subset) const;
+
+  /// Per-tick path through `visits` (latest allowed departure, then a shortest path).
+  [[nodiscard]] Plan build_plan(const std::vector<Visit>& visits) const;
+
+  [[nodiscard]] Tick step() const { return step_; }
+
+ private:
+  [[nodiscard]] const TreeTo& tree(StateId to) const {
+    return trees_[static_cast<std::size_t>(slot_[static_cast<std::size_t>(to)])];
+  }
+  /// A(u, r, tau, v) from the hop table; u is the start or a term state, v a term state.
+  [[nodiscard]] std::int64_t fast_arrival(StateId u, std::int64_t r, std::int64_t tau, StateId v) const;
+  [[nodiscard]] std::optional<Reduced> reduce(const std::vector<int>& subset) const;
+  [[nodiscard]] StateId state_of(const Reduced& rd, std::uint64_t g, int last) const {
+    if (last < rd.nf()) return rd.fs[static_cast<std::size_t>(last)].state;
+    return g == 0 ? p_.start : rd.gs[g - 1].state;
+  }
+  /// Fills `out` with the successors of `cur` at `key`; false when `cur` is dead (a pending F
+  /// or the next G cannot be reached in time even directly, and detours only arrive later).
+  bool expand(const Reduced& rd, std::uint64_t key, const Label& cur, std::vector<Step>& out) const;
+  /// Depth-first, earliest event first, within a node budget: finds easy plans without the
+  /// exponential table. Not exhaustive; nullopt says nothing.
+  [[nodiscard]] std::optional<std::vector<Step>> quick_search(const Reduced& rd) const;
+  /// The exhaustive DP; nullopt means infeasible.
+  [[nodiscard]] std::optional<std::vector<Step>> full_search(const Reduced& rd) const;
+  [[nodiscard]] std::vector<Visit> visits_of(const Reduced& rd, const std::vector<Step>& chain) const;
+
+  const SynthesisProblem& p_;
+  Tick step_;
+  Tick e0_ = 0;
+  Tick e_dep_ = 0;
+  std::vector<int> slot_;       ///< term state -> index in trees_
+  std::vector<TreeTo> trees_;
+  std::vector<int> src_slot_;   ///< start or term state -> row of the hop table
+  /// hops_[row * trees_.size() + column]: Pareto set of (first edge steps, steps after it).
+  std::vector<std::vector<std::pair<std::int64_t, std::int64_t>>> hops_;
+};
+
+Solver::Solver(const SynthesisProblem& p) : p_(p), step_(p.wts->step_ticks()) {
+  e0_ = floor_div(p.start_tick, step_);
+  e_dep_ = floor_div(p.start_tick + step_ - 1, step_);
+  const auto n = static_cast<std::size_t>(p.wts->size());
+  std::vector<std::vector<Transition>> rev(n);
+  bool unit = true;
+  for (StateId u = 0; u < p.wts->size(); ++u)
+    for (const Transition& tr : p.wts->out(u)) {
+      rev[static_cast<std::size_t>(tr.to)].push_back({u, tr.steps});
+      unit = unit && tr.steps == 1;
+    }
+  slot_.assign(n, -1);
+  for (const TimedTerm& t : p.terms) {
+    int& slot = slot_[static_cast<std::size_t>(t.state)];
+    if (slot >= 0) continue;
+    slot = static_cast<int>(trees_.size());
+    trees_.push_back(shortest_paths_to(rev, t.state, unit));
+  }
+  src_slot_.assign(n, -1);
+  std::vector<StateId> rows{p.start};
+  for (const TimedTerm& t : p.terms) rows.push_back(t.state);
+  for (StateId u : rows) {
+    int& row = src_slot_[static_cast<std::size_t>(u)];
+    if (row >= 0) continue;
+    row = static_cast<int>(hops_.size() / std::max<std::size_t>(trees_.size(), 1));
+    for (const TreeTo& to_v : trees_) {
+      std::vector<std::pair<std::int64_t, std::int64_t>> front;
+      for (const Transition& tr : p.wts->out(u)) {
+        const std::int64_t rest = to_v.dist[static_cast<std::size_t>(tr.to)];
+        if (rest < kInf) front.emplace_back(tr.steps, rest);
+      }
+      std::sort(front.begin(), front.end());
+      std::vector<std::pair<std::int64_t, std::int64_t>> kept;  // w ascending, rest descending
+      for (const auto& h : front)
+        if (kept.empty() || h.second < kept.back().second) kept.push_back(h);
+      hops_.push_back(std::move(kept));
+    }
+  }
+}
+
+std::int64_t Solver::arrival(StateId u, std::int64_t r, std::int64_t tau, StateId v, const Transition** first) const {
+  const TreeTo& to_v = tree(v);
+  std::int64_t best = kInf;
+  for (const Transition& tr : p_.wts->out(u)) {
+    const std::int64_t rest = to_v.dist[static_cast<std::size_t>(tr.to)];
+    if (rest >= kInf) continue;
+    const std::int64_t at = std::max({r + tr.steps, tau + 1, e_dep_ + tr.steps}) + rest;
+    if (at < best) {
+      best = at;
+      if (first) *first = &tr;
+    }
+  }
+  return best;
+}
+
+std::int64_t Solver::fast_arrival(StateId u, std::int64_t r, std::int64_t tau, StateId v) const {
+  const std::size_t row = static_cast<std::size_t>(src_slot_[static_cast<std::size_t>(u)]);
+  const auto& front = hops_[row * trees_.size() + static_cast<std::size_t>(slot_[static_cast<std::size_t>(v)])];
+  std::int64_t best = kInf;
+  for (const auto& [w, rest] : front) best = std::min(best, std::max({r + w, tau + 1, e_dep_ + w}) + rest);
+  return best;
+}
+
+std::optional<Reduced> Solver::reduce(const std::vector<int>& subset) const {
+  Reduced rd;
+  std::vector<EpochTerm> gs;
+  for (int i : subset) {
+    const TimedTerm& t = p_.terms[static_cast<std::size_t>(i)];
+    const Tick lo = std::max(t.lo, p_.start_tick);
+    if (lo > t.hi) {
+      if (t.kind == TermKind::Eventually) return std::nullopt;  // window lies in the past
+      continue;                                               // vacuous G
+    }
+    (t.kind == TermKind::Eventually ? rd.fs : gs).push_back({t.state, floor_div(lo, step_), floor_div(t.hi, step_)});
+  }
+  std::sort(gs.begin(), gs.end(), [](const EpochTerm& x, const EpochTerm& y) {
+    return x.state != y.state ? x.state < y.state : x.a < y.a;
+  });
+  for (const EpochTerm& g : gs) {
+    if (!rd.gs.empty() && rd.gs.back().state == g.state && g.a <= rd.gs.back().b + 1)
+      rd.gs.back().b = std::max(rd.gs.back().b, g.b);
+    else
+      rd.gs.push_back(g);
+  }
+  std::sort(rd.gs.begin(), rd.gs.end(), [](const EpochTerm& x, const EpochTerm& y) { return x.a < y.a; });
+  for (std::size_t k = 1; k < rd.gs.size(); ++k)
+    if (rd.gs[k].a <= rd.gs[k - 1].b) return std::nullopt;
+  std::erase_if(rd.fs, [&](const EpochTerm& f) {
+    return std::any_of(rd.gs.begin(), rd.gs.end(),
+                       [&](const EpochTerm& g) { return g.state == f.state && g.a <= f.b && f.a <= g.b; });
+  });
+  // An F whose window contains the window of another F on the same state is implied by it.
+  std::vector<EpochTerm> kept;
+  for (std::size_t j = 0; j < rd.fs.size(); ++j) {
+    const EpochTerm& f = rd.fs[j];
+    bool implied = false;
+    for (std::size_t k = 0; k < rd.fs.size() && !implied; ++k) {
+      const EpochTerm& o = rd.fs[k];
+      const bool inside = o.state == f.state && f.a <= o.a && o.b <= f.b;
+      const bool same = o.a == f.a && o.b == f.b;
+      implied = k != j && inside && (!same || k < j);
+    }
+    if (!implied) kept.push_back(f);
+  }
+  rd.fs = std::move(kept);
+  if (rd.nf() > kMaxEventually)
+    throw InvalidArgument("synthesize: more than " + std::to_string(kMaxEventually) +
+                          " independent F terms (the exact planner is exponential in them)");
+  return rd;
+}
+
+bool Solver::expand(const Reduced& rd, std::uint64_t key, const Label& cur, std::vector<Step>& out) const {
+  out.clear();
+  const int nf = rd.nf();
+  const std::uint64_t g = key >> nf;
+  const std::uint64_t fmask = key & rd.full();
+  const StateId u = state_of(rd, g, cur.last);
+  for (int j = 0; j < nf; ++j) {
+    if ((fmask >> j) & 1U) continue;
+    const EpochTerm& f = rd.fs[static_cast<std::size_t>(j)];
+    Label next{cur.r, 0, j, -1};
+    if (f.state != u) next.r = fast_arrival(u, cur.r, cur.tau, f.state);
+    const std::int64_t e = std::max(next.r, f.a);
+    if (e > f.b) return false;
+    next.tau = f.state == u ? std::max(cur.tau, e) : e;
+    if (g < rd.ng()) {  // j may go next only if the next G can still be made after it
+      const EpochTerm& gt = rd.gs[g];
+      if ((gt.state == f.state ? next.r : fast_arrival(f.state, next.r, next.tau, gt.state)) > gt.a) continue;
+    }
+    out.push_back({key | (std::uint64_t{1} << j), next});
+  }
+  if (g < rd.ng()) {
+    const EpochTerm& gt = rd.gs[g];
+    Label next{cur.r, std::max(cur.tau, gt.b), nf, -1};
+    if (gt.state != u) next = {fast_arrival(u, cur.r, cur.tau, gt.state), gt.b, nf, -1};
+    if (next.r > gt.a) return false;
+    out.push_back({key + (std::uint64_t{1} << nf), next});
+  }
+  return true;
+}
+
+std::optional<std::vector<Step>> Solver::quick_search(const Reduced& rd) const {
+  if (rd.nf() < kQuickMinEventually || rd.nf() + static_cast<int>(rd.ng()) > kMaxQuickDepth) return std::nullopt;
+  std::vector<Step> chain{{0, {e0_, e0_, rd.nf(), -1}}};
+  long budget = kQuickBudget;
+  std::vector<Step> buffer;
+  std::function<bool()> dive = [&]() {
+    const Step at = chain.back();
+    if (at.key == rd.goal()) return true;
+    if (--budget < 0 || !expand(rd, at.key, at.label, buffer)) return false;
+    std::vector<Step> next = buffer;
+    std::sort(next.begin(), next.end(), [](const Step& x, const Step& y) {
+      return x.label.tau != y.label.tau ? x.label.tau < y.label.tau : x.label.r < y.label.r;
+    });
+    for (const Step& s : next) {
+      chain.push_back(s);
+      if (dive()) return true;
+      chain.pop_back();
+      if (budget < 0) return false;
+    }
+    return false;
+  };
+  if (!dive()) return std::nullopt;
+  return chain;
+}
+
+std::optional<std::vector<Step>> Solver::full_search(const Reduced& rd) const {
+  const int nf = rd.nf();
+  const std::uint64_t goal = rd.goal();
+  // Every transition increases the key, so popping keys in increasing order finalizes a
+  // key's labels before any successor is derived from them.
+  std::unordered_map<std::uint64_t, std::vector<Label>> table;
+  std::priority_queue<std::uint64_t, std::vector<std::uint64_t>, std::greater<>> pending;
+  std::size_t labels_total = 0;
+  std::optional<std::pair<std::uint64_t, std::size_t>> reached;
+  auto insert = [&](std::uint64_t key, const Label& label) {
+    auto [it, fresh] = table.try_emplace(key);
+    if (fresh) pending.push(key);
+    std::vector<Label>& labels = it->second;
+    for (const Label& l : labels)
+      if (l.last == label.last && l.r <= label.r && l.tau <= label.tau) return;
+    std::erase_if(labels, [&](const Label& l) { return l.last == label.last && label.r <= l.r && label.tau <= l.tau; });
+    labels.push_back(label);
+    if (++labels_total > kMaxLabels)
+      throw InvalidArgument("synthesize: search space too large (more than " + std::to_string(kMaxLabels) +
+                            " partial runs); use fewer F terms with wide windows");
+    if (key == goal) reached = {key, labels.size() - 1};
+  };
+  insert(0, {e0_, e0_, nf, -1});
+  std::vector<Step> next;
+  while (!pending.empty() && !reached) {
+    const std::uint64_t key = pending.top();
+    pending.pop();
+    const std::vector<Label>& labels = table.at(key);
+    for (std::size_t li = 0; li < labels.size() && !reached; ++li) {
+      if (!expand(rd, key, labels[li], next)) continue;
+      for (Step& s : next) {
+        s.label.parent = static_cast<int>(li);
+        insert(s.key, s.label);
+        if (reached) break;
+      }
+    }
+  }
+  if (!reached) return std::nullopt;
+  std::vector<Step> chain;
+  auto [key, index] = *reached;
+  for (;;) {
+    const Label& l = table.at(key)[index];
+    chain.push_back({key, l});
+    if (l.parent < 0) break;
+    key = l.last == nf ? key - (std::uint64_t{1} << nf) : key & ~(std::uint64_t{1} << l.last);
+    index = static_cast<std::size_t>(l.parent);
+  }
+  std::reverse(chain.begin(), chain.end());
+  return chain;
+}
+
+std::vector<Visit> Solver::visits_of(const Reduced& rd, const std::vector<Step>& chain) const {
+  std::vector<Visit> visits;
+  for (const Step& s : chain) visits.push_back({state_of(rd, s.key >> rd.nf(), s.label.last), s.label.r, s.label.tau});
+  return visits;
+}
+
+std::optional<std::vector<Visit>> Solver::solve(const std::vector<int>& subset) const {
+  const std::optional<Reduced> rd = reduce(subset);
+  if (!rd) return std::nullopt;
+  if (auto chain = quick_search(*rd)) return visits_of(*rd, *chain);
+  if (auto chain = full_search(*rd)) return visits_of(*rd, *chain);
+  return std::nullopt;
+}
+
+Plan Solver::build_plan(const std::vector<Visit>& visits) const {
+  Tick horizon = p_.start_tick;
+  for (const TimedTerm& t : p_.terms) horizon = std::max(horizon, t.hi);
+  if (horizon - p_.start_tick >= kMaxPathTicks)
+    throw InvalidArgument("synthesize: plan horizon too long for a per-tick path");
+  Plan plan;
+  plan.start_tick = p_.start_tick;
+  plan.path.reserve(static_cast<std::size_t>(horizon - p_.start_tick + 1));
+  Tick now = p_.start_tick;  // first tick not yet written
+  StateId at = p_.start;
+  auto hold_until = [&](Tick end) {  // stay labelled `at` for ticks [now, end)
+    for (end = std::min(end, horizon + 1); now < end; ++now) plan.path.push_back(at);
+  };
+  for (std::size_t k = 1; k < visits.size(); ++k) {
+    const Visit& from = visits[k - 1];
+    const Visit& to = visits[k];
+    if (to.state == from.state) continue;  // the same visit goes on
+    const Transition* first = nullptr;
+    [[maybe_unused]] const std::int64_t arrive = arrival(from.state, from.r, from.tau, to.state, &first);
+    assert(first != nullptr && arrive == to.r);
+    const Tick depart = std::max({from.r, from.tau - first->steps + 1, e_dep_});
+    hold_until(depart * step_);
+    hold_until(now + first->steps * step_);
+    at = first->to;
+    ++plan.moves;
+    const TreeTo& to_v = tree(to.state);
+    while (at != to.state) {
+      const auto y = static_cast<std::size_t>(at);
+      hold_until(now + to_v.next_steps[y] * step_);
+      at = to_v.next[y];
+      ++plan.moves;
+    }
+  }
+  hold_until(horizon + 1);
+  return plan;
+}
+
+std::string describe(const SynthesisProblem& p, int i) {
+  const TimedTerm& t = p.terms[static_cast<std::size_t>(i)];
+  return "term " + std::to_string(i) + " (" + (t.kind == TermKind::Eventually ? "F[" : "G[") + std::to_string(t.lo) +
+         "," + std::to_string(t.hi) + "] " + to_string(p.wts->label(t.state)) + ")";
+}
+
+/// One sentence explaining a minimal conflict.
+std::string explain(const SynthesisProblem& p, const Solver& solver, const std::vector<int>& conflict) {
+  if (conflict.size() == 1) {
+    const int i = conflict.front();
+    const TimedTerm& t = p.terms[static_cast<std::size_t>(i)];
+    const std::string from = to_string(p.wts->label(p.start));
+    if (t.hi < p.start_tick)
+      return describe(p, i) + " ends before the start tick " + std::to_string(p.start_tick) + ".";
+    const std::int64_t d = solver.dist(p.start, t.state);
+    if (d >= kInf) return describe(p, i) + " is unreachable from the start " + from + " inside the allowed world.";
+    return describe(p, i) + " is " + std::to_string(d) + " steps of " + std::to_string(solver.step()) +
+           " ticks from the start " + from + ", too far to make it in time.";
+  }
+  std::string list;
+  for (std::size_t k = 0; k < conflict.size(); ++k)
+    list += (k == 0 ? "" : k + 1 == conflict.size() ? " and " : ", ") + describe(p, conflict[k]);
+  const bool all_g = std::all_of(conflict.begin(), conflict.end(), [&](int i) {
+    return p.terms[static_cast<std::size_t>(i)].kind == TermKind::Always;
+  });
+  if (all_g && conflict.size() == 2) return list + " require different cells at the same time.";
+  return list + " cannot all be met: no run reaches their cells within their windows.";
+}
+
+void validate(const SynthesisProblem& p) {
+  if (p.wts == nullptr) throw InvalidArgument("synthesize: null wts");
+  const int n = p.wts->size();
+  if (p.start < 0 || p.start >= n) throw InvalidArgument("synthesize: unknown start state");
+  for (const TimedTerm& t : p.terms) {
+    if (t.state < 0 || t.state >= n) throw InvalidArgument("synthesize: term on an unknown state");
+    if (t.lo > t.hi) throw InvalidArgument("synthesize: term with lo > hi");
+  }
+}
+
+}  // namespace
+
+Result<Plan, Infeasible> synthesize(const SynthesisProblem& problem) {
+  validate(problem);
+  const Solver solver(problem);
+  std::vector<int> all(problem.terms.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  if (auto visits = solver.solve(all)) return solver.build_plan(*visits);
+
+  // Deletion filter: a term stays only if dropping it makes the rest feasible.
+  std::vector<int> conflict = all;
+  for (int i : all) {
+    std::vector<int> without;
+    for (int k : conflict)
+      if (k != i) without.push_back(k);
+    if (!solver.solve(without)) conflict = std::move(without);
+  }
+  Infeasible why;
+  why.reason = explain(problem, solver, conflict);
+  why.conflict = std::move(conflict);
+  return Result<Plan, Infeasible>::failure(std::move(why));
+}
+
+}  // namespace mitl

@@ -1,0 +1,24 @@
+# One libFuzzer executable per tests/fuzz/<name>_fuzz.cpp, plus a short ctest smoke run of it
+# (label "unit", so CI exercises every target for a few seconds). Only built with MITL_FUZZ=ON,
+# which instruments everything with -fsanitize=fuzzer-no-link; the targets add libFuzzer's main.
+file(GLOB MITL_FUZZ_TARGETS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_fuzz.cpp)
+foreach(src ${MITL_FUZZ_TARGETS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE mitl::core)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(${name} PRIVATE MITL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+  # libFuzzer writes new inputs into its first corpus directory, so that one lives in the build
+  # tree; a checked-in seed corpus (tests/fuzz/corpus/<name>/), when present, is read only.
+  set(work_corpus ${CMAKE_CURRENT_BINARY_DIR}/${name}_corpus)
+  file(MAKE_DIRECTORY ${work_corpus})
+  set(corpus_dirs ${work_corpus})
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+    list(APPEND corpus_dirs ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  endif()
+  add_test(NAME ${name}_smoke
+           COMMAND ${name} -max_total_time=10 -runs=200000 ${corpus_dirs}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(${name}_smoke PROPERTIES LABELS unit TIMEOUT 120)
+endforeach()

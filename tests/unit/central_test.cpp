@@ -1,0 +1,444 @@
+// Tests of the centralized baseline (central.hpp). Every Found plan is checked twice, by
+// independent means: mitl::Monitor evaluates the mission formula over the returned joint run,
+// and check_motion() replays the motion rules of wts.hpp. Feasibility is compared with a naive
+// tick-by-tick reference search written here.
+#include "mitl/central.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <random>
+#include <set>
+#include <tuple>
+
+#include "mitl/error.hpp"
+#include "mitl/formula.hpp"
+#include "mitl/grid.hpp"
+#include "mitl/monitor.hpp"
+
+namespace mitl {
+namespace {
+
+Grid open_grid(int rows, int cols) { return Grid(rows, cols, std::vector<bool>(static_cast<std::size_t>(rows * cols), false)); }
+
+/// Mask of the cells with col_lo <= col <= col_hi.
+std::vector<bool> columns(const Grid& g, int col_lo, int col_hi) {
+  std::vector<bool> m(static_cast<std::size_t>(g.size()), false);
+  for (int r = 0; r < g.rows(); ++r)
+    for (int c = col_lo; c <= col_hi; ++c) m[static_cast<std::size_t>(g.index({r, c}))] = true;
+  return m;
+}
+
+StateId at(const Wts& w, Cell c) {
+  auto s = w.find(c);
+  if (!s) throw InvalidArgument("test: cell not in the Wts");
+  return *s;
+}
+
+JointTerm term(TermKind kind, Tick lo, Tick hi, std::vector<JointAtom> atoms) {
+  return JointTerm{kind, lo, hi, std::move(atoms)};
+}
+
+/// The mission as a formula, for the monitor (bounds in ticks, ticks_per_unit = 1).
+Formula mission_formula(const CentralProblem& p) {
+  std::vector<Formula> items;
+  for (const JointTerm& t : p.terms) {
+    std::vector<Formula> atoms;
+    for (const JointAtom& a : t.atoms) {
+      const CentralRobot& r = p.robots[static_cast<std::size_t>(a.robot)];
+      atoms.push_back(make_atom(r.name, r.wts->label(a.state)));
+    }
+    const Interval iv{TimeValue{t.lo, 0}, TimeValue{t.hi, 0}};
+    const Formula body = make_conjunction(atoms);
+    items.push_back(t.kind == TermKind::Eventually ? make_eventually(iv, body) : make_always(iv, body));
+  }
+  return make_conjunction(items);
+}
+
+/// Dense run from tick 0: the start cell before start_tick, then the returned path.
+JointRun joint_run(const CentralProblem& p, const CentralResult& r) {
+  JointRun run;
+  for (std::size_t i = 0; i < p.robots.size(); ++i) {
+    const CentralRobot& robot = p.robots[i];
+    std::vector<Cell> cells(static_cast<std::size_t>(p.start_tick), robot.wts->label(robot.start));
+    for (StateId s : r.paths[i]) cells.push_back(robot.wts->label(s));
+    run.paths[robot.name] = cells;
+  }
+  return run;
+}
+
+/// Motion rules: a change of state at tick t must be the arrival of a transition of w steps
+/// begun at a boundary b = t - w*step >= start_tick, with no other change since b.
+::testing::AssertionResult check_motion(const CentralProblem& p, const CentralResult& r) {
+  if (r.paths.size() != p.robots.size()) return ::testing::AssertionFailure() << "wrong number of paths";
+  for (std::size_t i = 0; i < p.robots.size(); ++i) {
+    const Wts& w = *p.robots[i].wts;
+    const auto& path = r.paths[i];
+    if (path.empty() || path[0] != p.robots[i].start) return ::testing::AssertionFailure() << "robot " << i << " bad start";
+    Tick last_change = p.start_tick;
+    for (std::size_t k = 1; k < path.size(); ++k) {
+      if (path[k] == path[k - 1]) continue;
+      const Tick t = p.start_tick + static_cast<Tick>(k);
+      bool ok = false;
+      for (const Transition& tr : w.out(path[k - 1])) {
+        const Tick b = t - static_cast<Tick>(tr.steps) * w.step_ticks();
+        ok = ok || (tr.to == path[k] && b >= last_change && b % w.step_ticks() == 0);
+      }
+      if (!ok) return ::testing::AssertionFailure() << "robot " << i << " illegal change at tick " << t;
+      last_change = t;
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+/// Found-plan validation: the right length, legal motion, and the monitor accepts the mission.
+void expect_valid(const CentralProblem& p, const CentralResult& r) {
+  ASSERT_EQ(r.status, CentralStatus::Found);
+  Tick horizon = p.start_tick;
+  for (const JointTerm& t : p.terms) horizon = std::max(horizon, t.hi);
+  for (const auto& path : r.paths) EXPECT_EQ(static_cast<Tick>(path.size()), horizon - p.start_tick + 1);
+  EXPECT_TRUE(check_motion(p, r));
+  const Monitor monitor(joint_run(p, r), 1);
+  EXPECT_TRUE(monitor.holds(mission_formula(p), 0)) << to_string(mission_formula(p));
+}
+
+/// Naive reference: explicit per-tick search over (per robot: state, transit target, arrival
+/// tick; satisfied F set), using the Wts transitions directly (no unrolling, no pruning).
+bool reference_feasible(const CentralProblem& p) {
+  using Local = std::tuple<int, int, Tick>;  // state, target (-1 at rest), arrival
+  using State = std::pair<std::vector<Local>, unsigned>;
+  Tick horizon = p.start_tick;
+  for (const JointTerm& t : p.terms) horizon = std::max(horizon, t.hi);
+  std::set<State> frontier;
+  std::vector<Local> init;
+  for (const CentralRobot& r : p.robots) init.emplace_back(r.start, -1, 0);
+  frontier.insert({init, 0u});
+  const unsigned all = (1u << p.terms.size()) - 1;
+  for (Tick t = p.start_tick;; ++t) {
+    std::set<State> checked;
+    for (auto [locals, mask] : frontier) {
+      bool alive = true;
+      for (std::size_t j = 0; j < p.terms.size(); ++j) {
+        const JointTerm& term = p.terms[j];
+        if (t < term.lo || t > term.hi) continue;
+        bool holds = true;
+        for (const JointAtom& a : term.atoms) holds = holds && std::get<0>(locals[static_cast<std::size_t>(a.robot)]) == a.state;
+        if (term.kind == TermKind::Always && !holds) alive = false;
+        if (term.kind == TermKind::Eventually && holds) mask |= 1u << j;
+      }
+      for (std::size_t j = 0; j < p.terms.size(); ++j)
+        if (p.terms[j].kind == TermKind::Always) mask |= 1u << j;  // G bits: survival is the test
+      if (alive) checked.insert({locals, mask});
+    }
+    if (t == horizon) {
+      for (const auto& s : checked)
+        if (s.second == all) return true;
+      return false;
+    }
+    std::set<State> next;
+    for (const auto& [locals, mask] : checked) {
+      std::vector<std::vector<Local>> options(locals.size());
+      for (std::size_t i = 0; i < locals.size(); ++i) {
+        const auto [s, target, arrive] = locals[i];
+        const Wts& w = *p.robots[i].wts;
+        if (target >= 0) {
+          options[i].push_back(arrive == t + 1 ? Local{target, -1, 0} : locals[i]);
+          continue;
+        }
+        options[i].push_back(locals[i]);
+        if (t % w.step_ticks() != 0) continue;
+        for (const Transition& tr : w.out(s)) {
+          const Tick arr = t + static_cast<Tick>(tr.steps) * w.step_ticks();
+          options[i].push_back(arr == t + 1 ? Local{tr.to, -1, 0} : Local{s, tr.to, arr});
+        }
+      }
+      std::vector<std::size_t> pick(locals.size(), 0);
+      for (;;) {
+        std::vector<Local> combo;
+        for (std::size_t i = 0; i < locals.size(); ++i) combo.push_back(options[i][pick[i]]);
+        next.insert({combo, mask});
+        std::size_t i = 0;
+        while (i < pick.size() && ++pick[i] == options[i].size()) pick[i++] = 0;
+        if (i == pick.size()) break;
+      }
+    }
+    frontier = std::move(next);
+  }
+}
+
+CentralOptions generous() { return CentralOptions{30.0, 50'000'000}; }
+
+TEST(Central, MeetInWindow) {
+  const Grid g = open_grid(3, 5);
+  const Wts w = Wts::from_grid(g, 1);
+  CentralProblem p{{{"R1", &w, at(w, {0, 0})}, {"R2", &w, at(w, {0, 4})}},
+                   {term(TermKind::Eventually, 4, 6, {{0, at(w, {1, 2})}, {1, at(w, {1, 2})}})}};
+  const CentralResult r = synthesize_central(p, generous());
+  expect_valid(p, r);
+  EXPECT_GT(r.states_explored, 0u);
+  EXPECT_GT(r.synthesis_us, 0.0);
+  // Both need 3 moves to (1,2): a window ending at tick 2 is too early.
+  p.terms[0].lo = 0;
+  p.terms[0].hi = 2;
+  EXPECT_EQ(synthesize_central(p, generous()).status, CentralStatus::Infeasible);
+  p.terms[0].hi = 3;
+  expect_valid(p, synthesize_central(p, generous()));
+}
+
+TEST(Central, AlwaysMeetWithOwnTerms) {
+  const Grid g = open_grid(4, 4);
+  const Wts w = Wts::from_grid(g, 1);
+  const StateId meet = at(w, {2, 2});
+  CentralProblem p{{{"R1", &w, at(w, {0, 0})}, {"R2", &w, at(w, {3, 3})}},
+                   {term(TermKind::Always, 6, 8, {{0, meet}, {1, meet}}),
+                    term(TermKind::Eventually, 0, 3, {{0, at(w, {0, 3})}}),
+                    term(TermKind::Always, 1, 2, {{1, at(w, {3, 2})}})}};
+  expect_valid(p, synthesize_central(p, generous()));
+  // R1 is on (0,3) at tick 3 at the earliest and 3 more moves from (2,2): a G from 5 is too early.
+  p.terms[0].lo = 5;
+  EXPECT_EQ(synthesize_central(p, generous()).status, CentralStatus::Infeasible);
+}
+
+TEST(Central, MeetInfeasibleWhenRegionsTooFar) {
+  // Two side-by-side 3x3 regions; both robots may use the union, but R2 starts at the far side.
+  const Grid g = open_grid(3, 6);
+  const auto left = columns(g, 0, 2);
+  const Wts w1 = Wts::from_grid(g, 1, &left);
+  const Wts both = Wts::from_grid(g, 1);
+  CentralProblem p{{{"R1", &w1, at(w1, {0, 0})}, {"R2", &both, at(both, {2, 5})}},
+                   {term(TermKind::Eventually, 0, 4, {{0, at(w1, {1, 1})}, {1, at(both, {1, 1})}})}};
+  // R2 needs 1 + 4 moves to (1,1): a window ending at tick 4 is too early, one ending at 5 is not.
+  EXPECT_EQ(synthesize_central(p, generous()).status, CentralStatus::Infeasible);
+  p.terms[0].hi = 5;
+  expect_valid(p, synthesize_central(p, generous()));
+}
+
+TEST(Central, DifferentStepTicks) {
+  const Grid g = open_grid(1, 5);
+  const Wts fast = Wts::from_grid(g, 1);
+  const Wts slow = Wts::from_grid(g, 3);
+  const StateId c2 = at(fast, {0, 2});
+  CentralProblem p{{{"R1", &fast, at(fast, {0, 0})}, {"R2", &slow, at(slow, {0, 4})}},
+                   {term(TermKind::Eventually, 0, 5, {{0, c2}, {1, at(slow, {0, 2})}})}};
+  // R2 arrives at (0,2) at tick 6 at the earliest.
+  EXPECT_EQ(synthesize_central(p, generous()).status, CentralStatus::Infeasible);
+  p.terms[0].hi = 6;
+  expect_valid(p, synthesize_central(p, generous()));
+  // From start_tick 1, R2's first boundary is 3: arrivals at 6 and 9.
+  p.start_tick = 1;
+  p.terms[0] = term(TermKind::Eventually, 1, 8, {{0, c2}, {1, at(slow, {0, 2})}});
+  EXPECT_EQ(synthesize_central(p, generous()).status, CentralStatus::Infeasible);
+  p.terms[0].hi = 9;
+  expect_valid(p, synthesize_central(p, generous()));
+  // G on R1 at (0,1) over [2,7] while R2 walks: R1 must wait in place, step changes interleave.
+  p.terms.push_back(term(TermKind::Always, 2, 7, {{0, at(fast, {0, 1})}}));
+  expect_valid(p, synthesize_central(p, generous()));
+}
+
+TEST(Central, MultiStepTransitions) {
+  Wts w(2);
+  const StateId a = w.add_state({0, 0});
+  const StateId b = w.add_state({0, 1});
+  const StateId c = w.add_state({0, 2});
+  w.add_transition(a, b, 3);  // 6 ticks
+  w.add_transition(a, c, 1);
+  w.add_transition(c, b, 1);
+  w.add_transition(b, a, 1);
+  CentralProblem p{{{"R1", &w, a}}, {term(TermKind::Eventually, 0, 3, {{0, b}})}};
+  EXPECT_EQ(synthesize_central(p, generous()).status, CentralStatus::Infeasible);
+  p.terms[0].hi = 4;  // a -> c -> b: 2 + 2 ticks
+  expect_valid(p, synthesize_central(p, generous()));
+  // Must stay on a over [0,3]; via c it arrives at 4 + 2 + 2 = 8, directly at 0 + 6 = 6, and the
+  // long transition keeps the robot on a until it arrives.
+  p.terms = {term(TermKind::Always, 0, 5, {{0, a}}), term(TermKind::Eventually, 6, 6, {{0, b}})};
+  const CentralResult r = synthesize_central(p, generous());
+  expect_valid(p, r);
+  ASSERT_EQ(r.paths.size(), 1u);
+  EXPECT_EQ(r.paths[0][6], b);
+}
+
+TEST(Central, StartTickClipsAndDropsTerms) {
+  const Grid g = open_grid(2, 3);
+  const Wts w = Wts::from_grid(g, 1);
+  CentralProblem p{{{"R1", &w, at(w, {0, 0})}},
+                   {term(TermKind::Always, 0, 2, {{0, at(w, {1, 2})}}),       // entirely in the past
+                    term(TermKind::Always, 3, 6, {{0, at(w, {0, 0})}}),       // in progress
+                    term(TermKind::Eventually, 5, 9, {{0, at(w, {1, 2})}})},
+                   4};
+  const CentralResult r = synthesize_central(p, generous());
+  ASSERT_EQ(r.status, CentralStatus::Found);
+  ASSERT_EQ(r.paths[0].size(), 6u);  // ticks 4..9
+  EXPECT_TRUE(check_motion(p, r));
+  EXPECT_EQ(r.paths[0][0], at(w, {0, 0}));
+  EXPECT_EQ(r.paths[0][2], at(w, {0, 0}));  // tick 6 still pinned
+  EXPECT_EQ(r.paths[0][5], at(w, {1, 2}));  // 3 moves from tick 6
+}
+
+TEST(Central, TrivialAndContradictoryMissions) {
+  const Grid g = open_grid(2, 2);
+  const Wts w = Wts::from_grid(g, 1);
+  CentralProblem p{{{"R1", &w, 0}, {"R2", &w, 3}}, {}};
+  CentralResult r = synthesize_central(p, generous());
+  ASSERT_EQ(r.status, CentralStatus::Found);
+  EXPECT_EQ(r.paths, (std::vector<std::vector<StateId>>{{0}, {3}}));
+  p.terms = {term(TermKind::Always, 2, 4, {{0, 1}}), term(TermKind::Always, 4, 5, {{0, 2}})};
+  EXPECT_EQ(synthesize_central(p, generous()).status, CentralStatus::Infeasible);
+  p.terms = {term(TermKind::Eventually, 2, 4, {{0, 1}, {0, 2}})};
+  EXPECT_EQ(synthesize_central(p, generous()).status, CentralStatus::Infeasible);
+}
+
+TEST(Central, RejectsMalformedProblems) {
+  const Grid g = open_grid(2, 2);
+  const Wts w = Wts::from_grid(g, 1);
+  const CentralOptions o = generous();
+  EXPECT_THROW(synthesize_central(CentralProblem{{{"R1", nullptr, 0}}, {}}, o), InvalidArgument);
+  EXPECT_THROW(synthesize_central(CentralProblem{{{"R1", &w, 7}}, {}}, o), InvalidArgument);
+  EXPECT_THROW(synthesize_central(CentralProblem{{{"R1", &w, 0}}, {term(TermKind::Eventually, 0, 1, {{1, 0}})}}, o),
+               InvalidArgument);
+  EXPECT_THROW(synthesize_central(CentralProblem{{{"R1", &w, 0}}, {term(TermKind::Eventually, 0, 1, {{0, 9}})}}, o),
+               InvalidArgument);
+  EXPECT_THROW(synthesize_central(CentralProblem{{{"R1", &w, 0}}, {term(TermKind::Always, 3, 1, {{0, 0}})}}, o),
+               InvalidArgument);
+  EXPECT_THROW(synthesize_central(CentralProblem{{{"R1", &w, 0}}, {}, -1}, o), InvalidArgument);
+}
+
+TEST(Central, WideKeysAndSingleStateRobots) {
+  // Ten robots on a 10x10 grid need 70 bits per joint state (two key words); one more robot
+  // with a single state needs none. Each robot must visit the cell next to its start.
+  const Grid g = open_grid(10, 10);
+  const Wts w = Wts::from_grid(g, 1);
+  Wts lone(1);
+  lone.add_state({0, 0});
+  CentralProblem p;
+  for (int i = 0; i < 10; ++i) {
+    p.robots.push_back({"R" + std::to_string(i), &w, at(w, {i, 0})});
+    p.terms.push_back(term(TermKind::Eventually, 1, 3, {{i, at(w, {i, 1})}}));
+  }
+  p.robots.push_back({"L", &lone, 0});
+  p.terms.push_back(term(TermKind::Always, 0, 3, {{10, 0}, {0, at(w, {0, 0})}}));
+  expect_valid(p, synthesize_central(p, generous()));
+  // 40 robots (280 bits) do not pack; nor do 65 F terms.
+  CentralProblem wide;
+  for (int i = 0; i < 40; ++i) wide.robots.push_back({"R" + std::to_string(i), &w, 0});
+  EXPECT_THROW(synthesize_central(wide, generous()), InvalidArgument);
+  CentralProblem many{{{"R1", &w, 0}}, std::vector<JointTerm>(65, term(TermKind::Eventually, 0, 1, {{0, 0}}))};
+  EXPECT_THROW(synthesize_central(many, generous()), InvalidArgument);
+}
+
+/// Four robots on a 10x10 grid with far, loose windows: far too many joint states to finish.
+CentralProblem big_instance(const Wts& w) {
+  CentralProblem p{{{"R1", &w, at(w, {0, 0})}, {"R2", &w, at(w, {0, 9})}, {"R3", &w, at(w, {9, 9})},
+                    {"R4", &w, at(w, {9, 0})}},
+                   {}};
+  p.terms.push_back(term(TermKind::Eventually, 40, 60, {{0, at(w, {5, 5})}, {1, at(w, {5, 5})}}));
+  p.terms.push_back(term(TermKind::Eventually, 40, 60, {{2, at(w, {4, 4})}, {3, at(w, {4, 4})}}));
+  p.terms.push_back(term(TermKind::Eventually, 30, 60, {{0, at(w, {9, 9})}}));
+  return p;
+}
+
+TEST(Central, TinyDeadlineTimesOut) {
+  const Grid g = open_grid(10, 10);
+  const Wts w = Wts::from_grid(g, 1);
+  const auto t0 = std::chrono::steady_clock::now();
+  const CentralResult r = synthesize_central(big_instance(w), CentralOptions{0.01, 1'000'000'000});
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(r.status, CentralStatus::TimedOut);
+  EXPECT_LT(s, 2.0);
+  EXPECT_GT(r.states_explored, 0u);
+}
+
+TEST(Central, TinyMaxStatesIsOutOfMemory) {
+  const Grid g = open_grid(10, 10);
+  const Wts w = Wts::from_grid(g, 1);
+  const CentralResult r = synthesize_central(big_instance(w), CentralOptions{60.0, 1000});
+  EXPECT_EQ(r.status, CentralStatus::OutOfMemory);
+  EXPECT_LE(r.states_explored, 1000u);
+}
+
+/// Random tiny instance: 3x3..4x4 grid (3x3 for 3 robots) with some obstacles, robots with step
+/// 1 or 2, sometimes confined to part of the grid or given extra multi-step transitions, 1-3
+/// terms over random robot subsets. Windows start at or after start_tick so the padded run the
+/// monitor sees is constrained exactly like the planner's.
+struct RandomCase {
+  Grid grid;
+  std::vector<Wts> wts;
+  CentralProblem problem;
+};
+
+RandomCase random_case(std::mt19937& rng, int robots) {
+  auto uni = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  const int rows = robots == 2 ? uni(3, 4) : 3;
+  const int cols = robots == 2 ? uni(3, 4) : 3;
+  const std::vector<Cell> starts{{0, 0}, {rows - 1, cols - 1}, {0, cols - 1}};
+  std::vector<bool> blocked(static_cast<std::size_t>(rows * cols), false);
+  for (std::size_t k = 0; k < blocked.size(); ++k) blocked[k] = uni(0, 99) < 15;
+  for (const Cell& c : starts) blocked[static_cast<std::size_t>(c.row * cols + c.col)] = false;
+  RandomCase rc{Grid(rows, cols, blocked), {}, {}};
+  const Grid& g = rc.grid;
+  for (int i = 0; i < robots; ++i) {
+    const int step = uni(1, 2);
+    if (i < 2 && uni(0, 3) == 0) {
+      // Robot 0 gets the left part, robot 1 the right part (each containing its start corner).
+      const auto mask = i == 0 ? columns(g, 0, cols / 2) : columns(g, cols / 2, cols - 1);
+      rc.wts.push_back(Wts::from_grid(g, step, &mask));
+    } else {
+      rc.wts.push_back(Wts::from_grid(g, step));
+    }
+    Wts& w = rc.wts.back();
+    if (uni(0, 2) == 0)
+      for (int e = uni(1, 3); e > 0; --e) w.add_transition(uni(0, w.size() - 1), uni(0, w.size() - 1), uni(2, 3));
+  }
+  CentralProblem& p = rc.problem;
+  p.start_tick = uni(0, 2);
+  for (int i = 0; i < robots; ++i) {
+    const Wts& w = rc.wts[static_cast<std::size_t>(i)];
+    p.robots.push_back({"R" + std::to_string(i + 1), &w, at(w, starts[static_cast<std::size_t>(i)])});
+  }
+  const int nterms = uni(1, 3);
+  for (int k = 0; k < nterms; ++k) {
+    JointTerm t;
+    t.kind = uni(0, 1) ? TermKind::Eventually : TermKind::Always;
+    t.lo = p.start_tick + uni(0, 6);
+    t.hi = t.lo + uni(0, t.kind == TermKind::Always ? 2 : 4);
+    const int who = uni(1, (1 << robots) - 1);  // non-empty subset of the robots
+    for (int i = 0; i < robots; ++i) {
+      if (!(who >> i & 1)) continue;
+      const Wts& w = rc.wts[static_cast<std::size_t>(i)];
+      t.atoms.push_back({i, uni(0, w.size() - 1)});
+    }
+    p.terms.push_back(t);
+  }
+  return rc;
+}
+
+void agree_with_reference(std::uint32_t seed, int robots, int cases, int min_each) {
+  std::mt19937 rng(seed);
+  int found = 0;
+  int infeasible = 0;
+  for (int n = 0; n < cases; ++n) {
+    RandomCase rc = random_case(rng, robots);
+    // Moving the case may move the Wts vector's owner: re-point the robots at the elements.
+    for (std::size_t i = 0; i < rc.wts.size(); ++i) rc.problem.robots[i].wts = &rc.wts[i];
+    const bool expected = reference_feasible(rc.problem);
+    const CentralResult r = synthesize_central(rc.problem, generous());
+    ASSERT_TRUE(r.status == CentralStatus::Found || r.status == CentralStatus::Infeasible) << "case " << n;
+    ASSERT_EQ(r.status == CentralStatus::Found, expected) << "case " << n << ": " << to_string(mission_formula(rc.problem));
+    if (expected) {
+      ++found;
+      expect_valid(rc.problem, r);
+      if (::testing::Test::HasFailure()) FAIL() << "case " << n;
+    } else {
+      ++infeasible;
+    }
+  }
+  // The generator must exercise both outcomes for the comparison to mean anything.
+  EXPECT_GE(found, min_each);
+  EXPECT_GE(infeasible, min_each);
+}
+
+TEST(Central, AgreesWithNaiveReferenceOnRandomTwoRobotInstances) { agree_with_reference(20240611, 2, 400, 60); }
+
+TEST(Central, AgreesWithNaiveReferenceOnRandomThreeRobotInstances) { agree_with_reference(7, 3, 100, 15); }
+
+}  // namespace
+}  // namespace mitl

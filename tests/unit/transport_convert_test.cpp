@@ -1,0 +1,310 @@
+// convert() pairs between core messages and wire types: round trips for every type, and every
+// kind of malformed wire data rejected with the offending field named.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "mitl/error.hpp"
+#include "mitl/transport/convert.hpp"
+
+namespace mitl::transport {
+namespace {
+
+const Roster kRoster({"R0", "R1", "R2"});
+constexpr GridSize kGrid{10, 12};
+constexpr std::uint64_t kRun = 0xC0FFEE;
+
+Inbound inbound(std::uint16_t robot, TickRange ticks = {}) { return Inbound{kRoster, kGrid, robot, kRun, ticks}; }
+
+Request sample_request() { return {"R1", "R2", "F[0,5] R2@(3,4) & G[6,8] R2@(3,5)"}; }
+
+RadioMessage sample_requests_message() {
+  RadioMessage m;
+  m.sender = "R0";
+  m.recipient = "R1";
+  m.seq = 7;
+  m.kind = MessageKind::Requests;
+  m.requests = {sample_request(), {"R2", "R1", "G[1,2] R1@(0,0)"}};
+  return m;
+}
+
+RadioMessage sample_ack() {
+  RadioMessage m;
+  m.sender = "R1";
+  m.recipient = "R0";
+  m.seq = 3;
+  m.kind = MessageKind::Ack;
+  m.ack_seq = 7;
+  m.accepted = {true, false, true};
+  return m;
+}
+
+Observation sample_observation() {
+  Observation o;
+  o.tick = 42;
+  o.cell = {9, 11};
+  o.linked = {"R0", "R2"};
+  o.inbox = {sample_requests_message()};
+  return o;
+}
+
+Decision sample_decision() {
+  Decision d;
+  d.tick = 42;
+  d.next = {8, 11};
+  d.outbox = {sample_ack()};
+  return d;
+}
+
+/// Expects `r` to be a failure whose key is `key`.
+template <class T>
+void expect_rejected(const Result<T>& r, const std::string& key) {
+  ASSERT_FALSE(r.ok()) << "accepted malformed data, expected rejection at '" << key << "'";
+  EXPECT_EQ(r.error().key, key) << r.error().message;
+  EXPECT_FALSE(r.error().message.empty());
+}
+
+// ---- round trips ----
+
+TEST(TransportConvert, CellRoundTrip) {
+  for (Cell c : {Cell{0, 0}, Cell{9, 11}, Cell{4, 7}}) {
+    auto back = convert(convert(c), kGrid);
+    ASSERT_TRUE(back.ok());
+    EXPECT_EQ(back.value(), c);
+  }
+}
+
+TEST(TransportConvert, RequestRoundTrip) {
+  const Request r = sample_request();
+  const mitl_wire::WireRequest w = convert(r, kRoster);
+  EXPECT_EQ(w.origin(), 1);
+  EXPECT_EQ(w.target(), 2);
+  auto back = convert(w, kRoster);
+  ASSERT_TRUE(back.ok());
+  EXPECT_EQ(back.value(), r);
+}
+
+TEST(TransportConvert, RadioRoundTripBothKinds) {
+  for (const RadioMessage& m : {sample_requests_message(), sample_ack()}) {
+    auto back = convert(convert(m, kRoster), kRoster);
+    ASSERT_TRUE(back.ok()) << back.error().key << ": " << back.error().message;
+    EXPECT_EQ(back.value(), m);
+  }
+}
+
+TEST(TransportConvert, ObservationRoundTrip) {
+  const Observation o = sample_observation();
+  const mitl_wire::Observation w = convert(o, Outbound{kRoster, 1, kRun});
+  EXPECT_EQ(w.robot(), 1);
+  EXPECT_EQ(w.run_id(), kRun);
+  EXPECT_EQ(w.status(), static_cast<std::uint8_t>(ObservationStatus::Running));
+  auto back = convert(w, inbound(1));
+  ASSERT_TRUE(back.ok()) << back.error().key << ": " << back.error().message;
+  EXPECT_EQ(back.value(), o);
+}
+
+TEST(TransportConvert, EmptyObservationRoundTrip) {
+  Observation o;
+  auto back = convert(convert(o, Outbound{kRoster, 0, kRun}), inbound(0));
+  ASSERT_TRUE(back.ok());
+  EXPECT_EQ(back.value(), o);
+}
+
+TEST(TransportConvert, DecisionRoundTrip) {
+  const Decision d = sample_decision();
+  const mitl_wire::Decision w = convert(d, Outbound{kRoster, 1, kRun});
+  auto back = convert(w, inbound(1, TickRange::exactly(42)));
+  ASSERT_TRUE(back.ok()) << back.error().key << ": " << back.error().message;
+  EXPECT_EQ(back.value(), d);
+}
+
+TEST(TransportConvert, FormulaAtTheBoundIsAccepted) {
+  Request r = sample_request();
+  r.formula = std::string(kMaxFormulaBytes, 'x');
+  auto back = convert(convert(r, kRoster), kRoster);
+  ASSERT_TRUE(back.ok());
+  EXPECT_EQ(back->formula.size(), kMaxFormulaBytes);
+}
+
+// ---- malformed wire data ----
+
+TEST(TransportConvert, OffGridCellsRejected) {
+  for (auto [row, col] : {std::pair{-1, 0}, {0, -1}, {10, 0}, {0, 12}, {1 << 30, 5}}) {
+    mitl_wire::WireCell w;
+    w.row(row);
+    w.col(col);
+    EXPECT_FALSE(convert(w, kGrid).ok()) << row << "," << col;
+  }
+  mitl_wire::Observation o = convert(sample_observation(), Outbound{kRoster, 1, kRun});
+  o.cell().row(10);
+  expect_rejected(convert(o, inbound(1)), "cell");
+  mitl_wire::Decision d = convert(sample_decision(), Outbound{kRoster, 1, kRun});
+  d.next().col(-3);
+  expect_rejected(convert(d, inbound(1, TickRange::exactly(42))), "next");
+}
+
+TEST(TransportConvert, UnknownRobotIdsRejected) {
+  mitl_wire::WireRequest r = convert(sample_request(), kRoster);
+  r.origin(3);
+  expect_rejected(convert(r, kRoster), "origin");
+  r = convert(sample_request(), kRoster);
+  r.target(65535);
+  expect_rejected(convert(r, kRoster), "target");
+
+  mitl_wire::WireRadio m = convert(sample_requests_message(), kRoster);
+  m.sender(9);
+  expect_rejected(convert(m, kRoster), "sender");
+  m = convert(sample_requests_message(), kRoster);
+  m.recipient(3);
+  expect_rejected(convert(m, kRoster), "recipient");
+
+  mitl_wire::Observation o = convert(sample_observation(), Outbound{kRoster, 1, kRun});
+  o.linked().push_back(17);
+  expect_rejected(convert(o, inbound(1)), "linked[2]");
+  o = convert(sample_observation(), Outbound{kRoster, 1, kRun});
+  o.inbox()[0].requests()[1].target(40);
+  expect_rejected(convert(o, inbound(1)), "inbox[0].requests[1].target");
+}
+
+TEST(TransportConvert, OversizeFormulaRejected) {
+  const std::string ten_mb(10u << 20, 'F');
+  mitl_wire::WireRequest r = convert(sample_request(), kRoster);
+  r.formula(ten_mb);
+  expect_rejected(convert(r, kRoster), "formula");
+  r.formula(std::string(kMaxFormulaBytes + 1, 'x'));
+  expect_rejected(convert(r, kRoster), "formula");
+
+  // Nested inside an observation, the key names the exact field.
+  mitl_wire::Observation o = convert(sample_observation(), Outbound{kRoster, 1, kRun});
+  o.inbox()[0].requests()[0].formula(ten_mb);
+  expect_rejected(convert(o, inbound(1)), "inbox[0].requests[0].formula");
+  mitl_wire::Decision d = convert(sample_decision(), Outbound{kRoster, 1, kRun});
+  d.outbox()[0].requests().push_back(convert(sample_request(), kRoster));
+  d.outbox()[0].requests()[0].formula(ten_mb);
+  expect_rejected(convert(d, inbound(1, TickRange::exactly(42))), "outbox[0].requests[0].formula");
+}
+
+TEST(TransportConvert, NulInFormulaRejected) {
+  mitl_wire::WireRequest r = convert(sample_request(), kRoster);
+  r.formula(std::string("F[0,1] R2@(0,0)\0 & junk", 24));
+  expect_rejected(convert(r, kRoster), "formula");
+}
+
+TEST(TransportConvert, TooManyEntriesRejected) {
+  mitl_wire::WireRadio m = convert(sample_requests_message(), kRoster);
+  m.requests().assign(kMaxRequests + 1, convert(sample_request(), kRoster));
+  expect_rejected(convert(m, kRoster), "requests");
+  m = convert(sample_ack(), kRoster);
+  m.accepted().assign(kMaxAccepted + 1, true);
+  expect_rejected(convert(m, kRoster), "accepted");
+
+  mitl_wire::Observation o = convert(sample_observation(), Outbound{kRoster, 1, kRun});
+  o.inbox().assign(kMaxMessages + 1, o.inbox()[0]);
+  expect_rejected(convert(o, inbound(1)), "inbox");
+  o = convert(sample_observation(), Outbound{kRoster, 1, kRun});
+  o.linked().assign(kMaxLinked + 1, 0);
+  expect_rejected(convert(o, inbound(1)), "linked");
+  o = convert(sample_observation(), Outbound{kRoster, 1, kRun});
+  o.inbox()[0].requests().assign(kMaxRequests + 1, o.inbox()[0].requests()[0]);
+  expect_rejected(convert(o, inbound(1)), "inbox[0].requests");
+
+  mitl_wire::Decision d = convert(sample_decision(), Outbound{kRoster, 1, kRun});
+  d.outbox().assign(kMaxMessages + 1, d.outbox()[0]);
+  expect_rejected(convert(d, inbound(1, TickRange::exactly(42))), "outbox");
+}
+
+TEST(TransportConvert, WrongRunRejected) {
+  mitl_wire::Observation o = convert(sample_observation(), Outbound{kRoster, 1, kRun + 1});
+  expect_rejected(convert(o, inbound(1)), "run_id");
+  mitl_wire::Decision d = convert(sample_decision(), Outbound{kRoster, 1, 0});
+  expect_rejected(convert(d, inbound(1, TickRange::exactly(42))), "run_id");
+}
+
+TEST(TransportConvert, WrongTickRejected) {
+  mitl_wire::Decision d = convert(sample_decision(), Outbound{kRoster, 1, kRun});
+  expect_rejected(convert(d, inbound(1, TickRange::exactly(41))), "tick");
+  expect_rejected(convert(d, inbound(1, TickRange::exactly(43))), "tick");
+  mitl_wire::Observation o = convert(sample_observation(), Outbound{kRoster, 1, kRun});
+  expect_rejected(convert(o, inbound(1, TickRange{43, 100})), "tick");  // stale
+}
+
+TEST(TransportConvert, WrongRobotRejected) {
+  // A sample keyed for another robot (e.g. a misconfigured topic) is not this robot's.
+  mitl_wire::Observation o = convert(sample_observation(), Outbound{kRoster, 1, kRun});
+  expect_rejected(convert(o, inbound(2)), "robot");
+  mitl_wire::Decision d = convert(sample_decision(), Outbound{kRoster, 1, kRun});
+  expect_rejected(convert(d, inbound(0, TickRange::exactly(42))), "robot");
+}
+
+TEST(TransportConvert, SpoofedAndMisaddressedMessagesRejected) {
+  // A robot may only send as itself...
+  mitl_wire::Decision d = convert(sample_decision(), Outbound{kRoster, 1, kRun});
+  d.outbox()[0].sender(2);
+  expect_rejected(convert(d, inbound(1, TickRange::exactly(42))), "outbox[0].sender");
+  // ...and only receives messages addressed to it.
+  mitl_wire::Observation o = convert(sample_observation(), Outbound{kRoster, 1, kRun});
+  o.inbox()[0].recipient(2);
+  expect_rejected(convert(o, inbound(1)), "inbox[0].recipient");
+}
+
+TEST(TransportConvert, BadLinkedListsRejected) {
+  mitl_wire::Observation o = convert(sample_observation(), Outbound{kRoster, 1, kRun});
+  o.linked().push_back(0);
+  expect_rejected(convert(o, inbound(1)), "linked[2]");  // duplicate
+  o = convert(sample_observation(), Outbound{kRoster, 1, kRun});
+  o.linked().push_back(1);
+  expect_rejected(convert(o, inbound(1)), "linked[2]");  // itself
+}
+
+TEST(TransportConvert, BadKindAndStatusRejected) {
+  mitl_wire::WireRadio m = convert(sample_ack(), kRoster);
+  for (std::uint8_t kind : {0, 3, 255}) {
+    m.kind(kind);
+    expect_rejected(convert(m, kRoster), "kind");
+  }
+  mitl_wire::Observation o = convert(sample_observation(), Outbound{kRoster, 1, kRun});
+  for (std::uint8_t status : {1, 2, 9}) {
+    o.status(status);
+    expect_rejected(convert(o, inbound(1)), "status");
+  }
+}
+
+// ---- outbound misuse throws ----
+
+TEST(TransportConvert, OutboundMisuseThrows) {
+  Request r = sample_request();
+  r.origin = "R9";
+  EXPECT_THROW((void)convert(r, kRoster), InvalidArgument);
+  r = sample_request();
+  r.formula.assign(kMaxFormulaBytes + 1, 'x');
+  EXPECT_THROW((void)convert(r, kRoster), InvalidArgument);
+
+  RadioMessage m = sample_ack();
+  m.accepted.assign(kMaxAccepted + 1, true);
+  EXPECT_THROW((void)convert(m, kRoster), InvalidArgument);
+
+  Observation o = sample_observation();
+  o.tick = -1;
+  EXPECT_THROW((void)convert(o, Outbound{kRoster, 1, kRun}), InvalidArgument);
+  o.tick = Tick{1} << 32;
+  EXPECT_THROW((void)convert(o, Outbound{kRoster, 1, kRun}), InvalidArgument);
+  o = sample_observation();
+  EXPECT_THROW((void)convert(o, Outbound{kRoster, 2, kRun}), InvalidArgument);  // inbox is for R1
+
+  Decision d = sample_decision();
+  EXPECT_THROW((void)convert(d, Outbound{kRoster, 0, kRun}), InvalidArgument);  // outbox is from R1
+}
+
+TEST(TransportRoster, MapsNamesAndIds) {
+  EXPECT_EQ(kRoster.id("R2"), 2);
+  EXPECT_EQ(kRoster.id("R3"), std::nullopt);
+  ASSERT_NE(kRoster.name(0), nullptr);
+  EXPECT_EQ(*kRoster.name(0), "R0");
+  EXPECT_EQ(kRoster.name(3), nullptr);
+  EXPECT_THROW(Roster({}), InvalidArgument);
+  EXPECT_THROW(Roster({"A", "B", "A"}), InvalidArgument);
+  EXPECT_THROW(Roster({"A", ""}), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace mitl::transport

@@ -1,0 +1,239 @@
+// `mitl launch`: the world and one OS process per robot over DDS, live progress, fault
+// injection (kill, stall, loss, delay), cleanup, and the same summary and exit codes as `mitl sim`.
+#include <poll.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "cli_support.hpp"
+#include "command.hpp"
+#include "process_group.hpp"
+#include "run_summary.hpp"
+#include "trace_reader.hpp"
+
+namespace mitl::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+struct LaunchOptions {
+  std::string scenario, out, transport = "fastdds", exchange, profile, bin_dir;
+  std::vector<std::string> faults;
+  int domain = 0;
+  std::uint64_t seed = 1;
+  int deadline_ms = 2000;
+};
+
+// A parsed --fault.
+struct Fault {
+  enum Kind { Kill, Stall, Loss, Delay } kind;
+  std::string robot;
+  double at = 0;       ///< time units (kill, stall)
+  double seconds = 0;  ///< stall duration (wall)
+  double loss = 0;
+  int ticks = 0;       ///< delay
+  bool fired = false;
+  Clock::time_point fired_at{};
+  bool resumed = false;
+};
+
+double number(const std::string& spec, const std::string& text) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used != text.size() || !(v >= 0) || v > 1e9) throw std::invalid_argument(text);
+    return v;
+  } catch (const std::exception&) {
+    fail("--fault " + spec + ": '" + text + "' is not a non-negative number");
+  }
+}
+
+Fault parse_fault(const std::string& spec, const Scenario& sc) {
+  const auto colon = spec.find(':');
+  if (colon == std::string::npos) fail("--fault " + spec + ": expected kill:R@T, stall:R@T:S, loss:P or delay:R:K");
+  const std::string kind = spec.substr(0, colon), rest = spec.substr(colon + 1);
+  auto robot = [&](const std::string& r) {
+    if (!sc.robot(r)) fail("--fault " + spec + ": no robot named '" + r + "' in " + sc.file);
+    return r;
+  };
+  Fault f{};
+  if (kind == "kill" || kind == "stall") {
+    const auto at = rest.find('@');
+    if (at == std::string::npos) fail("--fault " + spec + ": expected " + kind + ":ROBOT@TIME" + (kind == "stall" ? ":SECONDS" : ""));
+    f.robot = robot(rest.substr(0, at));
+    std::string when = rest.substr(at + 1);
+    if (kind == "stall") {
+      const auto c = when.find(':');
+      if (c == std::string::npos) fail("--fault " + spec + ": expected stall:ROBOT@TIME:SECONDS");
+      f.seconds = number(spec, when.substr(c + 1));
+      when = when.substr(0, c);
+    }
+    f.at = number(spec, when);
+    f.kind = kind == "kill" ? Fault::Kill : Fault::Stall;
+  } else if (kind == "loss") {
+    f.kind = Fault::Loss;
+    f.loss = number(spec, rest);
+    if (f.loss > 1) fail("--fault " + spec + ": the loss probability must be in [0,1]");
+  } else if (kind == "delay") {
+    const auto c = rest.rfind(':');
+    if (c == std::string::npos) fail("--fault " + spec + ": expected delay:ROBOT:TICKS");
+    f.kind = Fault::Delay;
+    f.robot = robot(rest.substr(0, c));
+    const double t = number(spec, rest.substr(c + 1));
+    if (t != static_cast<int>(t)) fail("--fault " + spec + ": the delay is a whole number of ticks");
+    f.ticks = static_cast<int>(t);
+  } else {
+    fail("--fault " + spec + ": unknown fault '" + kind + "' (kill, stall, loss, delay)");
+  }
+  return f;
+}
+
+// Where the per-process executables are: --bin-dir, $MITL_BIN_DIR, the build tree, or next to us.
+std::string executable(const LaunchOptions& o, const std::string& name) {
+  std::vector<fs::path> candidates;
+  if (!o.bin_dir.empty()) candidates.push_back(fs::path(o.bin_dir) / name);
+  if (const char* env = std::getenv("MITL_BIN_DIR")) candidates.push_back(fs::path(env) / name);
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec).parent_path();
+  candidates.push_back(self / ".." / (name == "mitl-world" ? "world" : "agents") / name);
+  candidates.push_back(self / name);
+  for (const auto& c : candidates)
+    if (::access(c.c_str(), X_OK) == 0) return fs::weakly_canonical(c).string();
+  fail("launch: cannot find the executable " + name + " (give --bin-dir or set MITL_BIN_DIR)");
+}
+
+// key=value of a progress line ("progress tick=12 end=781 ...").
+std::string field(const std::string& line, const std::string& key) {
+  const auto p = line.find(" " + key + "=");
+  if (p == std::string::npos) return {};
+  const auto b = p + key.size() + 2;
+  return line.substr(b, line.find(' ', b) - b);
+}
+
+int run_launch(const LaunchOptions& o) {
+  const Scenario sc = load_or_fail(o.scenario);
+  for (const RobotSpec& r : sc.robots)
+    if (!r.mission.empty()) (void)mission_or_fail(sc, r.name, r.mission, true);
+  if (o.transport != "fastdds") fail("--transport " + o.transport + ": this build has the fastdds transport only");
+  std::vector<Fault> faults;
+  for (const auto& spec : o.faults) faults.push_back(parse_fault(spec, sc));
+  std::error_code ec;
+  fs::create_directories(fs::path(o.out) / "logs", ec);
+  if (ec) fail("--out: cannot create " + o.out + ": " + ec.message());
+  const std::string logs = (fs::path(o.out) / "logs").string();
+
+  std::vector<std::string> world = {executable(o, "mitl-world"), "--scenario", o.scenario, "--out", o.out,
+                                    "--domain", std::to_string(o.domain), "--deadline-ms", std::to_string(o.deadline_ms),
+                                    "--seed", std::to_string(o.seed), "--progress"};
+  if (!o.exchange.empty()) world.insert(world.end(), {"--exchange", o.exchange});
+  if (!o.profile.empty()) world.insert(world.end(), {"--profile", o.profile});
+  for (const Fault& f : faults) {
+    if (f.kind == Fault::Loss) world.insert(world.end(), {"--loss", std::to_string(f.loss)});
+    if (f.kind == Fault::Delay) world.insert(world.end(), {"--delay", f.robot + ":" + std::to_string(f.ticks)});
+  }
+  ProcessGroup group;
+  const auto t0 = Clock::now();
+  Child& w = group.spawn("world", world, logs + "/world.log", true);
+  for (const RobotSpec& r : sc.robots) {
+    std::vector<std::string> argv = {executable(o, r.kind == RobotKind::Heavy ? "mitl-heavy" : "mitl-agile"),
+                                     "--scenario", o.scenario, "--robot", r.name, "--domain", std::to_string(o.domain)};
+    if (!o.profile.empty()) argv.insert(argv.end(), {"--profile", o.profile});
+    group.spawn(r.name, argv, logs + "/" + r.name + ".log", false);
+  }
+  std::cout << "launched world (pid " << w.pid << ") and " << sc.robots.size() << " robot processes; logs in " << logs
+            << "\n";
+
+  const bool tty = ::isatty(STDOUT_FILENO) != 0;
+  std::string buffer, last_line;
+  Tick tick = 0;
+  long last_shown = -1;
+  for (bool open = true; open;) {
+    pollfd p{w.stdout_fd, POLLIN, 0};
+    if (::poll(&p, 1, 50) > 0) {
+      char chunk[4096];
+      const ssize_t n = ::read(w.stdout_fd, chunk, sizeof chunk);
+      if (n <= 0) open = false;
+      else buffer.append(chunk, static_cast<std::size_t>(n));
+    }
+    for (std::size_t nl; (nl = buffer.find('\n')) != std::string::npos; buffer.erase(0, nl + 1)) {
+      const std::string line = buffer.substr(0, nl);
+      if (line.rfind("progress ", 0) != 0) {
+        if (!line.empty()) std::cout << (tty ? "\n" : "") << line << "\n";
+        continue;
+      }
+      tick = std::stoll(field(line, "tick"));
+      const long end = std::stol(field(line, "end"));
+      std::ostringstream s;
+      s << "tick " << tick << "/" << end << "  t=" << field(line, "time") << "  robots alive " << field(line, "alive")
+        << "  requests collected " << field(line, "collected") << " delivered " << field(line, "delivered")
+        << " accepted " << field(line, "accepted");
+      last_line = s.str();
+      const long decile = end > 0 ? tick * 10 / end : 0;
+      if (tty) std::cout << "\r" << last_line << std::flush;
+      else if (decile != last_shown) std::cout << last_line << "\n";
+      last_shown = decile;
+    }
+    const double now_units = static_cast<double>(tick) / sc.ticks_per_unit;
+    for (Fault& f : faults) {
+      if ((f.kind == Fault::Kill || f.kind == Fault::Stall) && !f.fired && now_units >= f.at) {
+        f.fired = true;
+        f.fired_at = Clock::now();
+        group.signal(f.robot, f.kind == Fault::Kill ? SIGKILL : SIGSTOP);
+        std::cout << (tty ? "\n" : "") << "fault: " << (f.kind == Fault::Kill ? "killed " : "stopped ") << f.robot
+                  << " at tick " << tick << "\n";
+      }
+      if (f.kind == Fault::Stall && f.fired && !f.resumed &&
+          Clock::now() - f.fired_at >= std::chrono::duration<double>(f.seconds)) {
+        f.resumed = true;
+        group.signal(f.robot, SIGCONT);
+        std::cout << (tty ? "\n" : "") << "fault: resumed " << f.robot << "\n";
+      }
+    }
+    if (group.reap("world") && buffer.empty() && p.revents == 0) open = false;
+  }
+  if (tty) std::cout << "\n";
+  group.wait_all(std::chrono::seconds(10));
+  for (Fault& f : faults)
+    if (f.kind == Fault::Stall && f.fired && !f.resumed) group.signal(f.robot, SIGCONT);
+  const int world_code = *group.child("world").exit_code;
+  bool killed = false;
+  for (const Fault& f : faults) killed = killed || (f.kind == Fault::Kill && f.fired);
+  if (killed) {
+    // SIGKILLed Fast DDS participants leave their shared-memory segments behind.
+    (void)std::system("fastdds shm clean >/dev/null 2>&1");
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  if (world_code != 0 && world_code != 1) {
+    std::cerr << "launch: mitl-world exited with code " << world_code << "; see " << logs << "/world.log\n";
+    return world_code == 2 ? kBadInput : 70;
+  }
+  const std::string trace = (fs::path(o.out) / "trace.json").string();
+  return print_run_summary(std::cout, sc, read_recording(trace), trace, wall);
+}
+
+}  // namespace
+
+Runner add_launch(CLI::App& app) {
+  auto o = std::make_shared<LaunchOptions>();
+  CLI::App* sub = app.add_subcommand("launch", "Run the world and one OS process per robot over DDS");
+  sub->add_option("scenario", o->scenario, "Scenario YAML file")->required();
+  sub->add_option("--out", o->out, "Output directory (trace.json, logs/)")->required();
+  sub->add_option("--transport", o->transport, "Middleware")->check(CLI::IsMember({"fastdds"}));
+  sub->add_option("--exchange", o->exchange, "paper | eager")->check(CLI::IsMember({"paper", "eager"}));
+  sub->add_option("--fault", o->faults, "kill:R3@20 | stall:R1@10:5 | loss:0.3 | delay:R2:3 (repeatable)");
+  sub->add_option("--domain", o->domain, "DDS domain id")->check(CLI::Range(0, 232));
+  sub->add_option("--seed", o->seed, "Seed of the loss fault");
+  sub->add_option("--deadline-ms", o->deadline_ms, "Per-tick deadline before a robot is dropped")
+      ->check(CLI::Range(10, 600000));
+  sub->add_option("--profile", o->profile, "Fast DDS XML profile for every process (see deploy/dds/)");
+  sub->add_option("--bin-dir", o->bin_dir, "Directory with mitl-world, mitl-heavy, mitl-agile");
+  return [o] { return run_launch(*o); };
+}
+
+}  // namespace mitl::cli

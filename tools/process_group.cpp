@@ -1,0 +1,88 @@
+#include "process_group.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <stdexcept>
+#include <thread>
+
+namespace mitl::cli {
+
+Child& ProcessGroup::spawn(const std::string& name, const std::vector<std::string>& argv, const std::string& log_file,
+                           bool pipe_stdout) {
+  int fds[2] = {-1, -1};
+  if (pipe_stdout && ::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  const int log = ::open(log_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (log < 0) throw std::runtime_error("cannot open " + log_file + ": " + std::strerror(errno));
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    // Child: only async-signal-safe calls until exec.
+    ::dup2(pipe_stdout ? fds[1] : log, STDOUT_FILENO);
+    ::dup2(log, STDERR_FILENO);
+    ::execv(args[0], args.data());
+    const char msg[] = "exec failed\n";
+    (void)!::write(STDERR_FILENO, msg, sizeof msg - 1);
+    ::_exit(127);
+  }
+  ::close(log);
+  if (pipe_stdout) ::close(fds[1]);
+  Child c{name, pid, pipe_stdout ? fds[0] : -1, std::nullopt};
+  return children_[name] = c;
+}
+
+bool ProcessGroup::reap(const std::string& name) {
+  Child& c = children_.at(name);
+  if (c.exit_code) return true;
+  int status = 0;
+  const pid_t r = ::waitpid(c.pid, &status, WNOHANG);
+  if (r == c.pid) {
+    c.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    return true;
+  }
+  return false;
+}
+
+void ProcessGroup::signal(const std::string& name, int sig) {
+  Child& c = children_.at(name);
+  if (!reap(name)) ::kill(c.pid, sig);
+}
+
+void ProcessGroup::wait_all(std::chrono::milliseconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    bool all = true;
+    for (auto& [name, c] : children_) all = reap(name) && all;
+    if (all) return;
+    if (std::chrono::steady_clock::now() >= until) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  for (auto& [name, c] : children_)
+    if (!reap(name)) {
+      ::kill(c.pid, SIGCONT);  // a stopped child must be able to die
+      ::kill(c.pid, SIGKILL);
+      int status = 0;
+      ::waitpid(c.pid, &status, 0);
+      c.exit_code = 128 + SIGKILL;
+    }
+}
+
+ProcessGroup::~ProcessGroup() {
+  for (auto& [name, c] : children_) {
+    if (c.stdout_fd >= 0) ::close(c.stdout_fd);
+    if (!c.exit_code) {
+      ::kill(c.pid, SIGCONT);
+      ::kill(c.pid, SIGKILL);
+      int status = 0;
+      ::waitpid(c.pid, &status, 0);
+    }
+  }
+}
+
+}  // namespace mitl::cli

@@ -1,0 +1,47 @@
+#include "trace_reader.hpp"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "command.hpp"
+
+namespace mitl::cli {
+
+Recording read_recording(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) fail(path + ": cannot read the trace");
+  Recording rec;
+  try {
+    const auto j = nlohmann::json::parse(f);
+    if (j.value("format", "") != "mitl-trace/1") fail(path + ": key 'format': not a mitl-trace/1 file");
+    for (const auto& [name, r] : j.at("robots").items())
+      for (const auto& c : r.at("path")) rec.paths[name].push_back({c.at(0).get<int>(), c.at(1).get<int>()});
+    for (const auto& e : j.at("events")) {
+      TraceEvent ev;
+      ev.tick = e.at("tick").get<Tick>();
+      ev.type = e.at("type").get<std::string>();
+      ev.from = e.value("from", "");
+      ev.to = e.value("to", "");
+      ev.robot = e.value("robot", "");
+      ev.seq = e.value("seq", 0u);
+      ev.requests = e.value("requests", std::vector<std::string>{});
+      // plan/replan carry "accepted": bool, acks "accepted": [bool, ...].
+      if (e.contains("accepted") && e.at("accepted").is_boolean()) ev.ok = e.at("accepted").get<bool>();
+      else ev.accepted = e.value("accepted", std::vector<bool>{});
+      ev.mission = e.value("mission", "");
+      ev.reason = e.value("reason", "");
+      rec.events.push_back(std::move(ev));
+    }
+    for (const auto& [name, v] : j.at("verdict").items()) {
+      RobotVerdict rv;
+      rv.satisfied = v.at("satisfied").get<bool>();
+      for (const auto& t : v.at("terms")) rv.terms.push_back({t.at("term").get<std::string>(), t.at("satisfied").get<bool>()});
+      rec.verdict[name] = std::move(rv);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    fail(path + ": not a valid trace: " + e.what());
+  }
+  return rec;
+}
+
+}  // namespace mitl::cli

@@ -1,0 +1,14 @@
+#pragma once
+/// \file trace_reader.hpp
+/// Reads the recording part of a mitl-trace/1 file back (for `mitl launch`'s summary).
+#include <string>
+
+#include "mitl/world.hpp"
+
+namespace mitl::cli {
+
+/// Paths, events and verdict of the trace at `path`; exits 2 naming the file when it does not
+/// parse as a trace.
+Recording read_recording(const std::string& path);
+
+}  // namespace mitl::cli

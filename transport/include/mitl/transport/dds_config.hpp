@@ -1,0 +1,27 @@
+#pragma once
+/// \file dds_config.hpp
+/// DDS settings shared by the world and the agents. No DDS header here, so world/ and agents/
+/// can configure the transport without including Fast DDS.
+#include <chrono>
+#include <string>
+
+namespace mitl::transport {
+
+/// Environment variable naming an XML profile file, used when DdsConfig::profile_file is empty.
+inline constexpr const char* kProfileEnvVar = "MITL_DDS_PROFILE";
+
+struct DdsConfig {
+  /// DDS domain; every process of one run must use the same one. 0..232 with the default UDP
+  /// port mapping.
+  int domain_id = 0;
+  /// Fast DDS XML profile file (see deploy/dds/). Empty: $MITL_DDS_PROFILE; empty too: the
+  /// built-in QoS (SHM + UDP, participant lease 3 s, writer lease `lease`).
+  std::string profile_file;
+  /// Writer liveliness lease (AUTOMATIC): how long after a kill -9 the peer is declared lost.
+  /// Ignored for writers whose XML default profile sets a finite lease itself.
+  std::chrono::milliseconds lease{2000};
+  /// How often liveliness is asserted; must be well below `lease`.
+  std::chrono::milliseconds announcement{500};
+};
+
+}  // namespace mitl::transport

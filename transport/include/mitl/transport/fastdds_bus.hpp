@@ -1,0 +1,77 @@
+#pragma once
+/// \file fastdds_bus.hpp
+/// mitl::AgentBus over Fast DDS, for the world arbiter process. No DDS header here: world/
+/// links mitl::transport without seeing the middleware.
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mitl/bus.hpp"
+#include "mitl/transport/dds_config.hpp"
+#include "mitl/transport/wire_limits.hpp"
+
+namespace mitl::transport {
+
+struct BusOptions {
+  DdsConfig dds;
+  /// Every robot of the run, in scenario order; its index is the robot's wire id.
+  std::vector<std::string> roster;
+  /// Cells in decisions must lie on this grid.
+  GridSize grid;
+  /// Identifies this run; samples of any other run are rejected.
+  std::uint64_t run_id = 0;
+  /// How long round() waits for the decisions of one tick, from the moment it publishes.
+  std::chrono::milliseconds tick_deadline{2000};
+};
+
+/// World side of the relay pattern. Per robot R it writes "mitl/obs/R", reads "mitl/dec/R"
+/// and "mitl/status/R", and it writes "mitl/control" for everyone.
+///
+/// A robot that misses a tick (no valid decision by the deadline, its decision writer's
+/// liveliness lost, or its writer gone) is dropped for the rest of the run: it is told so
+/// (status "dropped"), round() no longer publishes to it or waits for it, and later samples
+/// from it are ignored. Decisions of another tick (stale or duplicate), of another run or that
+/// fail validation are ignored with a log line; they are never applied.
+///
+/// Not thread safe: one thread drives round()/finish(); DDS listener threads only fill slots.
+class FastDdsBus final : public AgentBus {
+ public:
+  /// Creates the participant and every endpoint. Throws mitl::InvalidArgument for a bad roster,
+  /// grid or deadline, TransportError when the middleware refuses.
+  explicit FastDdsBus(BusOptions options);
+  /// Deletes every DDS entity (releases /dev/shm segments and ports).
+  ~FastDdsBus() override;
+  FastDdsBus(const FastDdsBus&) = delete;
+  FastDdsBus& operator=(const FastDdsBus&) = delete;
+
+  /// Blocks until every robot of the roster is ready (its status says Ready, i.e. it has
+  /// matched its observation topic, and the world has matched its decision writer) or
+  /// `timeout` passes. Then publishes Control{Start}. Returns the robots not ready (empty: all
+  /// are). Call it before the first round(): a volatile topic does not replay a tick an agent
+  /// was not yet matched for.
+  std::vector<std::string> wait_for_agents(std::chrono::milliseconds timeout);
+
+  /// See AgentBus::round. Throws mitl::InvalidArgument for a robot not in the roster or an
+  /// observation whose tick is not `tick`, mitl::InvalidState after finish().
+  std::map<std::string, Decision> round(Tick tick, const std::map<std::string, Observation>& observations) override;
+
+  /// Sends status "ended" to every robot still in the run and Control{End}, then waits up to
+  /// one second for them to be acknowledged, so that they arrive before this process exits.
+  void finish(Tick final_tick) override;
+
+  /// Robots dropped so far, in roster order.
+  [[nodiscard]] std::vector<std::string> dropped() const;
+  /// The pid `robot` reported in its status; nullopt before its first status.
+  [[nodiscard]] std::optional<int> agent_pid(const std::string& robot) const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mitl::transport

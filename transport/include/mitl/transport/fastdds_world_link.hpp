@@ -1,0 +1,78 @@
+#pragma once
+/// \file fastdds_world_link.hpp
+/// mitl::WorldLink over Fast DDS, for one agent process. No DDS header here.
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mitl/bus.hpp"
+#include "mitl/transport/dds_config.hpp"
+#include "mitl/transport/wire_limits.hpp"
+
+namespace mitl::transport {
+
+struct LinkOptions {
+  DdsConfig dds;
+  /// Every robot of the run, in scenario order (the same list the world was given).
+  std::vector<std::string> roster;
+  /// This agent's robot; must be in the roster.
+  std::string robot;
+  /// Cells in observations must lie on this grid.
+  GridSize grid;
+  /// The run to follow. nullopt: adopt the run id of the first observation or Control{Start}.
+  std::optional<std::uint64_t> run_id;
+  /// How long next() waits for the first observation (the world may start later).
+  std::chrono::milliseconds startup_timeout{10000};
+  /// How long next() waits for any later observation. Must exceed the world's tick deadline:
+  /// the world waits that long for the slowest robot before it publishes the next tick.
+  std::chrono::milliseconds idle_timeout{10000};
+};
+
+/// Why next() returned nullopt.
+enum class LinkEnd {
+  None,       ///< it has not
+  Ended,      ///< the world said the run is over
+  Dropped,    ///< the world declared this robot dropped
+  WorldLost,  ///< the world's writer went away or lost liveliness
+  Timeout,    ///< nothing arrived within startup_timeout / idle_timeout
+};
+
+/// Agent side of the relay pattern: reads only "mitl/obs/<robot>" (and "mitl/control"),
+/// writes only "mitl/dec/<robot>" and "mitl/status/<robot>". Observations that fail
+/// validation, belong to another run, or are not newer than the last one are ignored with a
+/// log line. Not thread safe: one thread calls next()/reply().
+class FastDdsWorldLink final : public WorldLink {
+ public:
+  /// Creates the participant and endpoints and publishes status Starting. Throws
+  /// mitl::InvalidArgument for a robot not in the roster or a bad grid, TransportError when
+  /// the middleware refuses.
+  explicit FastDdsWorldLink(LinkOptions options);
+  /// Publishes status Exiting, lets pending samples be acknowledged (at most 0.5 s), deletes
+  /// every DDS entity.
+  ~FastDdsWorldLink() override;
+  FastDdsWorldLink(const FastDdsWorldLink&) = delete;
+  FastDdsWorldLink& operator=(const FastDdsWorldLink&) = delete;
+
+  /// See WorldLink::next. Publishes status Ready as soon as the world's observation writer is
+  /// matched. Once it returned nullopt it always does.
+  std::optional<Observation> next() override;
+  /// See WorldLink::reply. Throws mitl::InvalidState before the first observation, and
+  /// mitl::InvalidArgument when decision.tick is not the last observation's tick or the
+  /// decision does not fit the wire (convert.hpp).
+  void reply(const Decision& decision) override;
+
+  /// Why next() returned nullopt (None while it has not).
+  [[nodiscard]] LinkEnd end_reason() const;
+  /// The run followed: the configured one, or the adopted one once known.
+  [[nodiscard]] std::optional<std::uint64_t> run_id() const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mitl::transport

@@ -1,0 +1,276 @@
+#include "mitl/transport/convert.hpp"
+
+#include <string>
+#include <unordered_set>
+
+#include "mitl/error.hpp"
+
+namespace mitl::transport {
+namespace {
+
+template <class T>
+Result<T> reject(std::string key, std::string message) {
+  Diagnostic d;
+  d.key = std::move(key);
+  d.message = std::move(message);
+  return Result<T>::failure(std::move(d));
+}
+
+/// Re-raises a nested failure with its key prefixed by the enclosing field ("inbox[2]").
+template <class T, class U>
+Result<T> nest(const std::string& prefix, const Result<U>& inner) {
+  Diagnostic d = inner.error();
+  d.key = d.key.empty() ? prefix : prefix + "." + d.key;
+  return Result<T>::failure(std::move(d));
+}
+
+std::string indexed(const char* field, std::size_t i) { return std::string(field) + "[" + std::to_string(i) + "]"; }
+
+std::uint32_t outbound_tick(Tick tick) {
+  if (tick < 0 || tick > static_cast<Tick>(std::numeric_limits<std::uint32_t>::max())) {
+    throw InvalidArgument("tick " + std::to_string(tick) + " does not fit the wire (uint32)");
+  }
+  return static_cast<std::uint32_t>(tick);
+}
+
+void outbound_count(std::size_t n, std::size_t max, const char* what) {
+  if (n > max) {
+    throw InvalidArgument(std::string(what) + ": " + std::to_string(n) + " entries, the wire allows " +
+                          std::to_string(max));
+  }
+}
+
+/// Resolves an inbound robot id; nullptr when unknown.
+const std::string* robot_name(const Roster& roster, std::uint16_t id) { return roster.name(id); }
+
+std::string unknown_robot(std::uint16_t id, const Roster& roster) {
+  return "unknown robot id " + std::to_string(id) + " (roster has " + std::to_string(roster.size()) + ")";
+}
+
+/// Common header checks of Observation and Decision: key, run and tick.
+template <class T>
+std::optional<Result<T>> check_header(std::uint16_t robot, std::uint64_t run_id, std::uint32_t tick,
+                                      const Inbound& in) {
+  if (robot != in.robot) {
+    return reject<T>("robot", "sample is keyed for robot id " + std::to_string(robot) + ", expected " +
+                                  std::to_string(in.robot));
+  }
+  if (run_id != in.run_id) {
+    return reject<T>("run_id", "run id " + std::to_string(run_id) + " is not this run's (" +
+                                   std::to_string(in.run_id) + ")");
+  }
+  if (static_cast<Tick>(tick) < in.ticks.min || static_cast<Tick>(tick) > in.ticks.max) {
+    return reject<T>("tick", "tick " + std::to_string(tick) + " outside the expected [" +
+                                 std::to_string(in.ticks.min) + ", " + std::to_string(in.ticks.max) + "]");
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+// ---- cells ----
+
+mitl_wire::WireCell convert(const Cell& cell) {
+  mitl_wire::WireCell w;
+  w.row(cell.row);
+  w.col(cell.col);
+  return w;
+}
+
+Result<Cell> convert(const mitl_wire::WireCell& wire, GridSize grid) {
+  if (wire.row() < 0 || wire.row() >= grid.rows || wire.col() < 0 || wire.col() >= grid.cols) {
+    return reject<Cell>("", "cell (" + std::to_string(wire.row()) + "," + std::to_string(wire.col()) +
+                                ") is off the " + std::to_string(grid.rows) + "x" + std::to_string(grid.cols) +
+                                " grid");
+  }
+  return Cell{wire.row(), wire.col()};
+}
+
+// ---- requests ----
+
+mitl_wire::WireRequest convert(const Request& request, const Roster& roster) {
+  if (request.formula.size() > kMaxFormulaBytes) {
+    throw InvalidArgument("request formula of " + std::to_string(request.formula.size()) +
+                          " bytes, the wire allows " + std::to_string(kMaxFormulaBytes));
+  }
+  mitl_wire::WireRequest w;
+  w.origin(roster.require_id(request.origin));
+  w.target(roster.require_id(request.target));
+  w.formula(request.formula);
+  return w;
+}
+
+Result<Request> convert(const mitl_wire::WireRequest& wire, const Roster& roster) {
+  const std::string* origin = robot_name(roster, wire.origin());
+  if (!origin) return reject<Request>("origin", unknown_robot(wire.origin(), roster));
+  const std::string* target = robot_name(roster, wire.target());
+  if (!target) return reject<Request>("target", unknown_robot(wire.target(), roster));
+  if (wire.formula().size() > kMaxFormulaBytes) {
+    return reject<Request>("formula", "formula of " + std::to_string(wire.formula().size()) +
+                                          " bytes, at most " + std::to_string(kMaxFormulaBytes) + " allowed");
+  }
+  // The formula's syntax is the receiving agent's business (it parses and may reject it); an
+  // embedded NUL, though, would be cut silently by C-string APIs downstream.
+  if (wire.formula().find('\0') != std::string::npos) {
+    return reject<Request>("formula", "formula contains a NUL byte");
+  }
+  return Request{*origin, *target, wire.formula()};
+}
+
+// ---- radio messages ----
+
+mitl_wire::WireRadio convert(const RadioMessage& message, const Roster& roster) {
+  outbound_count(message.requests.size(), kMaxRequests, "radio message requests");
+  outbound_count(message.accepted.size(), kMaxAccepted, "radio message accepted flags");
+  mitl_wire::WireRadio w;
+  w.sender(roster.require_id(message.sender));
+  w.recipient(roster.require_id(message.recipient));
+  w.seq(message.seq);
+  w.kind(static_cast<std::uint8_t>(message.kind));
+  w.ack_seq(message.ack_seq);
+  w.requests().reserve(message.requests.size());
+  for (const Request& r : message.requests) w.requests().push_back(convert(r, roster));
+  w.accepted() = message.accepted;
+  return w;
+}
+
+Result<RadioMessage> convert(const mitl_wire::WireRadio& wire, const Roster& roster) {
+  RadioMessage m;
+  const std::string* sender = robot_name(roster, wire.sender());
+  if (!sender) return reject<RadioMessage>("sender", unknown_robot(wire.sender(), roster));
+  const std::string* recipient = robot_name(roster, wire.recipient());
+  if (!recipient) return reject<RadioMessage>("recipient", unknown_robot(wire.recipient(), roster));
+  if (wire.kind() != static_cast<std::uint8_t>(MessageKind::Requests) &&
+      wire.kind() != static_cast<std::uint8_t>(MessageKind::Ack)) {
+    return reject<RadioMessage>("kind", "unknown message kind " + std::to_string(wire.kind()));
+  }
+  if (wire.requests().size() > kMaxRequests) {
+    return reject<RadioMessage>("requests", std::to_string(wire.requests().size()) + " requests, at most " +
+                                                std::to_string(kMaxRequests) + " allowed");
+  }
+  if (wire.accepted().size() > kMaxAccepted) {
+    return reject<RadioMessage>("accepted", std::to_string(wire.accepted().size()) + " flags, at most " +
+                                                std::to_string(kMaxAccepted) + " allowed");
+  }
+  m.sender = *sender;
+  m.recipient = *recipient;
+  m.seq = wire.seq();
+  m.kind = static_cast<MessageKind>(wire.kind());
+  m.ack_seq = wire.ack_seq();
+  m.requests.reserve(wire.requests().size());
+  for (std::size_t i = 0; i < wire.requests().size(); ++i) {
+    auto r = convert(wire.requests()[i], roster);
+    if (!r) return nest<RadioMessage>(indexed("requests", i), r);
+    m.requests.push_back(std::move(r.value()));
+  }
+  m.accepted = wire.accepted();
+  return m;
+}
+
+// ---- observations ----
+
+mitl_wire::Observation convert(const Observation& observation, const Outbound& out) {
+  outbound_count(observation.linked.size(), kMaxLinked, "observation linked robots");
+  outbound_count(observation.inbox.size(), kMaxMessages, "observation inbox");
+  mitl_wire::Observation w;
+  w.robot(out.robot);
+  w.tick(outbound_tick(observation.tick));
+  w.cell(convert(observation.cell));
+  w.linked().reserve(observation.linked.size());
+  for (const std::string& name : observation.linked) w.linked().push_back(out.roster.require_id(name));
+  w.inbox().reserve(observation.inbox.size());
+  for (const RadioMessage& m : observation.inbox) {
+    if (out.roster.require_id(m.recipient) != out.robot) {
+      throw InvalidArgument("inbox message for '" + m.recipient + "' in the observation of '" +
+                            *out.roster.name(out.robot) + "'");
+    }
+    w.inbox().push_back(convert(m, out.roster));
+  }
+  w.status(static_cast<std::uint8_t>(ObservationStatus::Running));
+  w.run_id(out.run_id);
+  return w;
+}
+
+Result<Observation> convert(const mitl_wire::Observation& wire, const Inbound& in) {
+  if (auto bad = check_header<Observation>(wire.robot(), wire.run_id(), wire.tick(), in)) return *bad;
+  if (wire.status() != static_cast<std::uint8_t>(ObservationStatus::Running)) {
+    return reject<Observation>("status", "status " + std::to_string(wire.status()) + " is not a running observation");
+  }
+  auto cell = convert(wire.cell(), in.grid);
+  if (!cell) return nest<Observation>("cell", cell);
+  if (wire.linked().size() > kMaxLinked) {
+    return reject<Observation>("linked", std::to_string(wire.linked().size()) + " linked robots, at most " +
+                                             std::to_string(kMaxLinked) + " allowed");
+  }
+  if (wire.inbox().size() > kMaxMessages) {
+    return reject<Observation>("inbox", std::to_string(wire.inbox().size()) + " messages, at most " +
+                                            std::to_string(kMaxMessages) + " allowed");
+  }
+  Observation o;
+  o.tick = wire.tick();
+  o.cell = cell.value();
+  std::unordered_set<std::uint16_t> seen;
+  for (std::size_t i = 0; i < wire.linked().size(); ++i) {
+    const std::uint16_t id = wire.linked()[i];
+    const std::string* name = robot_name(in.roster, id);
+    if (!name) return reject<Observation>(indexed("linked", i), unknown_robot(id, in.roster));
+    if (id == in.robot) return reject<Observation>(indexed("linked", i), "a robot is not linked to itself");
+    if (!seen.insert(id).second) return reject<Observation>(indexed("linked", i), "robot '" + *name + "' listed twice");
+    o.linked.push_back(*name);
+  }
+  o.inbox.reserve(wire.inbox().size());
+  for (std::size_t i = 0; i < wire.inbox().size(); ++i) {
+    if (wire.inbox()[i].recipient() != in.robot) {
+      return reject<Observation>(indexed("inbox", i) + ".recipient", "message is not addressed to this robot");
+    }
+    auto m = convert(wire.inbox()[i], in.roster);
+    if (!m) return nest<Observation>(indexed("inbox", i), m);
+    o.inbox.push_back(std::move(m.value()));
+  }
+  return o;
+}
+
+// ---- decisions ----
+
+mitl_wire::Decision convert(const Decision& decision, const Outbound& out) {
+  outbound_count(decision.outbox.size(), kMaxMessages, "decision outbox");
+  mitl_wire::Decision w;
+  w.robot(out.robot);
+  w.tick(outbound_tick(decision.tick));
+  w.next(convert(decision.next));
+  w.outbox().reserve(decision.outbox.size());
+  for (const RadioMessage& m : decision.outbox) {
+    if (out.roster.require_id(m.sender) != out.robot) {
+      throw InvalidArgument("outbox message from '" + m.sender + "' in the decision of '" +
+                            *out.roster.name(out.robot) + "'");
+    }
+    w.outbox().push_back(convert(m, out.roster));
+  }
+  w.run_id(out.run_id);
+  return w;
+}
+
+Result<Decision> convert(const mitl_wire::Decision& wire, const Inbound& in) {
+  if (auto bad = check_header<Decision>(wire.robot(), wire.run_id(), wire.tick(), in)) return *bad;
+  auto next = convert(wire.next(), in.grid);
+  if (!next) return nest<Decision>("next", next);
+  if (wire.outbox().size() > kMaxMessages) {
+    return reject<Decision>("outbox", std::to_string(wire.outbox().size()) + " messages, at most " +
+                                          std::to_string(kMaxMessages) + " allowed");
+  }
+  Decision d;
+  d.tick = wire.tick();
+  d.next = next.value();
+  d.outbox.reserve(wire.outbox().size());
+  for (std::size_t i = 0; i < wire.outbox().size(); ++i) {
+    if (wire.outbox()[i].sender() != in.robot) {
+      return reject<Decision>(indexed("outbox", i) + ".sender", "a robot may send only as itself");
+    }
+    auto m = convert(wire.outbox()[i], in.roster);
+    if (!m) return nest<Decision>(indexed("outbox", i), m);
+    d.outbox.push_back(std::move(m.value()));
+  }
+  return d;
+}
+
+}  // namespace mitl::transport

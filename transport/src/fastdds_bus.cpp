@@ -1,0 +1,369 @@
+#include "mitl/transport/fastdds_bus.hpp"
+
+#include <condition_variable>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <mutex>
+
+#include "dds_util.hpp"
+#include "mitlPubSubTypes.h"
+#include "mitl/error.hpp"
+#include "mitl/transport/convert.hpp"
+#include "mitl/transport/log.hpp"
+#include "mitl/transport/participant_factory.hpp"
+#include "mitl/transport/roster.hpp"
+
+namespace mitl::transport {
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+/// Everything the world knows about one robot. Fields below `listener` are guarded by
+/// FastDdsBus::Impl::mutex.
+struct RobotSlot {
+  std::uint16_t id = 0;
+  std::string name;
+  dds::DataWriter* obs_writer = nullptr;
+  dds::DataReader* dec_reader = nullptr;
+  dds::DataReader* status_reader = nullptr;
+
+  int obs_matched = 0;         ///< the robot's observation readers we have matched
+  int dec_matched = 0;         ///< the robot's decision writers we have matched
+  bool dec_ever_matched = false;
+  int dec_alive = 0;           ///< decision writers whose liveliness holds
+  bool dec_ever_alive = false;
+  bool ready = false;          ///< its status said Ready (or later)
+  std::optional<int> pid;
+  std::optional<Decision> decision;  ///< the valid decision of the open round, if any
+  bool dropped = false;
+
+  /// Gone: it was there and its writer left or stopped asserting liveliness.
+  [[nodiscard]] bool lost() const {
+    return (dec_ever_matched && dec_matched == 0) || (dec_ever_alive && dec_alive == 0);
+  }
+};
+
+}  // namespace
+
+struct FastDdsBus::Impl {
+  /// Routes DDS callbacks of one robot's endpoints to its slot.
+  class RobotListener final : public dds::DataReaderListener, public dds::DataWriterListener {
+   public:
+    RobotListener(Impl& impl, std::size_t index) : impl_(impl), index_(index) {}
+    void on_data_available(dds::DataReader* reader) override { impl_.on_data(index_, reader); }
+    void on_subscription_matched(dds::DataReader* reader, const dds::SubscriptionMatchedStatus& s) override {
+      impl_.on_reader_matched(index_, reader, s.current_count);
+    }
+    void on_liveliness_changed(dds::DataReader* reader, const dds::LivelinessChangedStatus& s) override {
+      impl_.on_liveliness(index_, reader, s.alive_count);
+    }
+    void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& s) override {
+      impl_.on_writer_matched(index_, s.current_count);
+    }
+
+   private:
+    Impl& impl_;
+    std::size_t index_;
+  };
+
+  explicit Impl(BusOptions o)
+      : options(std::move(o)), roster(options.roster), factory(options.dds) {
+    if (options.grid.rows <= 0 || options.grid.cols <= 0) throw InvalidArgument("bus: grid must be at least 1x1");
+    if (options.tick_deadline.count() <= 0) throw InvalidArgument("bus: tick deadline must be positive");
+    slots.resize(roster.size());
+    for (std::size_t i = 0; i < roster.size(); ++i) {
+      slots[i].id = static_cast<std::uint16_t>(i);
+      slots[i].name = roster.names()[i];
+      listeners.push_back(std::make_unique<RobotListener>(*this, i));
+    }
+    participant = factory.create("mitl-world");
+    const std::string obs_type = detail::register_type<mitl_wire::ObservationPubSubType>(*participant);
+    const std::string dec_type = detail::register_type<mitl_wire::DecisionPubSubType>(*participant);
+    const std::string status_type = detail::register_type<mitl_wire::StatusPubSubType>(*participant);
+    const std::string control_type = detail::register_type<mitl_wire::ControlPubSubType>(*participant);
+    publisher = participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+    subscriber = participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+    if (!publisher || !subscriber) throw TransportError("bus: cannot create publisher/subscriber");
+
+    const auto stream_w = factory.writer_qos(*publisher, TopicKind::Stream);
+    const auto stream_r = factory.reader_qos(*subscriber, TopicKind::Stream);
+    const auto latched_r = factory.reader_qos(*subscriber, TopicKind::Latched);
+    const dds::StatusMask reader_mask = dds::StatusMask::data_available() << dds::StatusMask::subscription_matched()
+                                        << dds::StatusMask::liveliness_changed();
+    for (std::size_t i = 0; i < slots.size(); ++i) {
+      RobotSlot& s = slots[i];
+      auto* obs = detail::make_topic(*participant, detail::obs_topic(s.name), obs_type);
+      auto* dec = detail::make_topic(*participant, detail::dec_topic(s.name), dec_type);
+      auto* status = detail::make_topic(*participant, detail::status_topic(s.name), status_type);
+      s.obs_writer = publisher->create_datawriter(obs, stream_w, listeners[i].get(),
+                                                  dds::StatusMask::publication_matched());
+      s.dec_reader = subscriber->create_datareader(dec, stream_r, listeners[i].get(), reader_mask);
+      s.status_reader = subscriber->create_datareader(status, latched_r, listeners[i].get(), reader_mask);
+      if (!s.obs_writer || !s.dec_reader || !s.status_reader) {
+        throw TransportError("bus: cannot create the endpoints of robot " + s.name);
+      }
+    }
+    auto* control = detail::make_topic(*participant, detail::kControlTopic, control_type);
+    control_writer = publisher->create_datawriter(control, stream_w, nullptr, dds::StatusMask::none());
+    if (!control_writer) throw TransportError("bus: cannot create the control writer");
+  }
+
+  ~Impl() {
+    // Detach listeners before deleting: no callback may run into a half-destroyed Impl.
+    for (RobotSlot& s : slots) {
+      if (s.obs_writer) s.obs_writer->set_listener(nullptr);
+      if (s.dec_reader) s.dec_reader->set_listener(nullptr);
+      if (s.status_reader) s.status_reader->set_listener(nullptr);
+    }
+    participant.reset();
+  }
+
+  // ---- listener side ----
+
+  void on_data(std::size_t index, dds::DataReader* reader) {
+    RobotSlot& s = slots[index];
+    if (reader == s.dec_reader) {
+      take_decisions(s);
+    } else {
+      take_status(s);
+    }
+  }
+
+  void take_decisions(RobotSlot& s) {
+    mitl_wire::Decision wire;
+    dds::SampleInfo info;
+    while (s.dec_reader->take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      std::lock_guard lock(mutex);
+      if (s.dropped) continue;  // it was told it is out; whatever it still sends is moot
+      if (!round_open || wire.tick() != current_tick) {
+        log_line("ignored decision of " + s.name + " for tick " + std::to_string(wire.tick()) +
+                 (round_open ? " during tick " + std::to_string(current_tick) : std::string(" between rounds")));
+        continue;
+      }
+      auto d = convert(wire, Inbound{roster, options.grid, s.id, options.run_id, TickRange::exactly(current_tick)});
+      if (!d) {
+        log_line("rejected decision of " + s.name + ": " + d.error().key + ": " + d.error().message);
+        continue;
+      }
+      if (s.decision) {
+        log_line("ignored duplicate decision of " + s.name + " for tick " + std::to_string(current_tick));
+        continue;
+      }
+      s.decision = std::move(d.value());
+      cv.notify_all();
+    }
+  }
+
+  void take_status(RobotSlot& s) {
+    mitl_wire::Status wire;
+    dds::SampleInfo info;
+    while (s.status_reader->take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      if (wire.robot() != s.id || wire.state() > static_cast<std::uint8_t>(AgentState::Exiting)) {
+        log_line("rejected status on " + detail::status_topic(s.name) + ": robot id " +
+                 std::to_string(wire.robot()) + ", state " + std::to_string(wire.state()));
+        continue;
+      }
+      std::lock_guard lock(mutex);
+      s.pid = static_cast<int>(wire.pid());
+      if (wire.state() >= static_cast<std::uint8_t>(AgentState::Ready)) s.ready = true;
+      cv.notify_all();
+    }
+  }
+
+  void on_reader_matched(std::size_t index, dds::DataReader* reader, int current) {
+    std::lock_guard lock(mutex);
+    RobotSlot& s = slots[index];
+    if (reader != s.dec_reader) return;
+    s.dec_matched = current;
+    if (current > 0) s.dec_ever_matched = true;
+    cv.notify_all();
+  }
+
+  void on_liveliness(std::size_t index, dds::DataReader* reader, int alive) {
+    std::lock_guard lock(mutex);
+    RobotSlot& s = slots[index];
+    if (reader != s.dec_reader) return;
+    s.dec_alive = alive;
+    if (alive > 0) s.dec_ever_alive = true;
+    cv.notify_all();
+  }
+
+  void on_writer_matched(std::size_t index, int current) {
+    std::lock_guard lock(mutex);
+    slots[index].obs_matched = current;
+    cv.notify_all();
+  }
+
+  // ---- driver side ----
+
+  /// Writes a status-only observation (ended/dropped) to one robot; best effort.
+  void send_status(RobotSlot& s, Tick tick, ObservationStatus status) {
+    mitl_wire::Observation w;
+    w.robot(s.id);
+    w.tick(static_cast<std::uint32_t>(std::clamp<Tick>(tick, 0, std::numeric_limits<std::uint32_t>::max())));
+    w.status(static_cast<std::uint8_t>(status));
+    w.run_id(options.run_id);
+    if (!s.obs_writer->write(&w)) {
+      log_line("could not tell " + s.name + " its status " + std::to_string(static_cast<int>(status)));
+    }
+  }
+
+  void send_control(ControlCommand command, Tick tick) {
+    mitl_wire::Control c;
+    c.command(static_cast<std::uint8_t>(command));
+    c.tick(static_cast<std::uint32_t>(std::clamp<Tick>(tick, 0, std::numeric_limits<std::uint32_t>::max())));
+    c.run_id(options.run_id);
+    if (!control_writer->write(&c)) log_line("could not write control");
+  }
+
+  BusOptions options;
+  Roster roster;
+  ParticipantFactory factory;
+  std::vector<std::unique_ptr<RobotListener>> listeners;  // outlive the entities (declared first)
+  std::vector<RobotSlot> slots;
+  ParticipantPtr participant;
+  dds::Publisher* publisher = nullptr;
+  dds::Subscriber* subscriber = nullptr;
+  dds::DataWriter* control_writer = nullptr;
+
+  mutable std::mutex mutex;
+  std::condition_variable cv;
+  bool round_open = false;  // guarded by mutex
+  Tick current_tick = -1;   // guarded by mutex
+  bool started = false;
+  bool finished = false;
+};
+
+FastDdsBus::FastDdsBus(BusOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {}
+
+FastDdsBus::~FastDdsBus() = default;
+
+std::vector<std::string> FastDdsBus::wait_for_agents(std::chrono::milliseconds timeout) {
+  Impl& m = *impl_;
+  std::vector<std::string> missing;
+  {
+    std::unique_lock lock(m.mutex);
+    auto all_ready = [&] {
+      for (const RobotSlot& s : m.slots) {
+        if (!(s.ready && s.obs_matched > 0 && s.dec_matched > 0)) return false;
+      }
+      return true;
+    };
+    m.cv.wait_for(lock, timeout, all_ready);
+    for (const RobotSlot& s : m.slots) {
+      if (!(s.ready && s.obs_matched > 0 && s.dec_matched > 0)) missing.push_back(s.name);
+    }
+  }
+  if (missing.empty() && !m.started) {
+    m.send_control(ControlCommand::Start, 0);
+    m.started = true;
+  }
+  return missing;
+}
+
+std::map<std::string, Decision> FastDdsBus::round(Tick tick, const std::map<std::string, Observation>& observations) {
+  Impl& m = *impl_;
+  if (m.finished) throw InvalidState("FastDdsBus::round after finish()");
+  // Validate and convert everything before publishing anything: misuse must not leave half a
+  // round on the wire.
+  std::vector<std::pair<RobotSlot*, mitl_wire::Observation>> out;
+  {
+    std::lock_guard lock(m.mutex);
+    for (const auto& [name, obs] : observations) {
+      const std::uint16_t id = m.roster.require_id(name);
+      if (obs.tick != tick) {
+        throw InvalidArgument("observation of " + name + " is for tick " + std::to_string(obs.tick) +
+                              ", the round is " + std::to_string(tick));
+      }
+      RobotSlot& s = m.slots[id];
+      if (s.dropped) continue;
+      out.emplace_back(&s, convert(obs, Outbound{m.roster, id, m.options.run_id}));
+    }
+    m.current_tick = tick;
+    m.round_open = true;
+    for (RobotSlot& s : m.slots) s.decision.reset();
+  }
+  const auto deadline = Clock::now() + m.options.tick_deadline;
+  std::vector<RobotSlot*> expected;
+  // Written outside the lock: a write may deliver synchronously to a reader in this process.
+  for (auto& [slot, wire] : out) {
+    if (!slot->obs_writer->write(&wire)) {
+      log_line("could not publish the observation of " + slot->name + " for tick " + std::to_string(tick));
+    }
+    expected.push_back(slot);
+  }
+
+  std::map<std::string, Decision> result;
+  std::unique_lock lock(m.mutex);
+  m.cv.wait_until(lock, deadline, [&] {
+    for (const RobotSlot* s : expected) {
+      if (!s->decision && !s->lost()) return false;
+    }
+    return true;
+  });
+  std::vector<RobotSlot*> newly_dropped;
+  for (RobotSlot* s : expected) {
+    if (s->decision) {
+      result.emplace(s->name, std::move(*s->decision));
+      s->decision.reset();
+      continue;
+    }
+    s->dropped = true;
+    newly_dropped.push_back(s);
+    log_line("dropped " + s->name + " at tick " + std::to_string(tick) +
+             (s->lost() ? ": its decision writer is gone or lost liveliness"
+                        : ": no valid decision within " + std::to_string(m.options.tick_deadline.count()) + " ms"));
+  }
+  m.round_open = false;
+  lock.unlock();
+  for (RobotSlot* s : newly_dropped) m.send_status(*s, tick, ObservationStatus::Dropped);
+  return result;
+}
+
+void FastDdsBus::finish(Tick final_tick) {
+  Impl& m = *impl_;
+  if (m.finished) return;
+  m.finished = true;
+  std::vector<RobotSlot*> live;
+  {
+    std::lock_guard lock(m.mutex);
+    for (RobotSlot& s : m.slots) {
+      if (!s.dropped) live.push_back(&s);
+    }
+  }
+  for (RobotSlot* s : live) m.send_status(*s, final_tick, ObservationStatus::Ended);
+  m.send_control(ControlCommand::End, final_tick);
+  // A clean exit right after the last write could cut it off: let the readers acknowledge.
+  const auto deadline = Clock::now() + std::chrono::seconds(1);
+  for (RobotSlot* s : live) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+    if (left.count() <= 0) break;
+    if (s->obs_writer->wait_for_acknowledgments(detail::to_dds(left)) != ReturnCode_t::RETCODE_OK) {
+      log_line("end of run not acknowledged by " + s->name);
+    }
+  }
+}
+
+std::vector<std::string> FastDdsBus::dropped() const {
+  std::lock_guard lock(impl_->mutex);
+  std::vector<std::string> names;
+  for (const RobotSlot& s : impl_->slots) {
+    if (s.dropped) names.push_back(s.name);
+  }
+  return names;
+}
+
+std::optional<int> FastDdsBus::agent_pid(const std::string& robot) const {
+  const std::uint16_t id = impl_->roster.require_id(robot);
+  std::lock_guard lock(impl_->mutex);
+  return impl_->slots[id].pid;
+}
+
+}  // namespace mitl::transport

@@ -1,0 +1,155 @@
+#include "mitl/transport/participant_factory.hpp"
+
+#include <cstdlib>
+#include <fastdds/dds/core/policy/QosPolicies.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastrtps/types/TypesBase.h>
+#include <string_view>
+#include <tinyxml2.h>
+
+#include "dds_util.hpp"
+#include "mitl/error.hpp"
+#include "mitl/transport/log.hpp"
+
+namespace mitl::transport {
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::Duration_t;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+
+constexpr std::int32_t kStreamDepth = 32;
+
+template <class Qos>
+void apply_common(Qos& q, TopicKind kind) {
+  q.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+  if (kind == TopicKind::Stream) {
+    q.durability().kind = dds::VOLATILE_DURABILITY_QOS;
+    q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+    q.history().depth = kStreamDepth;
+    q.resource_limits().max_samples_per_instance = kStreamDepth;
+  } else {
+    q.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+    q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+    q.history().depth = 1;
+  }
+  // Small initial pools: the defaults preallocate 100 samples per endpoint.
+  q.resource_limits().allocated_samples = 4;
+  q.resource_limits().extra_samples = 1;
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  q.data_sharing().off();
+}
+
+/// The profile_name of the <participant> element marked is_default_profile="true" in `path`,
+/// empty when there is none (or the file does not parse; Fast DDS reports that itself).
+std::string default_participant_profile(const std::string& path) {
+  tinyxml2::XMLDocument doc;
+  if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS) return {};
+  const tinyxml2::XMLElement* root = doc.RootElement();
+  if (!root) return {};
+  // Both layouts Fast DDS accepts: <dds><profiles>...</profiles></dds> and a bare <profiles>.
+  const tinyxml2::XMLElement* profiles =
+      std::string_view(root->Name()) == "profiles" ? root : root->FirstChildElement("profiles");
+  for (const tinyxml2::XMLElement* e = profiles ? profiles->FirstChildElement("participant") : nullptr; e;
+       e = e->NextSiblingElement("participant")) {
+    if (e->BoolAttribute("is_default_profile", false)) {
+      const char* name = e->Attribute("profile_name");
+      return name ? name : "";
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+void ParticipantDeleter::operator()(dds::DomainParticipant* participant) const {
+  if (!participant) return;
+  if (participant->delete_contained_entities() != ReturnCode_t::RETCODE_OK) {
+    log_line("could not delete the entities of a participant");
+  }
+  if (dds::DomainParticipantFactory::get_instance()->delete_participant(participant) != ReturnCode_t::RETCODE_OK) {
+    log_line("could not delete a participant; its /dev/shm segments may remain (fastdds shm clean)");
+  }
+}
+
+bool load_profile_file(const std::string& path) {
+  const ReturnCode_t rc = dds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(path);
+  if (rc != ReturnCode_t::RETCODE_OK) {
+    log_line("DDS profile file '" + path + "' did not load (missing, unreadable, or invalid: one bad element fails the whole file)");
+    return false;
+  }
+  return true;
+}
+
+ParticipantFactory::ParticipantFactory(DdsConfig config) : config_(std::move(config)) {
+  if (config_.lease.count() <= 0 || config_.announcement.count() <= 0 || config_.announcement >= config_.lease) {
+    throw InvalidArgument("DDS liveliness: need 0 < announcement < lease");
+  }
+  if (config_.domain_id < 0 || config_.domain_id > 232) {
+    throw InvalidArgument("DDS domain id " + std::to_string(config_.domain_id) + " outside 0..232");
+  }
+  profile_file_ = config_.profile_file;
+  if (profile_file_.empty()) {
+    if (const char* env = std::getenv(kProfileEnvVar); env && *env) profile_file_ = env;
+  }
+  if (!profile_file_.empty()) {
+    if (!load_profile_file(profile_file_)) {
+      throw InvalidArgument("DDS profile file '" + profile_file_ + "' does not load");
+    }
+    participant_profile_ = default_participant_profile(profile_file_);
+  }
+}
+
+ParticipantPtr ParticipantFactory::create(const std::string& name) const {
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  // get_default_participant_qos(), not PARTICIPANT_QOS_DEFAULT: only the former carries an XML
+  // default profile loaded at start-up ($FASTRTPS_DEFAULT_PROFILES_FILE). But Fast DDS 2.9.1
+  // does not refresh it after load_XML_profiles_file (checked: the lease stays at 20 s, even
+  // after set_default_participant_qos(PARTICIPANT_QOS_DEFAULT)), so a file we load is applied
+  // by the name of its default participant profile.
+  dds::DomainParticipantQos qos = factory->get_default_participant_qos();
+  if (!participant_profile_.empty() &&
+      factory->get_participant_qos_from_profile(participant_profile_, qos) != ReturnCode_t::RETCODE_OK) {
+    throw TransportError("DDS participant profile '" + participant_profile_ + "' of '" + profile_file_ +
+                         "' cannot be applied");
+  }
+  qos.name(name);
+  if (profile_file_.empty()) {
+    auto& discovery = qos.wire_protocol().builtin.discovery_config;
+    discovery.leaseDuration = detail::to_dds(config_.lease);
+    discovery.leaseDuration_announcementperiod = detail::to_dds(config_.announcement);
+  }
+  dds::DomainParticipant* p = factory->create_participant(static_cast<dds::DomainId_t>(config_.domain_id), qos);
+  if (!p) {
+    throw TransportError("cannot create DDS participant '" + name + "' on domain " + std::to_string(config_.domain_id));
+  }
+  return ParticipantPtr(p);
+}
+
+dds::DataWriterQos ParticipantFactory::writer_qos(const dds::Publisher& publisher, TopicKind kind) const {
+  dds::DataWriterQos q = publisher.get_default_datawriter_qos();
+  apply_common(q, kind);
+  // A reliable write blocks at most this long when the history is full (a stalled reader).
+  q.reliability().max_blocking_time = Duration_t(0, 100'000'000);
+  if (profile_file_.empty() || q.liveliness().lease_duration == eprosima::fastrtps::c_TimeInfinite) {
+    q.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
+    q.liveliness().lease_duration = detail::to_dds(config_.lease);
+    q.liveliness().announcement_period = detail::to_dds(config_.announcement);
+  }
+  return q;
+}
+
+dds::DataReaderQos ParticipantFactory::reader_qos(const dds::Subscriber& subscriber, TopicKind kind) const {
+  dds::DataReaderQos q = subscriber.get_default_datareader_qos();
+  apply_common(q, kind);
+  // The reader's lease is a requirement on writers (offered <= requested), and loss is detected
+  // with the writer's own lease either way. Built-in: request exactly what we offer. With a
+  // profile: keep its reader setting (infinite by default, compatible with any writer lease).
+  if (profile_file_.empty()) {
+    q.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
+    q.liveliness().lease_duration = detail::to_dds(config_.lease);
+  }
+  return q;
+}
+
+}  // namespace mitl::transport

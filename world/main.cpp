@@ -1,0 +1,180 @@
+// mitl-world: the arbiter process. Lockstep clock over DDS, move validation, radio gating,
+// faults (loss, delay), recording, verdict, trace. The loop is run_world(), the same one
+// `mitl sim` uses, so both write the same trace apart from "run". main() only wires things.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "mitl/mission.hpp"
+#include "mitl/simulation.hpp"
+#include "mitl/trace.hpp"
+#include "mitl/transport/fastdds_bus.hpp"
+
+namespace {
+
+// "R2:3" -> (R2, 3)
+bool parse_delay(const std::string& s, std::string& robot, int& ticks) {
+  const auto colon = s.rfind(':');
+  if (colon == std::string::npos || colon == 0) return false;
+  robot = s.substr(0, colon);
+  try {
+    std::size_t used = 0;
+    ticks = std::stoi(s.substr(colon + 1), &used);
+    return used == s.size() - colon - 1 && ticks >= 0 && ticks <= 1000000;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"mitl-world: the world arbiter of a mitl-coord run over DDS"};
+  std::string scenario_path, out_dir, exchange, profile;
+  double loss = 0;
+  std::uint64_t seed = 1, run_id = 0;
+  std::vector<std::string> delays;
+  int domain = 0, deadline_ms = 2000, wait_ms = 30000;
+  bool progress = false;
+  app.add_option("--scenario", scenario_path, "Scenario YAML file")->required();
+  app.add_option("--out", out_dir, "Output directory for trace.json")->required();
+  app.add_option("--exchange", exchange, "paper | eager")->check(CLI::IsMember({"paper", "eager"}));
+  app.add_option("--loss", loss, "Fraction of radio messages dropped")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--seed", seed, "Seed of the loss fault");
+  app.add_option("--delay", delays, "ROBOT:TICKS extra delivery delay (repeatable)");
+  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--profile", profile, "Fast DDS XML profile");
+  app.add_option("--run-id", run_id, "Run id (default: derived from pid and time)");
+  app.add_option("--deadline-ms", deadline_ms, "Per-tick deadline for decisions")->check(CLI::Range(10, 600000));
+  app.add_option("--wait-agents-ms", wait_ms, "How long to wait for every agent to be ready")
+      ->check(CLI::Range(100, 3600000));
+  app.add_flag("--progress", progress, "Print one progress line per tick on stdout");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << "mitl-world: " << e.what() << "\n";
+    return 2;
+  }
+  auto loaded = mitl::load_scenario_file(scenario_path);
+  if (!loaded) {
+    std::cerr << loaded.error().format() << "\n";
+    return 2;
+  }
+  mitl::Scenario sc = loaded.value();
+  for (const auto& r : sc.robots)
+    if (!r.mission.empty())
+      if (auto m = mitl::analyze_mission(sc, r.name, r.mission); !m) {
+        std::cerr << m.error().format() << "\n";
+        return 2;
+      }
+  if (!exchange.empty()) sc = mitl::with_exchange(sc, exchange == "eager" ? mitl::ExchangeMode::Eager : mitl::ExchangeMode::Paper);
+  mitl::WorldFaults faults;
+  faults.loss = loss;
+  faults.seed = seed;
+  for (const auto& d : delays) {
+    std::string robot;
+    int ticks = 0;
+    if (!parse_delay(d, robot, ticks) || !sc.robot(robot)) {
+      std::cerr << "mitl-world: --delay " << d << ": expected ROBOT:TICKS with a robot of the scenario\n";
+      return 2;
+    }
+    faults.delay[robot] = ticks;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) {
+    std::cerr << "mitl-world: --out: cannot create " << out_dir << ": " << ec.message() << "\n";
+    return 2;
+  }
+  if (run_id == 0)
+    run_id = (static_cast<std::uint64_t>(::getpid()) << 32) ^
+             static_cast<std::uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
+
+  try {
+    mitl::transport::BusOptions opt;
+    opt.dds.domain_id = domain;
+    opt.dds.profile_file = profile;
+    for (const auto& r : sc.robots) opt.roster.push_back(r.name);
+    opt.grid = {sc.grid.rows(), sc.grid.cols()};
+    opt.run_id = run_id;
+    opt.tick_deadline = std::chrono::milliseconds(deadline_ms);
+    mitl::transport::FastDdsBus bus(opt);
+    const auto t_discovery = std::chrono::steady_clock::now();
+    const auto missing = bus.wait_for_agents(std::chrono::milliseconds(wait_ms));
+    const auto t0 = std::chrono::steady_clock::now();
+    mitl::World world(sc, faults);
+    for (const auto& r : missing) world.drop(r, "never joined");
+    if (!missing.empty()) {
+      std::cerr << "mitl-world: agents not ready after " << wait_ms << " ms:";
+      for (const auto& r : missing) std::cerr << " " << r;
+      std::cerr << " (dropped)\n";
+    }
+    std::vector<double> round_us;
+    auto last = std::chrono::steady_clock::now();
+    std::size_t seen_events = 0;
+    int collected = 0, delivered = 0, accepted = 0;
+    std::set<std::pair<std::string, std::uint32_t>> counted;
+    std::set<std::string> reported_drops;
+    auto on_tick = [&](const mitl::World& w) {
+      const auto now = std::chrono::steady_clock::now();
+      round_us.push_back(std::chrono::duration<double, std::micro>(now - last).count());
+      last = now;
+      const auto& ev = w.recording().events;
+      for (; seen_events < ev.size(); ++seen_events) {
+        const auto& e = ev[seen_events];
+        const bool first = counted.insert({e.type + e.from, e.seq}).second;
+        if (e.type == "collect" && first) collected += static_cast<int>(e.requests.size());
+        if (e.type == "deliver" && first) delivered += static_cast<int>(e.requests.size());
+        if (e.type == "replan")
+          for (std::size_t i = 0; i < e.requests.size(); ++i) accepted += e.ok ? 1 : 0;
+        if (e.type == "drop" && reported_drops.insert(e.robot).second)
+          std::cerr << "mitl-world: " << e.robot << " dropped at tick " << e.tick << " (" << e.reason << ")\n";
+      }
+      if (progress)
+        std::cout << "progress tick=" << w.tick() << " end=" << w.end_tick() << " time=" << static_cast<double>(w.tick()) / sc.ticks_per_unit
+                  << " alive=" << w.alive().size() << "/" << sc.robots.size() << " collected=" << collected
+                  << " delivered=" << delivered << " accepted=" << accepted << std::endl;
+    };
+    mitl::run_world(world, bus, on_tick);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double discovery = std::chrono::duration<double>(t0 - t_discovery).count();
+
+    std::vector<double> sorted = round_us;
+    std::sort(sorted.begin(), sorted.end());
+    auto pct = [&](double p) { return sorted.empty() ? 0.0 : sorted[static_cast<std::size_t>(p * (sorted.size() - 1))]; };
+    nlohmann::ordered_json processes = {{"world", ::getpid()}};
+    for (const auto& r : sc.robots)
+      if (auto pid = bus.agent_pid(r.name)) processes[r.name] = *pid;
+    nlohmann::ordered_json run = {{"transport", "fastdds"},
+                                  {"domain", domain},
+                                  {"run_id", run_id},
+                                  {"processes", processes},
+                                  {"dropped", bus.dropped()},
+                                  {"discovery_s", discovery},
+                                  {"wall_s", wall},
+                                  {"round_us_median", pct(0.5)},
+                                  {"round_us_p99", pct(0.99)},
+                                  {"faults", {{"loss", loss}, {"seed", seed}, {"delay", faults.delay}}}};
+    const std::string path = (std::filesystem::path(out_dir) / "trace.json").string();
+    std::ofstream f(path);
+    f << mitl::write_trace(sc, world.recording(), mitl::RunInfo{run.dump()});
+    if (!f) {
+      std::cerr << "mitl-world: cannot write " << path << "\n";
+      return 2;
+    }
+    bool all = !world.recording().verdict.empty();
+    for (const auto& [r, v] : world.recording().verdict) all = all && v.satisfied;
+    std::cout << "done trace=" << path << " verdict=" << (all ? "hold" : "violated") << std::endl;
+    return all ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::cerr << "mitl-world: " << e.what() << "\n";
+    return 70;
+  }
+}
