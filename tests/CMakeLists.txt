@@ -27,6 +27,11 @@ foreach(src ${MITL_INTEGRATION_TESTS})
                                              MITL_BINARY_DIR="${PROJECT_BINARY_DIR}"
                                              MITL_CLI="$<TARGET_FILE:mitl>")
   add_dependencies(${name} mitl)
+  foreach(exe mitl-world mitl-heavy mitl-agile)
+    if(TARGET ${exe})
+      add_dependencies(${name} ${exe})
+    endif()
+  endforeach()
   gtest_discover_tests(${name} PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
 endforeach()
 

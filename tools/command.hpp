@@ -31,5 +31,6 @@ Runner add_plan(CLI::App& app);
 Runner add_decompose(CLI::App& app);
 Runner add_sim(CLI::App& app);
 Runner add_launch(CLI::App& app);
+Runner add_render(CLI::App& app);
 
 }  // namespace mitl::cli

@@ -116,6 +116,24 @@ std::string field(const std::string& line, const std::string& key) {
   return line.substr(b, line.find(' ', b) - b);
 }
 
+// A SIGKILLed Fast DDS participant leaves its shared-memory port files in /dev/shm, and
+// `fastdds shm clean` does not always reclaim them. Once every process of the run has exited,
+// the port files of this run's domain (ports 7400 + 250 * domain ...+249, RTPS port mapping)
+// belong to nobody and are removed.
+void remove_stale_shm(int domain) {
+  (void)std::system("fastdds shm clean >/dev/null 2>&1");
+  const int lo = 7400 + 250 * domain, hi = lo + 249;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/dev/shm", ec)) {
+    const std::string n = e.path().filename().string();
+    for (const std::string prefix : {"fastrtps_port", "sem.fastrtps_port"}) {
+      if (n.rfind(prefix, 0) != 0) continue;
+      const int port = std::atoi(n.c_str() + prefix.size());
+      if (port >= lo && port <= hi) fs::remove(e.path(), ec);
+    }
+  }
+}
+
 int run_launch(const LaunchOptions& o) {
   const Scenario sc = load_or_fail(o.scenario);
   for (const RobotSpec& r : sc.robots)
@@ -163,6 +181,17 @@ int run_launch(const LaunchOptions& o) {
     }
     for (std::size_t nl; (nl = buffer.find('\n')) != std::string::npos; buffer.erase(0, nl + 1)) {
       const std::string line = buffer.substr(0, nl);
+      if (line.rfind("drop ", 0) == 0) {
+        // How long after the fault the world noticed: the drop-detection latency.
+        const std::string robot = field(line, "robot");
+        std::cout << (tty ? "\n" : "") << robot << " dropped by the world at tick " << field(line, "tick");
+        for (const Fault& f : faults)
+          if (f.robot == robot && f.fired)
+            std::cout << ", " << std::chrono::duration<double>(Clock::now() - f.fired_at).count()
+                      << " s after the fault";
+        std::cout << "\n";
+        continue;
+      }
       if (line.rfind("progress ", 0) != 0) {
         if (!line.empty()) std::cout << (tty ? "\n" : "") << line << "\n";
         continue;
@@ -204,10 +233,7 @@ int run_launch(const LaunchOptions& o) {
   const int world_code = *group.child("world").exit_code;
   bool killed = false;
   for (const Fault& f : faults) killed = killed || (f.kind == Fault::Kill && f.fired);
-  if (killed) {
-    // SIGKILLed Fast DDS participants leave their shared-memory segments behind.
-    (void)std::system("fastdds shm clean >/dev/null 2>&1");
-  }
+  if (killed) remove_stale_shm(o.domain);
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   if (world_code != 0 && world_code != 1) {
     std::cerr << "launch: mitl-world exited with code " << world_code << "; see " << logs << "/world.log\n";

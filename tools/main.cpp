@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   add(&mitl::cli::add_decompose);
   add(&mitl::cli::add_sim);
   add(&mitl::cli::add_launch);
+  add(&mitl::cli::add_render);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -135,7 +135,7 @@ int main(int argc, char** argv) {
         if (e.type == "replan")
           for (std::size_t i = 0; i < e.requests.size(); ++i) accepted += e.ok ? 1 : 0;
         if (e.type == "drop" && reported_drops.insert(e.robot).second)
-          std::cerr << "mitl-world: " << e.robot << " dropped at tick " << e.tick << " (" << e.reason << ")\n";
+          std::cout << "drop robot=" << e.robot << " tick=" << e.tick << " reason=" << e.reason << std::endl;
       }
       if (progress)
         std::cout << "progress tick=" << w.tick() << " end=" << w.end_tick() << " time=" << static_cast<double>(w.tick()) / sc.ticks_per_unit

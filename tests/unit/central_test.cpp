@@ -304,7 +304,8 @@ TEST(Central, RejectsMalformedProblems) {
 
 TEST(Central, WideKeysAndSingleStateRobots) {
   // Ten robots on a 10x10 grid need 70 bits per joint state (two key words); one more robot
-  // with a single state needs none. Each robot must visit the cell next to its start.
+  // with a single state needs none. Each robot must step to the cell next to its start at tick
+  // 1, which keeps the search to one joint state per layer.
   const Grid g = open_grid(10, 10);
   const Wts w = Wts::from_grid(g, 1);
   Wts lone(1);
@@ -312,10 +313,10 @@ TEST(Central, WideKeysAndSingleStateRobots) {
   CentralProblem p;
   for (int i = 0; i < 10; ++i) {
     p.robots.push_back({"R" + std::to_string(i), &w, at(w, {i, 0})});
-    p.terms.push_back(term(TermKind::Eventually, 1, 3, {{i, at(w, {i, 1})}}));
+    p.terms.push_back(term(TermKind::Eventually, 1, 1, {{i, at(w, {i, 1})}}));
   }
   p.robots.push_back({"L", &lone, 0});
-  p.terms.push_back(term(TermKind::Always, 0, 3, {{10, 0}, {0, at(w, {0, 0})}}));
+  p.terms.push_back(term(TermKind::Always, 2, 3, {{10, 0}, {0, at(w, {0, 1})}}));
   expect_valid(p, synthesize_central(p, generous()));
   // 40 robots (280 bits) do not pack; nor do 65 F terms.
   CentralProblem wide;

@@ -247,6 +247,20 @@ mitl_wire::Decision convert(const Decision& decision, const Outbound& out) {
     w.outbox().push_back(convert(m, out.roster));
   }
   w.run_id(out.run_id);
+  outbound_count(decision.reports.size(), kMaxReports, "decision reports");
+  for (const AgentReport& r : decision.reports) {
+    if (r.mission.size() > kMaxMissionBytes) throw InvalidArgument("report mission over " + std::to_string(kMaxMissionBytes) + " bytes");
+    outbound_count(r.requests.size(), kMaxRequests, "report requests");
+    mitl_wire::WireReport wr;
+    wr.kind(static_cast<std::uint8_t>(r.kind));
+    wr.accepted(r.accepted);
+    wr.mission(r.mission);
+    for (const auto& q : r.requests) {
+      if (q.size() > kMaxFormulaBytes) throw InvalidArgument("report request over " + std::to_string(kMaxFormulaBytes) + " bytes");
+      wr.requests().push_back(q);
+    }
+    w.reports().push_back(std::move(wr));
+  }
   return w;
 }
 
@@ -269,6 +283,26 @@ Result<Decision> convert(const mitl_wire::Decision& wire, const Inbound& in) {
     auto m = convert(wire.outbox()[i], in.roster);
     if (!m) return nest<Decision>(indexed("outbox", i), m);
     d.outbox.push_back(std::move(m.value()));
+  }
+  if (wire.reports().size() > kMaxReports)
+    return reject<Decision>("reports", std::to_string(wire.reports().size()) + " reports, at most " +
+                                           std::to_string(kMaxReports) + " allowed");
+  for (std::size_t i = 0; i < wire.reports().size(); ++i) {
+    const auto& wr = wire.reports()[i];
+    if (wr.kind() < 1 || wr.kind() > 3) return reject<Decision>(indexed("reports", i) + ".kind", "unknown report kind");
+    if (wr.mission().size() > kMaxMissionBytes)
+      return reject<Decision>(indexed("reports", i) + ".mission", "over " + std::to_string(kMaxMissionBytes) + " bytes");
+    if (wr.requests().size() > kMaxRequests)
+      return reject<Decision>(indexed("reports", i) + ".requests", "too many requests");
+    AgentReport r;
+    r.kind = static_cast<AgentReport::Kind>(wr.kind());
+    r.accepted = wr.accepted();
+    r.mission = wr.mission();
+    for (const auto& q : wr.requests()) {
+      if (q.size() > kMaxFormulaBytes) return reject<Decision>(indexed("reports", i) + ".requests", "request over the size limit");
+      r.requests.push_back(q);
+    }
+    d.reports.push_back(std::move(r));
   }
   return d;
 }

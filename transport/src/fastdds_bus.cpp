@@ -23,7 +23,7 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-/// Everything the world knows about one robot. Fields below `listener` are guarded by
+/// Everything the world knows about one robot. The fields from `obs_matched` on are guarded by
 /// FastDdsBus::Impl::mutex.
 struct RobotSlot {
   std::uint16_t id = 0;
@@ -51,19 +51,39 @@ struct RobotSlot {
 }  // namespace
 
 struct FastDdsBus::Impl {
-  /// Routes DDS callbacks of one robot's endpoints to its slot.
-  class RobotListener final : public dds::DataReaderListener, public dds::DataWriterListener {
+  /// Routes the callbacks of one robot's reader to its slot. One listener per endpoint, so a
+  /// callback never needs to compare reader pointers: Fast DDS may call on_subscription_matched
+  /// from inside create_datareader(), before the pointer is even returned to us.
+  class ReaderListener final : public dds::DataReaderListener {
    public:
-    RobotListener(Impl& impl, std::size_t index) : impl_(impl), index_(index) {}
-    void on_data_available(dds::DataReader* reader) override { impl_.on_data(index_, reader); }
-    void on_subscription_matched(dds::DataReader* reader, const dds::SubscriptionMatchedStatus& s) override {
-      impl_.on_reader_matched(index_, reader, s.current_count);
+    enum class Role { Decisions, Status };
+    ReaderListener(Impl& impl, std::size_t index, Role role) : impl_(impl), index_(index), role_(role) {}
+    void on_data_available(dds::DataReader* reader) override {
+      if (role_ == Role::Decisions) {
+        impl_.take_decisions(impl_.slots[index_], *reader);
+      } else {
+        impl_.take_status(impl_.slots[index_], *reader);
+      }
     }
-    void on_liveliness_changed(dds::DataReader* reader, const dds::LivelinessChangedStatus& s) override {
-      impl_.on_liveliness(index_, reader, s.alive_count);
+    void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& s) override {
+      if (role_ == Role::Decisions) impl_.on_decisions_matched(index_, s.current_count);
     }
+    void on_liveliness_changed(dds::DataReader*, const dds::LivelinessChangedStatus& s) override {
+      if (role_ == Role::Decisions) impl_.on_liveliness(index_, s.alive_count);
+    }
+
+   private:
+    Impl& impl_;
+    std::size_t index_;
+    Role role_;
+  };
+
+  /// Counts the robot's observation readers we are matched with.
+  class WriterListener final : public dds::DataWriterListener {
+   public:
+    WriterListener(Impl& impl, std::size_t index) : impl_(impl), index_(index) {}
     void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& s) override {
-      impl_.on_writer_matched(index_, s.current_count);
+      impl_.on_observations_matched(index_, s.current_count);
     }
 
    private:
@@ -79,7 +99,9 @@ struct FastDdsBus::Impl {
     for (std::size_t i = 0; i < roster.size(); ++i) {
       slots[i].id = static_cast<std::uint16_t>(i);
       slots[i].name = roster.names()[i];
-      listeners.push_back(std::make_unique<RobotListener>(*this, i));
+      dec_listeners.push_back(std::make_unique<ReaderListener>(*this, i, ReaderListener::Role::Decisions));
+      status_listeners.push_back(std::make_unique<ReaderListener>(*this, i, ReaderListener::Role::Status));
+      obs_listeners.push_back(std::make_unique<WriterListener>(*this, i));
     }
     participant = factory.create("mitl-world");
     const std::string obs_type = detail::register_type<mitl_wire::ObservationPubSubType>(*participant);
@@ -100,10 +122,11 @@ struct FastDdsBus::Impl {
       auto* obs = detail::make_topic(*participant, detail::obs_topic(s.name), obs_type);
       auto* dec = detail::make_topic(*participant, detail::dec_topic(s.name), dec_type);
       auto* status = detail::make_topic(*participant, detail::status_topic(s.name), status_type);
-      s.obs_writer = publisher->create_datawriter(obs, stream_w, listeners[i].get(),
+      s.obs_writer = publisher->create_datawriter(obs, stream_w, obs_listeners[i].get(),
                                                   dds::StatusMask::publication_matched());
-      s.dec_reader = subscriber->create_datareader(dec, stream_r, listeners[i].get(), reader_mask);
-      s.status_reader = subscriber->create_datareader(status, latched_r, listeners[i].get(), reader_mask);
+      s.dec_reader = subscriber->create_datareader(dec, stream_r, dec_listeners[i].get(), reader_mask);
+      s.status_reader = subscriber->create_datareader(status, latched_r, status_listeners[i].get(),
+                                                      dds::StatusMask::data_available());
       if (!s.obs_writer || !s.dec_reader || !s.status_reader) {
         throw TransportError("bus: cannot create the endpoints of robot " + s.name);
       }
@@ -125,19 +148,10 @@ struct FastDdsBus::Impl {
 
   // ---- listener side ----
 
-  void on_data(std::size_t index, dds::DataReader* reader) {
-    RobotSlot& s = slots[index];
-    if (reader == s.dec_reader) {
-      take_decisions(s);
-    } else {
-      take_status(s);
-    }
-  }
-
-  void take_decisions(RobotSlot& s) {
+  void take_decisions(RobotSlot& s, dds::DataReader& reader) {
     mitl_wire::Decision wire;
     dds::SampleInfo info;
-    while (s.dec_reader->take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
+    while (reader.take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       std::lock_guard lock(mutex);
       if (s.dropped) continue;  // it was told it is out; whatever it still sends is moot
@@ -160,10 +174,10 @@ struct FastDdsBus::Impl {
     }
   }
 
-  void take_status(RobotSlot& s) {
+  void take_status(RobotSlot& s, dds::DataReader& reader) {
     mitl_wire::Status wire;
     dds::SampleInfo info;
-    while (s.status_reader->take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
+    while (reader.take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       if (wire.robot() != s.id || wire.state() > static_cast<std::uint8_t>(AgentState::Exiting)) {
         log_line("rejected status on " + detail::status_topic(s.name) + ": robot id " +
@@ -177,25 +191,23 @@ struct FastDdsBus::Impl {
     }
   }
 
-  void on_reader_matched(std::size_t index, dds::DataReader* reader, int current) {
+  void on_decisions_matched(std::size_t index, int current) {
     std::lock_guard lock(mutex);
     RobotSlot& s = slots[index];
-    if (reader != s.dec_reader) return;
     s.dec_matched = current;
     if (current > 0) s.dec_ever_matched = true;
     cv.notify_all();
   }
 
-  void on_liveliness(std::size_t index, dds::DataReader* reader, int alive) {
+  void on_liveliness(std::size_t index, int alive) {
     std::lock_guard lock(mutex);
     RobotSlot& s = slots[index];
-    if (reader != s.dec_reader) return;
     s.dec_alive = alive;
     if (alive > 0) s.dec_ever_alive = true;
     cv.notify_all();
   }
 
-  void on_writer_matched(std::size_t index, int current) {
+  void on_observations_matched(std::size_t index, int current) {
     std::lock_guard lock(mutex);
     slots[index].obs_matched = current;
     cv.notify_all();
@@ -226,8 +238,11 @@ struct FastDdsBus::Impl {
   BusOptions options;
   Roster roster;
   ParticipantFactory factory;
-  std::vector<std::unique_ptr<RobotListener>> listeners;  // outlive the entities (declared first)
   std::vector<RobotSlot> slots;
+  // Listeners outlive the entities: declared before `participant`, so destroyed after it.
+  std::vector<std::unique_ptr<ReaderListener>> dec_listeners;
+  std::vector<std::unique_ptr<ReaderListener>> status_listeners;
+  std::vector<std::unique_ptr<WriterListener>> obs_listeners;
   ParticipantPtr participant;
   dds::Publisher* publisher = nullptr;
   dds::Subscriber* subscriber = nullptr;

@@ -23,25 +23,19 @@ using eprosima::fastrtps::types::ReturnCode_t;
 using Clock = std::chrono::steady_clock;
 
 struct FastDdsWorldLink::Impl {
-  class Listener final : public dds::DataReaderListener {
+  /// The world's observations for us. A listener per reader, so no callback compares reader
+  /// pointers: Fast DDS may report a match from inside create_datareader(), before it returns.
+  class ObsListener final : public dds::DataReaderListener {
    public:
-    explicit Listener(Impl& impl) : impl_(impl) {}
-    void on_data_available(dds::DataReader* reader) override {
-      if (reader == impl_.obs_reader) {
-        impl_.take_observations();
-      } else {
-        impl_.take_control();
-      }
-    }
-    void on_subscription_matched(dds::DataReader* reader, const dds::SubscriptionMatchedStatus& s) override {
-      if (reader != impl_.obs_reader) return;
+    explicit ObsListener(Impl& impl) : impl_(impl) {}
+    void on_data_available(dds::DataReader* reader) override { impl_.take_observations(*reader); }
+    void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& s) override {
       std::lock_guard lock(impl_.mutex);
       impl_.obs_matched = s.current_count;
       if (s.current_count > 0) impl_.obs_ever_matched = true;
       impl_.cv.notify_all();
     }
-    void on_liveliness_changed(dds::DataReader* reader, const dds::LivelinessChangedStatus& s) override {
-      if (reader != impl_.obs_reader) return;
+    void on_liveliness_changed(dds::DataReader*, const dds::LivelinessChangedStatus& s) override {
       std::lock_guard lock(impl_.mutex);
       impl_.obs_alive = s.alive_count;
       if (s.alive_count > 0) impl_.obs_ever_alive = true;
@@ -52,9 +46,18 @@ struct FastDdsWorldLink::Impl {
     Impl& impl_;
   };
 
+  class ControlListener final : public dds::DataReaderListener {
+   public:
+    explicit ControlListener(Impl& impl) : impl_(impl) {}
+    void on_data_available(dds::DataReader* reader) override { impl_.take_control(*reader); }
+
+   private:
+    Impl& impl_;
+  };
+
   explicit Impl(LinkOptions o)
       : options(std::move(o)), roster(options.roster), factory(options.dds), id(roster.require_id(options.robot)),
-        run(options.run_id), listener(*this) {
+        run(options.run_id), obs_listener(*this), control_listener(*this) {
     if (options.grid.rows <= 0 || options.grid.cols <= 0) throw InvalidArgument("link: grid must be at least 1x1");
     participant = factory.create("mitl-agent-" + options.robot);
     const std::string obs_type = detail::register_type<mitl_wire::ObservationPubSubType>(*participant);
@@ -70,9 +73,10 @@ struct FastDdsWorldLink::Impl {
     auto* dec = detail::make_topic(*participant, detail::dec_topic(options.robot), dec_type);
     auto* status = detail::make_topic(*participant, detail::status_topic(options.robot), status_type);
     auto* control = detail::make_topic(*participant, detail::kControlTopic, control_type);
-    obs_reader = subscriber->create_datareader(obs, factory.reader_qos(*subscriber, TopicKind::Stream), &listener, mask);
+    obs_reader =
+        subscriber->create_datareader(obs, factory.reader_qos(*subscriber, TopicKind::Stream), &obs_listener, mask);
     control_reader = subscriber->create_datareader(control, factory.reader_qos(*subscriber, TopicKind::Stream),
-                                                   &listener, dds::StatusMask::data_available());
+                                                   &control_listener, dds::StatusMask::data_available());
     dec_writer = publisher->create_datawriter(dec, factory.writer_qos(*publisher, TopicKind::Stream), nullptr,
                                               dds::StatusMask::none());
     status_writer = publisher->create_datawriter(status, factory.writer_qos(*publisher, TopicKind::Latched), nullptr,
@@ -109,14 +113,16 @@ struct FastDdsWorldLink::Impl {
     return (obs_ever_matched && obs_matched == 0) || (obs_ever_alive && obs_alive == 0);
   }
 
-  void take_observations() {
+  void take_observations(dds::DataReader& reader) {
     mitl_wire::Observation wire;
     dds::SampleInfo info;
-    while (obs_reader->take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
+    while (reader.take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       std::lock_guard lock(mutex);
       if (pending_end != LinkEnd::None) continue;
-      if (!run && wire.status() == static_cast<std::uint8_t>(ObservationStatus::Running)) run = wire.run_id();
+      if (!run && wire.robot() == id && wire.status() == static_cast<std::uint8_t>(ObservationStatus::Running)) {
+        run = wire.run_id();
+      }
       if (wire.robot() != id || !run || wire.run_id() != *run) {
         log_line("rejected observation on " + detail::obs_topic(options.robot) + ": robot id " +
                  std::to_string(wire.robot()) + ", run " + std::to_string(wire.run_id()));
@@ -144,10 +150,10 @@ struct FastDdsWorldLink::Impl {
     }
   }
 
-  void take_control() {
+  void take_control(dds::DataReader& reader) {
     mitl_wire::Control wire;
     dds::SampleInfo info;
-    while (control_reader->take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
+    while (reader.take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       std::lock_guard lock(mutex);
       if (!run && wire.command() == static_cast<std::uint8_t>(ControlCommand::Start)) run = wire.run_id();
@@ -164,7 +170,8 @@ struct FastDdsWorldLink::Impl {
   ParticipantFactory factory;
   std::uint16_t id;
   std::optional<std::uint64_t> run;  // guarded by mutex once listeners run
-  Listener listener;                 // outlives the entities (declared before participant)
+  ObsListener obs_listener;          // listeners outlive the entities: declared before participant
+  ControlListener control_listener;
   ParticipantPtr participant;
   dds::Publisher* publisher = nullptr;
   dds::Subscriber* subscriber = nullptr;

@@ -11,6 +11,8 @@ inline constexpr std::size_t kMaxFormulaBytes = 4096;  ///< WireRequest::formula
 inline constexpr std::size_t kMaxRequests = 64;        ///< WireRadio::requests
 inline constexpr std::size_t kMaxAccepted = 64;        ///< WireRadio::accepted
 inline constexpr std::size_t kMaxMessages = 64;        ///< Observation::inbox, Decision::outbox
+inline constexpr std::size_t kMaxReports = 8;          ///< Decision::reports
+inline constexpr std::size_t kMaxMissionBytes = 16384; ///< WireReport::mission
 inline constexpr std::size_t kMaxLinked = 64;          ///< Observation::linked
 inline constexpr std::size_t kMaxRoster = 65535;       ///< robot ids are uint16
 

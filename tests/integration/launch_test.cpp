@@ -1,0 +1,174 @@
+// `mitl launch`: six real OS processes over Fast DDS. The trace must equal the single-process
+// one; faults (kill, loss) must end as the protocol promises; nothing may be left behind.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kCli = MITL_CLI;
+const std::string kScenario = std::string(MITL_SOURCE_DIR) + "/deploy/scenarios/paper_case_study.yaml";
+
+struct Result {
+  int code = -1;
+  std::string output;
+};
+
+Result run(const std::string& cmd) {
+  Result r;
+  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) r.output += buf;
+  const int st = ::pclose(p);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+nlohmann::json load(const fs::path& p) {
+  std::ifstream f(p);
+  return nlohmann::json::parse(f);
+}
+
+std::set<std::string> shm_segments() {
+  std::set<std::string> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/dev/shm", ec)) out.insert(e.path().filename().string());
+  return out;
+}
+
+class Launch : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char tmpl[] = "/tmp/mitl-launch-XXXXXX";
+    dir_ = ::mkdtemp(tmpl);
+    shm_before_ = shm_segments();
+  }
+  void TearDown() override {
+    // Every process of the run must be gone.
+    for (const auto& d : dirs_) {
+      const fs::path t = d / "trace.json";
+      if (!fs::exists(t)) continue;
+      const auto procs = load(t)["run"]["processes"];
+      for (auto it = procs.begin(); it != procs.end(); ++it) {
+        const int pid = static_cast<int>(it->get<double>());
+        EXPECT_NE(::kill(pid, 0), 0) << it.key() << " (pid " << pid << ") outlived the launch";
+      }
+    }
+    std::set<std::string> leftover;
+    for (const auto& s : shm_segments())
+      if (!shm_before_.count(s) && s.find("fastrtps") != std::string::npos) leftover.insert(s);
+    EXPECT_TRUE(leftover.empty()) << leftover.size() << " new Fast DDS shared-memory segments left in /dev/shm";
+    fs::remove_all(dir_);
+  }
+  // A fresh output dir and a DDS domain of its own (tests may run in parallel).
+  std::string launch(const std::string& name, const std::string& extra, Result& r) {
+    const fs::path out = dir_ / name;
+    dirs_.push_back(out);
+    const int domain = 100 + static_cast<int>((::getpid() + dirs_.size() * 7) % 120);
+    r = run(kCli + " launch " + kScenario + " --out " + out.string() + " --domain " + std::to_string(domain) + " " + extra);
+    return out.string();
+  }
+  fs::path dir_;
+  std::vector<fs::path> dirs_;
+  std::set<std::string> shm_before_;
+};
+
+TEST_F(Launch, SixProcessesGiveTheSingleProcessTrace) {
+  Result sim = run(kCli + " sim " + kScenario + " --out " + (dir_ / "sim").string());
+  ASSERT_EQ(sim.code, 0) << sim.output;
+  Result r;
+  const std::string out = launch("dds", "", r);
+  ASSERT_EQ(r.code, 0) << r.output;
+  auto a = load(dir_ / "sim" / "trace.json");
+  auto b = load(fs::path(out) / "trace.json");
+  const auto procs = b["run"]["processes"];
+  EXPECT_EQ(b["run"]["transport"], "fastdds");
+  ASSERT_EQ(procs.size(), 6u) << procs.dump();  // world, R0, R1..R4
+  std::set<int> pids;
+  for (auto it = procs.begin(); it != procs.end(); ++it) pids.insert(static_cast<int>(it->get<double>()));
+  EXPECT_EQ(pids.size(), 6u) << "every robot must be its own OS process";
+  a.erase("run");
+  b.erase("run");
+  // Report the first difference, not two whole traces.
+  for (const auto& [key, value] : a.items()) {
+    if (value == b[key]) continue;
+    std::string where = key;
+    if (key == "events")
+      for (std::size_t i = 0; i < std::max(value.size(), b[key].size()); ++i)
+        if (i >= value.size() || i >= b[key].size() || value[i] != b[key][i]) {
+          where += "[" + std::to_string(i) + "]: sim " + (i < value.size() ? value[i].dump() : "none") + " vs dds " +
+                   (i < b[key].size() ? b[key][i].dump() : "none");
+          break;
+        }
+    ADD_FAILURE() << "the multi-process trace differs from mitl sim's at " << where;
+  }
+  EXPECT_EQ(a.size(), b.size());
+  for (const auto& [robot, v] : b["verdict"].items()) EXPECT_TRUE(v["satisfied"].get<bool>()) << robot;
+}
+
+TEST_F(Launch, KilledHeavyRobotIsDroppedAndTheOthersStillSucceed) {
+  Result r;
+  const std::string out = launch("kill", "--fault kill:R3@20", r);
+  EXPECT_EQ(r.code, 1) << r.output;  // R3's mission cannot hold
+  const auto t = load(fs::path(out) / "trace.json");
+  EXPECT_FALSE(t["verdict"]["R3"]["satisfied"].get<bool>());
+  for (const char* ok : {"R1", "R2", "R4"}) EXPECT_TRUE(t["verdict"][ok]["satisfied"].get<bool>()) << ok << "\n" << r.output;
+  bool dropped = false;
+  for (const auto& e : t["events"]) dropped = dropped || (e["type"] == "drop" && e["robot"] == "R3");
+  EXPECT_TRUE(dropped);
+  // "R3 dropped by the world at tick N, S s after the fault"
+  const auto p = r.output.find("R3 dropped by the world");
+  ASSERT_NE(p, std::string::npos) << r.output;
+  const auto q = r.output.find(", ", p);
+  const double seconds = std::stod(r.output.substr(q + 2));
+  EXPECT_LE(seconds, 3.0) << r.output;
+}
+
+TEST_F(Launch, KilledAgileRobotLeavesEveryOwnTermSatisfied) {
+  Result r;
+  const std::string out = launch("kill0", "--fault kill:R0@5", r);
+  EXPECT_EQ(r.code, 1) << r.output;  // the collab/meet terms need the exchange
+  const auto t = load(fs::path(out) / "trace.json");
+  for (const auto& [robot, v] : t["verdict"].items())
+    for (const auto& term : v["terms"]) {
+      const std::string text = term["term"];
+      // Own terms mention only the robot itself.
+      std::set<std::string> robots;
+      for (std::size_t i = text.find('R'); i != std::string::npos; i = text.find('R', i + 1))
+        if (i + 1 < text.size() && std::isdigit(static_cast<unsigned char>(text[i + 1]))) robots.insert(text.substr(i, 2));
+      if (robots == std::set<std::string>{robot}) EXPECT_TRUE(term["satisfied"].get<bool>()) << robot << ": " << text;
+    }
+}
+
+TEST_F(Launch, LossyRadioStillCompletesAndNothingIsAppliedTwice) {
+  Result r;
+  const std::string out = launch("loss", "--fault loss:0.3 --seed 3", r);
+  EXPECT_EQ(r.code, 0) << r.output;
+  const auto t = load(fs::path(out) / "trace.json");
+  std::map<std::string, int> replans;
+  for (const auto& e : t["events"])
+    if (e["type"] == "replan") ++replans[e["robot"].get<std::string>()];
+  for (const auto& [robot, n] : replans) EXPECT_EQ(n, 1) << robot;
+  EXPECT_EQ(replans.size(), 3u);
+}
+
+TEST_F(Launch, BadFaultSpecIsBadInput) {
+  Result r;
+  launch("bad", "--fault kill:R9@20", r);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("R9"), std::string::npos) << r.output;
+  launch("bad2", "--fault explode:R1", r);
+  EXPECT_EQ(r.code, 2);
+}
+
+}  // namespace
