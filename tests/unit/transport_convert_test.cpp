@@ -48,11 +48,21 @@ Observation sample_observation() {
   return o;
 }
 
+AgentReport sample_report() {
+  AgentReport r;
+  r.kind = AgentReport::Kind::Replan;
+  r.accepted = true;
+  r.mission = "F[0,5] R1@(3,4) & G[6,8] R1@(3,5)";
+  r.requests = {"F[0,5] R1@(3,4)", "G[6,8] R1@(3,5)"};
+  return r;
+}
+
 Decision sample_decision() {
   Decision d;
   d.tick = 42;
   d.next = {8, 11};
   d.outbox = {sample_ack()};
+  d.reports = {sample_report(), AgentReport{AgentReport::Kind::NoSolution, false, "G[0,3] R1@(0,0)", {}}};
   return d;
 }
 
@@ -116,6 +126,16 @@ TEST(TransportConvert, DecisionRoundTrip) {
   auto back = convert(w, inbound(1, TickRange::exactly(42)));
   ASSERT_TRUE(back.ok()) << back.error().key << ": " << back.error().message;
   EXPECT_EQ(back.value(), d);
+}
+
+TEST(TransportConvert, ReportRoundTripEveryKind) {
+  for (auto kind : {AgentReport::Kind::Plan, AgentReport::Kind::Replan, AgentReport::Kind::NoSolution}) {
+    AgentReport r = sample_report();
+    r.kind = kind;
+    auto back = convert(convert(r));
+    ASSERT_TRUE(back.ok()) << back.error().key << ": " << back.error().message;
+    EXPECT_EQ(back.value(), r);
+  }
 }
 
 TEST(TransportConvert, FormulaAtTheBoundIsAccepted) {
@@ -269,6 +289,28 @@ TEST(TransportConvert, BadKindAndStatusRejected) {
   }
 }
 
+TEST(TransportConvert, MalformedReportsRejected) {
+  const auto decision = [] { return convert(sample_decision(), Outbound{kRoster, 1, kRun}); };
+  const Inbound in = inbound(1, TickRange::exactly(42));
+  mitl_wire::Decision d = decision();
+  for (std::uint8_t kind : {0, 4, 255}) {
+    d.reports()[1].kind(kind);
+    expect_rejected(convert(d, in), "reports[1].kind");
+  }
+  d = decision();
+  d.reports()[0].mission(std::string(10u << 20, 'G'));
+  expect_rejected(convert(d, in), "reports[0].mission");
+  d = decision();
+  d.reports()[0].requests()[1] = std::string(kMaxFormulaBytes + 1, 'F');
+  expect_rejected(convert(d, in), "reports[0].requests[1]");
+  d = decision();
+  d.reports()[0].requests().assign(kMaxRequests + 1, "F[0,1] R1@(0,0)");
+  expect_rejected(convert(d, in), "reports[0].requests");
+  d = decision();
+  d.reports().assign(kMaxReports + 1, d.reports()[0]);
+  expect_rejected(convert(d, in), "reports");
+}
+
 // ---- outbound misuse throws ----
 
 TEST(TransportConvert, OutboundMisuseThrows) {
@@ -293,6 +335,16 @@ TEST(TransportConvert, OutboundMisuseThrows) {
 
   Decision d = sample_decision();
   EXPECT_THROW((void)convert(d, Outbound{kRoster, 0, kRun}), InvalidArgument);  // outbox is from R1
+  d = sample_decision();
+  d.reports.assign(kMaxReports + 1, sample_report());
+  EXPECT_THROW((void)convert(d, Outbound{kRoster, 1, kRun}), InvalidArgument);
+
+  AgentReport rep = sample_report();
+  rep.mission.assign(kMaxMissionBytes + 1, 'x');
+  EXPECT_THROW((void)convert(rep), InvalidArgument);
+  rep = sample_report();
+  rep.requests.assign(1, std::string(kMaxFormulaBytes + 1, 'x'));
+  EXPECT_THROW((void)convert(rep), InvalidArgument);
 }
 
 TEST(TransportRoster, MapsNamesAndIds) {

@@ -126,7 +126,8 @@ TEST(ParticipantFactory, ProfileFromEnvironment) {
 }
 
 TEST(ParticipantFactory, BadProfileFileThrows) {
-  const auto path = std::filesystem::temp_directory_path() / ("mitl_bad_profile_" + std::to_string(::getpid()) + ".xml");
+  const auto path =
+      std::filesystem::temp_directory_path() / ("mitl_bad_profile_" + std::to_string(::getpid()) + ".xml");
   {
     std::ofstream out(path);
     out << "<?xml version=\"1.0\"?>\n<dds xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\">"

@@ -167,6 +167,55 @@ Result<RadioMessage> convert(const mitl_wire::WireRadio& wire, const Roster& ros
   return m;
 }
 
+// ---- agent reports ----
+
+mitl_wire::WireReport convert(const AgentReport& report) {
+  if (report.mission.size() > kMaxMissionBytes) {
+    throw InvalidArgument("report mission of " + std::to_string(report.mission.size()) + " bytes, the wire allows " +
+                          std::to_string(kMaxMissionBytes));
+  }
+  outbound_count(report.requests.size(), kMaxRequests, "report requests");
+  mitl_wire::WireReport w;
+  w.kind(static_cast<std::uint8_t>(report.kind));
+  w.accepted(report.accepted);
+  w.mission(report.mission);
+  for (const std::string& q : report.requests) {
+    if (q.size() > kMaxFormulaBytes) {
+      throw InvalidArgument("report request of " + std::to_string(q.size()) + " bytes, the wire allows " +
+                            std::to_string(kMaxFormulaBytes));
+    }
+    w.requests().push_back(q);
+  }
+  return w;
+}
+
+Result<AgentReport> convert(const mitl_wire::WireReport& wire) {
+  if (wire.kind() < static_cast<std::uint8_t>(AgentReport::Kind::Plan) ||
+      wire.kind() > static_cast<std::uint8_t>(AgentReport::Kind::NoSolution)) {
+    return reject<AgentReport>("kind", "unknown report kind " + std::to_string(wire.kind()));
+  }
+  if (wire.mission().size() > kMaxMissionBytes) {
+    return reject<AgentReport>("mission", "mission of " + std::to_string(wire.mission().size()) + " bytes, at most " +
+                                              std::to_string(kMaxMissionBytes) + " allowed");
+  }
+  if (wire.requests().size() > kMaxRequests) {
+    return reject<AgentReport>("requests", std::to_string(wire.requests().size()) + " requests, at most " +
+                                               std::to_string(kMaxRequests) + " allowed");
+  }
+  AgentReport r;
+  r.kind = static_cast<AgentReport::Kind>(wire.kind());
+  r.accepted = wire.accepted();
+  r.mission = wire.mission();
+  for (std::size_t i = 0; i < wire.requests().size(); ++i) {
+    if (wire.requests()[i].size() > kMaxFormulaBytes) {
+      return reject<AgentReport>(indexed("requests", i), "request of " + std::to_string(wire.requests()[i].size()) +
+                                                             " bytes, at most " + std::to_string(kMaxFormulaBytes));
+    }
+    r.requests.push_back(wire.requests()[i]);
+  }
+  return r;
+}
+
 // ---- observations ----
 
 mitl_wire::Observation convert(const Observation& observation, const Outbound& out) {
@@ -248,19 +297,8 @@ mitl_wire::Decision convert(const Decision& decision, const Outbound& out) {
   }
   w.run_id(out.run_id);
   outbound_count(decision.reports.size(), kMaxReports, "decision reports");
-  for (const AgentReport& r : decision.reports) {
-    if (r.mission.size() > kMaxMissionBytes) throw InvalidArgument("report mission over " + std::to_string(kMaxMissionBytes) + " bytes");
-    outbound_count(r.requests.size(), kMaxRequests, "report requests");
-    mitl_wire::WireReport wr;
-    wr.kind(static_cast<std::uint8_t>(r.kind));
-    wr.accepted(r.accepted);
-    wr.mission(r.mission);
-    for (const auto& q : r.requests) {
-      if (q.size() > kMaxFormulaBytes) throw InvalidArgument("report request over " + std::to_string(kMaxFormulaBytes) + " bytes");
-      wr.requests().push_back(q);
-    }
-    w.reports().push_back(std::move(wr));
-  }
+  w.reports().reserve(decision.reports.size());
+  for (const AgentReport& r : decision.reports) w.reports().push_back(convert(r));
   return w;
 }
 
@@ -284,25 +322,15 @@ Result<Decision> convert(const mitl_wire::Decision& wire, const Inbound& in) {
     if (!m) return nest<Decision>(indexed("outbox", i), m);
     d.outbox.push_back(std::move(m.value()));
   }
-  if (wire.reports().size() > kMaxReports)
+  if (wire.reports().size() > kMaxReports) {
     return reject<Decision>("reports", std::to_string(wire.reports().size()) + " reports, at most " +
                                            std::to_string(kMaxReports) + " allowed");
+  }
+  d.reports.reserve(wire.reports().size());
   for (std::size_t i = 0; i < wire.reports().size(); ++i) {
-    const auto& wr = wire.reports()[i];
-    if (wr.kind() < 1 || wr.kind() > 3) return reject<Decision>(indexed("reports", i) + ".kind", "unknown report kind");
-    if (wr.mission().size() > kMaxMissionBytes)
-      return reject<Decision>(indexed("reports", i) + ".mission", "over " + std::to_string(kMaxMissionBytes) + " bytes");
-    if (wr.requests().size() > kMaxRequests)
-      return reject<Decision>(indexed("reports", i) + ".requests", "too many requests");
-    AgentReport r;
-    r.kind = static_cast<AgentReport::Kind>(wr.kind());
-    r.accepted = wr.accepted();
-    r.mission = wr.mission();
-    for (const auto& q : wr.requests()) {
-      if (q.size() > kMaxFormulaBytes) return reject<Decision>(indexed("reports", i) + ".requests", "request over the size limit");
-      r.requests.push_back(q);
-    }
-    d.reports.push_back(std::move(r));
+    auto r = convert(wire.reports()[i]);
+    if (!r) return nest<Decision>(indexed("reports", i), r);
+    d.reports.push_back(std::move(r.value()));
   }
   return d;
 }

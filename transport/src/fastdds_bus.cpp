@@ -239,11 +239,9 @@ struct FastDdsBus::Impl {
   Roster roster;
   ParticipantFactory factory;
   std::vector<RobotSlot> slots;
-  // Listeners outlive the entities: declared before `participant`, so destroyed after it.
   std::vector<std::unique_ptr<ReaderListener>> dec_listeners;
   std::vector<std::unique_ptr<ReaderListener>> status_listeners;
   std::vector<std::unique_ptr<WriterListener>> obs_listeners;
-  ParticipantPtr participant;
   dds::Publisher* publisher = nullptr;
   dds::Subscriber* subscriber = nullptr;
   dds::DataWriter* control_writer = nullptr;
@@ -254,6 +252,9 @@ struct FastDdsBus::Impl {
   Tick current_tick = -1;   // guarded by mutex
   bool started = false;
   bool finished = false;
+  // Last member, so destroyed first: everything a listener callback touches outlives the
+  // entities even when the constructor throws half-way.
+  ParticipantPtr participant;
 };
 
 FastDdsBus::FastDdsBus(BusOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {}

@@ -170,9 +170,8 @@ struct FastDdsWorldLink::Impl {
   ParticipantFactory factory;
   std::uint16_t id;
   std::optional<std::uint64_t> run;  // guarded by mutex once listeners run
-  ObsListener obs_listener;          // listeners outlive the entities: declared before participant
+  ObsListener obs_listener;
   ControlListener control_listener;
-  ParticipantPtr participant;
   dds::Publisher* publisher = nullptr;
   dds::Subscriber* subscriber = nullptr;
   dds::DataReader* obs_reader = nullptr;
@@ -195,6 +194,9 @@ struct FastDdsWorldLink::Impl {
   std::optional<Tick> last_returned;
   bool ready_sent = false;
   bool running_sent = false;
+  // Last member, so destroyed first: everything a listener callback touches outlives the
+  // entities even when the constructor throws half-way.
+  ParticipantPtr participant;
 };
 
 FastDdsWorldLink::FastDdsWorldLink(LinkOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {}
@@ -208,7 +210,8 @@ std::optional<Observation> FastDdsWorldLink::next() {
   std::unique_lock lock(m.mutex);
   for (;;) {
     const bool woke = m.cv.wait_until(lock, deadline, [&] {
-      return !m.queue.empty() || m.pending_end != LinkEnd::None || m.world_lost() || (m.obs_matched > 0 && !m.ready_sent);
+      return !m.queue.empty() || m.pending_end != LinkEnd::None || m.world_lost() ||
+             (m.obs_matched > 0 && !m.ready_sent);
     });
     if (!m.queue.empty()) {
       Observation o = std::move(m.queue.front());

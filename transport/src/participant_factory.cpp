@@ -75,7 +75,8 @@ void ParticipantDeleter::operator()(dds::DomainParticipant* participant) const {
 bool load_profile_file(const std::string& path) {
   const ReturnCode_t rc = dds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(path);
   if (rc != ReturnCode_t::RETCODE_OK) {
-    log_line("DDS profile file '" + path + "' did not load (missing, unreadable, or invalid: one bad element fails the whole file)");
+    log_line("DDS profile file '" + path +
+             "' did not load (missing, unreadable, or invalid: one bad element fails the whole file)");
     return false;
   }
   return true;

@@ -59,6 +59,13 @@ struct Inbound {
 /// Checks robots, kind (1 or 2), entry counts and every request.
 [[nodiscard]] Result<RadioMessage> convert(const mitl_wire::WireRadio& wire, const Roster& roster);
 
+// ---- agent reports (inside decisions) ----
+/// Throws InvalidArgument for a mission over kMaxMissionBytes, more than kMaxRequests requests
+/// or a request over kMaxFormulaBytes.
+[[nodiscard]] mitl_wire::WireReport convert(const AgentReport& report);
+/// Checks kind (1..3), mission length, request count and lengths.
+[[nodiscard]] Result<AgentReport> convert(const mitl_wire::WireReport& wire);
+
 // ---- observations (world -> robot) ----
 /// Status is Running. Throws InvalidArgument for a tick outside [0, 2^32), unknown linked
 /// robots, more than kMaxLinked/kMaxMessages entries, or an inbox message not addressed to
@@ -70,11 +77,12 @@ struct Inbound {
 [[nodiscard]] Result<Observation> convert(const mitl_wire::Observation& wire, const Inbound& in);
 
 // ---- decisions (robot -> world) ----
-/// Throws InvalidArgument for a tick outside [0, 2^32), more than kMaxMessages messages, or an
-/// outbox message whose sender is not out.robot.
+/// Throws InvalidArgument for a tick outside [0, 2^32), more than kMaxMessages messages or
+/// kMaxReports reports, an outbox message whose sender is not out.robot, or a bad report.
 [[nodiscard]] mitl_wire::Decision convert(const Decision& decision, const Outbound& out);
 /// Checks: key == in.robot, run_id, tick in in.ticks, next cell on the grid, every outbox
-/// message valid and sent by in.robot (a robot cannot speak for another), and all counts.
+/// message valid and sent by in.robot (a robot cannot speak for another), every report, and
+/// all counts.
 [[nodiscard]] Result<Decision> convert(const mitl_wire::Decision& wire, const Inbound& in);
 
 }  // namespace mitl::transport

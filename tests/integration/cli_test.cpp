@@ -1,0 +1,151 @@
+// The `mitl` command line as users run it: exit codes, JSON shapes, and bad input of every kind
+// ending with exit code 2 and a message that points at the problem.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kCli = MITL_CLI;
+const std::string kRoot = MITL_SOURCE_DIR;
+const std::string kPaper = kRoot + "/deploy/scenarios/paper_case_study.yaml";
+
+struct Outcome {
+  int code = -1;
+  std::string out, err;
+};
+
+Outcome mitl(const std::string& args) {
+  const fs::path dir = fs::temp_directory_path();
+  const std::string o = (dir / ("mitl_cli_out_" + std::to_string(::getpid()))).string();
+  const std::string e = o + ".err";
+  const int st = std::system((kCli + " " + args + " >" + o + " 2>" + e).c_str());
+  auto slurp = [](const std::string& p) {
+    std::ifstream f(p);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  };
+  Outcome r{WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(o), slurp(e)};
+  fs::remove(o);
+  fs::remove(e);
+  return r;
+}
+
+std::string quote(const std::string& s) { return "'" + s + "'"; }
+
+TEST(Cli, CheckPaperCaseStudy) {
+  const Outcome r = mitl("check " + kPaper);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("meet\tF[50,55] (R1@(1,5) & R4@(1,5))"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("collab\tG[67,70] R1@(1,15)"), std::string::npos);
+  EXPECT_NE(r.out.find("Eq. 8"), std::string::npos);
+  EXPECT_NE(r.out.find("t_total"), std::string::npos);
+}
+
+TEST(Cli, EveryBadScenarioIsExitTwoNamingTheFile) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(kRoot + "/tests/data/bad_scenarios")) {
+    const Outcome r = mitl("check " + e.path().string());
+    EXPECT_EQ(r.code, 2) << e.path() << "\n" << r.out << r.err;
+    EXPECT_NE(r.err.find(e.path().filename().string()), std::string::npos) << e.path() << ": " << r.err;
+    ++n;
+  }
+  EXPECT_GT(n, 15);
+}
+
+TEST(Cli, PlanJsonShapeAndRegion) {
+  const Outcome r = mitl("plan " + kPaper + " --robot R4 --region-only --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["robot"], "R4");
+  EXPECT_TRUE(j["feasible"].get<bool>());
+  EXPECT_EQ(j["start_tick"], 0);
+  EXPECT_EQ(j["path"].size(), 30u * 11 + 1);  // until the last window ends (30 units of 11 ticks)
+  EXPECT_TRUE(j["conflict"].empty());
+  EXPECT_TRUE(j.contains("synthesis_us"));
+  for (const auto& c : j["path"]) EXPECT_GE(c[0].get<int>(), 10);  // W4 is rows 10..19
+}
+
+TEST(Cli, PlanInfeasibleNamesTheConflict) {
+  const Outcome r = mitl("plan " + kPaper + " --robot R1 --json --mission " +
+                         quote("G[0,10] R1@(0,0) & F[2,3] R1@(8,8) & G[20,30] R1@(1,3)"));
+  EXPECT_EQ(r.code, 1) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["feasible"].get<bool>());
+  ASSERT_EQ(j["conflict"].size(), 2u) << r.out;
+  EXPECT_EQ(j["conflict"][0], "G[0,10] R1@(0,0)");
+  EXPECT_EQ(j["conflict"][1], "F[2,3] R1@(8,8)");
+}
+
+TEST(Cli, PlanRefusesMissionWithOthersTerms) {
+  const Outcome r = mitl("plan " + kPaper + " --robot R1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("meet"), std::string::npos) << r.err;
+}
+
+TEST(Cli, BadFormulasAreExitTwoWithCaret) {
+  const std::string deep(100000, '(');
+  for (const std::string& f : {std::string("F["), std::string("G[5,2] R1@(0,0)"), std::string("F[-1,2] R1@(0,0)"),
+                               std::string("F[0,2] R1@(99,99)"), std::string("F[0,2] R9@(0,0)"),
+                               std::string("F[0,1] R1@(0,0) | G[0,1] R1@(0,1)"), std::string("F[0,5] G[0,1] R1@(0,0)"),
+                               std::string("F[0,5] (R1@(0,0) & R1@(0,1))"), std::string("F[0.5,1] R1@(0,0)"),
+                               std::string("F[0,99999999999999999999] R1@(0,0)"), std::string("F[0,2] R1@W9.3"),
+                               std::string("F[0,2] R1@W1.999"), std::string("!F[0,2] R1@(0,0)"), std::string("@@@"),
+                               std::string("F[0,2] R1@(2,0)"), deep}) {
+    const Outcome r = mitl("plan " + kPaper + " --robot R1 --mission " + quote(f));
+    EXPECT_EQ(r.code, 2) << f.substr(0, 60) << "\n" << r.err.substr(0, 400);
+    EXPECT_NE(r.err.find("--mission"), std::string::npos) << f.substr(0, 60) << ": " << r.err.substr(0, 400);
+    EXPECT_NE(r.err.find('^'), std::string::npos) << f.substr(0, 60) << ": " << r.err.substr(0, 400);
+  }
+}
+
+TEST(Cli, BadFlagsAreExitTwo) {
+  EXPECT_EQ(mitl("plan " + kPaper + " --robot R1 --no-such-flag").code, 2);
+  EXPECT_EQ(mitl("plan " + kPaper + " --robot R7 --mission 'F[0,1] R7@(0,0)'").code, 2);
+  EXPECT_EQ(mitl("plan " + kPaper + " --robot R0").code, 2);
+  EXPECT_EQ(mitl("plan /nonexistent.yaml --robot R1").code, 2);
+  EXPECT_EQ(mitl("frobnicate").code, 2);
+  EXPECT_EQ(mitl("sim " + kPaper + " --out /tmp/x --exchange sometimes").code, 2);
+  EXPECT_EQ(mitl("").code, 2);
+}
+
+TEST(Cli, DecomposeJsonIsTableI) {
+  const Outcome r = mitl("decompose " + kPaper + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out)["robots"];
+  EXPECT_EQ(j["R1"]["independent_task"], "G[7,10] R1@(1,3) & G[50,55] R1@(1,5)");
+  EXPECT_EQ(j["R1"]["requests"]["R4"], "F[50,55] R4@(1,5)");
+  EXPECT_EQ(j["R2"]["requests"]["R1"], "G[67,70] R1@(1,15)");
+  EXPECT_EQ(j["R3"]["requests"]["R2"], "G[60,65] R2@(16,15)");
+  EXPECT_TRUE(j["R4"]["requests"].empty());
+  EXPECT_GE(j["R1"]["syntheses"].get<int>(), 1);
+}
+
+TEST(Cli, CentralBaselineJson) {
+  const Outcome r = mitl("plan " + kRoot + "/deploy/scenarios/two_robots_small.yaml --central --deadline-s 30 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["feasible"].get<bool>());
+  EXPECT_FALSE(j["timed_out"].get<bool>());
+  EXPECT_EQ(j["paths"].size(), 2u);
+  EXPECT_GT(j["states_explored"].get<long>(), 0);
+  const Outcome t = mitl("plan " + kPaper + " --central --deadline-s 0.01 --json");
+  EXPECT_EQ(t.code, 3) << t.out << t.err;
+  EXPECT_TRUE(nlohmann::json::parse(t.out)["timed_out"].get<bool>());
+}
+
+TEST(Cli, SimPaperCaseStudyHolds) {
+  const fs::path out = fs::temp_directory_path() / ("mitl_sim_" + std::to_string(::getpid()));
+  const Outcome r = mitl("sim " + kPaper + " --out " + out.string());
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("verdict: all missions hold"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(out / "trace.json"));
+  fs::remove_all(out);
+}
+
+}  // namespace
