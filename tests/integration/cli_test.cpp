@@ -73,13 +73,13 @@ TEST(Cli, PlanJsonShapeAndRegion) {
 
 TEST(Cli, PlanInfeasibleNamesTheConflict) {
   const Outcome r = mitl("plan " + kPaper + " --robot R1 --json --mission " +
-                         quote("G[0,10] R1@(0,0) & F[2,3] R1@(8,8) & G[20,30] R1@(1,3)"));
+                         quote("G[0,10] R1@(0,0) & F[11,12] R1@(2,2) & G[20,30] R1@(1,3)"));
   EXPECT_EQ(r.code, 1) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_FALSE(j["feasible"].get<bool>());
   ASSERT_EQ(j["conflict"].size(), 2u) << r.out;
   EXPECT_EQ(j["conflict"][0], "G[0,10] R1@(0,0)");
-  EXPECT_EQ(j["conflict"][1], "F[2,3] R1@(8,8)");
+  EXPECT_EQ(j["conflict"][1], "F[11,12] R1@(2,2)");
 }
 
 TEST(Cli, PlanRefusesMissionWithOthersTerms) {
