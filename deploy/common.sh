@@ -9,7 +9,7 @@ MITL_PACKAGES=(
   build-essential cmake ninja-build clang libclang-rt-14-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   libspdlog-dev libfmt-dev libeigen3-dev
-  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools cyclonedds-dev cyclonedds-tools
+  libfastrtps-dev libfastcdr-dev libtinyxml2-dev fastddsgen fastdds-tools cyclonedds-dev cyclonedds-tools
   iproute2 procps python3
 )
 
@@ -26,9 +26,10 @@ mitl_install_deps() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 }
 
-# mitl_build DIR [cmake args...]
+# mitl_build DIR [cmake args...]; MITL_TARGETS (optional) limits what is built.
 mitl_build() {
   local dir="$1"; shift
   cmake -S "$MITL_ROOT" -B "$dir" -G Ninja "$@" >/dev/null
-  cmake --build "$dir" -j "$MITL_JOBS"
+  # shellcheck disable=SC2086
+  cmake --build "$dir" -j "$MITL_JOBS" ${MITL_TARGETS:+--target $MITL_TARGETS}
 }

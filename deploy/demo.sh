@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs the paper's case study: check, decompose,
-# the whole method, pictures. Prints the verdict and where the trace and pictures are.
+# the whole method as six OS processes over DDS (mitl launch), pictures. Prints the verdict and where the trace and pictures are.
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 mitl_install_deps
 echo "== build ($MITL_BUILD)"
@@ -14,9 +14,9 @@ echo "== mitl check"
 "$MITL" check "$SCENARIO"
 echo "== mitl decompose (Table I of the paper)"
 "$MITL" decompose "$SCENARIO"
-echo "== mitl sim"
+echo "== mitl launch: the world and one OS process per robot over Fast DDS"
 set +e
-"$MITL" sim "$SCENARIO" --out "$OUT"
+"$MITL" launch "$SCENARIO" --out "$OUT" --domain "${MITL_DOMAIN:-42}"
 verdict=$?
 set -e
 echo "== mitl render"

@@ -12,10 +12,10 @@ ctest --test-dir "$MITL_BUILD" --output-on-failure -j "$MITL_JOBS" --timeout 600
 echo "== unit tests under AddressSanitizer + UndefinedBehaviorSanitizer"
 mitl_build "$MITL_ROOT/build-asan" -DCMAKE_BUILD_TYPE=Debug -DMITL_SANITIZE=ON -DMITL_WITH_DDS=OFF -DMITL_BUILD_BENCH=OFF
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir "$MITL_ROOT/build-asan" -L unit --output-on-failure -j "$MITL_JOBS" --timeout 900
+  ctest -E '_smoke$' --test-dir "$MITL_ROOT/build-asan" -L unit --output-on-failure -j "$MITL_JOBS" --timeout 900
 
 echo "== fuzz targets (libFuzzer, short runs)"
-CC=clang CXX=clang++ mitl_build "$MITL_ROOT/build-fuzz" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMITL_FUZZ=ON \
+CC=clang CXX=clang++ MITL_TARGETS="formula_fuzz scenario_fuzz" mitl_build "$MITL_ROOT/build-fuzz" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMITL_FUZZ=ON \
   -DMITL_WITH_DDS=OFF -DMITL_BUILD_BENCH=OFF
 ctest --test-dir "$MITL_ROOT/build-fuzz" -R '_smoke$' --output-on-failure --timeout 300
 echo "== all tests passed"
