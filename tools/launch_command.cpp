@@ -231,6 +231,9 @@ int run_launch(const LaunchOptions& o) {
   for (Fault& f : faults)
     if (f.kind == Fault::Stall && f.fired && !f.resumed) group.signal(f.robot, SIGCONT);
   const int world_code = *group.child("world").exit_code;
+  std::cout << "peak RSS (MB):";
+  for (const auto& [name, c] : group.children()) std::cout << " " << name << " " << c.peak_rss_kb / 1024.0;
+  std::cout << "\n";
   bool killed = false;
   for (const Fault& f : faults) killed = killed || (f.kind == Fault::Kill && f.fired);
   if (killed) remove_stale_shm(o.domain);

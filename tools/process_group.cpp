@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -41,9 +42,11 @@ bool ProcessGroup::reap(const std::string& name) {
   Child& c = children_.at(name);
   if (c.exit_code) return true;
   int status = 0;
-  const pid_t r = ::waitpid(c.pid, &status, WNOHANG);
+  rusage usage{};
+  const pid_t r = ::wait4(c.pid, &status, WNOHANG, &usage);
   if (r == c.pid) {
     c.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    c.peak_rss_kb = usage.ru_maxrss;
     return true;
   }
   return false;

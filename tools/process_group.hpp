@@ -18,6 +18,7 @@ struct Child {
   pid_t pid = -1;
   int stdout_fd = -1;            ///< read end of its stdout pipe, -1 when it goes to a file
   std::optional<int> exit_code;  ///< once reaped: exit status, or 128 + signal
+  long peak_rss_kb = 0;          ///< once reaped: maximum resident set size (getrusage)
 };
 
 /// Owns the children: the destructor kills (SIGKILL) and reaps every one still running.
