@@ -65,7 +65,7 @@ Result<Decomposition, NoSolution> decompose(const Scenario& sc, const Mission& m
   Decomposition d;
   d.robot = mission.robot;
   // Pass 1 (Eq. 4-5): own terms, collab requests, G-meet promises and requests; F-meets get a
-  // placeholder slot so ϕi keeps the mission's term order.
+  // slot of their own right away so ϕi keeps the mission's term order.
   struct FMeet {
     std::size_t slot;     // index into d.independent of the promise to refine
     std::string partner;  // the other robot
