@@ -74,13 +74,7 @@ void AgileAgent::receive(const Observation& obs, Decision& out) {
         collected_.insert(msg.sender);
         for (const Request& r : msg.requests) carried_[r.target].push_back(r);
       }
-      RadioMessage ack;
-      ack.sender = name_;
-      ack.recipient = msg.sender;
-      ack.seq = next_seq_++;
-      ack.kind = MessageKind::Ack;
-      ack.ack_seq = msg.seq;
-      out.outbox.push_back(std::move(ack));
+      out.outbox.push_back(ack_for(msg, name_, next_seq_++));
     } else if (msg.kind == MessageKind::Ack) {
       auto it = in_flight_.find(msg.sender);
       if (it != in_flight_.end() && it->second.seq == msg.ack_seq) in_flight_.erase(it);

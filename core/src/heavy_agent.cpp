@@ -58,12 +58,7 @@ void HeavyAgent::start(const Observation& obs, Decision& out) {
 }
 
 void HeavyAgent::on_delivery(const RadioMessage& msg, const Observation& obs, Decision& out) {
-  RadioMessage ack;
-  ack.sender = name_;
-  ack.recipient = msg.sender;
-  ack.seq = next_seq_++;
-  ack.kind = MessageKind::Ack;
-  ack.ack_seq = msg.seq;
+  RadioMessage ack = ack_for(msg, name_, next_seq_++);
   ack.accepted.assign(msg.requests.size(), false);
 
   // Parse what we can; a request that is not for us or not in the fragment is rejected.

@@ -37,6 +37,17 @@ struct RadioMessage {
   friend bool operator==(const RadioMessage&, const RadioMessage&) = default;
 };
 
+/// The acknowledgement `acker` sends for message `msg` it received, numbered `seq`.
+inline RadioMessage ack_for(const RadioMessage& msg, const std::string& acker, std::uint32_t seq) {
+  RadioMessage ack;
+  ack.sender = acker;
+  ack.recipient = msg.sender;
+  ack.seq = seq;
+  ack.kind = MessageKind::Ack;
+  ack.ack_seq = msg.seq;
+  return ack;
+}
+
 /// What the world tells one robot at tick `tick`.
 struct Observation {
   Tick tick = 0;
