@@ -146,7 +146,9 @@ TEST_F(Launch, KilledAgileRobotLeavesEveryOwnTermSatisfied) {
       std::set<std::string> robots;
       for (std::size_t i = text.find('R'); i != std::string::npos; i = text.find('R', i + 1))
         if (i + 1 < text.size() && std::isdigit(static_cast<unsigned char>(text[i + 1]))) robots.insert(text.substr(i, 2));
-      if (robots == std::set<std::string>{robot}) EXPECT_TRUE(term["satisfied"].get<bool>()) << robot << ": " << text;
+      if (robots == std::set<std::string>{robot}) {
+        EXPECT_TRUE(term["satisfied"].get<bool>()) << robot << ": " << text;
+      }
     }
 }
 

@@ -113,7 +113,9 @@ TEST(Decompose, RandomWindowsLinearEqualsBinary) {
       ASSERT_EQ(lin.ok(), bin.ok()) << a << "," << len;
       // Feasible exactly when the window ends no earlier than the earliest arrival at tick 11.
       EXPECT_EQ(lin.ok(), a + len >= 11) << a << "," << len;
-      if (lin.ok()) EXPECT_TRUE(equal(independent_formula(lin.value()), independent_formula(bin.value())));
+      if (lin.ok()) {
+        EXPECT_TRUE(equal(independent_formula(lin.value()), independent_formula(bin.value())));
+      }
     }
 }
 
