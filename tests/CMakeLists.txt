@@ -11,7 +11,12 @@ foreach(src ${MITL_UNIT_TESTS})
   target_link_libraries(${name} PRIVATE mitl::core GTest::gtest GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json)
   target_compile_definitions(${name} PRIVATE MITL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              MITL_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  if(name MATCHES "^transport_")
+    # Creates DDS participants: serialized with the process tests that watch /dev/shm.
+    gtest_discover_tests(${name} PROPERTIES LABELS unit RESOURCE_LOCK dds DISCOVERY_TIMEOUT 60)
+  else()
+    gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  endif()
 endforeach()
 
 # Integration tests run the real executables (label "integration").
@@ -32,7 +37,12 @@ foreach(src ${MITL_INTEGRATION_TESTS})
       add_dependencies(${name} ${exe})
     endif()
   endforeach()
-  gtest_discover_tests(${name} PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
+  # Tests that start DDS processes share /dev/shm and the machine's ports: one at a time.
+  if(name MATCHES "^(launch|dds)_")
+    gtest_discover_tests(${name} PROPERTIES LABELS integration RESOURCE_LOCK dds DISCOVERY_TIMEOUT 60)
+  else()
+    gtest_discover_tests(${name} PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
+  endif()
 endforeach()
 
 if(MITL_FUZZ)

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -64,10 +65,20 @@ class Launch : public ::testing::Test {
         EXPECT_NE(::kill(pid, 0), 0) << it.key() << " (pid " << pid << ") outlived the launch";
       }
     }
+    // The port segments of the domains this test used must be gone (data segments are not
+    // attributable to a run when other DDS processes exist on the machine).
     std::set<std::string> leftover;
-    for (const auto& s : shm_segments())
-      if (!shm_before_.count(s) && s.find("fastrtps") != std::string::npos) leftover.insert(s);
-    EXPECT_TRUE(leftover.empty()) << leftover.size() << " new Fast DDS shared-memory segments left in /dev/shm";
+    for (const auto& name : shm_segments()) {
+      if (shm_before_.count(name)) continue;
+      for (const std::string prefix : {"fastrtps_port", "sem.fastrtps_port"}) {
+        if (name.rfind(prefix, 0) != 0) continue;
+        const int port = std::atoi(name.c_str() + prefix.size());
+        for (int d : domains_)
+          if (port >= 7400 + 250 * d && port < 7400 + 250 * (d + 1)) leftover.insert(name);
+      }
+    }
+    EXPECT_TRUE(leftover.empty()) << leftover.size() << " shared-memory port segments of this run left in /dev/shm, e.g. "
+                                  << (leftover.empty() ? "" : *leftover.begin());
     fs::remove_all(dir_);
   }
   // A fresh output dir and a DDS domain of its own (tests may run in parallel).
@@ -75,12 +86,14 @@ class Launch : public ::testing::Test {
     const fs::path out = dir_ / name;
     dirs_.push_back(out);
     const int domain = 100 + static_cast<int>((::getpid() + dirs_.size() * 7) % 120);
+    domains_.push_back(domain);
     r = run(kCli + " launch " + kScenario + " --out " + out.string() + " --domain " + std::to_string(domain) + " " + extra);
     return out.string();
   }
   fs::path dir_;
   std::vector<fs::path> dirs_;
   std::set<std::string> shm_before_;
+  std::vector<int> domains_;
 };
 
 TEST_F(Launch, SixProcessesGiveTheSingleProcessTrace) {
