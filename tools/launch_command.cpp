@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <iostream>
 #include <sstream>
+#include <thread>
 
 #include "cli_support.hpp"
 #include "command.hpp"
@@ -227,9 +228,17 @@ int run_launch(const LaunchOptions& o) {
     if (group.reap("world") && buffer.empty() && p.revents == 0) open = false;
   }
   if (tty) std::cout << "\n";
-  group.wait_all(std::chrono::seconds(10));
+  // A stalled robot wakes up when its stall is over, even after the run: it must learn that it
+  // was dropped and exit by itself.
   for (Fault& f : faults)
-    if (f.kind == Fault::Stall && f.fired && !f.resumed) group.signal(f.robot, SIGCONT);
+    if (f.kind == Fault::Stall && f.fired && !f.resumed) {
+      std::this_thread::sleep_until(f.fired_at + std::chrono::duration_cast<Clock::duration>(
+                                                     std::chrono::duration<double>(f.seconds)));
+      f.resumed = true;
+      group.signal(f.robot, SIGCONT);
+      std::cout << "fault: resumed " << f.robot << "\n";
+    }
+  group.wait_all(std::chrono::seconds(10));
   const int world_code = *group.child("world").exit_code;
   std::cout << "peak RSS (MB):";
   for (const auto& [name, c] : group.children()) std::cout << " " << name << " " << c.peak_rss_kb / 1024.0;

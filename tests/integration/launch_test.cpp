@@ -177,6 +177,19 @@ TEST_F(Launch, LossyRadioStillCompletesAndNothingIsAppliedTwice) {
   EXPECT_EQ(replans.size(), 3u);
 }
 
+TEST_F(Launch, StalledRobotIsDroppedAndExitsByItselfWhenItWakes) {
+  Result r;
+  const std::string out = launch("stall", "--fault stall:R1@10:3", r);
+  EXPECT_EQ(r.code, 1) << r.output;  // R1 is gone, so its mission and R2's collab fail
+  EXPECT_NE(r.output.find("R1 dropped by the world"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("fault: resumed R1"), std::string::npos) << r.output;
+  const auto t = load(fs::path(out) / "trace.json");
+  for (const char* ok : {"R3", "R4"}) EXPECT_TRUE(t["verdict"][ok]["satisfied"].get<bool>()) << ok;
+  std::ifstream log(fs::path(out) / "logs" / "R1.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), {});
+  EXPECT_NE(text.find("exiting"), std::string::npos) << "R1 must notice it was dropped and exit: " << text;
+}
+
 TEST_F(Launch, BadFaultSpecIsBadInput) {
   Result r;
   launch("bad", "--fault kill:R9@20", r);
