@@ -19,6 +19,7 @@ using eprosima::fastrtps::types::ReturnCode_t;
 namespace {
 
 constexpr std::int32_t kStreamDepth = 32;
+constexpr std::uint32_t kHeartbeatPeriodNs = 100'000'000;
 
 template <class Qos>
 void apply_common(Qos& q, TopicKind kind) {
@@ -132,6 +133,10 @@ dds::DataWriterQos ParticipantFactory::writer_qos(const dds::Publisher& publishe
   apply_common(q, kind);
   // A reliable write blocks at most this long when the history is full (a stalled reader).
   q.reliability().max_blocking_time = Duration_t(0, 100'000'000);
+  // A sample written while the peer's reader is still half-matched (it knows of no writer yet and
+  // drops the data) is repaired only at the next periodic heartbeat: 3 s by default, which made
+  // the first Ready status of an agent arrive 3 s late in about every second run.
+  q.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, kHeartbeatPeriodNs);
   if (profile_file_.empty() || q.liveliness().lease_duration == eprosima::fastrtps::c_TimeInfinite) {
     q.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
     q.liveliness().lease_duration = detail::to_dds(config_.lease);
