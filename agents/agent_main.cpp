@@ -16,7 +16,9 @@ int main(int argc, char** argv) {
   std::string scenario_path, robot, profile;
   int domain = 0;
   std::uint64_t run_id = 0;
-  int startup_ms = 20000, idle_ms = 10000;
+  // Longer than the world waits for every agent (30 s): when one robot never joins, the world
+  // starts without it after that wait, and the others must still be there.
+  int startup_ms = 60000, idle_ms = 10000;
   app.add_option("--scenario", scenario_path, "Scenario YAML file")->required();
   app.add_option("--robot", robot, "Robot name")->required();
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
@@ -60,11 +62,7 @@ int main(int argc, char** argv) {
     opt.startup_timeout = std::chrono::milliseconds(startup_ms);
     opt.idle_timeout = std::chrono::milliseconds(idle_ms);
     mitl::transport::FastDdsWorldLink link(opt);
-    long ticks = 0;
-    while (auto obs = link.next()) {
-      link.reply(agent->step(*obs));
-      ++ticks;
-    }
+    const std::int64_t ticks = link.serve([&](const mitl::Observation& o) { return agent->step(o); });
     using mitl::transport::LinkEnd;
     switch (link.end_reason()) {
       case LinkEnd::Ended:

@@ -82,6 +82,7 @@ int main(int argc, char** argv) {
       case mitl::transport::LinkEnd::Dropped: return 3;
       case mitl::transport::LinkEnd::WorldLost: return 4;
       case mitl::transport::LinkEnd::Timeout: return 5;
+      case mitl::transport::LinkEnd::Failed:
       case mitl::transport::LinkEnd::None: break;
     }
     return 1;

@@ -9,6 +9,7 @@
 #include <mutex>
 
 #include "dds_util.hpp"
+#include "matched_peers.hpp"
 #include "mitlPubSubTypes.h"
 #include "mitl/error.hpp"
 #include "mitl/transport/convert.hpp"
@@ -23,7 +24,11 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-/// Everything the world knows about one robot. The fields from `obs_matched` on are guarded by
+/// Claimants remembered per robot before one is pinned: bounds what a flood of forged statuses
+/// from fresh participants can make the world store.
+constexpr std::size_t kMaxClaims = 16;
+
+/// Everything the world knows about one robot. The fields from `dec_writers` on are guarded by
 /// FastDdsBus::Impl::mutex.
 struct RobotSlot {
   std::uint16_t id = 0;
@@ -32,19 +37,31 @@ struct RobotSlot {
   dds::DataReader* dec_reader = nullptr;
   dds::DataReader* status_reader = nullptr;
 
-  int obs_matched = 0;         ///< the robot's observation readers we have matched
-  int dec_matched = 0;         ///< the robot's decision writers we have matched
-  bool dec_ever_matched = false;
-  int dec_alive = 0;           ///< decision writers whose liveliness holds
-  bool dec_ever_alive = false;
-  bool ready = false;          ///< its status said Ready (or later)
+  detail::MatchedPeers dec_writers;  ///< remote writers on its decision topic, anyone's
+  detail::MatchedPeers obs_readers;  ///< remote readers of its observation topic, anyone's
+  /// Participants whose status claimed to be this robot's agent (Ready or Running), in order of
+  /// arrival, with the pid they gave.
+  std::vector<std::pair<detail::GuidPrefix_t, int>> claims;
+  /// The participant followed as this robot's agent: the first claimant that also has a decision
+  /// writer and an observation reader matched. Decisions from anyone else are rejected.
+  std::optional<detail::GuidPrefix_t> agent;
   std::optional<int> pid;
   std::optional<Decision> decision;  ///< the valid decision of the open round, if any
   bool dropped = false;
 
-  /// Gone: it was there and its writer left or stopped asserting liveliness.
-  [[nodiscard]] bool lost() const {
-    return (dec_ever_matched && dec_matched == 0) || (dec_ever_alive && dec_alive == 0);
+  [[nodiscard]] bool ready() const { return agent.has_value(); }
+  /// Its agent was there and is no more: its decision writer left or lost liveliness.
+  [[nodiscard]] bool lost() const { return agent && dec_writers.gone(*agent); }
+  /// Pins the agent once a claimant is fully matched (claims and matches arrive in any order).
+  void try_pin() {
+    if (agent) return;
+    for (const auto& [peer, claimed_pid] : claims) {
+      if (dec_writers.has(peer) && obs_readers.has(peer)) {
+        agent = peer;
+        pid = claimed_pid;
+        return;
+      }
+    }
   }
 };
 
@@ -66,10 +83,10 @@ struct FastDdsBus::Impl {
       }
     }
     void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& s) override {
-      if (role_ == Role::Decisions) impl_.on_decisions_matched(index_, s.current_count);
+      if (role_ == Role::Decisions) impl_.on_decisions_matched(index_, s);
     }
     void on_liveliness_changed(dds::DataReader*, const dds::LivelinessChangedStatus& s) override {
-      if (role_ == Role::Decisions) impl_.on_liveliness(index_, s.alive_count);
+      if (role_ == Role::Decisions) impl_.on_liveliness(index_, s);
     }
 
    private:
@@ -83,7 +100,7 @@ struct FastDdsBus::Impl {
    public:
     WriterListener(Impl& impl, std::size_t index) : impl_(impl), index_(index) {}
     void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& s) override {
-      impl_.on_observations_matched(index_, s.current_count);
+      impl_.on_observations_matched(index_, s);
     }
 
    private:
@@ -153,24 +170,36 @@ struct FastDdsBus::Impl {
     dds::SampleInfo info;
     while (reader.take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      const detail::GuidPrefix_t writer = detail::participant_of(info.publication_handle);
       std::lock_guard lock(mutex);
       if (s.dropped) continue;  // it was told it is out; whatever it still sends is moot
+      if (!s.agent || writer != *s.agent) {
+        log_limited("decision-foreign-" + s.name, "rejected decision on " + detail::dec_topic(s.name) +
+                                                      " from participant " + detail::to_string(writer) +
+                                                      ", which is not " + s.name + "'s agent");
+        continue;
+      }
       if (!round_open || wire.tick() != current_tick) {
-        log_line("ignored decision of " + s.name + " for tick " + std::to_string(wire.tick()) +
-                 (round_open ? " during tick " + std::to_string(current_tick) : std::string(" between rounds")));
+        log_limited("decision-tick-" + s.name,
+                    "ignored decision of " + s.name + " for tick " + std::to_string(wire.tick()) +
+                        (round_open ? " during tick " + std::to_string(current_tick) : std::string(" between rounds")));
         continue;
       }
       auto d = convert(wire, Inbound{roster, options.grid, s.id, options.run_id, TickRange::exactly(current_tick)});
       if (!d) {
-        log_line("rejected decision of " + s.name + ": " + d.error().key + ": " + d.error().message);
+        log_limited("decision-invalid-" + s.name,
+                    "rejected decision of " + s.name + ": " + d.error().key + ": " + d.error().message);
         continue;
       }
       if (s.decision) {
-        log_line("ignored duplicate decision of " + s.name + " for tick " + std::to_string(current_tick));
+        log_limited("decision-dup-" + s.name, "ignored duplicate decision of " + s.name + " for tick " +
+                                                  std::to_string(current_tick));
         continue;
       }
       s.decision = std::move(d.value());
-      cv.notify_all();
+      // Wake the driver once per round, not once per robot: on two cores every needless wake-up
+      // is a context switch on the critical path of the next decision.
+      if (--awaited == 0) cv.notify_all();
     }
   }
 
@@ -179,37 +208,60 @@ struct FastDdsBus::Impl {
     dds::SampleInfo info;
     while (reader.take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      if (wire.robot() != s.id || wire.state() > static_cast<std::uint8_t>(AgentState::Exiting)) {
-        log_line("rejected status on " + detail::status_topic(s.name) + ": robot id " +
-                 std::to_string(wire.robot()) + ", state " + std::to_string(wire.state()));
+      const detail::GuidPrefix_t writer = detail::participant_of(info.publication_handle);
+      if (wire.robot() != s.id || wire.state() > static_cast<std::uint8_t>(AgentState::Exiting) || wire.pid() == 0) {
+        log_limited("status-invalid-" + s.name, "rejected status on " + detail::status_topic(s.name) +
+                                                    " from participant " + detail::to_string(writer) + ": robot id " +
+                                                    std::to_string(wire.robot()) + ", state " +
+                                                    std::to_string(wire.state()) + ", pid " + std::to_string(wire.pid()));
         continue;
       }
+      const auto state = static_cast<AgentState>(wire.state());
       std::lock_guard lock(mutex);
-      s.pid = static_cast<int>(wire.pid());
-      if (wire.state() >= static_cast<std::uint8_t>(AgentState::Ready)) s.ready = true;
+      if (s.agent) {
+        if (writer == *s.agent) {
+          s.pid = static_cast<int>(wire.pid());
+        } else {
+          log_limited("status-foreign-" + s.name, "ignored status on " + detail::status_topic(s.name) +
+                                                      " from participant " + detail::to_string(writer) + ": " +
+                                                      s.name + "'s agent is " + detail::to_string(*s.agent));
+        }
+        continue;
+      }
+      if (state != AgentState::Ready && state != AgentState::Running) continue;  // no claim
+      bool known = false;
+      for (auto& [peer, pid] : s.claims) {
+        if (peer == writer) {
+          pid = static_cast<int>(wire.pid());
+          known = true;
+        }
+      }
+      if (!known && s.claims.size() < kMaxClaims) s.claims.emplace_back(writer, static_cast<int>(wire.pid()));
+      s.try_pin();
       cv.notify_all();
     }
   }
 
-  void on_decisions_matched(std::size_t index, int current) {
+  void on_decisions_matched(std::size_t index, const dds::SubscriptionMatchedStatus& status) {
     std::lock_guard lock(mutex);
     RobotSlot& s = slots[index];
-    s.dec_matched = current;
-    if (current > 0) s.dec_ever_matched = true;
+    s.dec_writers.matched(status.last_publication_handle, status.current_count_change);
+    s.try_pin();
     cv.notify_all();
   }
 
-  void on_liveliness(std::size_t index, int alive) {
+  void on_liveliness(std::size_t index, const dds::LivelinessChangedStatus& status) {
     std::lock_guard lock(mutex);
-    RobotSlot& s = slots[index];
-    s.dec_alive = alive;
-    if (alive > 0) s.dec_ever_alive = true;
+    slots[index].dec_writers.liveliness(status.last_publication_handle, status.alive_count_change,
+                                        status.not_alive_count_change);
     cv.notify_all();
   }
 
-  void on_observations_matched(std::size_t index, int current) {
+  void on_observations_matched(std::size_t index, const dds::PublicationMatchedStatus& status) {
     std::lock_guard lock(mutex);
-    slots[index].obs_matched = current;
+    RobotSlot& s = slots[index];
+    s.obs_readers.matched(status.last_subscription_handle, status.current_count_change);
+    s.try_pin();
     cv.notify_all();
   }
 
@@ -249,6 +301,7 @@ struct FastDdsBus::Impl {
   mutable std::mutex mutex;
   std::condition_variable cv;
   bool round_open = false;  // guarded by mutex
+  std::size_t awaited = 0;  // decisions still missing in the open round; guarded by mutex
   Tick current_tick = -1;   // guarded by mutex
   bool started = false;
   bool finished = false;
@@ -268,13 +321,13 @@ std::vector<std::string> FastDdsBus::wait_for_agents(std::chrono::milliseconds t
     std::unique_lock lock(m.mutex);
     auto all_ready = [&] {
       for (const RobotSlot& s : m.slots) {
-        if (!(s.ready && s.obs_matched > 0 && s.dec_matched > 0)) return false;
+        if (!s.ready()) return false;
       }
       return true;
     };
     m.cv.wait_for(lock, timeout, all_ready);
     for (const RobotSlot& s : m.slots) {
-      if (!(s.ready && s.obs_matched > 0 && s.dec_matched > 0)) missing.push_back(s.name);
+      if (!s.ready()) missing.push_back(s.name);
     }
   }
   if (missing.empty() && !m.started) {
@@ -304,6 +357,7 @@ std::map<std::string, Decision> FastDdsBus::round(Tick tick, const std::map<std:
     }
     m.current_tick = tick;
     m.round_open = true;
+    m.awaited = out.size();
     for (RobotSlot& s : m.slots) s.decision.reset();
   }
   const auto deadline = Clock::now() + m.options.tick_deadline;

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "dds_util.hpp"
+#include "matched_peers.hpp"
 #include "mitlPubSubTypes.h"
 #include "mitl/error.hpp"
 #include "mitl/transport/convert.hpp"
@@ -31,14 +32,13 @@ struct FastDdsWorldLink::Impl {
     void on_data_available(dds::DataReader* reader) override { impl_.take_observations(*reader); }
     void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& s) override {
       std::lock_guard lock(impl_.mutex);
-      impl_.obs_matched = s.current_count;
+      impl_.obs_writers.matched(s.last_publication_handle, s.current_count_change);
       if (s.current_count > 0) impl_.obs_ever_matched = true;
       impl_.cv.notify_all();
     }
     void on_liveliness_changed(dds::DataReader*, const dds::LivelinessChangedStatus& s) override {
       std::lock_guard lock(impl_.mutex);
-      impl_.obs_alive = s.alive_count;
-      if (s.alive_count > 0) impl_.obs_ever_alive = true;
+      impl_.obs_writers.liveliness(s.last_publication_handle, s.alive_count_change, s.not_alive_count_change);
       impl_.cv.notify_all();
     }
 
@@ -109,8 +109,9 @@ struct FastDdsWorldLink::Impl {
   }
 
   /// The world was there and is no more (clean exit: unmatched; kill -9: liveliness lost).
+  /// Before its first observation the world is not known: then any writer counts.
   [[nodiscard]] bool world_lost() const {
-    return (obs_ever_matched && obs_matched == 0) || (obs_ever_alive && obs_alive == 0);
+    return world ? obs_writers.gone(*world) : obs_ever_matched && obs_writers.count() == 0;
   }
 
   void take_observations(dds::DataReader& reader) {
@@ -118,35 +119,104 @@ struct FastDdsWorldLink::Impl {
     dds::SampleInfo info;
     while (reader.take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      std::lock_guard lock(mutex);
-      if (pending_end != LinkEnd::None) continue;
-      if (!run && wire.robot() == id && wire.status() == static_cast<std::uint8_t>(ObservationStatus::Running)) {
-        run = wire.run_id();
-      }
-      if (wire.robot() != id || !run || wire.run_id() != *run) {
-        log_line("rejected observation on " + detail::obs_topic(options.robot) + ": robot id " +
-                 std::to_string(wire.robot()) + ", run " + std::to_string(wire.run_id()));
-        continue;
-      }
-      if (wire.status() == static_cast<std::uint8_t>(ObservationStatus::Ended)) {
-        pending_end = LinkEnd::Ended;
-      } else if (wire.status() == static_cast<std::uint8_t>(ObservationStatus::Dropped)) {
-        pending_end = LinkEnd::Dropped;
-      } else if (static_cast<Tick>(wire.tick()) <= last_queued) {
-        log_line("ignored stale observation of " + options.robot + " for tick " + std::to_string(wire.tick()) +
-                 " (have " + std::to_string(last_queued) + ")");
-        continue;
-      } else {
-        // The status check inside convert() rejects any status value other than the three.
-        auto o = convert(wire, Inbound{roster, options.grid, id, *run, TickRange{last_queued + 1, TickRange{}.max}});
-        if (!o) {
-          log_line("rejected observation of " + options.robot + ": " + o.error().key + ": " + o.error().message);
+      const detail::GuidPrefix_t writer = detail::participant_of(info.publication_handle);
+      std::optional<Observation> to_serve;
+      {
+        std::lock_guard lock(mutex);
+        if (pending_end != LinkEnd::None) continue;
+        if (world && writer != *world) {
+          log_limited("obs-foreign", "rejected observation on " + detail::obs_topic(options.robot) +
+                                         " from participant " + detail::to_string(writer) +
+                                         ", which is not the world");
           continue;
         }
-        last_queued = o->tick;
-        queue.push_back(std::move(o.value()));
+        // A run id is adopted only from an observation that passes validation: garbage that
+        // merely names our robot must not decide which run we follow.
+        const std::optional<std::uint64_t> expected_run = run ? run : std::optional<std::uint64_t>(wire.run_id());
+        if (wire.robot() != id || wire.run_id() != *expected_run) {
+          log_limited("obs-id", "rejected observation on " + detail::obs_topic(options.robot) + ": robot id " +
+                   std::to_string(wire.robot()) + ", run " + std::to_string(wire.run_id()));
+          continue;
+        }
+        if (!run && wire.status() != static_cast<std::uint8_t>(ObservationStatus::Running)) {
+          log_limited("obs-status", "rejected observation on " + detail::obs_topic(options.robot) + ": status " +
+                   std::to_string(wire.status()) + " before any running observation");
+          continue;
+        }
+        if (wire.status() == static_cast<std::uint8_t>(ObservationStatus::Ended)) {
+          pending_end = LinkEnd::Ended;
+        } else if (wire.status() == static_cast<std::uint8_t>(ObservationStatus::Dropped)) {
+          pending_end = LinkEnd::Dropped;
+        } else if (static_cast<Tick>(wire.tick()) <= last_queued) {
+          log_limited("obs-stale", "ignored stale observation of " + options.robot + " for tick " + std::to_string(wire.tick()) +
+                   " (have " + std::to_string(last_queued) + ")");
+          continue;
+        } else {
+          // The status check inside convert() rejects any status value other than the three.
+          auto o = convert(wire, Inbound{roster, options.grid, id, *expected_run,
+                                         TickRange{last_queued + 1, TickRange{}.max}});
+          if (!o) {
+            log_limited("obs-invalid",
+                        "rejected observation of " + options.robot + ": " + o.error().key + ": " + o.error().message);
+            continue;
+          }
+          run = expected_run;
+          world = writer;  // from now on only this participant speaks for the world
+          last_queued = o->tick;
+          last_activity = Clock::now();
+          if (step) {
+            to_serve = std::move(o.value());
+          } else {
+            queue.push_back(std::move(o.value()));
+          }
+        }
+        // serve() needs no wake-up per observation (it is not the one that answers).
+        if (!to_serve) cv.notify_all();
       }
+      if (to_serve) serve_one(*to_serve);
+    }
+  }
+
+  /// Runs the installed step on `o` and publishes its decision. Serialized by step_mutex, so a
+  /// step never runs twice at once nor after serve() uninstalled it.
+  void serve_one(const Observation& o) {
+    std::lock_guard serving(step_mutex);
+    const WorldLink::Step* s = nullptr;
+    {
+      std::lock_guard lock(mutex);
+      if (pending_end != LinkEnd::None) return;
+      s = step;
+    }
+    if (!s) return;
+    try {
+      publish((*s)(o));
+    } catch (...) {
+      std::lock_guard lock(mutex);
+      failure = std::current_exception();
+      pending_end = LinkEnd::Failed;
       cv.notify_all();
+      return;
+    }
+    std::lock_guard lock(mutex);
+    ++served;
+  }
+
+  /// Publishes `decision` (the answer to the observation of its tick) and, after the first one,
+  /// status Running. Throws mitl::InvalidArgument when it does not fit the wire.
+  void publish(const Decision& decision) {
+    std::uint64_t run_id = 0;
+    {
+      std::lock_guard lock(mutex);
+      run_id = *run;  // set: an observation was accepted, which needs a run
+    }
+    mitl_wire::Decision wire = convert(decision, Outbound{roster, id, run_id});
+    if (!dec_writer->write(&wire)) {
+      log_line("could not publish the decision of " + options.robot + " for tick " + std::to_string(decision.tick));
+    }
+    last_returned = decision.tick;
+    if (!running_sent) {
+      running_sent = true;
+      write_status(AgentState::Running, decision.tick);
     }
   }
 
@@ -155,9 +225,11 @@ struct FastDdsWorldLink::Impl {
     dds::SampleInfo info;
     while (reader.take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      const detail::GuidPrefix_t writer = detail::participant_of(info.publication_handle);
       std::lock_guard lock(mutex);
-      if (!run && wire.command() == static_cast<std::uint8_t>(ControlCommand::Start)) run = wire.run_id();
-      if (!run || wire.run_id() != *run) continue;  // another run's control: not for us
+      // Only a validated observation makes a world and a run known; Control has nothing to
+      // validate, so it is heeded only from that world, for that run.
+      if (!world || writer != *world || !run || wire.run_id() != *run) continue;
       if (wire.command() == static_cast<std::uint8_t>(ControlCommand::End) && pending_end == LinkEnd::None) {
         pending_end = LinkEnd::Ended;
         cv.notify_all();
@@ -182,14 +254,18 @@ struct FastDdsWorldLink::Impl {
   mutable std::mutex mutex;
   std::condition_variable cv;
   // guarded by mutex
-  int obs_matched = 0;
+  detail::MatchedPeers obs_writers;          ///< remote writers of our observation topic, anyone's
   bool obs_ever_matched = false;
-  int obs_alive = 0;
-  bool obs_ever_alive = false;
+  std::optional<detail::GuidPrefix_t> world;  ///< the world's participant, once it sent a valid observation
   std::deque<Observation> queue;
   Tick last_queued = -1;
   LinkEnd pending_end = LinkEnd::None;
-  // driver thread only
+  Clock::time_point last_activity{};       ///< when the last valid observation arrived
+  const WorldLink::Step* step = nullptr;   ///< installed by serve()
+  std::int64_t served = 0;
+  std::exception_ptr failure;              ///< what the step threw
+  std::mutex step_mutex;                   ///< held while a step runs; taken before `mutex`
+  // driver thread only (with serve(): the thread running the step, under step_mutex)
   LinkEnd end = LinkEnd::None;
   std::optional<Tick> last_returned;
   bool ready_sent = false;
@@ -211,7 +287,7 @@ std::optional<Observation> FastDdsWorldLink::next() {
   for (;;) {
     const bool woke = m.cv.wait_until(lock, deadline, [&] {
       return !m.queue.empty() || m.pending_end != LinkEnd::None || m.world_lost() ||
-             (m.obs_matched > 0 && !m.ready_sent);
+             (m.obs_writers.count() > 0 && !m.ready_sent);
     });
     if (!m.queue.empty()) {
       Observation o = std::move(m.queue.front());
@@ -224,7 +300,7 @@ std::optional<Observation> FastDdsWorldLink::next() {
     } else if (m.world_lost()) {
       m.end = LinkEnd::WorldLost;
       log_line(m.options.robot + ": the world went away");
-    } else if (m.obs_matched > 0 && !m.ready_sent) {
+    } else if (m.obs_writers.count() > 0 && !m.ready_sent) {
       // Ready only once our reader matched the world's writer: from then on tick 0 reaches us.
       m.ready_sent = true;
       lock.unlock();
@@ -249,19 +325,70 @@ void FastDdsWorldLink::reply(const Decision& decision) {
     throw InvalidArgument("decision for tick " + std::to_string(decision.tick) + ", the last observation was tick " +
                           std::to_string(*m.last_returned));
   }
-  std::uint64_t run_id = 0;
+  m.publish(decision);
+}
+
+std::int64_t FastDdsWorldLink::serve(const Step& step) {
+  Impl& m = *impl_;
+  if (m.end != LinkEnd::None) return 0;
   {
-    std::lock_guard lock(m.mutex);
-    run_id = *m.run;  // set: an observation was returned, which needs a run
+    // Install the step and serve what is queued, in order, before the listener may serve newer
+    // ticks: it waits on step_mutex.
+    std::lock_guard serving(m.step_mutex);
+    std::deque<Observation> backlog;
+    {
+      std::lock_guard lock(m.mutex);
+      m.step = &step;
+      backlog.swap(m.queue);
+    }
+    for (const Observation& o : backlog) {
+      m.publish(step(o));  // an exception here leaves with the step installed: uninstalled below
+      std::lock_guard lock(m.mutex);
+      ++m.served;
+    }
   }
-  mitl_wire::Decision wire = convert(decision, Outbound{m.roster, m.id, run_id});
-  if (!m.dec_writer->write(&wire)) {
-    log_line("could not publish the decision of " + m.options.robot + " for tick " + std::to_string(decision.tick));
+  const auto begin = Clock::now();
+  std::unique_lock lock(m.mutex);
+  // No wake-up per observation: the deadline is recomputed from the last one when it passes.
+  auto deadline = [&] {
+    return m.last_queued >= 0 ? m.last_activity + m.options.idle_timeout : begin + m.options.startup_timeout;
+  };
+  for (;;) {
+    const bool woke = m.cv.wait_until(lock, deadline(), [&] {
+      return m.pending_end != LinkEnd::None || m.world_lost() || (m.obs_writers.count() > 0 && !m.ready_sent);
+    });
+    if (m.pending_end != LinkEnd::None) {
+      m.end = m.pending_end;
+    } else if (m.world_lost()) {
+      m.end = LinkEnd::WorldLost;
+      log_line(m.options.robot + ": the world went away");
+    } else if (m.obs_writers.count() > 0 && !m.ready_sent) {
+      m.ready_sent = true;
+      lock.unlock();
+      m.write_status(AgentState::Ready, 0);
+      lock.lock();
+      continue;
+    } else if (!woke && Clock::now() >= deadline()) {
+      m.end = LinkEnd::Timeout;
+      log_line(m.options.robot + ": no observation within " +
+               std::to_string((m.last_queued >= 0 ? m.options.idle_timeout : m.options.startup_timeout).count()) +
+               " ms");
+    } else {
+      continue;
+    }
+    break;
   }
-  if (!m.running_sent) {
-    m.running_sent = true;
-    m.write_status(AgentState::Running, decision.tick);
+  lock.unlock();
+  // Uninstall: once we hold step_mutex no step is running, and none starts afterwards.
+  std::lock_guard serving(m.step_mutex);
+  lock.lock();
+  m.step = nullptr;
+  const std::int64_t served = m.served;
+  if (m.failure) {
+    m.end = LinkEnd::Failed;
+    std::rethrow_exception(m.failure);
   }
+  return served;
 }
 
 LinkEnd FastDdsWorldLink::end_reason() const { return impl_->end; }

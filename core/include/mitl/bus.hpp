@@ -3,6 +3,8 @@
 /// The ports between the world arbiter and the agents. Core defines them; adapters live
 /// outside core: InMemoryBus (one process, calls agents directly) and FastDdsBus (one OS
 /// process per robot). The world logic is the same over both, so both runs give one trace.
+#include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -32,6 +34,22 @@ class WorldLink {
   virtual std::optional<Observation> next() = 0;
   /// Sends the decision for the observation last returned by next().
   virtual void reply(const Decision& decision) = 0;
+
+  /// An agent's reaction to one observation.
+  using Step = std::function<Decision(const Observation&)>;
+  /// Runs an agent to the end of its run: step(o) for every observation, in tick order, each
+  /// decision sent as soon as step returns; returns how many observations were served. The
+  /// default is the next()/reply() loop. Adapters may instead call `step` on the thread that
+  /// receives the observation (never two at once), which saves a thread hand-off per tick.
+  /// Exceptions from `step` propagate to the caller.
+  virtual std::int64_t serve(const Step& step) {
+    std::int64_t served = 0;
+    while (auto o = next()) {
+      reply(step(*o));
+      ++served;
+    }
+    return served;
+  }
 };
 
 }  // namespace mitl

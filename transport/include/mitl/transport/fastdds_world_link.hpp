@@ -38,12 +38,13 @@ enum class LinkEnd {
   Dropped,    ///< the world declared this robot dropped
   WorldLost,  ///< the world's writer went away or lost liveliness
   Timeout,    ///< nothing arrived within startup_timeout / idle_timeout
+  Failed,     ///< serve(): the step threw (serve rethrows it)
 };
 
 /// Agent side of the relay pattern: reads only "mitl/obs/<robot>" (and "mitl/control"),
 /// writes only "mitl/dec/<robot>" and "mitl/status/<robot>". Observations that fail
 /// validation, belong to another run, or are not newer than the last one are ignored with a
-/// log line. Not thread safe: one thread calls next()/reply().
+/// log line. Not thread safe: one thread calls next()/reply() or serve().
 class FastDdsWorldLink final : public WorldLink {
  public:
   /// Creates the participant and endpoints and publishes status Starting. Throws
@@ -64,7 +65,15 @@ class FastDdsWorldLink final : public WorldLink {
   /// decision does not fit the wire (convert.hpp).
   void reply(const Decision& decision) override;
 
-  /// Why next() returned nullopt (None while it has not).
+  /// See WorldLink::serve. Calls `step` on the DDS listener thread the moment a valid
+  /// observation arrives and publishes its decision from there: the per-tick round then costs
+  /// one thread wake-up less in every agent. Observations that arrived before serve() are served
+  /// first, in order. Publishes status Ready like next(). Returns when the run ends for this
+  /// robot (end_reason() says why); an exception from `step` is rethrown here (end_reason()
+  /// Failed) after the link stopped calling it. Do not mix with next()/reply() afterwards.
+  std::int64_t serve(const Step& step) override;
+
+  /// Why next()/serve() returned (None while they have not).
   [[nodiscard]] LinkEnd end_reason() const;
   /// The run followed: the configured one, or the adopted one once known.
   [[nodiscard]] std::optional<std::uint64_t> run_id() const;

@@ -18,4 +18,9 @@ void set_log_sink(LogSink sink);
 /// Sends `line` to the current sink.
 void log_line(std::string_view line);
 
+/// Sends `line` for the first 10 occurrences of `key` in this process, then for every 1000th
+/// (with the count appended): a rogue participant flooding a topic with garbage must not turn
+/// the log into the bottleneck, yet every kind of rejection shows up. Thread safe.
+void log_limited(std::string_view key, std::string_view line);
+
 }  // namespace mitl::transport
