@@ -45,6 +45,11 @@ foreach(src ${MITL_INTEGRATION_TESTS})
   endif()
 endforeach()
 
+# The case study across network namespaces (label "netns"; needs root, else skipped).
+if(MITL_WITH_DDS)
+  add_subdirectory(netns)
+endif()
+
 if(MITL_FUZZ)
   add_subdirectory(fuzz)
 endif()

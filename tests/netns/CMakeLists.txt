@@ -1,0 +1,14 @@
+# The paper case study with the world and the robots on three "hosts" (network namespaces
+# joined by a bridge), label "netns". Needs root and iproute2 at run time; skips otherwise.
+add_executable(netns_test netns_test.cpp)
+target_link_libraries(netns_test PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(netns_test PRIVATE MITL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                              MITL_CLI="$<TARGET_FILE:mitl>"
+                                              MITL_WORLD_EXE="$<TARGET_FILE:mitl-world>"
+                                              MITL_HEAVY_EXE="$<TARGET_FILE:mitl-heavy>"
+                                              MITL_AGILE_EXE="$<TARGET_FILE:mitl-agile>")
+add_dependencies(netns_test mitl mitl-world mitl-heavy mitl-agile)
+# RESOURCE_LOCK dds: serialized with the other tests that start DDS processes. TIMEOUT: the
+# run itself gives up after 45 s; a SIGKILLed test leaves no process (PR_SET_PDEATHSIG) and
+# the next run removes its namespaces.
+gtest_discover_tests(netns_test PROPERTIES LABELS netns RESOURCE_LOCK dds TIMEOUT 60 DISCOVERY_TIMEOUT 60)
