@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+
+#include "../support/trace_compare.hpp"
 #include <set>
 #include <string>
 
@@ -110,22 +112,7 @@ TEST_F(Launch, SixProcessesGiveTheSingleProcessTrace) {
   std::set<int> pids;
   for (auto it = procs.begin(); it != procs.end(); ++it) pids.insert(static_cast<int>(it->get<double>()));
   EXPECT_EQ(pids.size(), 6u) << "every robot must be its own OS process";
-  a.erase("run");
-  b.erase("run");
-  // Report the first difference, not two whole traces.
-  for (const auto& [key, value] : a.items()) {
-    if (value == b[key]) continue;
-    std::string where = key;
-    if (key == "events")
-      for (std::size_t i = 0; i < std::max(value.size(), b[key].size()); ++i)
-        if (i >= value.size() || i >= b[key].size() || value[i] != b[key][i]) {
-          where += "[" + std::to_string(i) + "]: sim " + (i < value.size() ? value[i].dump() : "none") + " vs dds " +
-                   (i < b[key].size() ? b[key][i].dump() : "none");
-          break;
-        }
-    ADD_FAILURE() << "the multi-process trace differs from mitl sim's at " << where;
-  }
-  EXPECT_EQ(a.size(), b.size());
+  mitl::testing::expect_trace_equal_apart_from_run(a, b);
   for (const auto& [robot, v] : b["verdict"].items()) EXPECT_TRUE(v["satisfied"].get<bool>()) << robot;
 }
 

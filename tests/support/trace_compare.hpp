@@ -1,8 +1,7 @@
 #pragma once
 // The check that a DDS run's trace equals the single-process (`mitl sim`) trace apart from "run"
-// (pids, transport, round times): the same comparison as launch_test.cpp's
-// SixProcessesGiveTheSingleProcessTrace, kept in one place for the tests that run the real
-// processes in other settings (tests/netns).
+// (pids, transport, round times), shared by the tests that run the real processes
+// (tests/integration/launch_test.cpp, tests/netns).
 #include <gtest/gtest.h>
 
 #include <algorithm>
