@@ -9,6 +9,7 @@
 #include <mutex>
 
 #include "dds_util.hpp"
+#include "run_entities.hpp"
 #include "matched_peers.hpp"
 #include "mitlPubSubTypes.h"
 #include "mitl/error.hpp"
@@ -121,13 +122,13 @@ struct FastDdsBus::Impl {
       obs_listeners.push_back(std::make_unique<WriterListener>(*this, i));
     }
     participant = factory.create("mitl-world");
-    const std::string obs_type = detail::register_type<mitl_wire::ObservationPubSubType>(*participant);
-    const std::string dec_type = detail::register_type<mitl_wire::DecisionPubSubType>(*participant);
-    const std::string status_type = detail::register_type<mitl_wire::StatusPubSubType>(*participant);
-    const std::string control_type = detail::register_type<mitl_wire::ControlPubSubType>(*participant);
-    publisher = participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-    subscriber = participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-    if (!publisher || !subscriber) throw TransportError("bus: cannot create publisher/subscriber");
+    const detail::RunEntities run_entities = detail::create_run_entities(*participant, "bus");
+    const std::string& obs_type = run_entities.obs_type;
+    const std::string& dec_type = run_entities.dec_type;
+    const std::string& status_type = run_entities.status_type;
+    const std::string& control_type = run_entities.control_type;
+    publisher = run_entities.publisher;
+    subscriber = run_entities.subscriber;
 
     const auto stream_w = factory.writer_qos(*publisher, TopicKind::Stream);
     const auto stream_r = factory.reader_qos(*subscriber, TopicKind::Stream);

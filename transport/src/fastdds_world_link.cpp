@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "dds_util.hpp"
+#include "run_entities.hpp"
 #include "matched_peers.hpp"
 #include "mitlPubSubTypes.h"
 #include "mitl/error.hpp"
@@ -60,13 +61,13 @@ struct FastDdsWorldLink::Impl {
         run(options.run_id), obs_listener(*this), control_listener(*this) {
     if (options.grid.rows <= 0 || options.grid.cols <= 0) throw InvalidArgument("link: grid must be at least 1x1");
     participant = factory.create("mitl-agent-" + options.robot);
-    const std::string obs_type = detail::register_type<mitl_wire::ObservationPubSubType>(*participant);
-    const std::string dec_type = detail::register_type<mitl_wire::DecisionPubSubType>(*participant);
-    const std::string status_type = detail::register_type<mitl_wire::StatusPubSubType>(*participant);
-    const std::string control_type = detail::register_type<mitl_wire::ControlPubSubType>(*participant);
-    publisher = participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-    subscriber = participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-    if (!publisher || !subscriber) throw TransportError("link: cannot create publisher/subscriber");
+    const detail::RunEntities run_entities = detail::create_run_entities(*participant, "link");
+    const std::string& obs_type = run_entities.obs_type;
+    const std::string& dec_type = run_entities.dec_type;
+    const std::string& status_type = run_entities.status_type;
+    const std::string& control_type = run_entities.control_type;
+    publisher = run_entities.publisher;
+    subscriber = run_entities.subscriber;
     const dds::StatusMask mask = dds::StatusMask::data_available() << dds::StatusMask::subscription_matched()
                                  << dds::StatusMask::liveliness_changed();
     auto* obs = detail::make_topic(*participant, detail::obs_topic(options.robot), obs_type);
