@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -158,6 +159,9 @@ int run_launch(const LaunchOptions& o) {
   if (!o.exchange.empty()) world.insert(world.end(), {"--exchange", o.exchange});
   if (!o.profile.empty()) world.insert(world.end(), {"--profile", o.profile});
   for (const Fault& f : faults) {
+    // The world throttles its progress lines; the tick a kill or stall fires at must have one.
+    if (f.kind == Fault::Kill || f.kind == Fault::Stall)
+      world.insert(world.end(), {"--progress-at-tick", std::to_string(static_cast<long>(std::ceil(f.at * sc.ticks_per_unit - 1e-9)))});
     if (f.kind == Fault::Loss) world.insert(world.end(), {"--loss", std::to_string(f.loss)});
     if (f.kind == Fault::Delay) world.insert(world.end(), {"--delay", f.robot + ":" + std::to_string(f.ticks)});
   }

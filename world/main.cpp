@@ -42,6 +42,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> delays;
   int domain = 0, deadline_ms = 2000, wait_ms = 30000;
   bool progress = false;
+  int progress_ms = 100;
+  std::vector<long> progress_ticks;
   app.add_option("--scenario", scenario_path, "Scenario YAML file")->required();
   app.add_option("--out", out_dir, "Output directory for trace.json")->required();
   app.add_option("--exchange", exchange, "paper | eager")->check(CLI::IsMember({"paper", "eager"}));
@@ -54,7 +56,11 @@ int main(int argc, char** argv) {
   app.add_option("--deadline-ms", deadline_ms, "Per-tick deadline for decisions")->check(CLI::Range(10, 600000));
   app.add_option("--wait-agents-ms", wait_ms, "How long to wait for every agent to be ready")
       ->check(CLI::Range(100, 3600000));
-  app.add_flag("--progress", progress, "Print one progress line per tick on stdout");
+  app.add_flag("--progress", progress, "Print progress lines on stdout");
+  app.add_option("--progress-ms", progress_ms, "At most one progress line per this many ms (0: every tick)")
+      ->check(CLI::Range(0, 60000));
+  app.add_option("--progress-at-tick", progress_ticks, "Also print a progress line at this tick (repeatable)")
+      ->check(CLI::Range(0L, 1L << 40));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -122,6 +128,10 @@ int main(int argc, char** argv) {
     int collected = 0, delivered = 0, accepted = 0;
     std::set<std::pair<std::string, std::uint32_t>> counted;
     std::set<std::string> reported_drops;
+    std::sort(progress_ticks.begin(), progress_ticks.end());
+    const auto progress_period = std::chrono::milliseconds(progress_ms);
+    auto last_progress = std::chrono::steady_clock::time_point{};
+    int last_counts = -1;
     auto on_tick = [&](const mitl::World& w) {
       const auto now = std::chrono::steady_clock::now();
       round_us.push_back(std::chrono::duration<double, std::micro>(now - last).count());
@@ -137,10 +147,18 @@ int main(int argc, char** argv) {
         if (e.type == "drop" && reported_drops.insert(e.robot).second)
           std::cout << "drop robot=" << e.robot << " tick=" << e.tick << " reason=" << e.reason << std::endl;
       }
-      if (progress)
+      // Throttled: a line per tick is a write and a wake-up of `mitl launch` per tick, which on a
+      // small machine competes with the agents for the CPU. Ticks a launcher asked for (where its
+      // faults fire) and changes of the counters are printed at once.
+      const bool changed = collected + delivered + accepted != last_counts;
+      const bool asked = std::binary_search(progress_ticks.begin(), progress_ticks.end(), static_cast<long>(w.tick()));
+      if (progress && (changed || asked || w.tick() >= w.end_tick() || now - last_progress >= progress_period)) {
+        last_progress = now;
+        last_counts = collected + delivered + accepted;
         std::cout << "progress tick=" << w.tick() << " end=" << w.end_tick() << " time=" << static_cast<double>(w.tick()) / sc.ticks_per_unit
                   << " alive=" << w.alive().size() << "/" << sc.robots.size() << " collected=" << collected
                   << " delivered=" << delivered << " accepted=" << accepted << std::endl;
+      }
     };
     mitl::run_world(world, bus, on_tick);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
