@@ -3,10 +3,14 @@
 /// Small helpers shared by the bus, the link and the benchmark (private to transport/).
 #include <chrono>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <string>
 
+#include "matched_peers.hpp"
+#include "mitl/transport/log.hpp"
 #include "mitl/transport/participant_factory.hpp"
 
 namespace mitl::transport::detail {
@@ -18,10 +22,60 @@ inline std::string dec_topic(const std::string& robot) { return "mitl/dec/" + ro
 inline std::string status_topic(const std::string& robot) { return "mitl/status/" + robot; }
 inline const std::string kControlTopic = "mitl/control";
 
-/// Registers PubSubType T with `participant` (idempotent) and returns its type name.
+/// Set by GuardedType::deserialize when a payload does not deserialize; per thread, because
+/// Fast DDS deserializes inside take_next_sample() on the caller's thread.
+inline bool& deserialize_failed() {
+  thread_local bool failed = false;
+  return failed;
+}
+
+/// A generated PubSubType whose deserialize() never throws. fastddsgen's catches only
+/// NotEnoughMemoryException, but Fast-CDR also throws BadParamException (a boolean byte other
+/// than 0 or 1, an unknown encapsulation): a rogue participant's payload would unwind through
+/// Fast DDS's receive thread into std::terminate. Fast DDS 2.9 also ignores deserialize()'s
+/// result and hands the half-filled sample out as valid data, hence deserialize_failed().
+template <class PubSubType>
+class GuardedType final : public PubSubType {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    bool ok = false;
+    try {
+      ok = PubSubType::deserialize(payload, data);
+    } catch (const std::exception&) {
+      ok = false;
+    } catch (...) {
+      ok = false;
+    }
+    if (!ok) deserialize_failed() = true;
+    return ok;
+  }
+};
+
+/// take_next_sample() into a fresh `sample` (no field of an earlier sample survives a failed
+/// deserialization). `malformed` says the payload did not deserialize: drop the sample.
+template <class Sample>
+eprosima::fastrtps::types::ReturnCode_t take_one(eprosima::fastdds::dds::DataReader& reader, Sample& sample,
+                                                 eprosima::fastdds::dds::SampleInfo& info, bool& malformed) {
+  sample = Sample{};
+  deserialize_failed() = false;
+  const auto rc = reader.take_next_sample(&sample, &info);
+  malformed = deserialize_failed();
+  return rc;
+}
+
+/// The log line for a sample take_one() reported malformed (rate-limited per topic).
+inline void log_malformed(eprosima::fastdds::dds::DataReader& reader, const eprosima::fastdds::dds::SampleInfo& info) {
+  const std::string topic = reader.get_topicdescription()->get_name();
+  log_limited("malformed-" + topic, "rejected a sample on " + topic + " from participant " +
+                                        to_string(participant_of(info.publication_handle)) +
+                                        ": its payload does not deserialize");
+}
+
+/// Registers PubSubType T (guarded, see GuardedType) with `participant` (idempotent) and returns
+/// its type name.
 template <class PubSubType>
 std::string register_type(eprosima::fastdds::dds::DomainParticipant& participant) {
-  eprosima::fastdds::dds::TypeSupport type(new PubSubType());
+  eprosima::fastdds::dds::TypeSupport type(new GuardedType<PubSubType>());
   // No type information on the wire: Cyclone 0.10 refuses it and then matches nothing
   // (shared/notes/dds.md). It also keeps discovery traffic small.
   type->auto_fill_type_information(false);

@@ -169,8 +169,13 @@ struct FastDdsBus::Impl {
   void take_decisions(RobotSlot& s, dds::DataReader& reader) {
     mitl_wire::Decision wire;
     dds::SampleInfo info;
-    while (reader.take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
+    bool malformed = false;
+    while (detail::take_one(reader, wire, info, malformed) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      if (malformed) {
+        detail::log_malformed(reader, info);
+        continue;
+      }
       const detail::GuidPrefix_t writer = detail::participant_of(info.publication_handle);
       std::lock_guard lock(mutex);
       if (s.dropped) continue;  // it was told it is out; whatever it still sends is moot
@@ -207,8 +212,13 @@ struct FastDdsBus::Impl {
   void take_status(RobotSlot& s, dds::DataReader& reader) {
     mitl_wire::Status wire;
     dds::SampleInfo info;
-    while (reader.take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
+    bool malformed = false;
+    while (detail::take_one(reader, wire, info, malformed) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      if (malformed) {
+        detail::log_malformed(reader, info);
+        continue;
+      }
       const detail::GuidPrefix_t writer = detail::participant_of(info.publication_handle);
       if (wire.robot() != s.id || wire.state() > static_cast<std::uint8_t>(AgentState::Exiting) || wire.pid() == 0) {
         log_limited("status-invalid-" + s.name, "rejected status on " + detail::status_topic(s.name) +

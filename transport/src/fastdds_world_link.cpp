@@ -118,8 +118,13 @@ struct FastDdsWorldLink::Impl {
   void take_observations(dds::DataReader& reader) {
     mitl_wire::Observation wire;
     dds::SampleInfo info;
-    while (reader.take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
+    bool malformed = false;
+    while (detail::take_one(reader, wire, info, malformed) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      if (malformed) {
+        detail::log_malformed(reader, info);
+        continue;
+      }
       const detail::GuidPrefix_t writer = detail::participant_of(info.publication_handle);
       std::optional<Observation> to_serve;
       {
@@ -224,8 +229,13 @@ struct FastDdsWorldLink::Impl {
   void take_control(dds::DataReader& reader) {
     mitl_wire::Control wire;
     dds::SampleInfo info;
-    while (reader.take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
+    bool malformed = false;
+    while (detail::take_one(reader, wire, info, malformed) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      if (malformed) {
+        detail::log_malformed(reader, info);
+        continue;
+      }
       const detail::GuidPrefix_t writer = detail::participant_of(info.publication_handle);
       std::lock_guard lock(mutex);
       // Only a validated observation makes a world and a run known; Control has nothing to
