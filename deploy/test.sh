@@ -15,7 +15,8 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
   ctest -E '_smoke$' --test-dir "$MITL_ROOT/build-asan" -L unit --output-on-failure -j "$MITL_JOBS" --timeout 900
 
 echo "== fuzz targets (libFuzzer, short runs)"
-CC=clang CXX=clang++ MITL_TARGETS="formula_fuzz scenario_fuzz" mitl_build "$MITL_ROOT/build-fuzz" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMITL_FUZZ=ON \
-  -DMITL_WITH_DDS=OFF -DMITL_BUILD_BENCH=OFF
+# wire_fuzz decodes DDS payloads as a rogue participant could send them: it needs the transport.
+CC=clang CXX=clang++ MITL_TARGETS="formula_fuzz scenario_fuzz wire_fuzz" mitl_build "$MITL_ROOT/build-fuzz" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMITL_FUZZ=ON \
+  -DMITL_WITH_DDS=ON -DMITL_BUILD_BENCH=OFF
 ctest --test-dir "$MITL_ROOT/build-fuzz" -R '_smoke$' --output-on-failure --timeout 300
 echo "== all tests passed"

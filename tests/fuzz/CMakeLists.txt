@@ -4,8 +4,15 @@
 file(GLOB MITL_FUZZ_TARGETS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_fuzz.cpp)
 foreach(src ${MITL_FUZZ_TARGETS})
   get_filename_component(name ${src} NAME_WE)
+  # wire_* targets decode DDS payloads: they need the transport (MITL_WITH_DDS=ON).
+  if(name MATCHES "^wire_" AND NOT TARGET mitl::transport)
+    continue()
+  endif()
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE mitl::core)
+  if(name MATCHES "^wire_")
+    target_link_libraries(${name} PRIVATE mitl::transport)
+  endif()
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   target_compile_definitions(${name} PRIVATE MITL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -309,6 +309,13 @@ TEST(TransportConvert, MalformedReportsRejected) {
   d = decision();
   d.reports().assign(kMaxReports + 1, d.reports()[0]);
   expect_rejected(convert(d, in), "reports");
+  // Found by wire_fuzz: CDR carries an embedded NUL, re-serializing would cut the text there.
+  d = decision();
+  d.reports()[0].mission(std::string("G[7,10] R1@(", 12) + '\0' + ",4)");
+  expect_rejected(convert(d, in), "reports[0].mission");
+  d = decision();
+  d.reports()[0].requests()[1] = std::string("F[0,1]") + '\0' + "R1@(0,0)";
+  expect_rejected(convert(d, in), "reports[0].requests[1]");
 }
 
 // ---- outbound misuse throws ----

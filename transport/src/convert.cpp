@@ -198,6 +198,9 @@ Result<AgentReport> convert(const mitl_wire::WireReport& wire) {
     return reject<AgentReport>("mission", "mission of " + std::to_string(wire.mission().size()) + " bytes, at most " +
                                               std::to_string(kMaxMissionBytes) + " allowed");
   }
+  if (wire.mission().find('\0') != std::string::npos) {
+    return reject<AgentReport>("mission", "mission contains a NUL byte");
+  }
   if (wire.requests().size() > kMaxRequests) {
     return reject<AgentReport>("requests", std::to_string(wire.requests().size()) + " requests, at most " +
                                                std::to_string(kMaxRequests) + " allowed");
@@ -210,6 +213,9 @@ Result<AgentReport> convert(const mitl_wire::WireReport& wire) {
     if (wire.requests()[i].size() > kMaxFormulaBytes) {
       return reject<AgentReport>(indexed("requests", i), "request of " + std::to_string(wire.requests()[i].size()) +
                                                              " bytes, at most " + std::to_string(kMaxFormulaBytes));
+    }
+    if (wire.requests()[i].find('\0') != std::string::npos) {
+      return reject<AgentReport>(indexed("requests", i), "request contains a NUL byte");
     }
     r.requests.push_back(wire.requests()[i]);
   }
