@@ -52,7 +52,9 @@ int main(int argc, char** argv) {
   app.add_option("--delay", delays, "ROBOT:TICKS extra delivery delay (repeatable)");
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--profile", profile, "Fast DDS XML profile");
-  app.add_option("--run-id", run_id, "Run id (default: derived from pid and time)");
+  app.add_option("--run-id", run_id,
+                 "Run id; when given, only agents started with the same --run-id are accepted (default: derived "
+                 "from pid and time, any agent accepted)");
   app.add_option("--deadline-ms", deadline_ms, "Per-tick deadline for decisions")->check(CLI::Range(10, 600000));
   app.add_option("--wait-agents-ms", wait_ms, "How long to wait for every agent to be ready")
       ->check(CLI::Range(100, 3600000));
@@ -111,6 +113,8 @@ int main(int argc, char** argv) {
     opt.grid = {sc.grid.rows(), sc.grid.cols()};
     opt.run_id = run_id;
     opt.tick_deadline = std::chrono::milliseconds(deadline_ms);
+    // A run id given on the command line was given to the agents too: only they know it.
+    opt.require_agent_run_id = app.count("--run-id") > 0;
     mitl::transport::FastDdsBus bus(opt);
     const auto t_discovery = std::chrono::steady_clock::now();
     const auto missing = bus.wait_for_agents(std::chrono::milliseconds(wait_ms));

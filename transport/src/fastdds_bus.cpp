@@ -228,6 +228,12 @@ struct FastDdsBus::Impl {
         continue;
       }
       const auto state = static_cast<AgentState>(wire.state());
+      if (wire.run_id() != options.run_id && (options.require_agent_run_id || wire.run_id() != 0)) {
+        log_limited("status-run-" + s.name, "ignored status on " + detail::status_topic(s.name) +
+                                                " from participant " + detail::to_string(writer) + ": run " +
+                                                std::to_string(wire.run_id()) + " is not this run");
+        continue;
+      }
       std::lock_guard lock(mutex);
       if (s.agent) {
         if (writer == *s.agent) {

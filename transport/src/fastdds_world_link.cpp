@@ -106,6 +106,7 @@ struct FastDdsWorldLink::Impl {
     s.pid(static_cast<std::uint32_t>(::getpid()));
     s.state(static_cast<std::uint8_t>(state));
     s.tick(static_cast<std::uint32_t>(std::clamp<Tick>(tick, 0, std::numeric_limits<std::uint32_t>::max())));
+    s.run_id(options.run_id.value_or(0));  // what we were told: it vouches for us to the world
     if (!status_writer->write(&s)) log_line("could not publish the status of " + options.robot);
   }
 

@@ -34,6 +34,7 @@ void apply_common(Qos& q, TopicKind kind) {
     q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
     q.history().depth = 1;
   }
+  q.resource_limits().max_instances = 1;  // the topics are unkeyed (idl/mitl.idl)
   // Small initial pools: the defaults preallocate 100 samples per endpoint.
   q.resource_limits().allocated_samples = 4;
   q.resource_limits().extra_samples = 1;
@@ -148,6 +149,12 @@ dds::DataWriterQos ParticipantFactory::writer_qos(const dds::Publisher& publishe
 dds::DataReaderQos ParticipantFactory::reader_qos(const dds::Subscriber& subscriber, TopicKind kind) const {
   dds::DataReaderQos q = subscriber.get_default_datareader_qos();
   apply_common(q, kind);
+  if (kind == TopicKind::Latched) {
+    // The writer keeps only its latest status, but anyone may write on the topic: with depth 1 a
+    // burst from a rogue writer could overwrite an agent's Ready before the listener took it.
+    q.history().depth = kStreamDepth;
+    q.resource_limits().max_samples_per_instance = kStreamDepth;
+  }
   // The reader's lease is a requirement on writers (offered <= requested), and loss is detected
   // with the writer's own lease either way. Built-in: request exactly what we offer. With a
   // profile: keep its reader setting (infinite by default, compatible with any writer lease).

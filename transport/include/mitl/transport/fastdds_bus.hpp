@@ -26,6 +26,11 @@ struct BusOptions {
   std::uint64_t run_id = 0;
   /// How long round() waits for the decisions of one tick, from the moment it publishes.
   std::chrono::milliseconds tick_deadline{2000};
+  /// Accept an agent only if its status carries `run_id`. Before the first tick the run id has
+  /// never been on the wire, so a participant that was not started for this run (given the id
+  /// on its command line, as `mitl launch` does) cannot pass for a robot's agent. Off: agents
+  /// that were not told the run (status run id 0) are accepted too.
+  bool require_agent_run_id = false;
 };
 
 /// World side of the relay pattern. Per robot R it writes "mitl/obs/R", reads "mitl/dec/R"
