@@ -123,12 +123,9 @@ struct FastDdsBus::Impl {
     }
     participant = factory.create("mitl-world");
     const detail::RunEntities run_entities = detail::create_run_entities(*participant, "bus");
-    const std::string& obs_type = run_entities.obs_type;
-    const std::string& dec_type = run_entities.dec_type;
-    const std::string& status_type = run_entities.status_type;
-    const std::string& control_type = run_entities.control_type;
-    publisher = run_entities.publisher;
-    subscriber = run_entities.subscriber;
+    const auto& [obs_type, dec_type, status_type, control_type, pub, sub] = run_entities;
+    publisher = pub;
+    subscriber = sub;
 
     const auto stream_w = factory.writer_qos(*publisher, TopicKind::Stream);
     const auto stream_r = factory.reader_qos(*subscriber, TopicKind::Stream);

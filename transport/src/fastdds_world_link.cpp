@@ -62,12 +62,9 @@ struct FastDdsWorldLink::Impl {
     if (options.grid.rows <= 0 || options.grid.cols <= 0) throw InvalidArgument("link: grid must be at least 1x1");
     participant = factory.create("mitl-agent-" + options.robot);
     const detail::RunEntities run_entities = detail::create_run_entities(*participant, "link");
-    const std::string& obs_type = run_entities.obs_type;
-    const std::string& dec_type = run_entities.dec_type;
-    const std::string& status_type = run_entities.status_type;
-    const std::string& control_type = run_entities.control_type;
-    publisher = run_entities.publisher;
-    subscriber = run_entities.subscriber;
+    const auto& [obs_type, dec_type, status_type, control_type, pub, sub] = run_entities;
+    publisher = pub;
+    subscriber = sub;
     const dds::StatusMask mask = dds::StatusMask::data_available() << dds::StatusMask::subscription_matched()
                                  << dds::StatusMask::liveliness_changed();
     auto* obs = detail::make_topic(*participant, detail::obs_topic(options.robot), obs_type);
@@ -184,6 +181,38 @@ struct FastDdsWorldLink::Impl {
     }
   }
 
+  /// Whether a waiting driver has something to do besides taking observations. Needs `mutex`.
+  [[nodiscard]] bool must_wake() const {
+    return pending_end != LinkEnd::None || world_lost() || (obs_writers.count() > 0 && !ready_sent);
+  }
+
+  /// Handles what must_wake() reported, with `lock` (on `mutex`) held: the end of the run for us
+  /// (sets `end`, returns true) or the Ready handshake (returns false). Ready goes out once our
+  /// reader matched a writer: from then on tick 0 reaches us.
+  bool settle(std::unique_lock<std::mutex>& lock) {
+    if (pending_end != LinkEnd::None) {
+      end = pending_end;
+      return true;
+    }
+    if (world_lost()) {
+      end = LinkEnd::WorldLost;
+      log_line(options.robot + ": the world went away");
+      return true;
+    }
+    if (obs_writers.count() > 0 && !ready_sent) {
+      ready_sent = true;
+      lock.unlock();
+      write_status(AgentState::Ready, 0);
+      lock.lock();
+    }
+    return false;
+  }
+
+  void time_out(std::chrono::milliseconds waited) {
+    end = LinkEnd::Timeout;
+    log_line(options.robot + ": no observation within " + std::to_string(waited.count()) + " ms");
+  }
+
   /// Runs the installed step on `o` and publishes its decision. Serialized by step_mutex, so a
   /// step never runs twice at once nor after serve() uninstalled it.
   void serve_one(const Observation& o) {
@@ -297,36 +326,18 @@ std::optional<Observation> FastDdsWorldLink::next() {
   const auto deadline = Clock::now() + (m.last_returned ? m.options.idle_timeout : m.options.startup_timeout);
   std::unique_lock lock(m.mutex);
   for (;;) {
-    const bool woke = m.cv.wait_until(lock, deadline, [&] {
-      return !m.queue.empty() || m.pending_end != LinkEnd::None || m.world_lost() ||
-             (m.obs_writers.count() > 0 && !m.ready_sent);
-    });
+    const bool woke = m.cv.wait_until(lock, deadline, [&] { return !m.queue.empty() || m.must_wake(); });
     if (!m.queue.empty()) {
       Observation o = std::move(m.queue.front());
       m.queue.pop_front();
       m.last_returned = o.tick;
       return o;
     }
-    if (m.pending_end != LinkEnd::None) {
-      m.end = m.pending_end;
-    } else if (m.world_lost()) {
-      m.end = LinkEnd::WorldLost;
-      log_line(m.options.robot + ": the world went away");
-    } else if (m.obs_writers.count() > 0 && !m.ready_sent) {
-      // Ready only once our reader matched the world's writer: from then on tick 0 reaches us.
-      m.ready_sent = true;
-      lock.unlock();
-      m.write_status(AgentState::Ready, 0);
-      lock.lock();
-      continue;
-    } else if (!woke) {
-      m.end = LinkEnd::Timeout;
-      log_line(m.options.robot + ": no observation within " +
-               std::to_string((m.last_returned ? m.options.idle_timeout : m.options.startup_timeout).count()) + " ms");
-    } else {
-      continue;
+    if (m.settle(lock)) return std::nullopt;
+    if (!woke) {
+      m.time_out(m.last_returned ? m.options.idle_timeout : m.options.startup_timeout);
+      return std::nullopt;
     }
-    return std::nullopt;
   }
 }
 
@@ -366,29 +377,12 @@ std::int64_t FastDdsWorldLink::serve(const Step& step) {
     return m.last_queued >= 0 ? m.last_activity + m.options.idle_timeout : begin + m.options.startup_timeout;
   };
   for (;;) {
-    const bool woke = m.cv.wait_until(lock, deadline(), [&] {
-      return m.pending_end != LinkEnd::None || m.world_lost() || (m.obs_writers.count() > 0 && !m.ready_sent);
-    });
-    if (m.pending_end != LinkEnd::None) {
-      m.end = m.pending_end;
-    } else if (m.world_lost()) {
-      m.end = LinkEnd::WorldLost;
-      log_line(m.options.robot + ": the world went away");
-    } else if (m.obs_writers.count() > 0 && !m.ready_sent) {
-      m.ready_sent = true;
-      lock.unlock();
-      m.write_status(AgentState::Ready, 0);
-      lock.lock();
-      continue;
-    } else if (!woke && Clock::now() >= deadline()) {
-      m.end = LinkEnd::Timeout;
-      log_line(m.options.robot + ": no observation within " +
-               std::to_string((m.last_queued >= 0 ? m.options.idle_timeout : m.options.startup_timeout).count()) +
-               " ms");
-    } else {
-      continue;
+    const bool woke = m.cv.wait_until(lock, deadline(), [&] { return m.must_wake(); });
+    if (m.settle(lock)) break;
+    if (!woke && Clock::now() >= deadline()) {
+      m.time_out(m.last_queued >= 0 ? m.options.idle_timeout : m.options.startup_timeout);
+      break;
     }
-    break;
   }
   lock.unlock();
   // Uninstall: once we hold step_mutex no step is running, and none starts afterwards.
