@@ -11,6 +11,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "../support/shell.hpp"
 #include "../support/trace_compare.hpp"
 #include <set>
 #include <string>
@@ -21,21 +22,8 @@ namespace fs = std::filesystem;
 const std::string kCli = MITL_CLI;
 const std::string kScenario = std::string(MITL_SOURCE_DIR) + "/deploy/scenarios/paper_case_study.yaml";
 
-struct Result {
-  int code = -1;
-  std::string output;
-};
-
-Result run(const std::string& cmd) {
-  Result r;
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) r.output += buf;
-  const int st = ::pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using Result = mitl::testing::CommandResult;
+Result run(const std::string& cmd) { return mitl::testing::run_shell(cmd); }
 
 nlohmann::json load(const fs::path& p) {
   std::ifstream f(p);

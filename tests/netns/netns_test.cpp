@@ -29,6 +29,7 @@
 #include <thread>
 #include <vector>
 
+#include "../support/shell.hpp"
 #include "../support/trace_compare.hpp"
 
 namespace {
@@ -53,22 +54,9 @@ const std::vector<std::string> kHosts = {"a", "b", "c"};
 /// neither touched nor in the path.
 const std::string kSwitch = "sw";
 
-struct Result {
-  int code = -1;
-  std::string output;
-};
-
+using Result = mitl::testing::CommandResult;
 /// Runs `cmd` with /bin/sh; stdout and stderr together.
-Result sh(const std::string& cmd) {
-  Result r;
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) r.output += buf;
-  const int st = ::pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+Result sh(const std::string& cmd) { return mitl::testing::run_shell(cmd); }
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> out;
