@@ -157,8 +157,10 @@ struct FastDdsWorldLink::Impl {
           continue;
         } else {
           // The status check inside convert() rejects any status value other than the three.
-          auto o = convert(wire, Inbound{roster, options.grid, id, *expected_run,
-                                         TickRange{last_queued + 1, TickRange{}.max}});
+          // A run starts at tick 0 once every agent is ready, so the real world's first observation
+          // is tick 0: a forged later tick cannot make us follow whoever sent it.
+          const TickRange ticks = world ? TickRange{last_queued + 1, TickRange{}.max} : TickRange::exactly(0);
+          auto o = convert(wire, Inbound{roster, options.grid, id, *expected_run, ticks});
           if (!o) {
             log_limited("obs-invalid",
                         "rejected observation of " + options.robot + ": " + o.error().key + ": " + o.error().message);
