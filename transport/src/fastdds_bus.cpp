@@ -10,6 +10,7 @@
 
 #include "dds_util.hpp"
 #include "run_entities.hpp"
+#include "agent_proof.hpp"
 #include "matched_peers.hpp"
 #include "mitlPubSubTypes.h"
 #include "mitl/error.hpp"
@@ -225,10 +226,11 @@ struct FastDdsBus::Impl {
         continue;
       }
       const auto state = static_cast<AgentState>(wire.state());
-      if (wire.run_id() != options.run_id && (options.require_agent_run_id || wire.run_id() != 0)) {
-        log_limited("status-run-" + s.name, "ignored status on " + detail::status_topic(s.name) +
-                                                " from participant " + detail::to_string(writer) + ": run " +
-                                                std::to_string(wire.run_id()) + " is not this run");
+      if ((options.require_agent_run_id || !wire.proof().empty()) &&
+          !detail::proof_holds(wire.proof(), options.run_id, writer, s.id)) {
+        log_limited("status-proof-" + s.name, "ignored status on " + detail::status_topic(s.name) +
+                                                  " from participant " + detail::to_string(writer) +
+                                                  ": it does not prove it was started for this run");
         continue;
       }
       std::lock_guard lock(mutex);

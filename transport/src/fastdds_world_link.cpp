@@ -11,6 +11,7 @@
 
 #include "dds_util.hpp"
 #include "run_entities.hpp"
+#include "agent_proof.hpp"
 #include "matched_peers.hpp"
 #include "mitlPubSubTypes.h"
 #include "mitl/error.hpp"
@@ -82,6 +83,7 @@ struct FastDdsWorldLink::Impl {
     if (!obs_reader || !control_reader || !dec_writer || !status_writer) {
       throw TransportError("link: cannot create the endpoints of robot " + options.robot);
     }
+    if (options.run_id) proof = detail::agent_proof(*options.run_id, participant->guid().guidPrefix, id);
     write_status(AgentState::Starting, 0);
   }
 
@@ -103,7 +105,7 @@ struct FastDdsWorldLink::Impl {
     s.pid(static_cast<std::uint32_t>(::getpid()));
     s.state(static_cast<std::uint8_t>(state));
     s.tick(static_cast<std::uint32_t>(std::clamp<Tick>(tick, 0, std::numeric_limits<std::uint32_t>::max())));
-    s.run_id(options.run_id.value_or(0));  // what we were told: it vouches for us to the world
+    s.proof(proof);  // vouches for us to the world; empty when we were not told the run
     if (!status_writer->write(&s)) log_line("could not publish the status of " + options.robot);
   }
 
@@ -285,6 +287,7 @@ struct FastDdsWorldLink::Impl {
   ParticipantFactory factory;
   std::uint16_t id;
   std::optional<std::uint64_t> run;  // guarded by mutex once listeners run
+  std::vector<std::uint8_t> proof;   ///< see agent_proof.hpp; set before the first status
   ObsListener obs_listener;
   ControlListener control_listener;
   dds::Publisher* publisher = nullptr;

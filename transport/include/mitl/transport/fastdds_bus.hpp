@@ -26,10 +26,10 @@ struct BusOptions {
   std::uint64_t run_id = 0;
   /// How long round() waits for the decisions of one tick, from the moment it publishes.
   std::chrono::milliseconds tick_deadline{2000};
-  /// Accept an agent only if its status carries `run_id`. Before the first tick the run id has
-  /// never been on the wire, so a participant that was not started for this run (given the id
-  /// on its command line, as `mitl launch` does) cannot pass for a robot's agent. Off: agents
-  /// that were not told the run (status run id 0) are accepted too.
+  /// Accept an agent only if its status proves it was started with `run_id` (agent_proof.hpp;
+  /// the id itself is on no wire before the first tick), so that a participant we did not start
+  /// cannot pass for a robot's agent. Off: agents that were not told the run (no proof) are
+  /// accepted too; a wrong proof never is.
   bool require_agent_run_id = false;
 };
 

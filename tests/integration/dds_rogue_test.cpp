@@ -1,0 +1,232 @@
+// A hostile participant (mitl-rogue) writes garbage on every topic of a `mitl launch` run, from
+// before the run starts until after it ended: unknown and foreign robot ids, cells off the
+// grid, absurd ticks, random and (once sniffed) real run ids with invalid content, invalid enum
+// values, over-long sequences, 10 MB formulas, impossible pids, and malformed payloads under
+// the real type names. The run must not notice: same trace as `mitl sim`, every mission holds,
+// nobody crashes, hangs or balloons, every process records its real pid, the garbage is seen
+// and rejected (log lines), and nothing is left behind.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "../support/process_watch.hpp"
+#include "../support/trace_compare.hpp"
+
+namespace {
+
+using mitl::testing::Child;
+using mitl::testing::ProcessWatch;
+using mitl::testing::slurp;
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+const std::string kCli = MITL_CLI;
+const std::string kRogue = MITL_DDS_ROGUE;
+const std::string kScenario = std::string(MITL_SOURCE_DIR) + "/deploy/scenarios/paper_case_study.yaml";
+const std::vector<std::string> kRobots = {"R0", "R1", "R2", "R3", "R4"};
+
+/// Longest a rogue-ridden launch may take (an undisturbed one takes 1-3 s on 2 cores).
+constexpr auto kLaunchBudget = 20s;
+/// Above this a process has been made to hoard garbage: an undisturbed one peaks near 20 MB, and
+/// a 10 MB sample costs a reader about twice that while it is being reassembled and decoded.
+constexpr double kMaxPeakRssMb = 128;
+
+std::set<std::string> shm_segments() {
+  std::set<std::string> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/dev/shm", ec)) out.insert(e.path().filename().string());
+  return out;
+}
+
+/// Port segments ("fastrtps_port<N>...", "sem.fastrtps_port<N>...") of `domain` (RTPS port
+/// mapping: 7400 + 250 * domain ... + 249) that are not in `before`.
+std::set<std::string> new_port_segments(const std::set<std::string>& before, int domain) {
+  std::set<std::string> out;
+  for (const auto& name : shm_segments()) {
+    if (before.count(name)) continue;
+    for (const std::string prefix : {"fastrtps_port", "sem.fastrtps_port"}) {
+      if (name.rfind(prefix, 0) != 0) continue;
+      const int port = std::atoi(name.c_str() + prefix.size());
+      if (port >= 7400 + 250 * domain && port < 7400 + 250 * (domain + 1)) out.insert(name);
+    }
+  }
+  return out;
+}
+
+/// "peak RSS (MB): R0 18.0 R1 18.2 ... world 19.1" -> {name: MB}.
+std::map<std::string, double> peak_rss(const std::string& output) {
+  std::map<std::string, double> out;
+  const auto at = output.find("peak RSS (MB):");
+  if (at == std::string::npos) return out;
+  std::istringstream line(output.substr(at + 14, output.find('\n', at) - at - 14));
+  std::string name;
+  double mb = 0;
+  while (line >> name >> mb) out[name] = mb;
+  return out;
+}
+
+/// The counts of the rogue's summary line ("... foreign-id=12 off-grid=3 ..."), plus "total"
+/// and "real-run" (samples carrying the sniffed run id).
+std::map<std::string, long> rogue_counts(const std::string& output) {
+  std::map<std::string, long> out;
+  std::smatch m;
+  if (std::regex_search(output, m, std::regex(R"(wrote (\d+) samples)"))) out["total"] = std::stol(m[1]);
+  if (std::regex_search(output, m, std::regex(R"((\d+) with the sniffed run id)"))) out["real-run"] = std::stol(m[1]);
+  const std::regex kv(R"(([a-z-]+)=(\d+))");
+  for (auto it = std::sregex_iterator(output.begin(), output.end(), kv); it != std::sregex_iterator(); ++it) {
+    out[(*it)[1]] = std::stol((*it)[2]);
+  }
+  return out;
+}
+
+/// Up to `n` lines of `text` that contain `needle`, for failure messages.
+std::string lines_with(const std::string& text, const std::string& needle, int n = 5) {
+  std::istringstream in(text);
+  std::string out;
+  for (std::string line; n > 0 && std::getline(in, line);) {
+    if (line.find(needle) != std::string::npos) {
+      out += "\n    " + line.substr(0, 300);
+      --n;
+    }
+  }
+  return out;
+}
+
+class DdsRogue : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char tmpl[] = "/tmp/mitl-rogue-XXXXXX";
+    dir_ = ::mkdtemp(tmpl);
+    // 220..232: above the domains of dds_bus_test (10..139) and launch_test (100..219).
+    domain_ = 220 + static_cast<int>(::getpid() % 13);
+    shm_before_ = shm_segments();
+  }
+  void TearDown() override {
+    for (const auto& [name, pids] : pids_) {
+      for (int pid : pids) EXPECT_NE(::kill(pid, 0), 0) << name << " (pid " << pid << ") outlived the launch";
+    }
+    const auto leftover = new_port_segments(shm_before_, domain_);
+    EXPECT_TRUE(leftover.empty()) << leftover.size() << " shared-memory port segments of domain " << domain_
+                                  << " left in /dev/shm, e.g. " << (leftover.empty() ? "" : *leftover.begin());
+    // Every process of the domain is gone: what a crashed one left is nobody's any more.
+    std::error_code ec;
+    for (const auto& name : leftover) fs::remove(fs::path("/dev/shm") / name, ec);
+    if (HasFailure()) {
+      std::cerr << "logs kept in " << dir_ << "\n";
+    } else {
+      fs::remove_all(dir_);
+    }
+  }
+
+  fs::path dir_;
+  int domain_ = 0;
+  std::set<std::string> shm_before_;
+  std::map<std::string, std::set<int>> pids_;  // every process of the run, for the cleanup check
+};
+
+TEST_F(DdsRogue, GarbageOnEveryTopicChangesNothingAndCrashesNothing) {
+  std::ostringstream sim_cmd;
+  sim_cmd << kCli << " sim " << kScenario << " --out " << (dir_ / "sim").string() << " >" << (dir_ / "sim.out").string()
+          << " 2>&1";
+  ASSERT_EQ(std::system(sim_cmd.str().c_str()), 0) << slurp(dir_ / "sim.out");
+
+  const std::string domain = std::to_string(domain_);
+  // The duration only bounds a runaway: the rogue is stopped (SIGTERM) once the launch is over.
+  // A 10 MB formula every 100 ms (not the default 1 s): enough for a reader that keeps what it
+  // received to show it within the few seconds of a run. Writers of those keep 4, not 32: the
+  // rogue's own memory stays under 0.5 GB.
+  Child rogue({kRogue, "--scenario", kScenario, "--domain", domain, "--duration-ms", "40000", "--seed", "7",
+               "--period-ms", "5", "--huge-every-ms", "100", "--huge-depth", "4"},
+              dir_ / "rogue.out");
+  pids_["rogue"].insert(rogue.pid());
+  std::this_thread::sleep_for(500ms);  // discovered and publishing before the first process starts
+  ASSERT_FALSE(rogue.wait(0ms)) << "the rogue died before the run:\n" << slurp(dir_ / "rogue.out");
+
+  const fs::path out = dir_ / "run";
+  std::optional<int> launch_code;
+  {
+    Child launch({kCli, "launch", kScenario, "--out", out.string(), "--domain", domain}, dir_ / "launch.out");
+    ProcessWatch watch(launch.pid());
+    launch_code = launch.wait(kLaunchBudget);
+    if (!launch_code) launch.kill_group();
+    watch.stop();
+    pids_.insert(watch.seen().begin(), watch.seen().end());
+  }
+  const bool rogue_lasted = !rogue.wait(0ms);
+  rogue.signal(SIGTERM);
+  const std::optional<int> rogue_code = rogue.wait(10s);
+  const std::string launch_out = slurp(dir_ / "launch.out");
+  const std::string rogue_out = slurp(dir_ / "rogue.out");
+
+  // Nobody crashed, hung or hoarded.
+  ASSERT_TRUE(launch_code) << "mitl launch did not finish within " << kLaunchBudget.count() << " s:\n" << launch_out;
+  EXPECT_TRUE(rogue_lasted) << "the rogue ended before the run did:\n" << rogue_out;
+  EXPECT_EQ(rogue_code, std::optional<int>(0)) << rogue_out;
+  std::map<std::string, std::string> logs;
+  for (const std::string name : {"world", "R0", "R1", "R2", "R3", "R4"}) {
+    logs[name] = slurp(out / "logs" / (name + ".log"));
+    // An uncaught exception (std::terminate) or a failed assertion inside Fast DDS (its Debian
+    // build keeps them): either aborts the process, which then leaves its /dev/shm segments.
+    for (const std::string crash : {"terminate called", "Assertion `"}) {
+      EXPECT_EQ(logs[name].find(crash), std::string::npos)
+          << name << " aborted:" << lines_with(logs[name], crash) << lines_with(logs[name], "what()");
+    }
+  }
+  const auto rss = peak_rss(launch_out);
+  EXPECT_EQ(rss.size(), 6u) << launch_out;
+  for (const auto& [name, mb] : rss) EXPECT_LT(mb, kMaxPeakRssMb) << name << " peaked at " << mb << " MB";
+  EXPECT_EQ(*launch_code, 0) << launch_out;
+
+  // The run is the undisturbed one: the trace of `mitl sim`, apart from "run".
+  ASSERT_TRUE(fs::exists(out / "trace.json")) << launch_out;
+  const auto sim = nlohmann::json::parse(slurp(dir_ / "sim" / "trace.json"));
+  const auto dds = nlohmann::json::parse(slurp(out / "trace.json"));
+  for (const auto& [robot, v] : dds["verdict"].items()) EXPECT_TRUE(v["satisfied"].get<bool>()) << robot;
+  mitl::testing::expect_trace_equal_apart_from_run(sim, dds);
+
+  // Each process's pid as the world recorded it (from its Status) is its real one, not a claim
+  // of the rogue (pid 0, 0xffffffff, ...).
+  const auto recorded = dds["run"]["processes"];
+  ASSERT_EQ(recorded.size(), 6u) << recorded.dump();
+  for (auto it = recorded.begin(); it != recorded.end(); ++it) {
+    const auto& seen = pids_[it.key()];
+    EXPECT_EQ(seen.size(), 1u) << it.key() << ": pids seen in /proc";
+    const int pid = static_cast<int>(it->get<double>());
+    EXPECT_TRUE(seen.count(pid)) << it.key() << " recorded with pid " << pid << ", its process is "
+                                 << (seen.empty() ? std::string("unknown") : std::to_string(*seen.begin()));
+  }
+
+  // The garbage did arrive, and was rejected.
+  EXPECT_NE(logs["world"].find("rejected decision"), std::string::npos) << logs["world"].substr(0, 2000);
+  EXPECT_NE(logs["world"].find("rejected status"), std::string::npos) << logs["world"].substr(0, 2000);
+  for (const std::string& r : kRobots) {
+    EXPECT_NE(logs[r].find("rejected"), std::string::npos) << r << ":\n" << logs[r].substr(0, 2000);
+  }
+  // ... and it was all of it: every category, with the real run id too (sniffed from the run).
+  const auto counts = rogue_counts(rogue_out);
+  EXPECT_GT(counts.count("total") ? counts.at("total") : 0, 1000) << rogue_out;
+  EXPECT_GT(counts.count("real-run") ? counts.at("real-run") : 0, 0) << "the rogue never learnt the run id: "
+                                                                     << rogue_out;
+  for (const std::string category : {"foreign-id", "off-grid", "bad-tick", "bad-run", "bad-enum", "oversize",
+                                     "bad-string", "bad-status", "huge-formula", "raw-random", "raw-truncated",
+                                     "raw-huge-length", "raw-bad-bool", "raw-bad-header", "raw-empty"}) {
+    EXPECT_GT(counts.count(category) ? counts.at(category) : 0, 0) << category << " never written: " << rogue_out;
+  }
+}
+
+}  // namespace
