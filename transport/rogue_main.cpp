@@ -40,6 +40,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 3600000));
   app.add_option("--huge-depth", options.huge_depth, "History depth of the writers of those samples")
       ->check(CLI::Range(1, 32));
+  std::string huge_on = "both";
+  app.add_option("--huge-on", huge_on, "Topics of those samples: dec, obs or both")
+      ->check(CLI::IsMember({"dec", "obs", "both"}));
   app.add_option("--only", options.only, "Write only these categories (or prefixes, e.g. raw), repeatable")
       ->delimiter(',');
   try {
@@ -63,6 +66,8 @@ int main(int argc, char** argv) {
   options.duration = std::chrono::milliseconds(duration_ms);
   options.period = std::chrono::milliseconds(period_ms);
   options.huge_every = std::chrono::milliseconds(huge_every_ms);
+  options.huge_decisions = huge_on != "obs";
+  options.huge_observations = huge_on != "dec";
 
   std::signal(SIGTERM, on_signal);
   std::signal(SIGINT, on_signal);

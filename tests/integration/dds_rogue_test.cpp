@@ -1,10 +1,13 @@
-// A hostile participant (mitl-rogue) writes garbage on every topic of a `mitl launch` run, from
-// before the run starts until after it ended: unknown and foreign robot ids, cells off the
-// grid, absurd ticks, random and (once sniffed) real run ids with invalid content, invalid enum
-// values, over-long sequences, 10 MB formulas, impossible pids, and malformed payloads under
-// the real type names. The run must not notice: same trace as `mitl sim`, every mission holds,
-// nobody crashes, hangs or balloons, every process records its real pid, the garbage is seen
-// and rejected (log lines), and nothing is left behind.
+// A hostile participant (mitl-rogue) against the DDS processes.
+//  - It writes garbage on every topic of a `mitl launch` run, from before the run starts until
+//    after it ended: unknown and foreign robot ids, cells off the grid, absurd ticks, random and
+//    (once sniffed) real run ids with invalid content, invalid enum values, over-long sequences,
+//    10 MB formulas, impossible pids, replayed proofs, and malformed payloads under the real type
+//    names. The run must not notice: same trace as `mitl sim`, every mission holds, nobody
+//    crashes, hangs or balloons, every process records its real pid, the garbage is seen and
+//    rejected (log lines), and nothing is left behind.
+//  - A stream of 10 MB formulas must not pile up in the world's memory.
+//  - A rogue that leaves before the world has spoken must not end an agent.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -147,11 +150,12 @@ TEST_F(DdsRogue, GarbageOnEveryTopicChangesNothingAndCrashesNothing) {
 
   const std::string domain = std::to_string(domain_);
   // The duration only bounds a runaway: the rogue is stopped (SIGTERM) once the launch is over.
-  // A 10 MB formula every 100 ms (not the default 1 s): enough for a reader that keeps what it
-  // received to show it within the few seconds of a run. Writers of those keep 4, not 32: the
-  // rogue's own memory stays under 0.5 GB.
+  // 10 MB formulas at the default pace (one a second, on a decision and an observation topic):
+  // whether they pile up is TenMegabyteFormulasDoNotPileUpInTheWorld's business. More of them
+  // here would starve the run's processes on two cores (Fast DDS then aborts now and then in
+  // PDP::check_remote_participant_liveliness, in whichever process loses a lease race).
   Child rogue({kRogue, "--scenario", kScenario, "--domain", domain, "--duration-ms", "40000", "--seed", "7",
-               "--period-ms", "5", "--huge-every-ms", "100", "--huge-depth", "4"},
+               "--period-ms", "5", "--huge-depth", "4"},
               dir_ / "rogue.out");
   pids_["rogue"].insert(rogue.pid());
   std::this_thread::sleep_for(500ms);  // discovered and publishing before the first process starts
@@ -227,6 +231,82 @@ TEST_F(DdsRogue, GarbageOnEveryTopicChangesNothingAndCrashesNothing) {
                                      "raw-huge-length", "raw-bad-bool", "raw-bad-header", "raw-empty"}) {
     EXPECT_GT(counts.count(category) ? counts.at(category) : 0, 0) << category << " never written: " << rogue_out;
   }
+}
+
+/// The largest VmHWM (peak resident set, MB) of `pid` seen while sampling it every 100 ms until
+/// `done()` holds or the process is gone.
+template <class Done>
+double sample_peak_mb(pid_t pid, Done done) {
+  double peak = 0;
+  while (!done()) {
+    std::istringstream status(slurp("/proc/" + std::to_string(pid) + "/status"));
+    bool alive = false;
+    for (std::string line; std::getline(status, line);) {
+      if (line.rfind("VmHWM:", 0) != 0) continue;
+      peak = std::max(peak, std::stod(line.substr(6)) / 1024.0);
+      alive = true;
+    }
+    if (!alive) break;
+    std::this_thread::sleep_for(100ms);
+  }
+  return peak;
+}
+
+// A sustained stream of 10 MB formulas on the decision topics while the world waits for its
+// agents (before any run starts anyone can do that). Each one is rejected, and a reader must
+// not keep what it rejected: the world's memory must not grow with the garbage it was sent.
+// The world runs alone, without `mitl launch`, so that nothing else shares its memory budget.
+TEST_F(DdsRogue, TenMegabyteFormulasDoNotPileUpInTheWorld) {
+  const std::string domain = std::to_string(domain_);
+  Child world({MITL_DDS_WORLD, "--scenario", kScenario, "--out", (dir_ / "world").string(), "--domain", domain,
+               "--wait-agents-ms", "9000"},
+              dir_ / "world.out");
+  pids_["world"].insert(world.pid());
+  std::this_thread::sleep_for(500ms);
+  // One every 20 ms, from writers that keep 8 in flight (the run's own writers keep 32).
+  Child rogue({kRogue, "--scenario", kScenario, "--domain", domain, "--duration-ms", "8000", "--only",
+               "huge-formula", "--huge-on", "dec", "--huge-every-ms", "20", "--huge-depth", "8"},
+              dir_ / "rogue.out");
+  pids_["rogue"].insert(rogue.pid());
+  const double peak = sample_peak_mb(world.pid(), [&] { return rogue.wait(0ms).has_value(); });
+  const std::optional<int> rogue_code = rogue.wait(10s);
+  const std::optional<int> world_code = world.wait(20s);  // it then gives up on its agents
+  const std::string world_out = slurp(dir_ / "world.out");
+  const std::string rogue_out = slurp(dir_ / "rogue.out");
+
+  EXPECT_EQ(rogue_code, std::optional<int>(0)) << rogue_out;
+  const auto counts = rogue_counts(rogue_out);
+  const long huge = counts.count("huge-formula") ? counts.at("huge-formula") : 0;
+  // More garbage than the world's whole budget (kMaxPeakRssMb), however slow the machine.
+  EXPECT_GT(huge * 10, kMaxPeakRssMb) << rogue_out;
+  ASSERT_TRUE(world_code) << "the world did not end:\n" << world_out;
+  EXPECT_EQ(*world_code, 1) << "no agent ever joined, so every mission fails; anything else is a crash:\n"
+                            << world_out;
+  EXPECT_LT(peak, kMaxPeakRssMb) << "the world peaked at " << peak << " MB after " << huge
+                                 << " rejected 10 MB decisions";
+  EXPECT_NE(world_out.find("rejected"), std::string::npos) << world_out.substr(0, 2000);
+}
+
+// A participant that writes on an agent's observation topic and leaves before any world has
+// spoken is not the world: the agent, started for a run, must keep waiting for its world (here
+// until its startup timeout) rather than conclude "the world went away".
+TEST_F(DdsRogue, RogueLeavingBeforeTheWorldDoesNotEndAnAgent) {
+  const std::string domain = std::to_string(domain_);
+  // Exit codes of mitl_dds_echo_agent: 4 world lost, 5 no observation in time.
+  Child agent({MITL_DDS_ECHO_AGENT, "--robot", "R1", "--roster", "R0,R1,R2,R3,R4", "--domain", domain, "--rows",
+               "20", "--cols", "20", "--run-id", "4242", "--timeout-ms", "5000"},
+              dir_ / "agent.out");
+  pids_["agent"].insert(agent.pid());
+  std::this_thread::sleep_for(300ms);
+  Child rogue({kRogue, "--scenario", kScenario, "--domain", domain, "--duration-ms", "1500"}, dir_ / "rogue.out");
+  pids_["rogue"].insert(rogue.pid());
+  EXPECT_EQ(rogue.wait(10s), std::optional<int>(0)) << slurp(dir_ / "rogue.out");
+  const std::optional<int> code = agent.wait(10s);
+  const std::string out = slurp(dir_ / "agent.out");
+  ASSERT_TRUE(code) << out;
+  EXPECT_EQ(*code, 5) << "the agent should have waited for its world until its startup timeout:\n"
+                      << lines_with(out, "world") << lines_with(out, "no observation");
+  EXPECT_NE(out.find("rejected"), std::string::npos) << out.substr(0, 2000);
 }
 
 }  // namespace

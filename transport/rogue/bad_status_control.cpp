@@ -32,10 +32,20 @@ Status status(const Context& c, std::uint16_t robot, std::uint32_t pid, std::uin
   return s;
 }
 
-// With the right robot id and (once sniffed) the real run id, an impossible pid must still be
-// refused: 0, or one that turns negative as an int (0xffffffff is -1: kill(-1, ...) signals
-// every process the caller may signal). Ready/Running are the states that claim the robot.
-const std::array<Variant<Status>, 12> kStatus = {{
+/// A claim of `robot` whose proof is `bytes` long (the IDL bounds it to 32).
+Status long_proof(const Context& c, std::size_t bytes) {
+  Status s = status(c, c.robot, c.pid, kReady, 0);
+  std::vector<std::uint8_t> proof = s.proof();
+  proof.resize(bytes, 0xA5);
+  s.proof(proof);
+  return s;
+}
+
+// With the right robot id and (once sniffed) the real agent's proof replayed, an impossible pid
+// must still be refused: 0, or one that turns negative as an int (0xffffffff is -1: kill(-1,
+// ...) signals every process the caller may signal). Ready/Running are the states that claim
+// the robot.
+const std::array<Variant<Status>, 14> kStatus = {{
     {Category::ForeignId, [](const Context& c) { return status(c, kNotARobot, c.pid, kReady, 0); }},
     {Category::ForeignId, [](const Context& c) { return status(c, kMaxId, c.pid, kRunning, c.tick); }},
     {Category::ForeignId, [](const Context& c) { return status(c, stranger(c), c.pid, kReady, c.tick); }},
@@ -54,6 +64,8 @@ const std::array<Variant<Status>, 12> kStatus = {{
        s.proof({});  // claims without any proof
        return s;
      }},
+    {Category::Oversize, [](const Context& c) { return long_proof(c, 33); }},
+    {Category::Oversize, [](const Context& c) { return long_proof(c, 64 * 1024); }},
 }};
 
 Control control(std::uint8_t command, std::uint32_t tick, std::uint64_t run) {

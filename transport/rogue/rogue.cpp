@@ -218,10 +218,12 @@ struct Rogue::Impl {
         if (!deserialize_real<mitl_wire::ObservationPubSubType>(sample.bytes, o) || o.robot() != robot) continue;
         learn(o.run_id(), o.tick());
         world_seen = true;
+        if (o.status() == static_cast<std::uint8_t>(transport::ObservationStatus::Ended)) run_over = true;
         if (o.status() == static_cast<std::uint8_t>(transport::ObservationStatus::Running)) react(robot, o.tick());
       } else if (what == Sniffed::Statuses) {
         mitl_wire::Status s;
-        if (deserialize_real<mitl_wire::StatusPubSubType>(sample.bytes, s) && s.robot() == robot && !s.proof().empty()) {
+        const bool decoded = deserialize_real<mitl_wire::StatusPubSubType>(sample.bytes, s);
+        if (decoded && s.robot() == robot && !s.proof().empty()) {
           bool first = false;
           {
             std::lock_guard lock(proof_mutex);
@@ -232,7 +234,10 @@ struct Rogue::Impl {
         }
       } else {
         mitl_wire::Control c;
-        if (deserialize_real<mitl_wire::ControlPubSubType>(sample.bytes, c)) learn(c.run_id(), c.tick());
+        if (deserialize_real<mitl_wire::ControlPubSubType>(sample.bytes, c)) {
+          learn(c.run_id(), c.tick());
+          if (c.command() == static_cast<std::uint8_t>(transport::ControlCommand::End)) run_over = true;
+        }
       }
     }
   }
@@ -357,14 +362,18 @@ struct Rogue::Impl {
     raw_write(control_raw, WireKind::Control, 0, next_control_raw);
   }
 
-  /// One 10 MB formula on the next robot's decision and observation topics.
+  /// One 10 MB formula on the next robot's decision and/or observation topic.
   void huge() {
     const std::size_t i = next_huge++ % robots.size();
     const Context c = context(i, rng);
-    auto d = huge_formula_decision(c, options.huge_formula_bytes);
-    record(WireKind::Decision, d.category, robots[i].dec_huge->write(&d.sample), d.real_run, false);
-    auto o = huge_formula_observation(c, options.huge_formula_bytes);
-    record(WireKind::Observation, o.category, robots[i].obs_huge->write(&o.sample), o.real_run, false);
+    if (options.huge_decisions) {
+      auto d = huge_formula_decision(c, options.huge_formula_bytes);
+      record(WireKind::Decision, d.category, robots[i].dec_huge->write(&d.sample), d.real_run, false);
+    }
+    if (options.huge_observations) {
+      auto o = huge_formula_observation(c, options.huge_formula_bytes);
+      record(WireKind::Observation, o.category, robots[i].obs_huge->write(&o.sample), o.real_run, false);
+    }
   }
 
   RogueOptions options;
@@ -387,6 +396,7 @@ struct Rogue::Impl {
   std::atomic<bool> stopping{false};
   std::atomic<bool> run_known{false};
   std::atomic<bool> world_seen{false};  ///< an observation of the world's has been read
+  std::atomic<bool> run_over{false};    ///< the world said the run ended (End / Ended)
   std::atomic<std::uint64_t> real_run{0};
   std::atomic<std::uint32_t> last_tick{0};
   std::mutex react_mutex;
@@ -412,8 +422,13 @@ RogueReport Rogue::run(const std::atomic<bool>& stop) {
     m.cycle();
     // With claims selected, 10 MB samples only once the run is on: before it they would starve
     // the claims' race with the real agents' Ready (bad_claim) on two cores.
+    // None once the world said the run is over either: its processes then leave, and Fast DDS
+    // 2.9.1 can deadlock a writer that is still sending a fragmented sample to a participant
+    // being removed (gdb: PDP::remove_remote_participant -> StatefulWriter::matched_reader_remove
+    // against the flow controller's RTPSMessageGroup::send).
     const bool claims = selected(m.options.only, Category::BadStatus);
-    if (m.selection.huge && (m.world_seen.load() || !claims) && Clock::now() >= next_huge) {
+    const bool on = (m.world_seen.load() || !claims) && !m.run_over.load();
+    if (m.selection.huge && on && Clock::now() >= next_huge) {
       m.huge();
       next_huge = Clock::now() + m.options.huge_every;  // no burst to catch up on a late start
     }

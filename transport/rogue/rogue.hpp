@@ -37,6 +37,9 @@ struct RogueOptions {
   /// History depth of the writers of those samples: how many a reliable writer keeps (and may
   /// have in flight) at once. 32 is what the run's own stream writers keep.
   int huge_depth = 32;
+  /// Which topics get them: decisions (read by the world), observations (read by the agents).
+  bool huge_decisions = true;
+  bool huge_observations = true;
 };
 
 /// What was written.

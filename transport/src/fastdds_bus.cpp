@@ -218,7 +218,8 @@ struct FastDdsBus::Impl {
         continue;
       }
       const detail::GuidPrefix_t writer = detail::participant_of(info.publication_handle);
-      if (wire.robot() != s.id || wire.state() > static_cast<std::uint8_t>(AgentState::Exiting) || wire.pid() == 0) {
+      if (wire.robot() != s.id || wire.state() > static_cast<std::uint8_t>(AgentState::Exiting) || wire.pid() == 0 ||
+          wire.pid() > static_cast<std::uint32_t>(std::numeric_limits<int>::max())) {
         log_limited("status-invalid-" + s.name, "rejected status on " + detail::status_topic(s.name) +
                                                     " from participant " + detail::to_string(writer) + ": robot id " +
                                                     std::to_string(wire.robot()) + ", state " +

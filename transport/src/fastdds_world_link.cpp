@@ -35,7 +35,6 @@ struct FastDdsWorldLink::Impl {
     void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& s) override {
       std::lock_guard lock(impl_.mutex);
       impl_.obs_writers.matched(s.last_publication_handle, s.current_count_change);
-      if (s.current_count > 0) impl_.obs_ever_matched = true;
       impl_.cv.notify_all();
     }
     void on_liveliness_changed(dds::DataReader*, const dds::LivelinessChangedStatus& s) override {
@@ -110,10 +109,9 @@ struct FastDdsWorldLink::Impl {
   }
 
   /// The world was there and is no more (clean exit: unmatched; kill -9: liveliness lost).
-  /// Before its first observation the world is not known: then any writer counts.
-  [[nodiscard]] bool world_lost() const {
-    return world ? obs_writers.gone(*world) : obs_ever_matched && obs_writers.count() == 0;
-  }
+  /// Only the world we follow counts: before its first observation nobody does (a writer that
+  /// came and went may have been anyone's), and the startup timeout bounds the wait.
+  [[nodiscard]] bool world_lost() const { return world && obs_writers.gone(*world); }
 
   void take_observations(dds::DataReader& reader) {
     mitl_wire::Observation wire;
@@ -301,7 +299,6 @@ struct FastDdsWorldLink::Impl {
   std::condition_variable cv;
   // guarded by mutex
   detail::MatchedPeers obs_writers;          ///< remote writers of our observation topic, anyone's
-  bool obs_ever_matched = false;
   std::optional<detail::GuidPrefix_t> world;  ///< the world's participant, once it sent a valid observation
   std::deque<Observation> queue;
   Tick last_queued = -1;

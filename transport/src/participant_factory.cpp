@@ -1,6 +1,8 @@
 #include "mitl/transport/participant_factory.hpp"
 
 #include <cstdlib>
+#include <malloc.h>
+#include <mutex>
 #include <fastdds/dds/core/policy/QosPolicies.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastrtps/types/TypesBase.h>
@@ -38,7 +40,10 @@ void apply_common(Qos& q, TopicKind kind) {
   // Small initial pools: the defaults preallocate 100 samples per endpoint.
   q.resource_limits().allocated_samples = 4;
   q.resource_limits().extra_samples = 1;
-  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  // Buffers are freed after each sample, not pooled at their largest size: anyone may write 10 MB
+  // samples on our topics (rejected, but received), and a pool of 32 such buffers per reader
+  // took the world to 0.5-1 GB within seconds.
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
   q.data_sharing().off();
 }
 
@@ -84,7 +89,22 @@ bool load_profile_file(const std::string& path) {
   return true;
 }
 
+namespace {
+
+/// Large samples (anyone may send 10 MB formulas; they are rejected, but received first) must go
+/// back to the system when freed. glibc raises its mmap threshold to the size of every mmapped
+/// block that is freed, so after the first 10 MB sample the next ones came from the heap arenas
+/// of the receiving threads and stayed there: the world grew to 0.4-1 GB under such a flood.
+/// A fixed threshold turns that adjustment off. Process wide, once.
+void keep_large_blocks_mmapped() {
+  static std::once_flag once;
+  std::call_once(once, [] { (void)::mallopt(M_MMAP_THRESHOLD, 256 * 1024); });
+}
+
+}  // namespace
+
 ParticipantFactory::ParticipantFactory(DdsConfig config) : config_(std::move(config)) {
+  keep_large_blocks_mmapped();
   if (config_.lease.count() <= 0 || config_.announcement.count() <= 0 || config_.announcement >= config_.lease) {
     throw InvalidArgument("DDS liveliness: need 0 < announcement < lease");
   }
