@@ -51,24 +51,26 @@ class GuardedType final : public PubSubType {
   }
 };
 
-/// take_next_sample() into a fresh `sample` (no field of an earlier sample survives a failed
-/// deserialization). `malformed` says the payload did not deserialize: drop the sample.
-template <class Sample>
-eprosima::fastrtps::types::ReturnCode_t take_one(eprosima::fastdds::dds::DataReader& reader, Sample& sample,
-                                                 eprosima::fastdds::dds::SampleInfo& info, bool& malformed) {
-  sample = Sample{};
-  deserialize_failed() = false;
-  const auto rc = reader.take_next_sample(&sample, &info);
-  malformed = deserialize_failed();
-  return rc;
-}
-
-/// The log line for a sample take_one() reported malformed (rate-limited per topic).
+/// The log line for a sample whose payload did not deserialize (rate-limited per topic).
 inline void log_malformed(eprosima::fastdds::dds::DataReader& reader, const eprosima::fastdds::dds::SampleInfo& info) {
   const std::string topic = reader.get_topicdescription()->get_name();
   log_limited("malformed-" + topic, "rejected a sample on " + topic + " from participant " +
                                         to_string(participant_of(info.publication_handle)) +
                                         ": its payload does not deserialize");
+}
+
+/// take_next_sample() into a fresh `sample` (no field of an earlier sample survives a failed
+/// deserialization), skipping and logging samples whose payload did not deserialize.
+template <class Sample>
+eprosima::fastrtps::types::ReturnCode_t take_one(eprosima::fastdds::dds::DataReader& reader, Sample& sample,
+                                                 eprosima::fastdds::dds::SampleInfo& info) {
+  for (;;) {
+    sample = Sample{};
+    deserialize_failed() = false;
+    const auto rc = reader.take_next_sample(&sample, &info);
+    if (rc != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK || !deserialize_failed()) return rc;
+    log_malformed(reader, info);
+  }
 }
 
 /// Registers PubSubType T (guarded, see GuardedType) with `participant` (idempotent) and returns

@@ -167,13 +167,8 @@ struct FastDdsBus::Impl {
   void take_decisions(RobotSlot& s, dds::DataReader& reader) {
     mitl_wire::Decision wire;
     dds::SampleInfo info;
-    bool malformed = false;
-    while (detail::take_one(reader, wire, info, malformed) == ReturnCode_t::RETCODE_OK) {
+    while (detail::take_one(reader, wire, info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      if (malformed) {
-        detail::log_malformed(reader, info);
-        continue;
-      }
       const detail::GuidPrefix_t writer = detail::participant_of(info.publication_handle);
       std::lock_guard lock(mutex);
       if (s.dropped) continue;  // it was told it is out; whatever it still sends is moot
@@ -210,13 +205,8 @@ struct FastDdsBus::Impl {
   void take_status(RobotSlot& s, dds::DataReader& reader) {
     mitl_wire::Status wire;
     dds::SampleInfo info;
-    bool malformed = false;
-    while (detail::take_one(reader, wire, info, malformed) == ReturnCode_t::RETCODE_OK) {
+    while (detail::take_one(reader, wire, info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      if (malformed) {
-        detail::log_malformed(reader, info);
-        continue;
-      }
       const detail::GuidPrefix_t writer = detail::participant_of(info.publication_handle);
       if (wire.robot() != s.id || wire.state() > static_cast<std::uint8_t>(AgentState::Exiting) || wire.pid() == 0 ||
           wire.pid() > static_cast<std::uint32_t>(std::numeric_limits<int>::max())) {

@@ -116,13 +116,8 @@ struct FastDdsWorldLink::Impl {
   void take_observations(dds::DataReader& reader) {
     mitl_wire::Observation wire;
     dds::SampleInfo info;
-    bool malformed = false;
-    while (detail::take_one(reader, wire, info, malformed) == ReturnCode_t::RETCODE_OK) {
+    while (detail::take_one(reader, wire, info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      if (malformed) {
-        detail::log_malformed(reader, info);
-        continue;
-      }
       const detail::GuidPrefix_t writer = detail::participant_of(info.publication_handle);
       std::optional<Observation> to_serve;
       {
@@ -139,12 +134,12 @@ struct FastDdsWorldLink::Impl {
         const std::optional<std::uint64_t> expected_run = run ? run : std::optional<std::uint64_t>(wire.run_id());
         if (wire.robot() != id || wire.run_id() != *expected_run) {
           log_limited("obs-id", "rejected observation on " + detail::obs_topic(options.robot) + ": robot id " +
-                   std::to_string(wire.robot()) + ", run " + std::to_string(wire.run_id()));
+                                    std::to_string(wire.robot()) + ", run " + std::to_string(wire.run_id()));
           continue;
         }
         if (!run && wire.status() != static_cast<std::uint8_t>(ObservationStatus::Running)) {
           log_limited("obs-status", "rejected observation on " + detail::obs_topic(options.robot) + ": status " +
-                   std::to_string(wire.status()) + " before any running observation");
+                                        std::to_string(wire.status()) + " before any running observation");
           continue;
         }
         if (wire.status() == static_cast<std::uint8_t>(ObservationStatus::Ended)) {
@@ -152,8 +147,8 @@ struct FastDdsWorldLink::Impl {
         } else if (wire.status() == static_cast<std::uint8_t>(ObservationStatus::Dropped)) {
           pending_end = LinkEnd::Dropped;
         } else if (static_cast<Tick>(wire.tick()) <= last_queued) {
-          log_limited("obs-stale", "ignored stale observation of " + options.robot + " for tick " + std::to_string(wire.tick()) +
-                   " (have " + std::to_string(last_queued) + ")");
+          log_limited("obs-stale", "ignored stale observation of " + options.robot + " for tick " +
+                                       std::to_string(wire.tick()) + " (have " + std::to_string(last_queued) + ")");
           continue;
         } else {
           // The status check inside convert() rejects any status value other than the three.
@@ -261,13 +256,8 @@ struct FastDdsWorldLink::Impl {
   void take_control(dds::DataReader& reader) {
     mitl_wire::Control wire;
     dds::SampleInfo info;
-    bool malformed = false;
-    while (detail::take_one(reader, wire, info, malformed) == ReturnCode_t::RETCODE_OK) {
+    while (detail::take_one(reader, wire, info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      if (malformed) {
-        detail::log_malformed(reader, info);
-        continue;
-      }
       const detail::GuidPrefix_t writer = detail::participant_of(info.publication_handle);
       std::lock_guard lock(mutex);
       // Only a validated observation makes a world and a run known; Control has nothing to
