@@ -22,11 +22,14 @@ std::map<std::string, Decision> InMemoryBus::round(Tick, const std::map<std::str
 void InMemoryBus::finish(Tick) {}
 
 void run_world(World& world, AgentBus& bus, const TickCallback& on_tick) {
-  while (!world.finished()) {
-    const auto obs = world.observations();
-    const auto decisions = bus.round(world.tick(), obs);
-    world.advance(decisions);
-    if (on_tick) on_tick(world);
+  if (!world.finished()) {
+    bus.drive(AgentBus::Round{world.tick(), world.observations()},
+              [&](const std::map<std::string, Decision>& decisions) -> std::optional<AgentBus::Round> {
+                world.advance(decisions);
+                if (on_tick) on_tick(world);
+                if (world.finished()) return std::nullopt;
+                return AgentBus::Round{world.tick(), world.observations()};
+              });
   }
   bus.finish(world.tick());
   world.evaluate();

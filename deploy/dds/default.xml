@@ -30,7 +30,8 @@
     <data_reader profile_name="mitl_default_reader" is_default_profile="true">
       <qos>
         <!-- No reader lease: an infinite requested lease accepts any writer's lease
-             (offered <= requested); loss is detected with the writer's lease anyway. -->
+             (offered <= requested) and re-arms no timer per sample; a lost peer is found by
+             the participant lease, which unmatches its endpoints. -->
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>

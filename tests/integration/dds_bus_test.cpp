@@ -17,6 +17,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <sys/file.h>
 #include <sys/prctl.h>
@@ -25,6 +26,7 @@
 #include <unistd.h>
 #include <vector>
 
+#include "mitl/error.hpp"
 #include "mitl/transport/fastdds_bus.hpp"
 
 namespace mitl::transport {
@@ -318,6 +320,84 @@ TEST_F(DdsBus, ShortLeaseProfileDetectsKillFaster) {
   if (std::system("command -v fastdds >/dev/null 2>&1") == 0) {
     EXPECT_EQ(clean_shm_after_kill(domain_), std::vector<std::string>{});
   }
+}
+
+TEST_F(DdsBus, DriveAdvancesOnTheListenerThreadAndDropsAKilledAgent) {
+  FastDdsBus bus(options());
+  Child r1(agent_args("R1"));
+  Child r2(agent_args("R2"));
+  ASSERT_TRUE(bus.wait_for_agents(15s).empty()) << "agents did not come up";
+
+  constexpr Tick kKillAt = 20;
+  constexpr Tick kLast = 30;
+  const std::thread::id caller = std::this_thread::get_id();
+  int on_caller = 0;
+  Tick tick = 0;
+  std::optional<Clock::time_point> killed_at;
+  std::optional<std::chrono::milliseconds> reported_after;
+  std::vector<std::size_t> sizes;
+  bus.drive(AgentBus::Round{0, observations(0)}, [&](const std::map<std::string, Decision>& decisions) {
+    if (std::this_thread::get_id() == caller) ++on_caller;
+    sizes.push_back(decisions.size());
+    for (const auto& [name, d] : decisions) {
+      EXPECT_EQ(d.tick, tick) << name;
+      EXPECT_EQ(d.next, observations(tick).at(name).cell) << name << " tick " << tick;
+    }
+    if (killed_at && !reported_after) {
+      reported_after = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - *killed_at);
+    }
+    if (tick == kKillAt) {
+      r2.kill9();
+      killed_at = Clock::now();
+    }
+    if (tick == kLast) return std::optional<AgentBus::Round>{};
+    ++tick;
+    // R2 stays listed, as in the world: the bus drops it and then no longer waits for it.
+    return std::optional<AgentBus::Round>(AgentBus::Round{tick, observations(tick)});
+  });
+  ASSERT_EQ(tick, kLast);
+  ASSERT_EQ(sizes.size(), static_cast<std::size_t>(kLast + 1));
+  for (Tick t = 0; t <= kKillAt; ++t) EXPECT_EQ(sizes[static_cast<std::size_t>(t)], 2u) << "tick " << t;
+  for (Tick t = kKillAt + 1; t <= kLast; ++t) EXPECT_EQ(sizes[static_cast<std::size_t>(t)], 1u) << "tick " << t;
+  ASSERT_TRUE(reported_after.has_value());
+  std::printf("[ dds ] drive: kill -9 of R2 reported after %lld ms; %d of %d rounds advanced on the caller\n",
+              static_cast<long long>(reported_after->count()), on_caller, static_cast<int>(kLast + 1));
+  EXPECT_LT(*reported_after, 3000ms);
+  EXPECT_EQ(bus.dropped(), std::vector<std::string>{"R2"});
+  // Rounds that completed with every decision were advanced by the listener that took the last
+  // one. The caller closes the round that waited for the killed robot, and it may win the race
+  // for a round that completed just as something else woke it (an agent's first status).
+  EXPECT_LE(on_caller, 3);
+
+  bus.finish(kLast + 1);
+  EXPECT_EQ(exit_code(r1.wait(5s)), 0);
+  EXPECT_TRUE(WIFSIGNALED(r2.wait(1s).value_or(0)));
+}
+
+TEST_F(DdsBus, DriveRethrowsWhatAdvanceThrowsAndTheRunCanStillEnd) {
+  FastDdsBus bus(options());
+  Child r1(agent_args("R1"));
+  Child r2(agent_args("R2"));
+  ASSERT_TRUE(bus.wait_for_agents(15s).empty()) << "agents did not come up";
+  Tick tick = 0;
+  EXPECT_THROW(bus.drive(AgentBus::Round{0, observations(0)},
+                         [&](const std::map<std::string, Decision>& decisions) -> std::optional<AgentBus::Round> {
+                           EXPECT_EQ(decisions.size(), 2u);
+                           if (tick == 3) throw std::runtime_error("world failed");
+                           ++tick;
+                           return AgentBus::Round{tick, observations(tick)};
+                         }),
+               std::runtime_error);
+  EXPECT_EQ(tick, 3);
+  // A round whose observations are misused is refused before anything is published.
+  EXPECT_THROW(bus.drive(AgentBus::Round{4, observations(5)}, [](const auto&) { return std::nullopt; }),
+               InvalidArgument);
+  // The bus is still usable: one more round, then the end of the run.
+  EXPECT_EQ(bus.round(4, observations(4)).size(), 2u);
+  EXPECT_TRUE(bus.dropped().empty());
+  bus.finish(5);
+  EXPECT_EQ(exit_code(r1.wait(5s)), 0);
+  EXPECT_EQ(exit_code(r2.wait(5s)), 0);
 }
 
 TEST_F(DdsBus, AgentsLeaveWhenTheWorldDisappears) {

@@ -6,6 +6,8 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <stdexcept>
+#include <vector>
 
 #include "../support/random_scenario.hpp"
 #include "mitl/central_scenario.hpp"
@@ -40,6 +42,46 @@ bool all_hold(const Recording& rec) {
   for (const auto& [r, v] : rec.verdict)
     if (!v.satisfied) return false;
   return !rec.verdict.empty();
+}
+
+/// Answers every robot's observation with a decision to stay where it is; counts rounds.
+class StayBus final : public AgentBus {
+ public:
+  std::map<std::string, Decision> round(Tick tick, const std::map<std::string, Observation>& observations) override {
+    ticks.push_back(tick);
+    std::map<std::string, Decision> out;
+    for (const auto& [name, o] : observations) {
+      Decision d;
+      d.tick = tick;
+      d.next = o.cell;
+      out.emplace(name, d);
+    }
+    return out;
+  }
+  void finish(Tick) override {}
+  std::vector<Tick> ticks;
+};
+
+TEST(AgentBusDrive, DefaultRunsRoundsInOrderUntilAdvanceSaysStop) {
+  StayBus bus;
+  Observation o;
+  o.cell = {1, 2};
+  std::vector<std::size_t> seen;
+  bus.drive(AgentBus::Round{0, {{"R1", o}}}, [&](const std::map<std::string, Decision>& decisions) {
+    seen.push_back(decisions.size());
+    EXPECT_EQ(decisions.at("R1").next, (Cell{1, 2}));
+    const Tick next = bus.ticks.back() + 1;
+    if (next == 4) return std::optional<AgentBus::Round>{};
+    Observation n = o;
+    n.tick = next;
+    return std::optional<AgentBus::Round>(AgentBus::Round{next, {{"R1", n}}});
+  });
+  EXPECT_EQ(bus.ticks, (std::vector<Tick>{0, 1, 2, 3}));
+  EXPECT_EQ(seen, (std::vector<std::size_t>{1, 1, 1, 1}));
+  EXPECT_THROW(bus.drive(AgentBus::Round{}, [](const auto&) -> std::optional<AgentBus::Round> {
+                 throw std::runtime_error("world failed");
+               }),
+               std::runtime_error);
 }
 
 TEST(Simulation, PaperCaseStudyAllMissionsHold) {

@@ -167,6 +167,7 @@ struct FastDdsBus::Impl {
   void take_decisions(RobotSlot& s, dds::DataReader& reader) {
     mitl_wire::Decision wire;
     dds::SampleInfo info;
+    std::optional<Tick> close_tick;  // the round this sample completed, to close under drive()
     while (detail::take_one(reader, wire, info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       const detail::GuidPrefix_t writer = detail::participant_of(info.publication_handle);
@@ -196,10 +197,17 @@ struct FastDdsBus::Impl {
         continue;
       }
       s.decision = std::move(d.value());
+      if (!round_complete()) continue;
       // Wake the driver once per round, not once per robot: on two cores every needless wake-up
-      // is a context switch on the critical path of the next decision.
-      if (--awaited == 0) cv.notify_all();
+      // is a context switch on the critical path of the next decision. Under drive() nobody is
+      // woken: this thread closes the round and publishes the next one itself.
+      if (advance) {
+        close_tick = current_tick;
+      } else {
+        cv.notify_all();
+      }
     }
+    if (close_tick) advance_from(*close_tick);
   }
 
   void take_status(RobotSlot& s, dds::DataReader& reader) {
@@ -274,6 +282,98 @@ struct FastDdsBus::Impl {
 
   // ---- driver side ----
 
+  /// Every robot the open round waits for has a decision or is lost. Needs `mutex`.
+  [[nodiscard]] bool round_complete() const {
+    if (!round_open) return false;
+    for (const std::size_t i : expected) {
+      if (!slots[i].decision && !slots[i].lost()) return false;
+    }
+    return true;
+  }
+
+  /// Opens the round of `tick` and publishes its observations. Everything is validated and
+  /// converted before anything is published: misuse must not leave half a round on the wire.
+  /// Throws like FastDdsBus::round.
+  void open_round(Tick tick, const std::map<std::string, Observation>& observations) {
+    std::vector<std::pair<RobotSlot*, mitl_wire::Observation>> out;
+    {
+      std::lock_guard lock(mutex);
+      for (const auto& [name, obs] : observations) {
+        const std::uint16_t id = roster.require_id(name);
+        if (obs.tick != tick) {
+          throw InvalidArgument("observation of " + name + " is for tick " + std::to_string(obs.tick) +
+                                ", the round is " + std::to_string(tick));
+        }
+        RobotSlot& s = slots[id];
+        if (s.dropped) continue;
+        out.emplace_back(&s, convert(obs, Outbound{roster, id, options.run_id}));
+      }
+      current_tick = tick;
+      round_open = true;
+      expected.clear();
+      for (const auto& [slot, wire] : out) expected.push_back(slot->id);
+      for (RobotSlot& s : slots) s.decision.reset();
+      round_deadline = Clock::now() + options.tick_deadline;
+    }
+    // Written outside the lock: a write may deliver synchronously to a reader in this process.
+    for (auto& [slot, wire] : out) {
+      if (!slot->obs_writer->write(&wire)) {
+        log_line("could not publish the observation of " + slot->name + " for tick " + std::to_string(tick));
+      }
+    }
+  }
+
+  /// Closes the open round: takes its decisions and drops every robot it waited for in vain.
+  /// With `lock` (on `mutex`) held; released on return.
+  std::map<std::string, Decision> close_round(std::unique_lock<std::mutex>& lock) {
+    std::map<std::string, Decision> result;
+    std::vector<RobotSlot*> newly_dropped;
+    for (const std::size_t i : expected) {
+      RobotSlot& s = slots[i];
+      if (s.decision) {
+        result.emplace(s.name, std::move(*s.decision));
+        s.decision.reset();
+        continue;
+      }
+      s.dropped = true;
+      newly_dropped.push_back(&s);
+      log_line("dropped " + s.name + " at tick " + std::to_string(current_tick) +
+               (s.lost() ? ": its decision writer is gone or lost liveliness"
+                         : ": no valid decision within " + std::to_string(options.tick_deadline.count()) + " ms"));
+    }
+    round_open = false;
+    expected.clear();
+    const Tick tick = current_tick;
+    lock.unlock();
+    for (RobotSlot* s : newly_dropped) send_status(*s, tick, ObservationStatus::Dropped);
+    return result;
+  }
+
+  /// Under drive(): closes the round of `tick` if it is still open, hands its decisions to the
+  /// installed Advance and opens the round that returns. Whoever gets here first for a tick
+  /// (the listener that took the last decision, or the driver at the deadline or on a lost
+  /// agent) does it; step_mutex keeps the world's steps one at a time and in order.
+  void advance_from(Tick tick) {
+    std::lock_guard serving(step_mutex);
+    std::unique_lock lock(mutex);
+    if (!advance || drive_done || !round_open || current_tick != tick) return;
+    const AgentBus::Advance& step = *advance;
+    std::map<std::string, Decision> decisions = close_round(lock);
+    try {
+      std::optional<AgentBus::Round> next = step(decisions);
+      if (next) {
+        open_round(next->tick, next->observations);
+        return;
+      }
+      lock.lock();
+    } catch (...) {
+      if (!lock.owns_lock()) lock.lock();
+      drive_failure = std::current_exception();
+    }
+    drive_done = true;
+    cv.notify_all();
+  }
+
   /// Writes a status-only observation (ended/dropped) to one robot; best effort.
   void send_status(RobotSlot& s, Tick tick, ObservationStatus status) {
     mitl_wire::Observation w;
@@ -307,9 +407,16 @@ struct FastDdsBus::Impl {
 
   mutable std::mutex mutex;
   std::condition_variable cv;
-  bool round_open = false;  // guarded by mutex
-  std::size_t awaited = 0;  // decisions still missing in the open round; guarded by mutex
-  Tick current_tick = -1;   // guarded by mutex
+  // The open round, guarded by mutex.
+  bool round_open = false;
+  Tick current_tick = -1;
+  std::vector<std::size_t> expected;   ///< slots the open round waits for
+  Clock::time_point round_deadline{};  ///< when the open round gives up on missing decisions
+  // drive(), guarded by mutex.
+  const AgentBus::Advance* advance = nullptr;  ///< installed while drive() runs
+  bool drive_done = false;                     ///< advance returned nullopt or threw
+  std::exception_ptr drive_failure;            ///< what advance (or opening its round) threw
+  std::mutex step_mutex;                       ///< held while a round is closed and the next opened; before `mutex`
   bool started = false;
   bool finished = false;
   // Last member, so destroyed first: everything a listener callback touches outlives the
@@ -347,61 +454,50 @@ std::vector<std::string> FastDdsBus::wait_for_agents(std::chrono::milliseconds t
 std::map<std::string, Decision> FastDdsBus::round(Tick tick, const std::map<std::string, Observation>& observations) {
   Impl& m = *impl_;
   if (m.finished) throw InvalidState("FastDdsBus::round after finish()");
-  // Validate and convert everything before publishing anything: misuse must not leave half a
-  // round on the wire.
-  std::vector<std::pair<RobotSlot*, mitl_wire::Observation>> out;
-  {
-    std::lock_guard lock(m.mutex);
-    for (const auto& [name, obs] : observations) {
-      const std::uint16_t id = m.roster.require_id(name);
-      if (obs.tick != tick) {
-        throw InvalidArgument("observation of " + name + " is for tick " + std::to_string(obs.tick) +
-                              ", the round is " + std::to_string(tick));
-      }
-      RobotSlot& s = m.slots[id];
-      if (s.dropped) continue;
-      out.emplace_back(&s, convert(obs, Outbound{m.roster, id, m.options.run_id}));
-    }
-    m.current_tick = tick;
-    m.round_open = true;
-    m.awaited = out.size();
-    for (RobotSlot& s : m.slots) s.decision.reset();
-  }
-  const auto deadline = Clock::now() + m.options.tick_deadline;
-  std::vector<RobotSlot*> expected;
-  // Written outside the lock: a write may deliver synchronously to a reader in this process.
-  for (auto& [slot, wire] : out) {
-    if (!slot->obs_writer->write(&wire)) {
-      log_line("could not publish the observation of " + slot->name + " for tick " + std::to_string(tick));
-    }
-    expected.push_back(slot);
-  }
-
-  std::map<std::string, Decision> result;
+  m.open_round(tick, observations);
   std::unique_lock lock(m.mutex);
-  m.cv.wait_until(lock, deadline, [&] {
-    for (const RobotSlot* s : expected) {
-      if (!s->decision && !s->lost()) return false;
+  m.cv.wait_until(lock, m.round_deadline, [&] { return m.round_complete(); });
+  return m.close_round(lock);
+}
+
+void FastDdsBus::drive(Round first, const Advance& advance) {
+  Impl& m = *impl_;
+  if (m.finished) throw InvalidState("FastDdsBus::drive after finish()");
+  {
+    // Install before the first round opens: its last decision may arrive before open_round returns.
+    std::lock_guard serving(m.step_mutex);
+    {
+      std::lock_guard lock(m.mutex);
+      m.advance = &advance;
+      m.drive_done = false;
+      m.drive_failure = nullptr;
     }
-    return true;
-  });
-  std::vector<RobotSlot*> newly_dropped;
-  for (RobotSlot* s : expected) {
-    if (s->decision) {
-      result.emplace(s->name, std::move(*s->decision));
-      s->decision.reset();
-      continue;
+    try {
+      m.open_round(first.tick, first.observations);  // throws before anything is published
+    } catch (...) {
+      std::lock_guard lock(m.mutex);
+      m.advance = nullptr;
+      throw;
     }
-    s->dropped = true;
-    newly_dropped.push_back(s);
-    log_line("dropped " + s->name + " at tick " + std::to_string(tick) +
-             (s->lost() ? ": its decision writer is gone or lost liveliness"
-                        : ": no valid decision within " + std::to_string(m.options.tick_deadline.count()) + " ms"));
   }
-  m.round_open = false;
+  std::unique_lock lock(m.mutex);
+  // Woken only by the end of the drive, an agent lost, or the deadline of the open round: the
+  // listener that takes a round's last decision closes the round itself.
+  while (!m.drive_done) {
+    const Tick tick = m.current_tick;
+    const bool complete = m.cv.wait_until(lock, m.round_deadline, [&] { return m.drive_done || m.round_complete(); });
+    if (m.drive_done) break;
+    if (!complete && (m.current_tick != tick || !m.round_open || Clock::now() < m.round_deadline)) continue;
+    lock.unlock();
+    m.advance_from(tick);
+    lock.lock();
+  }
   lock.unlock();
-  for (RobotSlot* s : newly_dropped) m.send_status(*s, tick, ObservationStatus::Dropped);
-  return result;
+  // Uninstall: once we hold step_mutex no advance is running, and none starts afterwards.
+  std::lock_guard serving(m.step_mutex);
+  lock.lock();
+  m.advance = nullptr;
+  if (m.drive_failure) std::rethrow_exception(std::exchange(m.drive_failure, nullptr));
 }
 
 void FastDdsBus::finish(Tick final_tick) {

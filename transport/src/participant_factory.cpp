@@ -175,13 +175,13 @@ dds::DataReaderQos ParticipantFactory::reader_qos(const dds::Subscriber& subscri
     q.history().depth = kStreamDepth;
     q.resource_limits().max_samples_per_instance = kStreamDepth;
   }
-  // The reader's lease is a requirement on writers (offered <= requested), and loss is detected
-  // with the writer's own lease either way. Built-in: request exactly what we offer. With a
-  // profile: keep its reader setting (infinite by default, compatible with any writer lease).
-  if (profile_file_.empty()) {
-    q.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
-    q.liveliness().lease_duration = detail::to_dds(config_.lease);
-  }
+  // No requested lease (infinite, compatible with any writer's): a reader with a finite one
+  // re-arms a liveliness timer for every sample it receives, which costs two wake-ups of the
+  // participant's event thread per sample. On two cores that was a tenth of every lockstep
+  // round. A dead or stopped peer is found by the participant lease instead (config().lease):
+  // when it expires the peer's endpoints are unmatched, which is what MatchedPeers::gone() sees.
+  // With a profile its reader setting is kept.
+  if (profile_file_.empty()) q.liveliness().lease_duration = eprosima::fastrtps::c_TimeInfinite;
   return q;
 }
 

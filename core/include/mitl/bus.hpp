@@ -21,6 +21,24 @@ class AgentBus {
   /// decisions received for that tick. A robot missing from the result missed its deadline or
   /// was lost; the world then declares it dropped.
   virtual std::map<std::string, Decision> round(Tick tick, const std::map<std::string, Observation>& observations) = 0;
+
+  /// One round to run: the tick and every robot's observation for it.
+  struct Round {
+    Tick tick = 0;
+    std::map<std::string, Observation> observations;
+  };
+  /// The world's reaction to the decisions of a closed round: the next round, or nullopt when
+  /// the run is over.
+  using Advance = std::function<std::optional<Round>(const std::map<std::string, Decision>&)>;
+  /// Runs rounds from `first` until `advance` returns nullopt: each round's decisions (as
+  /// round() returns them) go to `advance`, whose result is the next round. The default is the
+  /// round() loop. Adapters may instead call `advance` on the thread that receives the last
+  /// decision of a round (never two at once, always in tick order), which saves a thread
+  /// hand-off per tick. Exceptions from `advance` propagate to the caller.
+  virtual void drive(Round first, const Advance& advance) {
+    std::optional<Round> next = std::move(first);
+    while (next) next = advance(round(next->tick, next->observations));
+  }
   /// Tells every robot that the run is over (final tick). Called once.
   virtual void finish(Tick final_tick) = 0;
 };

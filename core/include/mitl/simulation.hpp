@@ -27,7 +27,8 @@ class InMemoryBus : public AgentBus {
   std::map<std::string, std::unique_ptr<Agent>> agents_;
 };
 
-/// Called after every tick (e.g. live progress); may be empty.
+/// Called after every tick (e.g. live progress); may be empty. It runs on whichever thread the
+/// bus advances the world on (AgentBus::drive), one call at a time.
 using TickCallback = std::function<void(const World&)>;
 
 /// Runs the lockstep loop until world.finished(), then tells the bus and evaluates the verdict.

@@ -17,7 +17,8 @@ struct DdsConfig {
   /// Fast DDS XML profile file (see deploy/dds/). Empty: $MITL_DDS_PROFILE; empty too: the
   /// built-in QoS (SHM + UDP, participant lease 3 s, writer lease `lease`).
   std::string profile_file;
-  /// Writer liveliness lease (AUTOMATIC): how long after a kill -9 the peer is declared lost.
+  /// Participant lease and writer liveliness lease (AUTOMATIC): how long after a kill -9 or a
+  /// SIGSTOP the peer is declared lost (its participant expires and its endpoints unmatch).
   /// Ignored for writers whose XML default profile sets a finite lease itself.
   std::chrono::milliseconds lease{2000};
   /// How often liveliness is asserted; must be well below `lease`.

@@ -42,7 +42,9 @@ struct BusOptions {
 /// from it are ignored. Decisions of another tick (stale or duplicate), of another run or that
 /// fail validation are ignored with a log line; they are never applied.
 ///
-/// Not thread safe: one thread drives round()/finish(); DDS listener threads only fill slots.
+/// Not thread safe: one thread calls round()/drive()/finish(). Under drive() the world advances
+/// on the DDS listener thread that takes the last decision of a round, or on the calling thread
+/// when a round times out or loses an agent; never on two at once.
 class FastDdsBus final : public AgentBus {
  public:
   /// Creates the participant and every endpoint. Throws mitl::InvalidArgument for a bad roster,
@@ -63,6 +65,11 @@ class FastDdsBus final : public AgentBus {
   /// See AgentBus::round. Throws mitl::InvalidArgument for a robot not in the roster or an
   /// observation whose tick is not `tick`, mitl::InvalidState after finish().
   std::map<std::string, Decision> round(Tick tick, const std::map<std::string, Observation>& observations) override;
+
+  /// See AgentBus::drive. The listener thread that completes a round calls `advance` and
+  /// publishes the next round, so no thread is woken between two rounds. Throws like round(),
+  /// and rethrows what `advance` threw (after the round it was called for is closed).
+  void drive(Round first, const Advance& advance) override;
 
   /// Sends status "ended" to every robot still in the run and Control{End}, then waits up to
   /// one second for them to be acknowledged, so that they arrive before this process exits.

@@ -65,12 +65,13 @@ class ParticipantFactory {
   [[nodiscard]] ParticipantPtr create(const std::string& name) const;
 
   /// Writer QoS for `kind`, starting from the publisher's defaults (the XML default data_writer
-  /// profile, if any). Always: data sharing off and DYNAMIC_REUSABLE history memory, because
+  /// profile, if any). Always: data sharing off and DYNAMIC_RESERVE history memory, because
   /// sample sizes range from 20 B to megabytes and preallocating the maximum would cost
   /// gigabytes. Liveliness AUTOMATIC with config().lease unless the profile set a finite one.
   [[nodiscard]] eprosima::fastdds::dds::DataWriterQos writer_qos(const eprosima::fastdds::dds::Publisher& publisher,
                                                                  TopicKind kind) const;
-  /// Reader QoS matching writer_qos() for `kind`.
+  /// Reader QoS matching writer_qos() for `kind`. Built-in QoS: no requested liveliness lease
+  /// (each sample would re-arm a timer); peers are declared lost by the participant lease.
   [[nodiscard]] eprosima::fastdds::dds::DataReaderQos reader_qos(const eprosima::fastdds::dds::Subscriber& subscriber,
                                                                  TopicKind kind) const;
 
