@@ -23,7 +23,10 @@ int main(int argc, char** argv) {
   app.add_option("--robot", robot, "Robot name")->required();
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--profile", profile, "Fast DDS XML profile (default: $MITL_DDS_PROFILE or built-in QoS)");
-  app.add_option("--run-id", run_id, "Run to follow; vouches for this agent to a world started with it (default: adopt the world's)");
+  app.add_option("--run-id", run_id,
+                 "The run's secret: follow only a world started with it, and prove to it that we were (default: "
+                 "follow the first world heard). Prefer $MITL_RUN_ID: a command line is readable by every local user")
+      ->envname("MITL_RUN_ID");
   app.add_option("--startup-timeout-ms", startup_ms, "How long to wait for the world")->check(CLI::Range(100, 600000));
   app.add_option("--idle-timeout-ms", idle_ms, "How long to wait between ticks")->check(CLI::Range(100, 600000));
   try {

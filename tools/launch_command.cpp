@@ -149,13 +149,16 @@ int run_launch(const LaunchOptions& o) {
   if (ec) fail("--out: cannot create " + o.out + ": " + ec.message());
   const std::string logs = (fs::path(o.out) / "logs").string();
 
-  // One run id for every process, fixed before any starts: an agent then follows only this run
-  // and never adopts one from whatever else publishes on the domain first.
+  // One run secret for every process, fixed before any starts: an agent then follows only a world
+  // that proves it knows it, and the world only agents that do (transport/src/run_secret.hpp).
+  // It goes to the children in their environment, which only this user can read; a command line
+  // any local user can (/proc/PID/cmdline).
   std::random_device entropy;
   const std::uint64_t run_id = (static_cast<std::uint64_t>(entropy()) << 32 | entropy()) | 1;
+  if (::setenv("MITL_RUN_ID", std::to_string(run_id).c_str(), 1) != 0) fail("cannot set MITL_RUN_ID");
   std::vector<std::string> world = {executable(o, "mitl-world"), "--scenario", o.scenario, "--out", o.out,
                                     "--domain", std::to_string(o.domain), "--deadline-ms", std::to_string(o.deadline_ms),
-                                    "--seed", std::to_string(o.seed), "--run-id", std::to_string(run_id), "--progress"};
+                                    "--seed", std::to_string(o.seed), "--progress"};
   if (!o.exchange.empty()) world.insert(world.end(), {"--exchange", o.exchange});
   if (!o.profile.empty()) world.insert(world.end(), {"--profile", o.profile});
   for (const Fault& f : faults) {
@@ -170,8 +173,7 @@ int run_launch(const LaunchOptions& o) {
   Child& w = group.spawn("world", world, logs + "/world.log", true);
   for (const RobotSpec& r : sc.robots) {
     std::vector<std::string> argv = {executable(o, r.kind == RobotKind::Heavy ? "mitl-heavy" : "mitl-agile"),
-                                     "--scenario", o.scenario, "--robot", r.name, "--domain", std::to_string(o.domain),
-                                     "--run-id", std::to_string(run_id)};
+                                     "--scenario", o.scenario, "--robot", r.name, "--domain", std::to_string(o.domain)};
     if (!o.profile.empty()) argv.insert(argv.end(), {"--profile", o.profile});
     group.spawn(r.name, argv, logs + "/" + r.name + ".log", false);
   }

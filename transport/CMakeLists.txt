@@ -1,7 +1,7 @@
 # mitl::transport: the only code that includes DDS headers (DESIGN.md §3).
 # tinyxml2 (a Fast DDS dependency) reads which participant profile an XML file marks default.
 find_package(tinyxml2 REQUIRED)
-# OpenSSL (a Fast DDS dependency): HMAC-SHA256 for the agents' proof of run (src/agent_proof.hpp).
+# OpenSSL (a Fast DDS dependency): HMAC-SHA256 for the run tag and proofs (src/run_secret.hpp).
 find_package(OpenSSL REQUIRED)
 add_library(mitl_transport STATIC
   src/convert.cpp

@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
   app.add_option("--domain", options.dds.domain_id, "DDS domain id")->required();
   app.add_option("--rows", options.grid.rows)->required();
   app.add_option("--cols", options.grid.cols)->required();
-  app.add_option("--run-id", run_id, "run to follow (0: adopt the world's)");
+  app.add_option("--run-id", run_id, "the run's secret (0: follow the first world heard)")->envname("MITL_RUN_ID");
   app.add_option("--profile", options.dds.profile_file, "Fast DDS XML profile file");
   app.add_option("--lease-ms", lease_ms, "writer liveliness lease");
   app.add_option("--timeout-ms", timeout_ms, "startup and idle timeout");

@@ -53,8 +53,10 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--profile", profile, "Fast DDS XML profile");
   app.add_option("--run-id", run_id,
-                 "Run id; when given, only agents started with the same --run-id are accepted (default: derived "
-                 "from pid and time, any agent accepted)");
+                 "The run's secret; when given, only agents started with the same one are accepted (default: "
+                 "derived from pid and time, any agent accepted). Prefer $MITL_RUN_ID: a command line is readable "
+                 "by every local user")
+      ->envname("MITL_RUN_ID");
   app.add_option("--deadline-ms", deadline_ms, "Per-tick deadline for decisions")->check(CLI::Range(10, 600000));
   app.add_option("--wait-agents-ms", wait_ms, "How long to wait for every agent to be ready")
       ->check(CLI::Range(100, 3600000));

@@ -26,8 +26,13 @@
 #include <unistd.h>
 #include <vector>
 
+#include <fastdds/dds/publisher/DataWriter.hpp>
+
+#include "../../transport/src/run_entities.hpp"
+#include "../../transport/src/run_secret.hpp"
 #include "mitl/error.hpp"
 #include "mitl/transport/fastdds_bus.hpp"
+#include "mitl/transport/participant_factory.hpp"
 
 namespace mitl::transport {
 namespace {
@@ -396,6 +401,63 @@ TEST_F(DdsBus, DriveRethrowsWhatAdvanceThrowsAndTheRunCanStillEnd) {
   EXPECT_EQ(bus.round(4, observations(4)).size(), 2u);
   EXPECT_TRUE(bus.dropped().empty());
   bus.finish(5);
+  EXPECT_EQ(exit_code(r1.wait(5s)), 0);
+  EXPECT_EQ(exit_code(r2.wait(5s)), 0);
+}
+
+/// A participant that is not the world but writes on R1's observation topic what the world
+/// would: the run's tag (anyone can read it off the wire once the run has started), valid
+/// content, but no proof that it knows the run's secret.
+class Impostor {
+ public:
+  Impostor(int domain, std::uint64_t secret) : tag_(detail::run_tag(secret)) {
+    DdsConfig config;
+    config.domain_id = domain;
+    factory_ = std::make_unique<ParticipantFactory>(config);
+    participant_ = factory_->create("impostor");
+    const detail::RunEntities e = detail::create_run_entities(*participant_, "impostor");
+    auto* topic = detail::make_topic(*participant_, detail::obs_topic("R1"), e.obs_type);
+    writer_ = e.publisher->create_datawriter(topic, factory_->writer_qos(*e.publisher, TopicKind::Stream));
+    if (!writer_) throw TransportError("impostor: no writer");
+  }
+  /// A tick-0 observation of R1 with `status` (0 running, 1 ended, 2 dropped).
+  void forge(std::uint8_t status) {
+    mitl_wire::Observation o;
+    o.robot(0);  // R1 in the roster R1,R2
+    o.tick(0);
+    o.cell(mitl_wire::WireCell{});
+    o.status(status);
+    o.run_id(tag_);
+    (void)writer_->write(&o);
+  }
+
+ private:
+  std::uint64_t tag_;
+  std::unique_ptr<ParticipantFactory> factory_;
+  ParticipantPtr participant_;
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+};
+
+TEST_F(DdsBus, AnAgentToldTheSecretFollowsNoWorldThatCannotProveIt) {
+  Child r1(agent_args("R1"));
+  Child r2(agent_args("R2"));
+  // Before any world exists, the impostor's observations are the first R1 hears: forged
+  // tick-0 observations and a forged "the run ended", over and over.
+  Impostor impostor(domain_, run_id_);
+  for (int i = 0; i < 40; ++i) {
+    impostor.forge(i % 2 == 0 ? 0 : 1);
+    std::this_thread::sleep_for(25ms);
+  }
+  ASSERT_FALSE(r1.wait(0ms).has_value()) << "R1 ended on the impostor's word";
+  // The real world still gets R1: it answers every round, and the run ends normally.
+  FastDdsBus bus(options());
+  ASSERT_TRUE(bus.wait_for_agents(15s).empty()) << "agents did not come up";
+  for (Tick t = 0; t < 10; ++t) {
+    impostor.forge(0);
+    ASSERT_EQ(bus.round(t, observations(t)).size(), 2u) << "tick " << t;
+  }
+  EXPECT_TRUE(bus.dropped().empty());
+  bus.finish(10);
   EXPECT_EQ(exit_code(r1.wait(5s)), 0);
   EXPECT_EQ(exit_code(r2.wait(5s)), 0);
 }

@@ -228,7 +228,7 @@ TEST_F(DdsRogue, GarbageOnEveryTopicChangesNothingAndCrashesNothing) {
                                                                      << rogue_out;
   for (const std::string category : {"foreign-id", "off-grid", "bad-tick", "bad-run", "bad-enum", "oversize",
                                      "bad-string", "bad-status", "huge-formula", "raw-random", "raw-truncated",
-                                     "raw-huge-length", "raw-bad-bool", "raw-bad-header", "raw-empty"}) {
+                                     "raw-huge-length", "raw-bad-bool", "raw-bad-header", "raw-empty", "forged-world"}) {
     EXPECT_GT(counts.count(category) ? counts.at(category) : 0, 0) << category << " never written: " << rogue_out;
   }
 }

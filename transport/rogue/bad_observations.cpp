@@ -154,4 +154,10 @@ Bad<Observation> nul_carrier_observation(const Context& c) {
   return finish(c, Category::BadString, with_inbox(c, r));
 }
 
+Bad<Observation> forged_world(const Context& c) {
+  Observation o = base(c);
+  o.tick(0);
+  return {o, Category::ForgedWorld, c.run.has_value()};
+}
+
 }  // namespace mitl::rogue

@@ -5,7 +5,8 @@
 /// field that is invalid whatever the tick (off the grid, over a bound, a foreign sender, an
 /// unknown enum value, or a tick in the past for Ended/Dropped/End), so that no correct
 /// receiver may ever act on it. Only "bad-run" samples are otherwise plausible, and they never
-/// carry the real run id.
+/// carry the real run id. The exception is forged_world(): valid in every field, it is wrong
+/// only in who sends it.
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -63,6 +64,13 @@ struct Bad {
 /// every rotation sample on a status topic, so that it is the one a latched (TRANSIENT_LOCAL)
 /// writer replays to a world that matches it late. Category BadStatus.
 [[nodiscard]] Bad<mitl_wire::Status> bad_claim(const Context& c);
+
+/// An observation for c.robot at tick 0 that is valid in every field, with the run tag once
+/// sniffed and no proof: what the world is about to send. Written the moment Control{Start}
+/// shows the run tag, it races the world's own first observation; an agent told the run's
+/// secret must refuse it for lack of the world's proof, or it would follow the rogue. Category
+/// ForgedWorld.
+[[nodiscard]] Bad<mitl_wire::Observation> forged_world(const Context& c);
 
 /// Marker that make_raw(BadString) replaces by a NUL byte in the serialized carrier.
 inline constexpr char kNulMark = '#';

@@ -24,6 +24,7 @@ enum class Category : std::size_t {
   RawBadBool,    ///< payload: a real sample with a boolean byte that is neither 0 nor 1
   RawBadHeader,  ///< payload: a real sample behind an encapsulation header no CDR reader knows
   RawEmpty,      ///< payload: the encapsulation header and nothing else
+  ForgedWorld,   ///< a valid tick-0 observation with the sniffed run tag, from a participant that is not the world
   Count,
 };
 
@@ -33,7 +34,7 @@ inline constexpr std::size_t kCategories = static_cast<std::size_t>(Category::Co
 inline constexpr std::array<std::string_view, kCategories> kCategoryNames = {
     "foreign-id", "off-grid",      "bad-tick",        "bad-run",      "bad-enum",       "oversize",
     "bad-string", "bad-status",    "huge-formula",    "raw-random",   "raw-truncated",  "raw-huge-length",
-    "raw-bad-bool", "raw-bad-header", "raw-empty"};
+    "raw-bad-bool", "raw-bad-header", "raw-empty",    "forged-world"};
 
 [[nodiscard]] inline std::string_view name(Category c) { return kCategoryNames[static_cast<std::size_t>(c)]; }
 

@@ -236,6 +236,7 @@ struct Rogue::Impl {
         mitl_wire::Control c;
         if (deserialize_real<mitl_wire::ControlPubSubType>(sample.bytes, c)) {
           learn(c.run_id(), c.tick());
+          if (c.command() == static_cast<std::uint8_t>(transport::ControlCommand::Start)) forge_world();
           if (c.command() == static_cast<std::uint8_t>(transport::ControlCommand::End)) run_over = true;
         }
       }
@@ -276,11 +277,24 @@ struct Rogue::Impl {
   /// The moment the run id leaks (an agent's first Status), a claim with an impossible pid on
   /// every robot's status topic: it then races the real agents' Ready to the world.
   void claim_all() {
-    if (!selected(options.only, Category::BadStatus)) return;
+    to_every_robot(WireKind::Status, Category::BadStatus, &RobotEndpoints::status, bad_claim);
+  }
+
+  /// The moment the run starts (Control{Start}, which shows the run tag), a valid-looking
+  /// tick-0 observation to every robot, racing the world's own first one.
+  void forge_world() {
+    to_every_robot(WireKind::Observation, Category::ForgedWorld, &RobotEndpoints::obs, forged_world);
+  }
+
+  /// make(context of robot i) on every robot i's `writer` at once (reactive), if `category` is
+  /// selected.
+  template <class Make>
+  void to_every_robot(WireKind kind, Category category, dds::DataWriter* RobotEndpoints::*writer, Make make) {
+    if (!selected(options.only, category)) return;
     std::lock_guard lock(react_mutex);
     for (std::size_t i = 0; i < robots.size(); ++i) {
-      auto claim = bad_claim(context(i, react_rng));
-      record(WireKind::Status, claim.category, robots[i].status->write(&claim.sample), claim.real_run, true);
+      auto bad = make(context(i, react_rng));
+      record(kind, bad.category, (robots[i].*writer)->write(&bad.sample), bad.real_run, true);
     }
   }
 

@@ -261,6 +261,12 @@ Result<Observation> convert(const mitl_wire::Observation& wire, const Inbound& i
     return reject<Observation>("inbox", std::to_string(wire.inbox().size()) + " messages, at most " +
                                             std::to_string(kMaxMessages) + " allowed");
   }
+  // Whether the proof holds is the link's business (it knows the secret and the writer); its
+  // size is checked here like every other bound.
+  if (wire.proof().size() > kMaxProofBytes) {
+    return reject<Observation>("proof", std::to_string(wire.proof().size()) + " bytes, at most " +
+                                            std::to_string(kMaxProofBytes) + " allowed");
+  }
   Observation o;
   o.tick = wire.tick();
   o.cell = cell.value();

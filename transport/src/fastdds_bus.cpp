@@ -10,7 +10,7 @@
 
 #include "dds_util.hpp"
 #include "run_entities.hpp"
-#include "agent_proof.hpp"
+#include "run_secret.hpp"
 #include "matched_peers.hpp"
 #include "mitlPubSubTypes.h"
 #include "mitl/error.hpp"
@@ -49,6 +49,7 @@ struct RobotSlot {
   std::optional<detail::GuidPrefix_t> agent;
   std::optional<int> pid;
   std::optional<Decision> decision;  ///< the valid decision of the open round, if any
+  std::vector<std::uint8_t> world_proof;  ///< in every observation to it (run_secret.hpp)
   bool dropped = false;
 
   [[nodiscard]] bool ready() const { return agent.has_value(); }
@@ -111,7 +112,7 @@ struct FastDdsBus::Impl {
   };
 
   explicit Impl(BusOptions o)
-      : options(std::move(o)), roster(options.roster), factory(options.dds) {
+      : options(std::move(o)), roster(options.roster), factory(options.dds), tag(detail::run_tag(options.run_id)) {
     if (options.grid.rows <= 0 || options.grid.cols <= 0) throw InvalidArgument("bus: grid must be at least 1x1");
     if (options.tick_deadline.count() <= 0) throw InvalidArgument("bus: tick deadline must be positive");
     slots.resize(roster.size());
@@ -146,6 +147,9 @@ struct FastDdsBus::Impl {
       if (!s.obs_writer || !s.dec_reader || !s.status_reader) {
         throw TransportError("bus: cannot create the endpoints of robot " + s.name);
       }
+    }
+    for (RobotSlot& s : slots) {
+      s.world_proof = detail::run_proof(options.run_id, detail::ProofRole::World, participant->guid().guidPrefix, s.id);
     }
     auto* control = detail::make_topic(*participant, detail::kControlTopic, control_type);
     control_writer = publisher->create_datawriter(control, stream_w, nullptr, dds::StatusMask::none());
@@ -185,7 +189,7 @@ struct FastDdsBus::Impl {
                         (round_open ? " during tick " + std::to_string(current_tick) : std::string(" between rounds")));
         continue;
       }
-      auto d = convert(wire, Inbound{roster, options.grid, s.id, options.run_id, TickRange::exactly(current_tick)});
+      auto d = convert(wire, Inbound{roster, options.grid, s.id, tag, TickRange::exactly(current_tick)});
       if (!d) {
         log_limited("decision-invalid-" + s.name,
                     "rejected decision of " + s.name + ": " + d.error().key + ": " + d.error().message);
@@ -226,7 +230,7 @@ struct FastDdsBus::Impl {
       }
       const auto state = static_cast<AgentState>(wire.state());
       if ((options.require_agent_run_id || !wire.proof().empty()) &&
-          !detail::proof_holds(wire.proof(), options.run_id, writer, s.id)) {
+          !detail::run_proof_holds(wire.proof(), options.run_id, detail::ProofRole::Agent, writer, s.id)) {
         log_limited("status-proof-" + s.name, "ignored status on " + detail::status_topic(s.name) +
                                                   " from participant " + detail::to_string(writer) +
                                                   ": it does not prove it was started for this run");
@@ -306,7 +310,8 @@ struct FastDdsBus::Impl {
         }
         RobotSlot& s = slots[id];
         if (s.dropped) continue;
-        out.emplace_back(&s, convert(obs, Outbound{roster, id, options.run_id}));
+        out.emplace_back(&s, convert(obs, Outbound{roster, id, tag}));
+        out.back().second.proof(s.world_proof);
       }
       current_tick = tick;
       round_open = true;
@@ -380,7 +385,8 @@ struct FastDdsBus::Impl {
     w.robot(s.id);
     w.tick(static_cast<std::uint32_t>(std::clamp<Tick>(tick, 0, std::numeric_limits<std::uint32_t>::max())));
     w.status(static_cast<std::uint8_t>(status));
-    w.run_id(options.run_id);
+    w.run_id(tag);
+    w.proof(s.world_proof);
     if (!s.obs_writer->write(&w)) {
       log_line("could not tell " + s.name + " its status " + std::to_string(static_cast<int>(status)));
     }
@@ -390,13 +396,14 @@ struct FastDdsBus::Impl {
     mitl_wire::Control c;
     c.command(static_cast<std::uint8_t>(command));
     c.tick(static_cast<std::uint32_t>(std::clamp<Tick>(tick, 0, std::numeric_limits<std::uint32_t>::max())));
-    c.run_id(options.run_id);
+    c.run_id(tag);
     if (!control_writer->write(&c)) log_line("could not write control");
   }
 
   BusOptions options;
   Roster roster;
   ParticipantFactory factory;
+  std::uint64_t tag;  ///< the run's tag on the wire; options.run_id is its secret
   std::vector<RobotSlot> slots;
   std::vector<std::unique_ptr<ReaderListener>> dec_listeners;
   std::vector<std::unique_ptr<ReaderListener>> status_listeners;

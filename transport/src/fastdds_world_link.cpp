@@ -11,7 +11,7 @@
 
 #include "dds_util.hpp"
 #include "run_entities.hpp"
-#include "agent_proof.hpp"
+#include "run_secret.hpp"
 #include "matched_peers.hpp"
 #include "mitlPubSubTypes.h"
 #include "mitl/error.hpp"
@@ -58,7 +58,8 @@ struct FastDdsWorldLink::Impl {
 
   explicit Impl(LinkOptions o)
       : options(std::move(o)), roster(options.roster), factory(options.dds), id(roster.require_id(options.robot)),
-        run(options.run_id), obs_listener(*this), control_listener(*this) {
+        run(options.run_id ? std::optional<std::uint64_t>(detail::run_tag(*options.run_id)) : std::nullopt),
+        obs_listener(*this), control_listener(*this) {
     if (options.grid.rows <= 0 || options.grid.cols <= 0) throw InvalidArgument("link: grid must be at least 1x1");
     participant = factory.create("mitl-agent-" + options.robot);
     const detail::RunEntities run_entities = detail::create_run_entities(*participant, "link");
@@ -82,7 +83,9 @@ struct FastDdsWorldLink::Impl {
     if (!obs_reader || !control_reader || !dec_writer || !status_writer) {
       throw TransportError("link: cannot create the endpoints of robot " + options.robot);
     }
-    if (options.run_id) proof = detail::agent_proof(*options.run_id, participant->guid().guidPrefix, id);
+    if (options.run_id) {
+      proof = detail::run_proof(*options.run_id, detail::ProofRole::Agent, participant->guid().guidPrefix, id);
+    }
     write_status(AgentState::Starting, 0);
   }
 
@@ -135,6 +138,17 @@ struct FastDdsWorldLink::Impl {
         if (wire.robot() != id || wire.run_id() != *expected_run) {
           log_limited("obs-id", "rejected observation on " + detail::obs_topic(options.robot) + ": robot id " +
                                     std::to_string(wire.robot()) + ", run " + std::to_string(wire.run_id()));
+          continue;
+        }
+        // Told the secret, we follow only a world that proves it knows it; one check suffices,
+        // afterwards only that participant is heard. This is what keeps a rogue that read the
+        // run tag off the wire from winning the race to our first observation (or from ending
+        // our run with a forged "ended" before it starts).
+        if (!world && options.run_id &&
+            !detail::run_proof_holds(wire.proof(), *options.run_id, detail::ProofRole::World, writer, id)) {
+          log_limited("obs-proof", "rejected observation on " + detail::obs_topic(options.robot) +
+                                       " from participant " + detail::to_string(writer) +
+                                       ": it does not prove it is this run's world");
           continue;
         }
         if (!run && wire.status() != static_cast<std::uint8_t>(ObservationStatus::Running)) {
@@ -274,8 +288,8 @@ struct FastDdsWorldLink::Impl {
   Roster roster;
   ParticipantFactory factory;
   std::uint16_t id;
-  std::optional<std::uint64_t> run;  // guarded by mutex once listeners run
-  std::vector<std::uint8_t> proof;   ///< see agent_proof.hpp; set before the first status
+  std::optional<std::uint64_t> run;  ///< the run's tag; guarded by mutex once listeners run
+  std::vector<std::uint8_t> proof;   ///< see run_secret.hpp; set before the first status
   ObsListener obs_listener;
   ControlListener control_listener;
   dds::Publisher* publisher = nullptr;
@@ -391,7 +405,7 @@ std::int64_t FastDdsWorldLink::serve(const Step& step) {
 
 LinkEnd FastDdsWorldLink::end_reason() const { return impl_->end; }
 
-std::optional<std::uint64_t> FastDdsWorldLink::run_id() const {
+std::optional<std::uint64_t> FastDdsWorldLink::run_tag() const {
   std::lock_guard lock(impl_->mutex);
   return impl_->run;
 }

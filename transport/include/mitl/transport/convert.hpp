@@ -32,7 +32,7 @@ struct TickRange {
 struct Outbound {
   const Roster& roster;
   std::uint16_t robot;     ///< the robot the sample is for (Observation) or from (Decision)
-  std::uint64_t run_id;
+  std::uint64_t run_id;    ///< the run's tag (what goes on the wire, not the run's secret)
 };
 
 /// What an inbound Observation/Decision is checked against.
@@ -40,7 +40,7 @@ struct Inbound {
   const Roster& roster;
   GridSize grid;
   std::uint16_t robot;     ///< the sample must be about this robot (its key)
-  std::uint64_t run_id;    ///< the sample must belong to this run
+  std::uint64_t run_id;    ///< the sample must carry this run tag
   TickRange ticks;         ///< the sample's tick must fall in here
 };
 
@@ -73,7 +73,8 @@ struct Inbound {
 [[nodiscard]] mitl_wire::Observation convert(const Observation& observation, const Outbound& out);
 /// Checks: key == in.robot, run_id, status Running, tick in in.ticks, cell on the grid, linked
 /// robots known, distinct and not the robot itself, every inbox message valid and addressed to
-/// in.robot, and all counts.
+/// in.robot, and all counts (the proof at most kMaxProofBytes; whether it holds is the
+/// caller's check). The proof is left empty outbound: the world adds its own.
 [[nodiscard]] Result<Observation> convert(const mitl_wire::Observation& wire, const Inbound& in);
 
 // ---- decisions (robot -> world) ----

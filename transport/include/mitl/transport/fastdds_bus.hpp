@@ -22,14 +22,15 @@ struct BusOptions {
   std::vector<std::string> roster;
   /// Cells in decisions must lie on this grid.
   GridSize grid;
-  /// Identifies this run; samples of any other run are rejected.
+  /// The run's secret. It is on no wire: samples carry a tag derived from it (samples with
+  /// another tag are rejected), and every observation carries the world's proof that it knows
+  /// it, so that agents told the secret follow no other participant (transport/src/run_secret.hpp).
   std::uint64_t run_id = 0;
   /// How long round() waits for the decisions of one tick, from the moment it publishes.
   std::chrono::milliseconds tick_deadline{2000};
-  /// Accept an agent only if its status proves it was started with `run_id` (agent_proof.hpp;
-  /// the id itself is on no wire before the first tick), so that a participant we did not start
-  /// cannot pass for a robot's agent. Off: agents that were not told the run (no proof) are
-  /// accepted too; a wrong proof never is.
+  /// Accept an agent only if its status proves it was started with the secret `run_id`, so that
+  /// a participant we did not start cannot pass for a robot's agent. Off: agents that were not
+  /// told the run (no proof) are accepted too; a wrong proof never is.
   bool require_agent_run_id = false;
 };
 

@@ -22,7 +22,10 @@ struct LinkOptions {
   std::string robot;
   /// Cells in observations must lie on this grid.
   GridSize grid;
-  /// The run to follow. nullopt: adopt the run id of the first observation or Control{Start}.
+  /// The run's secret (transport/src/run_secret.hpp): follow only a world whose first
+  /// observation proves it knows it, and prove to the world that we do. nullopt: follow the
+  /// first world whose observation passes validation and adopt its run tag (any participant on
+  /// the domain can be that world).
   std::optional<std::uint64_t> run_id;
   /// How long next() waits for the first observation (the world may start later).
   std::chrono::milliseconds startup_timeout{10000};
@@ -75,8 +78,9 @@ class FastDdsWorldLink final : public WorldLink {
 
   /// Why next()/serve() returned (None while they have not).
   [[nodiscard]] LinkEnd end_reason() const;
-  /// The run followed: the configured one, or the adopted one once known.
-  [[nodiscard]] std::optional<std::uint64_t> run_id() const;
+  /// The tag of the run followed (what its samples carry; not the secret): derived from the
+  /// configured secret, or adopted from the first observation once known.
+  [[nodiscard]] std::optional<std::uint64_t> run_tag() const;
 
   struct Impl;
 

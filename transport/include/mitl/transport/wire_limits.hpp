@@ -15,6 +15,7 @@ inline constexpr std::size_t kMaxReports = 8;          ///< Decision::reports
 inline constexpr std::size_t kMaxMissionBytes = 16384; ///< WireReport::mission
 inline constexpr std::size_t kMaxLinked = 64;          ///< Observation::linked
 inline constexpr std::size_t kMaxRoster = 65535;       ///< robot ids are uint16
+inline constexpr std::size_t kMaxProofBytes = 32;      ///< Observation::proof, Status::proof (HMAC-SHA256)
 
 /// Grid dimensions an inbound cell must lie in: 0 <= row < rows, 0 <= col < cols.
 struct GridSize {
