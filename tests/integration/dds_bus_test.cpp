@@ -20,8 +20,6 @@
 #include <stdexcept>
 #include <string>
 #include <sys/file.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
 #include <vector>
@@ -33,6 +31,7 @@
 #include "mitl/error.hpp"
 #include "mitl/transport/fastdds_bus.hpp"
 #include "mitl/transport/participant_factory.hpp"
+#include "../support/process_watch.hpp"
 
 namespace mitl::transport {
 namespace {
@@ -42,63 +41,13 @@ using Clock = std::chrono::steady_clock;
 const std::vector<std::string> kRoster{"R1", "R2"};
 constexpr GridSize kGrid{10, 10};
 
-/// A child process that is killed and reaped when the handle goes away, so a failing test
-/// leaves no orphan behind. The child also dies with the test (PR_SET_PDEATHSIG).
-class Child {
- public:
-  explicit Child(std::vector<std::string> argv) {
-    const pid_t parent = ::getpid();
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-      if (::getppid() != parent) ::_exit(127);
-      std::vector<char*> args;
-      for (std::string& a : argv) args.push_back(a.data());
-      args.push_back(nullptr);
-      ::execv(args[0], args.data());
-      ::_exit(127);
-    }
-  }
-  ~Child() {
-    if (pid_ > 0 && !status_) {
-      ::kill(pid_, SIGKILL);
-      int st = 0;
-      ::waitpid(pid_, &st, 0);
-    }
-  }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-
-  [[nodiscard]] pid_t pid() const { return pid_; }
-
-  /// Waits up to `timeout` for the child to exit; returns its wait status.
-  std::optional<int> wait(std::chrono::milliseconds timeout) {
-    const auto deadline = Clock::now() + timeout;
-    while (!status_) {
-      int st = 0;
-      const pid_t r = ::waitpid(pid_, &st, WNOHANG);
-      if (r == pid_) {
-        status_ = st;
-      } else if (Clock::now() > deadline) {
-        break;
-      } else {
-        std::this_thread::sleep_for(10ms);
-      }
-    }
-    return status_;
-  }
-
-  void kill9() { ::kill(pid_, SIGKILL); }
-
- private:
-  pid_t pid_ = -1;
-  std::optional<int> status_;
-};
+using mitl::testing::Child;
 
 /// True when no process with this pid exists any more (reaped, not a zombie).
 bool gone(pid_t pid) { return ::kill(pid, 0) == -1 && errno == ESRCH; }
 
-int exit_code(std::optional<int> status) { return status && WIFEXITED(*status) ? WEXITSTATUS(*status) : -1; }
+/// The exit code, 128 + signal when killed, -1 while it still runs.
+int exit_code(std::optional<int> code) { return code.value_or(-1); }
 
 /// Entries of /dev/shm that Fast DDS's shared-memory transport created.
 std::vector<std::string> fastdds_shm_entries() {
@@ -273,7 +222,7 @@ void kill_and_check(FastDdsBus& bus, Child& r1, Child& r2, std::chrono::millisec
   ASSERT_TRUE(bus.wait_for_agents(15s).empty()) << "agents did not come up";
   for (Tick t = 0; t < 5; ++t) ASSERT_EQ(bus.round(t, obs(t)).size(), 2u);
 
-  r2.kill9();
+  r2.signal(SIGKILL);
   const auto t0 = Clock::now();
   const auto decisions = bus.round(5, obs(5));
   const auto elapsed = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - t0);
@@ -282,8 +231,7 @@ void kill_and_check(FastDdsBus& bus, Child& r1, Child& r2, std::chrono::millisec
   EXPECT_EQ(decisions.count("R2"), 0u);
   EXPECT_LT(elapsed, limit);
   EXPECT_EQ(bus.dropped(), std::vector<std::string>{"R2"});
-  ASSERT_TRUE(r2.wait(1s).has_value());
-  EXPECT_TRUE(WIFSIGNALED(*r2.wait(0ms)));
+  EXPECT_EQ(exit_code(r2.wait(1s)), 128 + SIGKILL);
 
   // A dropped robot is not waited for again, even when the world still lists it.
   const auto t1 = Clock::now();
@@ -352,7 +300,7 @@ TEST_F(DdsBus, DriveAdvancesOnTheListenerThreadAndDropsAKilledAgent) {
       reported_after = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - *killed_at);
     }
     if (tick == kKillAt) {
-      r2.kill9();
+      r2.signal(SIGKILL);
       killed_at = Clock::now();
     }
     if (tick == kLast) return std::optional<AgentBus::Round>{};
@@ -376,7 +324,7 @@ TEST_F(DdsBus, DriveAdvancesOnTheListenerThreadAndDropsAKilledAgent) {
 
   bus.finish(kLast + 1);
   EXPECT_EQ(exit_code(r1.wait(5s)), 0);
-  EXPECT_TRUE(WIFSIGNALED(r2.wait(1s).value_or(0)));
+  EXPECT_EQ(exit_code(r2.wait(1s)), 128 + SIGKILL);
 }
 
 TEST_F(DdsBus, DriveRethrowsWhatAdvanceThrowsAndTheRunCanStillEnd) {
@@ -439,7 +387,9 @@ class Impostor {
 };
 
 TEST_F(DdsBus, AnAgentToldTheSecretFollowsNoWorldThatCannotProveIt) {
-  Child r1(agent_args("R1"));
+  const std::filesystem::path r1_log =
+      std::filesystem::path(::testing::TempDir()) / ("dds_bus_impostor_" + std::to_string(::getpid()) + ".log");
+  Child r1(agent_args("R1"), r1_log);
   Child r2(agent_args("R2"));
   // Before any world exists, the impostor's observations are the first R1 hears: forged
   // tick-0 observations and a forged "the run ended", over and over.
@@ -460,6 +410,9 @@ TEST_F(DdsBus, AnAgentToldTheSecretFollowsNoWorldThatCannotProveIt) {
   bus.finish(10);
   EXPECT_EQ(exit_code(r1.wait(5s)), 0);
   EXPECT_EQ(exit_code(r2.wait(5s)), 0);
+  const std::string log = mitl::testing::slurp(r1_log);
+  EXPECT_NE(log.find("does not prove it is this run's world"), std::string::npos) << log.substr(0, 2000);
+  std::filesystem::remove(r1_log);
 }
 
 TEST_F(DdsBus, AgentsLeaveWhenTheWorldDisappears) {

@@ -27,23 +27,24 @@ inline std::string slurp(const std::filesystem::path& p) {
   return {std::istreambuf_iterator<char>(f), {}};
 }
 
-/// A child process in a process group of its own, stdout and stderr to `output`. It dies with
-/// the test (PR_SET_PDEATHSIG); its whole group is killed if it still runs at destruction.
+/// A child process in a process group of its own, stdout and stderr to `output` (none: the
+/// test's own). It dies with the test (PR_SET_PDEATHSIG); its whole group is killed if it still
+/// runs at destruction.
 class Child {
  public:
-  Child(std::vector<std::string> argv, const std::filesystem::path& output) {
+  explicit Child(std::vector<std::string> argv, const std::optional<std::filesystem::path>& output = std::nullopt) {
     std::vector<char*> args;
     for (std::string& a : argv) args.push_back(a.data());
     args.push_back(nullptr);
-    const int out = ::open(output.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    const int out = output ? ::open(output->c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644) : -1;
     const pid_t parent = ::getpid();
     pid_ = ::fork();
     if (pid_ == 0) {
       // Only async-signal-safe calls until exec: the parent may have threads.
       ::setpgid(0, 0);
       ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-      if (::getppid() != parent || out < 0) ::_exit(127);
-      if (::dup2(out, STDOUT_FILENO) < 0 || ::dup2(out, STDERR_FILENO) < 0) ::_exit(127);
+      if (::getppid() != parent || (output && out < 0)) ::_exit(127);
+      if (output && (::dup2(out, STDOUT_FILENO) < 0 || ::dup2(out, STDERR_FILENO) < 0)) ::_exit(127);
       ::execv(args[0], args.data());
       ::_exit(127);
     }
