@@ -15,6 +15,8 @@
 #include <cctype>
 #include <cerrno>
 #include <chrono>
+#include <cstdint>
+#include <cstdlib>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -412,7 +414,13 @@ TEST_F(Netns, WorldAndRobotsOnThreeHostsGiveTheSingleProcessTrace) {
     GTEST_SKIP() << "root here lacks CAP_SYS_ADMIN/CAP_NET_ADMIN (an unprivileged container?): " << err;
   ASSERT_EQ(err, "");
 
-  // Exactly the commands of deploy/dds/README.md ("Several hosts"), one namespace per host.
+  // Exactly the commands of deploy/dds/README.md ("Several hosts"), one namespace per host, with
+  // the run's secret exported on every host: the world and the agents prove themselves to each
+  // other across the hosts.
+  struct SecretInEnvironment {
+    explicit SecretInEnvironment(std::uint64_t secret) { ::setenv("MITL_RUN_ID", std::to_string(secret).c_str(), 1); }
+    ~SecretInEnvironment() { ::unsetenv("MITL_RUN_ID"); }
+  } secret(0x5eed'0000'0000'0000ULL ^ static_cast<std::uint64_t>(Clock::now().time_since_epoch().count()));
   const fs::path out = dir_ / "dds";
   const std::string domain = std::to_string(domain_);
   fs::create_directories(out / "logs");
