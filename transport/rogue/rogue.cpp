@@ -218,6 +218,7 @@ struct Rogue::Impl {
         if (!deserialize_real<mitl_wire::ObservationPubSubType>(sample.bytes, o) || o.robot() != robot) continue;
         learn(o.run_id(), o.tick());
         world_seen = true;
+        if (!forged.exchange(true)) forge_world();  // Control{Start} was missed: too late to win, sent anyway
         if (o.status() == static_cast<std::uint8_t>(transport::ObservationStatus::Ended)) run_over = true;
         if (o.status() == static_cast<std::uint8_t>(transport::ObservationStatus::Running)) react(robot, o.tick());
       } else if (what == Sniffed::Statuses) {
@@ -236,7 +237,9 @@ struct Rogue::Impl {
         mitl_wire::Control c;
         if (deserialize_real<mitl_wire::ControlPubSubType>(sample.bytes, c)) {
           learn(c.run_id(), c.tick());
-          if (c.command() == static_cast<std::uint8_t>(transport::ControlCommand::Start)) forge_world();
+          if (c.command() == static_cast<std::uint8_t>(transport::ControlCommand::Start) && !forged.exchange(true)) {
+            forge_world();
+          }
           if (c.command() == static_cast<std::uint8_t>(transport::ControlCommand::End)) run_over = true;
         }
       }
@@ -280,8 +283,9 @@ struct Rogue::Impl {
     to_every_robot(WireKind::Status, Category::BadStatus, &RobotEndpoints::status, bad_claim);
   }
 
-  /// The moment the run starts (Control{Start}, which shows the run tag), a valid-looking
-  /// tick-0 observation to every robot, racing the world's own first one.
+  /// The moment the run starts (Control{Start}, which shows the run tag; or the first of the
+  /// world's observations, should Start have been missed), a valid-looking tick-0 observation
+  /// to every robot, racing the world's own first one.
   void forge_world() {
     to_every_robot(WireKind::Observation, Category::ForgedWorld, &RobotEndpoints::obs, forged_world);
   }
@@ -410,6 +414,7 @@ struct Rogue::Impl {
   std::atomic<bool> stopping{false};
   std::atomic<bool> run_known{false};
   std::atomic<bool> world_seen{false};  ///< an observation of the world's has been read
+  std::atomic<bool> forged{false};      ///< forge_world() ran (once, as soon as the run tag showed)
   std::atomic<bool> run_over{false};    ///< the world said the run ended (End / Ended)
   std::atomic<std::uint64_t> real_run{0};
   std::atomic<std::uint32_t> last_tick{0};
