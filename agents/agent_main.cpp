@@ -3,12 +3,32 @@
 // main() only wires things.
 #include <CLI/CLI.hpp>
 #include <csignal>
+#include <cerrno>
+#include <cstring>
 #include <iostream>
+#include <sched.h>
 #include <unistd.h>
 
 #include "mitl/agent.hpp"
 #include "mitl/mission.hpp"
 #include "mitl/transport/fastdds_world_link.hpp"
+
+namespace {
+
+/// Puts this thread, and so every thread it starts afterwards (Fast DDS's among them), under
+/// `policy`. SCHED_BATCH is the default for agents: a world and its agents sharing too few cores
+/// run every round through the world's one listener thread, and an agent woken by the world's
+/// write of its observation would otherwise preempt that thread before it has written the other
+/// robots' (measured on 2 cores: round 326 against 352 us, median of 10 alternating runs).
+/// An agent's latency only matters through the world, which keeps the normal policy.
+bool set_policy(int policy, const std::string& kind) {
+  sched_param param{};
+  if (::sched_setscheduler(0, policy, &param) == 0) return true;
+  std::cerr << "mitl-" << kind << ": cannot set the scheduling policy: " << std::strerror(errno) << "\n";
+  return false;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   const std::string kind = MITL_AGENT_KIND;
@@ -19,6 +39,7 @@ int main(int argc, char** argv) {
   // Longer than the world waits for every agent (30 s): when one robot never joins, the world
   // starts without it after that wait, and the others must still be there.
   int startup_ms = 60000, idle_ms = 10000;
+  std::string sched = "batch";
   app.add_option("--scenario", scenario_path, "Scenario YAML file")->required();
   app.add_option("--robot", robot, "Robot name")->required();
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
@@ -29,6 +50,8 @@ int main(int argc, char** argv) {
       ->envname("MITL_RUN_ID");
   app.add_option("--startup-timeout-ms", startup_ms, "How long to wait for the world")->check(CLI::Range(100, 600000));
   app.add_option("--idle-timeout-ms", idle_ms, "How long to wait between ticks")->check(CLI::Range(100, 600000));
+  app.add_option("--sched", sched, "Scheduling policy: batch (default; never preempts the world's thread) or normal")
+      ->check(CLI::IsMember({"batch", "normal"}));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -53,6 +76,8 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  // Before the link starts Fast DDS's threads, which inherit it; best effort.
+  (void)set_policy(sched == "batch" ? SCHED_BATCH : SCHED_OTHER, kind);
   try {
     auto agent = mitl::make_agent(sc.value(), robot);  // keeps only this robot's mission
     mitl::transport::LinkOptions opt;
