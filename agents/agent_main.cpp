@@ -33,7 +33,7 @@ bool set_policy(int policy, const std::string& kind) {
 int main(int argc, char** argv) {
   const std::string kind = MITL_AGENT_KIND;
   CLI::App app{"mitl-" + kind + ": one " + kind + " robot of a mitl-coord run, over DDS"};
-  std::string scenario_path, robot, profile;
+  std::string scenario_path, robot, profile, security;
   int domain = 0;
   std::uint64_t run_id = 0;
   // Longer than the world waits for every agent (30 s): when one robot never joins, the world
@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   app.add_option("--robot", robot, "Robot name")->required();
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--profile", profile, "Fast DDS XML profile (default: $MITL_DDS_PROFILE or built-in QoS)");
+  app.add_option("--security", security, "DDS Security: directory made by deploy/dds/security/make_pki.sh (default: none)")->check(CLI::ExistingDirectory);
   app.add_option("--run-id", run_id,
                  "The run's secret: follow only a world started with it, and prove to it that we were (default: "
                  "follow the first world heard). Prefer $MITL_RUN_ID: a command line is readable by every local user")
@@ -83,6 +84,8 @@ int main(int argc, char** argv) {
     mitl::transport::LinkOptions opt;
     opt.dds.domain_id = domain;
     opt.dds.profile_file = profile;
+    opt.dds.security_dir = security;
+    opt.dds.security_identity = robot;
     for (const auto& r : sc->robots) opt.roster.push_back(r.name);
     opt.robot = robot;
     opt.grid = {sc->grid.rows(), sc->grid.cols()};

@@ -26,7 +26,7 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 struct LaunchOptions {
-  std::string scenario, out, transport = "fastdds", exchange, profile, bin_dir;
+  std::string scenario, out, transport = "fastdds", exchange, profile, security, bin_dir;
   std::vector<std::string> faults;
   int domain = 0;
   std::uint64_t seed = 1;
@@ -161,6 +161,7 @@ int run_launch(const LaunchOptions& o) {
                                     "--seed", std::to_string(o.seed), "--progress"};
   if (!o.exchange.empty()) world.insert(world.end(), {"--exchange", o.exchange});
   if (!o.profile.empty()) world.insert(world.end(), {"--profile", o.profile});
+  if (!o.security.empty()) world.insert(world.end(), {"--security", o.security});
   for (const Fault& f : faults) {
     // The world throttles its progress lines; the tick a kill or stall fires at must have one.
     if (f.kind == Fault::Kill || f.kind == Fault::Stall)
@@ -175,6 +176,7 @@ int run_launch(const LaunchOptions& o) {
     std::vector<std::string> argv = {executable(o, r.kind == RobotKind::Heavy ? "mitl-heavy" : "mitl-agile"),
                                      "--scenario", o.scenario, "--robot", r.name, "--domain", std::to_string(o.domain)};
     if (!o.profile.empty()) argv.insert(argv.end(), {"--profile", o.profile});
+    if (!o.security.empty()) argv.insert(argv.end(), {"--security", o.security});
     group.spawn(r.name, argv, logs + "/" + r.name + ".log", false);
   }
   std::cout << "launched world (pid " << w.pid << ") and " << sc.robots.size() << " robot processes; logs in " << logs
@@ -282,6 +284,8 @@ Runner add_launch(CLI::App& app) {
   sub->add_option("--deadline-ms", o->deadline_ms, "Per-tick deadline before a robot is dropped")
       ->check(CLI::Range(10, 600000));
   sub->add_option("--profile", o->profile, "Fast DDS XML profile for every process (see deploy/dds/)");
+  sub->add_option("--security", o->security, "DDS Security for every process: a directory made by deploy/dds/security/make_pki.sh")
+      ->check(CLI::ExistingDirectory);
   sub->add_option("--bin-dir", o->bin_dir, "Directory with mitl-world, mitl-heavy, mitl-agile");
   return [o] { return run_launch(*o); };
 }

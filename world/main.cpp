@@ -36,7 +36,7 @@ bool parse_delay(const std::string& s, std::string& robot, int& ticks) {
 
 int main(int argc, char** argv) {
   CLI::App app{"mitl-world: the world arbiter of a mitl-coord run over DDS"};
-  std::string scenario_path, out_dir, exchange, profile;
+  std::string scenario_path, out_dir, exchange, profile, security;
   double loss = 0;
   std::uint64_t seed = 1, run_id = 0;
   std::vector<std::string> delays;
@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
   app.add_option("--delay", delays, "ROBOT:TICKS extra delivery delay (repeatable)");
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--profile", profile, "Fast DDS XML profile");
+  app.add_option("--security", security, "DDS Security: directory made by deploy/dds/security/make_pki.sh (default: none)")->check(CLI::ExistingDirectory);
   app.add_option("--run-id", run_id,
                  "The run's secret; when given, only agents started with the same one are accepted (default: "
                  "derived from pid and time, any agent accepted). Prefer $MITL_RUN_ID: a command line is readable "
@@ -111,6 +112,8 @@ int main(int argc, char** argv) {
     mitl::transport::BusOptions opt;
     opt.dds.domain_id = domain;
     opt.dds.profile_file = profile;
+    opt.dds.security_dir = security;
+    opt.dds.security_identity = "world";
     for (const auto& r : sc.robots) opt.roster.push_back(r.name);
     opt.grid = {sc.grid.rows(), sc.grid.cols()};
     opt.run_id = run_id;

@@ -8,6 +8,9 @@
 //    rejected (log lines), and nothing is left behind.
 //  - A stream of 10 MB formulas must not pile up in the world's memory.
 //  - A rogue that leaves before the world has spoken must not end an agent.
+//  - With DDS Security (deploy/dds/security/make_pki.sh, `mitl launch --security`), the rogue,
+//    which has no certificate of the run's CA, gets nothing in at all, and a process holding
+//    one robot's identity cannot create another robot's endpoints.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -17,6 +20,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <regex>
@@ -115,9 +119,19 @@ class DdsRogue : public ::testing::Test {
   void SetUp() override {
     char tmpl[] = "/tmp/mitl-rogue-XXXXXX";
     dir_ = ::mkdtemp(tmpl);
-    // 220..232: above the domains of dds_bus_test (10..139) and launch_test (100..219).
-    domain_ = 220 + static_cast<int>(::getpid() % 13);
+    // 220..232: above the domains of dds_bus_test (10..139) and launch_test (100..219). Two
+    // rogue tests on one domain would wreck each other's run: take the first from pid % 13 on
+    // that no process has shared-memory ports on yet.
     shm_before_ = shm_segments();
+    const int first = static_cast<int>(::getpid() % 13);
+    domain_ = 220 + first;
+    for (int i = 0; i < 13; ++i) {
+      const int d = 220 + (first + i) % 13;
+      if (new_port_segments({}, d).empty()) {
+        domain_ = d;
+        break;
+      }
+    }
   }
   void TearDown() override {
     for (const auto& [name, pids] : pids_) {
@@ -140,25 +154,44 @@ class DdsRogue : public ::testing::Test {
   int domain_ = 0;
   std::set<std::string> shm_before_;
   std::map<std::string, std::set<int>> pids_;  // every process of the run, for the cleanup check
+
+  /// mitl-rogue on this test's domain for at most 40 s (stopped with SIGTERM once the run is
+  /// over), a sample every 5 ms, output in dir_/rogue.out; given 500 ms to be discovered and
+  /// publishing before the run's first process starts.
+  std::unique_ptr<Child> start_rogue(const std::string& seed, const std::string& huge_depth) {
+    auto rogue = std::make_unique<Child>(
+        std::vector<std::string>{kRogue, "--scenario", kScenario, "--domain", std::to_string(domain_), "--duration-ms",
+                                 "40000", "--seed", seed, "--period-ms", "5", "--huge-depth", huge_depth},
+        dir_ / "rogue.out");
+    pids_["rogue"].insert(rogue->pid());
+    std::this_thread::sleep_for(500ms);
+    return rogue;
+  }
+  /// `mitl sim` of the scenario into dir_/sim (output in dir_/sim.out); true when it succeeded.
+  bool simulate() const {
+    const std::string cmd = kCli + " sim " + kScenario + " --out " + (dir_ / "sim").string() + " >" +
+                            (dir_ / "sim.out").string() + " 2>&1";
+    return std::system(cmd.c_str()) == 0;
+  }
+  /// deploy/dds/security/make_pki.sh into `pki` for `what` (a scenario, or names), output in
+  /// dir_/pki.out; true when it succeeded.
+  bool make_pki(const fs::path& pki, const std::string& what) const {
+    const std::string cmd = std::string(MITL_SOURCE_DIR) + "/deploy/dds/security/make_pki.sh " + pki.string() + " " +
+                            what + " >" + (dir_ / "pki.out").string() + " 2>&1";
+    return std::system(cmd.c_str()) == 0;
+  }
 };
 
 TEST_F(DdsRogue, GarbageOnEveryTopicChangesNothingAndCrashesNothing) {
-  std::ostringstream sim_cmd;
-  sim_cmd << kCli << " sim " << kScenario << " --out " << (dir_ / "sim").string() << " >" << (dir_ / "sim.out").string()
-          << " 2>&1";
-  ASSERT_EQ(std::system(sim_cmd.str().c_str()), 0) << slurp(dir_ / "sim.out");
+  ASSERT_TRUE(simulate()) << slurp(dir_ / "sim.out");
 
   const std::string domain = std::to_string(domain_);
-  // The duration only bounds a runaway: the rogue is stopped (SIGTERM) once the launch is over.
   // 10 MB formulas at the default pace (one a second, on a decision and an observation topic):
   // whether they pile up is TenMegabyteFormulasDoNotPileUpInTheWorld's business. More of them
   // here would starve the run's processes on two cores (Fast DDS then aborts now and then in
   // PDP::check_remote_participant_liveliness, in whichever process loses a lease race).
-  Child rogue({kRogue, "--scenario", kScenario, "--domain", domain, "--duration-ms", "40000", "--seed", "7",
-               "--period-ms", "5", "--huge-depth", "4"},
-              dir_ / "rogue.out");
-  pids_["rogue"].insert(rogue.pid());
-  std::this_thread::sleep_for(500ms);  // discovered and publishing before the first process starts
+  auto rogue_process = start_rogue("7", "4");
+  Child& rogue = *rogue_process;
   ASSERT_FALSE(rogue.wait(0ms)) << "the rogue died before the run:\n" << slurp(dir_ / "rogue.out");
 
   const fs::path out = dir_ / "run";
@@ -307,6 +340,70 @@ TEST_F(DdsRogue, RogueLeavingBeforeTheWorldDoesNotEndAnAgent) {
   EXPECT_EQ(*code, 5) << "the agent should have waited for its world until its startup timeout:\n"
                       << lines_with(out, "world") << lines_with(out, "no observation");
   EXPECT_NE(out.find("rejected"), std::string::npos) << out.substr(0, 2000);
+}
+
+// The run's processes authenticate each other (PKI-DH), may use only their topics of the relay
+// pattern (signed permissions) and encrypt their data: a participant without a certificate of
+// the run's CA is not even matched, so nothing it writes reaches a reader, which is stronger
+// than every sample being read and rejected.
+TEST_F(DdsRogue, SecureRunShutsTheRogueOut) {
+  if (std::system("command -v openssl >/dev/null 2>&1") != 0) GTEST_SKIP() << "openssl not installed";
+  const fs::path pki = dir_ / "pki";
+  ASSERT_TRUE(make_pki(pki, kScenario)) << slurp(dir_ / "pki.out");
+  ASSERT_TRUE(simulate()) << slurp(dir_ / "sim.out");
+
+  const std::string domain = std::to_string(domain_);
+  auto rogue_process = start_rogue("11", "1");
+  Child& rogue = *rogue_process;
+  const fs::path out = dir_ / "run";
+  std::optional<int> launch_code;
+  {
+    Child launch({kCli, "launch", kScenario, "--out", out.string(), "--domain", domain, "--security", pki.string()},
+                 dir_ / "launch.out");
+    ProcessWatch watch(launch.pid());
+    // Past the world's 30 s wait for its agents: should a handshake never complete, the world's
+    // log then names the robot it gave up on (seen once, under a concurrent CI run).
+    launch_code = launch.wait(45s);
+    if (!launch_code) launch.kill_group();
+    watch.stop();
+    pids_.insert(watch.seen().begin(), watch.seen().end());
+  }
+  rogue.signal(SIGTERM);
+  EXPECT_EQ(rogue.wait(10s), std::optional<int>(0)) << slurp(dir_ / "rogue.out");
+  const std::string launch_out = slurp(dir_ / "launch.out");
+  ASSERT_EQ(launch_code, std::optional<int>(0)) << launch_out;
+  const auto sim = nlohmann::json::parse(slurp(dir_ / "sim" / "trace.json"));
+  const auto dds = nlohmann::json::parse(slurp(out / "trace.json"));
+  mitl::testing::expect_trace_equal_apart_from_run(sim, dds);
+  // The rogue wrote, and none of it arrived: no process had anything to reject.
+  const auto counts = rogue_counts(slurp(dir_ / "rogue.out"));
+  EXPECT_GT(counts.count("total") ? counts.at("total") : 0, 100) << slurp(dir_ / "rogue.out");
+  for (const std::string name : {"world", "R0", "R1", "R2", "R3", "R4"}) {
+    const std::string log = slurp(out / "logs" / (name + ".log"));
+    EXPECT_EQ(log.find("rejected"), std::string::npos) << name << ":" << lines_with(log, "rejected");
+  }
+}
+
+// The permissions are the relay pattern: a process that holds R2's certificate and permissions
+// but runs as R1 may not create R1's endpoints (the access-control plugin refuses them), so it
+// cannot take part as R1.
+TEST_F(DdsRogue, AnIdentityMayUseOnlyItsOwnTopics) {
+  if (std::system("command -v openssl >/dev/null 2>&1") != 0) GTEST_SKIP() << "openssl not installed";
+  const fs::path pki = dir_ / "pki";
+  ASSERT_TRUE(make_pki(pki, "world R1 R2")) << slurp(dir_ / "pki.out");
+  for (const std::string leaf : {".cert.pem", ".key.pem", ".permissions.p7s"}) {
+    fs::copy_file(pki / ("R2" + leaf), pki / ("R1" + leaf), fs::copy_options::overwrite_existing);
+  }
+  Child impostor({std::string(MITL_BINARY_DIR) + "/agents/mitl-heavy", "--scenario", kScenario, "--robot", "R1",
+                  "--domain", std::to_string(domain_), "--security", pki.string(), "--startup-timeout-ms", "3000"},
+                 dir_ / "impostor.out");
+  pids_["impostor"].insert(impostor.pid());
+  const std::optional<int> code = impostor.wait(15s);
+  const std::string out = slurp(dir_ / "impostor.out");
+  ASSERT_TRUE(code) << out;
+  EXPECT_EQ(*code, 70) << out;
+  EXPECT_NE(out.find("cannot create the endpoints of robot R1"), std::string::npos) << out;
+  EXPECT_NE(out.find("not found in allow rule"), std::string::npos) << out;
 }
 
 }  // namespace

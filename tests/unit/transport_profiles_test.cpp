@@ -4,6 +4,7 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastrtps/types/TypesBase.h>
 #include <filesystem>
 #include <fstream>
@@ -71,7 +72,7 @@ INSTANTIATE_TEST_SUITE_P(DeployDds, ProfileFile,
 
 TEST(ParticipantFactory, UsesTheProfileGiven) {
   ParticipantFactory f(DdsConfig{test_domain(), profile("short_lease.xml"), std::chrono::milliseconds(2000),
-                                 std::chrono::milliseconds(500)});
+                                 std::chrono::milliseconds(500), "", ""});
   EXPECT_EQ(f.profile_file(), profile("short_lease.xml"));
   ParticipantPtr p = f.create("mitl-profile-test");
   ASSERT_TRUE(p);
@@ -93,7 +94,7 @@ TEST(ParticipantFactory, UsesTheProfileGiven) {
 
 TEST(ParticipantFactory, UdpOnlyProfileDropsBuiltinTransports) {
   ParticipantFactory f(DdsConfig{test_domain(), profile("udp_only.xml"), std::chrono::milliseconds(2000),
-                                 std::chrono::milliseconds(500)});
+                                 std::chrono::milliseconds(500), "", ""});
   ParticipantPtr p = f.create("mitl-udp-test");
   ASSERT_TRUE(p);
   EXPECT_FALSE(p->get_qos().transport().use_builtin_transports);
@@ -102,7 +103,7 @@ TEST(ParticipantFactory, UdpOnlyProfileDropsBuiltinTransports) {
 
 TEST(ParticipantFactory, BuiltInQosWithoutProfile) {
   ::unsetenv(kProfileEnvVar);
-  ParticipantFactory f(DdsConfig{test_domain(), "", std::chrono::milliseconds(2000), std::chrono::milliseconds(500)});
+  ParticipantFactory f(DdsConfig{test_domain(), "", std::chrono::milliseconds(2000), std::chrono::milliseconds(500), "", ""});
   EXPECT_TRUE(f.profile_file().empty());
   ParticipantPtr p = f.create("mitl-builtin-test");
   ASSERT_TRUE(p);
@@ -116,6 +117,34 @@ TEST(ParticipantFactory, BuiltInQosWithoutProfile) {
   const dds::DataWriterQos latched = f.writer_qos(*pub, TopicKind::Latched);
   EXPECT_EQ(latched.durability().kind, dds::TRANSIENT_LOCAL_DURABILITY_QOS);
   EXPECT_EQ(latched.history().depth, 1);
+  // Readers request no lease: one would re-arm a timer for every sample received.
+  dds::Subscriber* sub = p->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  ASSERT_NE(sub, nullptr);
+  EXPECT_EQ(f.reader_qos(*sub, TopicKind::Stream).liveliness().lease_duration, eprosima::fastrtps::c_TimeInfinite);
+}
+
+TEST(ParticipantFactory, SecurityNamesTheFileItLacks) {
+  const auto dir = std::filesystem::temp_directory_path() / ("mitl-sec-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  DdsConfig c;
+  c.security_dir = dir.string();
+  c.security_identity = "R1";
+  try {
+    ParticipantFactory f(c);
+    ADD_FAILURE() << "an empty security directory was accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find((dir / "ca.pem").string()), std::string::npos) << e.what();
+  }
+  for (const char* leaf : {"ca.pem", "governance.p7s", "R1.cert.pem", "R1.key.pem"}) std::ofstream(dir / leaf) << "x";
+  try {
+    ParticipantFactory f(c);
+    ADD_FAILURE() << "a directory without R1's permissions was accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("R1.permissions.p7s"), std::string::npos) << e.what();
+  }
+  c.security_identity.clear();
+  EXPECT_THROW(ParticipantFactory{c}, InvalidArgument);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(ParticipantFactory, ProfileFromEnvironment) {
@@ -136,18 +165,18 @@ TEST(ParticipantFactory, BadProfileFileThrows) {
   }
   EXPECT_FALSE(load_profile_file(path.string()));
   EXPECT_THROW(ParticipantFactory(DdsConfig{0, path.string(), std::chrono::milliseconds(2000),
-                                            std::chrono::milliseconds(500)}),
+                                            std::chrono::milliseconds(500), "", ""}),
                InvalidArgument);
   EXPECT_THROW(ParticipantFactory(DdsConfig{0, "/nonexistent/mitl.xml", std::chrono::milliseconds(2000),
-                                            std::chrono::milliseconds(500)}),
+                                            std::chrono::milliseconds(500), "", ""}),
                InvalidArgument);
   std::filesystem::remove(path);
 }
 
 TEST(ParticipantFactory, BadLivelinessOrDomainThrows) {
-  EXPECT_THROW(ParticipantFactory(DdsConfig{0, "", std::chrono::milliseconds(500), std::chrono::milliseconds(500)}),
+  EXPECT_THROW(ParticipantFactory(DdsConfig{0, "", std::chrono::milliseconds(500), std::chrono::milliseconds(500), "", ""}),
                InvalidArgument);
-  EXPECT_THROW(ParticipantFactory(DdsConfig{233, "", std::chrono::milliseconds(2000), std::chrono::milliseconds(500)}),
+  EXPECT_THROW(ParticipantFactory(DdsConfig{233, "", std::chrono::milliseconds(2000), std::chrono::milliseconds(500), "", ""}),
                InvalidArgument);
 }
 

@@ -1,6 +1,7 @@
 #include "mitl/transport/participant_factory.hpp"
 
 #include <cstdlib>
+#include <filesystem>
 #include <malloc.h>
 #include <mutex>
 #include <fastdds/dds/core/policy/QosPolicies.hpp>
@@ -111,6 +112,7 @@ ParticipantFactory::ParticipantFactory(DdsConfig config) : config_(std::move(con
   if (config_.domain_id < 0 || config_.domain_id > 232) {
     throw InvalidArgument("DDS domain id " + std::to_string(config_.domain_id) + " outside 0..232");
   }
+  if (!config_.security_dir.empty()) check_security_files();
   profile_file_ = config_.profile_file;
   if (profile_file_.empty()) {
     if (const char* env = std::getenv(kProfileEnvVar); env && *env) profile_file_ = env;
@@ -137,6 +139,7 @@ ParticipantPtr ParticipantFactory::create(const std::string& name) const {
                          "' cannot be applied");
   }
   qos.name(name);
+  if (!config_.security_dir.empty()) enable_security(qos);
   if (profile_file_.empty()) {
     auto& discovery = qos.wire_protocol().builtin.discovery_config;
     discovery.leaseDuration = detail::to_dds(config_.lease);
@@ -147,6 +150,40 @@ ParticipantPtr ParticipantFactory::create(const std::string& name) const {
     throw TransportError("cannot create DDS participant '" + name + "' on domain " + std::to_string(config_.domain_id));
   }
   return ParticipantPtr(p);
+}
+
+void ParticipantFactory::check_security_files() const {
+  // Fast DDS only says that the participant could not be created; name the missing file here.
+  if (config_.security_identity.empty()) throw InvalidArgument("DDS security: no identity given");
+  const std::string& id = config_.security_identity;
+  for (const std::string& leaf : {std::string("ca.pem"), std::string("governance.p7s"), id + ".cert.pem",
+                                 id + ".key.pem", id + ".permissions.p7s"}) {
+    const auto path = std::filesystem::path(config_.security_dir) / leaf;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) {
+      throw InvalidArgument("DDS security: " + path.string() + " is missing (deploy/dds/security/make_pki.sh makes it)");
+    }
+  }
+}
+
+void ParticipantFactory::enable_security(dds::DomainParticipantQos& qos) const {
+  // The DDS Security 1.1 built-in plugins of Fast DDS, configured as participant properties.
+  const auto file = [&](const std::string& leaf) {
+    // PKIDH and Permissions take "file://" + a path (relative to the working directory, or
+    // absolute: "file:///...").
+    return "file://" + std::filesystem::absolute(std::filesystem::path(config_.security_dir) / leaf).string();
+  };
+  const std::string& id = config_.security_identity;
+  auto& p = qos.properties().properties();
+  p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", file("ca.pem"));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(id + ".cert.pem"));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", file(id + ".key.pem"));
+  p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", file("ca.pem"));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file("governance.p7s"));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file(id + ".permissions.p7s"));
+  p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
 }
 
 dds::DataWriterQos ParticipantFactory::writer_qos(const dds::Publisher& publisher, TopicKind kind) const {

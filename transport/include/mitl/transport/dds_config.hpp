@@ -23,6 +23,12 @@ struct DdsConfig {
   std::chrono::milliseconds lease{2000};
   /// How often liveliness is asserted; must be well below `lease`.
   std::chrono::milliseconds announcement{500};
+  /// DDS Security (deploy/dds/security/make_pki.sh): a directory with ca.pem, governance.p7s
+  /// and, for `security_identity`, <identity>.cert.pem, <identity>.key.pem and
+  /// <identity>.permissions.p7s. Empty: no security (anyone on the domain can join).
+  std::string security_dir;
+  /// Whose certificate and permissions: "world" or the robot's name.
+  std::string security_identity;
 };
 
 }  // namespace mitl::transport

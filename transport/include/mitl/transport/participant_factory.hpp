@@ -3,6 +3,7 @@
 /// Creates DomainParticipants and the QoS of our endpoints, from an XML profile file when one is
 /// given and from built-in settings otherwise. Only transport/ sources include this header.
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
@@ -49,8 +50,9 @@ enum class TopicKind {
 class ParticipantFactory {
  public:
   /// Resolves the profile (config.profile_file, else $MITL_DDS_PROFILE, else none) and loads it.
-  /// Throws mitl::InvalidArgument when a named profile file does not load, or when
-  /// lease/announcement are not positive with announcement < lease.
+  /// Throws mitl::InvalidArgument when a named profile file does not load, when
+  /// lease/announcement are not positive with announcement < lease, or when a security
+  /// directory is given without an identity or lacks one of its files.
   explicit ParticipantFactory(DdsConfig config);
 
   /// The XML file in use; empty when the built-in QoS is used.
@@ -76,6 +78,9 @@ class ParticipantFactory {
                                                                  TopicKind kind) const;
 
  private:
+  void check_security_files() const;
+  void enable_security(eprosima::fastdds::dds::DomainParticipantQos& qos) const;
+
   DdsConfig config_;
   std::string profile_file_;
   std::string participant_profile_;  ///< the file's default <participant> profile, may be empty
