@@ -31,12 +31,15 @@
 #include <vector>
 
 #include "../support/process_watch.hpp"
+#include "../support/shm_segments.hpp"
 #include "../support/trace_compare.hpp"
 
 namespace {
 
 using mitl::testing::Child;
 using mitl::testing::ProcessWatch;
+using mitl::testing::new_port_segments;
+using mitl::testing::shm_segments;
 using mitl::testing::slurp;
 
 namespace fs = std::filesystem;
@@ -52,28 +55,6 @@ constexpr auto kLaunchBudget = 20s;
 /// Above this a process has been made to hoard garbage: an undisturbed one peaks near 20 MB, and
 /// a 10 MB sample costs a reader about twice that while it is being reassembled and decoded.
 constexpr double kMaxPeakRssMb = 128;
-
-std::set<std::string> shm_segments() {
-  std::set<std::string> out;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator("/dev/shm", ec)) out.insert(e.path().filename().string());
-  return out;
-}
-
-/// Port segments ("fastrtps_port<N>...", "sem.fastrtps_port<N>...") of `domain` (RTPS port
-/// mapping: 7400 + 250 * domain ... + 249) that are not in `before`.
-std::set<std::string> new_port_segments(const std::set<std::string>& before, int domain) {
-  std::set<std::string> out;
-  for (const auto& name : shm_segments()) {
-    if (before.count(name)) continue;
-    for (const std::string prefix : {"fastrtps_port", "sem.fastrtps_port"}) {
-      if (name.rfind(prefix, 0) != 0) continue;
-      const int port = std::atoi(name.c_str() + prefix.size());
-      if (port >= 7400 + 250 * domain && port < 7400 + 250 * (domain + 1)) out.insert(name);
-    }
-  }
-  return out;
-}
 
 /// "peak RSS (MB): R0 18.0 R1 18.2 ... world 19.1" -> {name: MB}.
 std::map<std::string, double> peak_rss(const std::string& output) {

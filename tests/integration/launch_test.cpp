@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../support/shell.hpp"
+#include "../support/shm_segments.hpp"
 #include "../support/trace_compare.hpp"
 #include <set>
 #include <string>
@@ -30,12 +31,8 @@ nlohmann::json load(const fs::path& p) {
   return nlohmann::json::parse(f);
 }
 
-std::set<std::string> shm_segments() {
-  std::set<std::string> out;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator("/dev/shm", ec)) out.insert(e.path().filename().string());
-  return out;
-}
+using mitl::testing::new_port_segments;
+using mitl::testing::shm_segments;
 
 class Launch : public ::testing::Test {
  protected:
@@ -58,15 +55,7 @@ class Launch : public ::testing::Test {
     // The port segments of the domains this test used must be gone (data segments are not
     // attributable to a run when other DDS processes exist on the machine).
     std::set<std::string> leftover;
-    for (const auto& name : shm_segments()) {
-      if (shm_before_.count(name)) continue;
-      for (const std::string prefix : {"fastrtps_port", "sem.fastrtps_port"}) {
-        if (name.rfind(prefix, 0) != 0) continue;
-        const int port = std::atoi(name.c_str() + prefix.size());
-        for (int d : domains_)
-          if (port >= 7400 + 250 * d && port < 7400 + 250 * (d + 1)) leftover.insert(name);
-      }
-    }
+    for (int d : domains_) leftover.merge(new_port_segments(shm_before_, d));
     EXPECT_TRUE(leftover.empty()) << leftover.size() << " shared-memory port segments of this run left in /dev/shm, e.g. "
                                   << (leftover.empty() ? "" : *leftover.begin());
     fs::remove_all(dir_);

@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "../support/shell.hpp"
+#include "../support/shm_segments.hpp"
 #include "../support/trace_compare.hpp"
 
 namespace {
@@ -85,12 +86,8 @@ ino_t netns_inode(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0 ? st.st_ino : 0;
 }
 
-std::set<std::string> shm_segments() {
-  std::set<std::string> out;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator("/dev/shm", ec)) out.insert(e.path().filename().string());
-  return out;
-}
+using mitl::testing::new_port_segments;
+using mitl::testing::shm_segments;
 
 /// The namespace names of `ip netns list` ("name (id: 3)" -> "name").
 std::vector<std::string> netns_names() {
@@ -364,14 +361,7 @@ class Netns : public ::testing::Test {
     for (const auto& n : netns_names()) EXPECT_FALSE(net_.owned_netns(n)) << "namespace " << n << " left behind";
     for (const auto& l : link_names()) EXPECT_FALSE(net_.owned_link(l)) << "link " << l << " left behind";
     // UDP only: the run must not have left shared-memory ports of its domain (7400 + 250 d ...).
-    for (const auto& name : shm_segments()) {
-      if (shm_before_.count(name)) continue;
-      for (const std::string prefix : {"fastrtps_port", "sem.fastrtps_port"})
-        if (name.rfind(prefix, 0) == 0) {
-          const int port = std::atoi(name.c_str() + prefix.size());
-          EXPECT_FALSE(port >= 7400 + 250 * domain_ && port < 7400 + 250 * (domain_ + 1)) << name << " left in /dev/shm";
-        }
-    }
+    for (const auto& name : new_port_segments(shm_before_, domain_)) ADD_FAILURE() << name << " left in /dev/shm";
     if (HasFailure()) std::cerr << "netns_test: logs kept in " << dir_ << "\n";
     else fs::remove_all(dir_);
     ::sigaction(SIGINT, &old_int_, nullptr);

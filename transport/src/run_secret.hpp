@@ -28,12 +28,13 @@
 namespace mitl::transport::detail {
 
 /// Which side a proof speaks for.
-enum class ProofRole : std::uint8_t { Agent = 1, World = 2, Tag = 3 };
+enum class ProofRole : std::uint8_t { Agent = 1, World = 2, Tag = 3 };  ///< Tag: run_tag() only
 
-/// HMAC-SHA256 keyed with `secret` over role, participant and robot; empty if OpenSSL fails
-/// (then no proof holds, which is the safe side).
-inline std::vector<std::uint8_t> run_mac(std::uint64_t secret, ProofRole role, const GuidPrefix_t& peer,
-                                         std::uint16_t robot) {
+/// The proof that the participant `peer` speaks as `role` for `robot` in the run of `secret`:
+/// HMAC-SHA256 keyed with the secret over role, participant and robot (32 bytes). Empty if
+/// OpenSSL fails; then no proof holds, which is the safe side.
+inline std::vector<std::uint8_t> run_proof(std::uint64_t secret, ProofRole role, const GuidPrefix_t& peer,
+                                           std::uint16_t robot) {
   std::array<unsigned char, 8> key{};
   for (std::size_t i = 0; i < key.size(); ++i) key[i] = static_cast<unsigned char>(secret >> (8 * i));
   std::array<unsigned char, 1 + GuidPrefix_t::size + 2> message{};
@@ -51,13 +52,6 @@ inline std::vector<std::uint8_t> run_mac(std::uint64_t secret, ProofRole role, c
   return mac;
 }
 
-/// The proof that the participant `peer` speaks as `role` for `robot` in the run of `secret`
-/// (32 bytes).
-inline std::vector<std::uint8_t> run_proof(std::uint64_t secret, ProofRole role, const GuidPrefix_t& peer,
-                                           std::uint16_t robot) {
-  return run_mac(secret, role, peer, robot);
-}
-
 /// Whether `proof` is the one run_proof() makes for these (constant time in its content).
 inline bool run_proof_holds(const std::vector<std::uint8_t>& proof, std::uint64_t secret, ProofRole role,
                             const GuidPrefix_t& peer, std::uint16_t robot) {
@@ -69,7 +63,7 @@ inline bool run_proof_holds(const std::vector<std::uint8_t>& proof, std::uint64_
 /// The tag samples of the run of `secret` carry in their run_id field. Never 0 (0 means "no
 /// run" to some readers).
 inline std::uint64_t run_tag(std::uint64_t secret) {
-  const std::vector<std::uint8_t> mac = run_mac(secret, ProofRole::Tag, GuidPrefix_t{}, 0);
+  const std::vector<std::uint8_t> mac = run_proof(secret, ProofRole::Tag, GuidPrefix_t{}, 0);
   std::uint64_t tag = 0;
   for (std::size_t i = 0; i < 8 && i < mac.size(); ++i) tag |= static_cast<std::uint64_t>(mac[i]) << (8 * i);
   return tag == 0 ? 1 : tag;
