@@ -1,5 +1,6 @@
 #include "mitl/decompose.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 
@@ -108,9 +109,18 @@ Result<Decomposition, NoSolution> decompose(const Scenario& sc, const Mission& m
   for (const FMeet& meet : f_meets) {
     const std::size_t slot = meet.slot;
     const MissionTerm base = d.independent[slot];
-    // Candidates a' = a + k, k = 0..n with a + n <= b.
+    // Candidates a' = a + k, k = 0..n with a + n <= b. For b = inf the candidates stop where
+    // feasibility can no longer change: past every other term's last finite tick plus a trip
+    // across the region, the promise G[a',inf) only asks to reach c and stay.
     std::int64_t n = 0;
-    while (true) {
+    std::int64_t cap = std::numeric_limits<std::int64_t>::max();
+    if (base.hi >= kTickInfinity) {
+      Tick last = 0;
+      for (const MissionTerm& t : mission.terms) last = std::max(last, t.hi < kTickInfinity ? t.hi : t.lo);
+      const Tick beyond = last + static_cast<Tick>(wts.size() + 1) * wts.step_ticks() - base.lo;
+      cap = std::max<Tick>(0, (beyond + sc.ticks_per_unit - 1) / sc.ticks_per_unit);
+    }
+    while (n < cap) {
       auto next = add_units(base.interval.lo, n + 1);
       if (!next || !(*next <= base.interval.hi)) break;
       ++n;
@@ -121,6 +131,8 @@ Result<Decomposition, NoSolution> decompose(const Scenario& sc, const Mission& m
       c.lo = *c.interval.lo.to_ticks(sc.ticks_per_unit);
       return c;
     };
+    // An undecided candidate (out of budget) counts as infeasible: a' only grows, which keeps
+    // the promise satisfiable by whatever plan is found in the end.
     auto feasible = [&](std::int64_t k) { return synth.run(current(slot, candidate(k))).ok(); };
     std::int64_t found = -1;
     if (method == ScanMethod::Linear) {
@@ -153,6 +165,7 @@ Result<Decomposition, NoSolution> decompose(const Scenario& sc, const Mission& m
     NoSolution ns;
     ns.reason = plan.error().reason;
     ns.syntheses = synth.calls;
+    ns.out_of_budget = plan.error().out_of_budget;
     for (int i : plan.error().conflict) ns.conflict.push_back(to_string(term_formula(d.independent.at(static_cast<std::size_t>(i)))));
     return Result<Decomposition, NoSolution>::failure(std::move(ns));
   }

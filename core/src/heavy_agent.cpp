@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "mitl/replan.hpp"
 #include "mitl/synth.hpp"
 
 namespace mitl {
@@ -22,16 +23,6 @@ Cell HeavyAgent::planned(Tick t) const {
   return plan_[static_cast<std::size_t>(k)];
 }
 
-bool HeavyAgent::done(const MissionTerm& t, Tick now) const {
-  // A G term is over once its window has passed (the run we followed kept it); an F term as
-  // soon as we stood on its cell inside its window. Terms in progress stay.
-  if (t.kind == TermKind::Always) return t.hi < now;
-  const Cell c = t.own_atom().cell;
-  for (Tick k = std::max<Tick>(t.lo, 0); k <= std::min<Tick>(t.hi, now) && k < static_cast<Tick>(history_.size()); ++k)
-    if (history_[static_cast<std::size_t>(k)] == c) return true;
-  return false;
-}
-
 void HeavyAgent::start(const Observation& obs, Decision& out) {
   started_ = true;
   const RobotSpec& me = *sc_.robot(name_);
@@ -45,7 +36,20 @@ void HeavyAgent::start(const Observation& obs, Decision& out) {
   if (!dec) {
     std::string conflict;
     for (const auto& c : dec.error().conflict) conflict += (conflict.empty() ? "" : " & ") + c;
-    out.reports.push_back({AgentReport::Kind::NoSolution, false, conflict, {}});
+    if (dec.error().out_of_budget) conflict = "unknown: " + dec.error().reason;
+    AgentReport rep;
+    rep.kind = AgentReport::Kind::NoSolution;
+    rep.mission = conflict;
+    out.reports.push_back(std::move(rep));
+    return;
+  }
+  // The Monitor vouches for the run before the robot follows it (history is only tick 0).
+  std::vector<Cell> run = dec->path;
+  if (!run_satisfies(sc_, name_, run, dec->independent)) {
+    AgentReport rep;
+    rep.kind = AgentReport::Kind::NoSolution;
+    rep.mission = "unknown: the planned run failed the monitor check";
+    out.reports.push_back(std::move(rep));
     return;
   }
   solved_ = true;
@@ -54,68 +58,66 @@ void HeavyAgent::start(const Observation& obs, Decision& out) {
   plan_start_ = obs.tick;
   for (const auto& [target, terms] : dec->requests)
     outgoing_.push_back({name_, target, to_string(terms_formula(terms))});
-  out.reports.push_back({AgentReport::Kind::Plan, true, to_string(independent_formula(dec.value())), {}});
+  AgentReport rep;
+  rep.kind = AgentReport::Kind::Plan;
+  rep.accepted = true;
+  rep.mission = to_string(independent_formula(dec.value()));
+  out.reports.push_back(std::move(rep));
 }
 
 void HeavyAgent::on_delivery(const RadioMessage& msg, const Observation& obs, Decision& out) {
   RadioMessage ack = ack_for(msg, name_, next_seq_++);
   ack.accepted.assign(msg.requests.size(), false);
 
-  // Parse what we can; a request that is not for us or not in the fragment is rejected.
-  std::vector<std::vector<MissionTerm>> offered(msg.requests.size());
-  std::vector<bool> usable(msg.requests.size(), false);
+  // Parse what we can; a request that is not for us or not in the fragment is refused as such.
+  UpdateInput in;
+  in.scenario = &sc_;
+  in.robot = name_;
+  in.wts = &world_;
+  in.now = obs.tick;
+  in.history = &history_;
+  in.held = obligations_;
+  in.offered.resize(msg.requests.size());
+  in.refused.resize(msg.requests.size());
   for (std::size_t i = 0; i < msg.requests.size(); ++i) {
     const Request& r = msg.requests[i];
-    if (r.target != name_) continue;
-    auto m = analyze_mission(sc_, name_, r.formula, false);
-    if (!m) continue;
-    usable[i] = std::all_of(m->terms.begin(), m->terms.end(), [](const MissionTerm& t) { return t.cls == TermClass::Own; });
-    if (usable[i]) offered[i] = m->terms;
-  }
-  std::vector<MissionTerm> remaining;
-  for (const MissionTerm& t : obligations_)
-    if (!done(t, obs.tick)) remaining.push_back(t);
-
-  const StateId here = *world_.find(obs.cell);
-  auto try_plan = [&](const std::vector<MissionTerm>& terms) -> Result<Plan, Infeasible> {
-    auto tt = timed_terms(terms, world_);
-    if (!tt) return Result<Plan, Infeasible>::failure(tt.error());
-    return synthesize({&world_, here, obs.tick, tt.value()});
-  };
-  // All requests at once first; if that fails, accept greedily in delivery order so one
-  // impossible request does not sink the others.
-  std::vector<MissionTerm> all = remaining;
-  for (std::size_t i = 0; i < offered.size(); ++i)
-    if (usable[i]) all.insert(all.end(), offered[i].begin(), offered[i].end());
-  std::vector<MissionTerm> chosen = remaining;
-  std::optional<Plan> best;
-  if (solved_) {
-    if (auto p = try_plan(all); p) {
-      best = std::move(p).value();
-      chosen = all;
-      for (std::size_t i = 0; i < usable.size(); ++i) ack.accepted[i] = usable[i];
-    } else {
-      for (std::size_t i = 0; i < offered.size(); ++i) {
-        if (!usable[i]) continue;
-        std::vector<MissionTerm> trial = chosen;
-        trial.insert(trial.end(), offered[i].begin(), offered[i].end());
-        if (auto q = try_plan(trial); q) {
-          best = std::move(q).value();
-          chosen = std::move(trial);
-          ack.accepted[i] = true;
-        }
-      }
+    if (r.target != name_) {
+      in.refused[i] = RequestOutcome{false, RejectReason::NotForMe, "addressed to " + r.target};
+      continue;
     }
+    auto m = analyze_mission(sc_, name_, r.formula, false);
+    if (!m) {
+      in.refused[i] = RequestOutcome{false, RejectReason::OutsideFragment, m.error().message};
+      continue;
+    }
+    const bool own = std::all_of(m->terms.begin(), m->terms.end(), [](const MissionTerm& t) { return t.cls == TermClass::Own; });
+    if (!own) {
+      in.refused[i] = RequestOutcome{false, RejectReason::OutsideFragment, "a request must constrain only " + name_};
+      continue;
+    }
+    in.offered[i] = m->terms;
   }
-  const bool any = std::find(ack.accepted.begin(), ack.accepted.end(), true) != ack.accepted.end();
-  if (any) {
-    obligations_ = chosen;
-    plan_.clear();
-    for (StateId s : best->path) plan_.push_back(world_.label(s));
+  if (!solved_) {  // no run to build on: every request that got this far is refused
+    for (std::size_t i = 0; i < in.refused.size(); ++i)
+      if (!in.refused[i]) in.refused[i] = RequestOutcome{false, RejectReason::Conflict, "the robot's own task has no solution"};
+  }
+  const UpdateResult res = update_plan(in);
+  bool any = false;
+  for (std::size_t i = 0; i < res.outcomes.size(); ++i) {
+    ack.accepted[i] = res.outcomes[i].accepted;
+    any = any || res.outcomes[i].accepted;
+  }
+  if (solved_) obligations_ = res.obligations;
+  if (res.plan) {
+    plan_ = res.plan->path;
     plan_start_ = obs.tick;
   }
-  AgentReport rep{AgentReport::Kind::Replan, any, to_string(terms_formula(obligations_)), {}};
+  AgentReport rep;
+  rep.kind = AgentReport::Kind::Replan;
+  rep.accepted = any;
+  rep.mission = to_string(terms_formula(obligations_));
   for (const Request& r : msg.requests) rep.requests.push_back(r.formula);
+  rep.outcomes = res.outcomes;
   out.reports.push_back(std::move(rep));
   answered_[{msg.sender, msg.seq}] = ack;
   out.outbox.push_back(std::move(ack));

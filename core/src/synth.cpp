@@ -5,7 +5,10 @@
 /// an epoch, so a run is a label sequence x_e for e >= e0 (the epoch of start_tick). Clipping a
 /// window to [max(lo, start_tick), hi] and mapping both ends to epochs [a, b] is exact: every
 /// epoch meeting the clipped window meets it at ticks >= start_tick. F: x_e = s for some e in
-/// [a, b]; G: for all of them. Departures happen at boundaries >= start_tick: epochs >= e_dep.
+/// [a, b]; G: for all of them. The robot has stood on the start since the boundary of e0, and
+/// the world lets it arrive elsewhere at every later boundary, so a departure may be dated at
+/// e0 itself (e_dep = e0): a replan in the middle of a step can still make the move the old
+/// run was about to make, which keeps that run a candidate.
 ///
 /// Visits. A run is a chain of visits (state, arrival epoch r, last epoch L). A transition
 /// (u -> x, w) begun at epoch L - w + 1 keeps the label u for w epochs, so it needs
@@ -33,13 +36,30 @@
 /// the latest departure the pair allows, then follow a shortest path" puts every event inside
 /// its visit, visits in time order, and covers each G range by one visit on its state.
 ///
-/// Search. A bounded depth-first pass (earliest event first) finds easy runs without the
-/// table; when it gives up, the DP decides. Both drop a label as dead when a pending F or the
-/// next G cannot be reached in time even directly (A bounds every detour from below).
+/// Earliest. Along a chain tau never decreases, so the last label's tau is the step at which
+/// the run settles its last term. The DP keeps going after it first reaches the goal and
+/// returns the goal label of least tau; labels whose tau is not below the best goal found so
+/// far are cut (they can only settle later). By the completeness argument above that least tau
+/// is the earliest of all runs, so a replan with no new term never settles later than the run
+/// it replaces.
 ///
-/// Limits (InvalidArgument): more than kMaxEventually F terms left after simplification, more
-/// than kMaxLabels DP entries (many F terms with wide windows: the DP is exponential in F terms,
-/// G terms cost a linear factor), or a horizon beyond kMaxPathTicks ticks (the plan is per tick).
+/// Search. A bounded depth-first pass (earliest event first) finds easy runs without the
+/// table and gives the DP an incumbent to cut with; the DP then decides. Both drop a label as
+/// dead when a pending F or the next G cannot be reached in time even directly (A bounds every
+/// detour from below).
+///
+/// Limits (SynthesisLimits, never an exception): above max_exact_eventually F terms left after
+/// simplification, or when the DP keeps more than max_labels entries (many F terms with wide
+/// windows: the DP is exponential in F terms, G terms cost a linear factor), the depth-first
+/// search runs with a larger budget instead (anytime: any chain it finds is sound by the same
+/// argument, and the plan is checked term by term before it is returned); if it finds nothing
+/// the answer is out_of_budget, not infeasible. A horizon beyond max_path_ticks is out_of_budget
+/// too (the plan is per tick).
+///
+/// Infinite ends. hi == kTickInfinity maps to an epoch far beyond every finite one: a G there
+/// holds its state for good (nothing can follow it) and an F there only asks for a visit some
+/// time; the per-tick plan stops once every finite window and every arrival is covered, and the
+/// robot parks on its last state.
 #include <algorithm>
 #include <cassert>
 #include <cstdint>
@@ -58,12 +78,9 @@ namespace mitl {
 namespace {
 
 constexpr std::int64_t kInf = std::numeric_limits<std::int64_t>::max() / 4;
-constexpr int kMaxEventually = 20;
-constexpr Tick kMaxPathTicks = Tick{1} << 31;
-constexpr std::size_t kMaxLabels = std::size_t{1} << 22;
 constexpr long kQuickBudget = 4096;
-constexpr int kMaxQuickDepth = 256;
 constexpr int kQuickMinEventually = 7;  // below this the DP is cheap and exact at once
+constexpr std::size_t kImproveLabels = std::size_t{1} << 18;  // DP table when improving an incumbent
 
 Tick floor_div(Tick a, Tick b) { return a / b - ((a % b != 0) && ((a < 0) != (b < 0)) ? 1 : 0); }
 
@@ -122,13 +139,13 @@ struct EpochTerm {
   Tick b = 0;  ///< last epoch
 };
 
-/// One DP entry: the last event `last` (an F index, or nf for "the G just counted") was met in
-/// a visit that arrived at epoch r and must last through epoch tau.
+/// One chain entry: the last event `last` (an F index, or nf for "the G just counted") was met
+/// in a visit that arrived at epoch r and must last through epoch tau.
 struct Label {
   std::int64_t r = 0;
   std::int64_t tau = 0;
   int last = 0;
-  int parent = -1;  ///< index in the predecessor key's label list
+  int parent = -1;  ///< DP: index in the predecessor key's label list
 };
 
 /// A visit of `state` arriving at r that must last through tau, in time order.
@@ -138,9 +155,9 @@ struct Visit {
   std::int64_t tau = 0;
 };
 
-/// A transition to the next event: the key it leads to and the new label.
-struct Step {
-  std::uint64_t key = 0;
+/// A successor: the event met next (an F index, or nf for the next G) and the new label.
+struct Move {
+  int event = 0;
   Label label;
 };
 
@@ -150,8 +167,16 @@ struct Reduced {
   std::vector<EpochTerm> gs;  ///< merged G ranges in time order
   [[nodiscard]] int nf() const { return static_cast<int>(fs.size()); }
   [[nodiscard]] std::uint64_t ng() const { return gs.size(); }
-  [[nodiscard]] std::uint64_t full() const { return (std::uint64_t{1} << nf()) - 1; }
-  [[nodiscard]] std::uint64_t goal() const { return (ng() << nf()) | full(); }
+};
+
+/// What a search concluded.
+enum class Verdict { Found, Infeasible, Unknown };
+
+/// The outcome of solving one subset of the terms.
+struct Solved {
+  Verdict verdict = Verdict::Infeasible;
+  std::vector<Visit> visits;  ///< Found
+  bool earliest = false;      ///< Found: proven to settle earliest
 };
 
 /// Shared state of one synthesize() call: shortest-path data and the epoch frame.
@@ -168,11 +193,12 @@ class Solver {
   [[nodiscard]] std::int64_t arrival(StateId u, std::int64_t r, std::int64_t tau, StateId v,
                                      const Transition** first = nullptr) const;
 
-  /// The visits of a satisfying run for the terms in `subset`; nullopt when none exists.
-  [[nodiscard]] std::optional<std::vector<Visit>> solve(const std::vector<int>& subset) const;
+  /// Decides the terms in `subset`; `earliest` asks for the earliest-settling run.
+  [[nodiscard]] Solved solve(const std::vector<int>& subset, bool earliest) const;
 
-  /// Per-tick path through `visits` (latest allowed departure, then a shortest path).
-  [[nodiscard]] Plan build_plan(const std::vector<Visit>& visits) const;
+  /// Per-tick path through `visits` (latest allowed departure, then a shortest path); nullopt
+  /// when it would be longer than the limits allow.
+  [[nodiscard]] std::optional<Plan> build_plan(const std::vector<Visit>& visits) const;
 
   [[nodiscard]] Tick step() const { return step_; }
 
@@ -183,19 +209,23 @@ class Solver {
   /// A(u, r, tau, v) from the hop table; u is the start or a term state, v a term state.
   [[nodiscard]] std::int64_t fast_arrival(StateId u, std::int64_t r, std::int64_t tau, StateId v) const;
   [[nodiscard]] std::optional<Reduced> reduce(const std::vector<int>& subset) const;
+  /// The state of the visit holding `last`, once `g` G ranges are done.
   [[nodiscard]] StateId state_of(const Reduced& rd, std::uint64_t g, int last) const {
     if (last < rd.nf()) return rd.fs[static_cast<std::size_t>(last)].state;
     return g == 0 ? p_.start : rd.gs[g - 1].state;
   }
-  /// Fills `out` with the successors of `cur` at `key`; false when `cur` is dead (a pending F
-  /// or the next G cannot be reached in time even directly, and detours only arrive later).
-  bool expand(const Reduced& rd, std::uint64_t key, const Label& cur, std::vector<Step>& out) const;
-  /// Depth-first, earliest event first, within a node budget: finds easy plans without the
-  /// exponential table. Not exhaustive; nullopt says nothing.
-  [[nodiscard]] std::optional<std::vector<Step>> quick_search(const Reduced& rd) const;
-  /// The exhaustive DP; nullopt means infeasible.
-  [[nodiscard]] std::optional<std::vector<Step>> full_search(const Reduced& rd) const;
-  [[nodiscard]] std::vector<Visit> visits_of(const Reduced& rd, const std::vector<Step>& chain) const;
+  /// Fills `out` with the successors of `cur` once `g` G ranges and the F terms `done(j)` are
+  /// met; false when `cur` is dead (a pending F or the next G cannot be reached in time even
+  /// directly, and detours only arrive later).
+  template <class Done>
+  bool expand(const Reduced& rd, std::uint64_t g, const Done& done, const Label& cur, std::vector<Move>& out) const;
+  /// Depth-first, earliest event first, within `budget` expansions; works for any number of
+  /// terms. Not exhaustive: nullopt says nothing. Returns the visits of the chain found.
+  [[nodiscard]] std::optional<std::vector<Visit>> depth_first(const Reduced& rd, long budget) const;
+  /// The exhaustive DP. `earliest`: keep going to the least final tau, cutting labels at or
+  /// beyond `bound` (an incumbent's final tau). Found / Infeasible (nothing below `bound`) /
+  /// Unknown (out of labels).
+  [[nodiscard]] Solved full_search(const Reduced& rd, bool earliest, std::int64_t bound, std::size_t max_labels) const;
 
   const SynthesisProblem& p_;
   Tick step_;
@@ -210,7 +240,7 @@ class Solver {
 
 Solver::Solver(const SynthesisProblem& p) : p_(p), step_(p.wts->step_ticks()) {
   e0_ = floor_div(p.start_tick, step_);
-  e_dep_ = floor_div(p.start_tick + step_ - 1, step_);
+  e_dep_ = e0_;
   const auto n = static_cast<std::size_t>(p.wts->size());
   std::vector<std::vector<Transition>> rev(n);
   bool unit = true;
@@ -313,20 +343,16 @@ std::optional<Reduced> Solver::reduce(const std::vector<int>& subset) const {
     if (!implied) kept.push_back(f);
   }
   rd.fs = std::move(kept);
-  if (rd.nf() > kMaxEventually)
-    throw InvalidArgument("synthesize: more than " + std::to_string(kMaxEventually) +
-                          " independent F terms (the exact planner is exponential in them)");
   return rd;
 }
 
-bool Solver::expand(const Reduced& rd, std::uint64_t key, const Label& cur, std::vector<Step>& out) const {
+template <class Done>
+bool Solver::expand(const Reduced& rd, std::uint64_t g, const Done& done, const Label& cur, std::vector<Move>& out) const {
   out.clear();
   const int nf = rd.nf();
-  const std::uint64_t g = key >> nf;
-  const std::uint64_t fmask = key & rd.full();
   const StateId u = state_of(rd, g, cur.last);
   for (int j = 0; j < nf; ++j) {
-    if ((fmask >> j) & 1U) continue;
+    if (done(j)) continue;
     const EpochTerm& f = rd.fs[static_cast<std::size_t>(j)];
     Label next{cur.r, 0, j, -1};
     if (f.state != u) next.r = fast_arrival(u, cur.r, cur.tau, f.state);
@@ -337,53 +363,85 @@ bool Solver::expand(const Reduced& rd, std::uint64_t key, const Label& cur, std:
       const EpochTerm& gt = rd.gs[g];
       if ((gt.state == f.state ? next.r : fast_arrival(f.state, next.r, next.tau, gt.state)) > gt.a) continue;
     }
-    out.push_back({key | (std::uint64_t{1} << j), next});
+    out.push_back({j, next});
   }
   if (g < rd.ng()) {
     const EpochTerm& gt = rd.gs[g];
     Label next{cur.r, std::max(cur.tau, gt.b), nf, -1};
     if (gt.state != u) next = {fast_arrival(u, cur.r, cur.tau, gt.state), gt.b, nf, -1};
     if (next.r > gt.a) return false;
-    out.push_back({key + (std::uint64_t{1} << nf), next});
+    out.push_back({nf, next});
   }
   return true;
 }
 
-std::optional<std::vector<Step>> Solver::quick_search(const Reduced& rd) const {
-  if (rd.nf() < kQuickMinEventually || rd.nf() + static_cast<int>(rd.ng()) > kMaxQuickDepth) return std::nullopt;
-  std::vector<Step> chain{{0, {e0_, e0_, rd.nf(), -1}}};
-  long budget = kQuickBudget;
-  std::vector<Step> buffer;
-  std::function<bool()> dive = [&]() {
-    const Step at = chain.back();
-    if (at.key == rd.goal()) return true;
-    if (--budget < 0 || !expand(rd, at.key, at.label, buffer)) return false;
-    std::vector<Step> next = buffer;
-    std::sort(next.begin(), next.end(), [](const Step& x, const Step& y) {
-      return x.label.tau != y.label.tau ? x.label.tau < y.label.tau : x.label.r < y.label.r;
+std::optional<std::vector<Visit>> Solver::depth_first(const Reduced& rd, long budget) const {
+  const int nf = rd.nf();
+  std::vector<char> done(static_cast<std::size_t>(nf), 0);
+  std::uint64_t g = 0;
+  int left = nf;
+  std::vector<Move> chain{{nf, {e0_, e0_, nf, -1}}};  // chain[0] is the start
+  std::vector<std::vector<Move>> options;             // per depth: untried moves, best last
+  const auto is_done = [&](int j) { return done[static_cast<std::size_t>(j)] != 0; };
+  std::vector<Move> buffer;
+  auto open = [&]() {
+    if (!expand(rd, g, is_done, chain.back().label, buffer)) buffer.clear();
+    std::sort(buffer.begin(), buffer.end(), [](const Move& x, const Move& y) {
+      return x.label.tau != y.label.tau ? x.label.tau > y.label.tau : x.label.r > y.label.r;
     });
-    for (const Step& s : next) {
-      chain.push_back(s);
-      if (dive()) return true;
-      chain.pop_back();
-      if (budget < 0) return false;
-    }
-    return false;
+    options.push_back(buffer);
   };
-  if (!dive()) return std::nullopt;
-  return chain;
+  auto goal = [&]() { return left == 0 && g == rd.ng(); };
+  if (!goal()) open();
+  while (!goal()) {
+    if (options.empty() || --budget < 0) return std::nullopt;
+    std::vector<Move>& opts = options.back();
+    if (opts.empty()) {  // backtrack
+      options.pop_back();
+      if (chain.size() == 1) return std::nullopt;
+      const Move& m = chain.back();
+      if (m.event < nf) {
+        done[static_cast<std::size_t>(m.event)] = 0;
+        ++left;
+      } else {
+        --g;
+      }
+      chain.pop_back();
+      continue;
+    }
+    const Move m = opts.back();
+    opts.pop_back();
+    if (m.event < nf) {
+      done[static_cast<std::size_t>(m.event)] = 1;
+      --left;
+    } else {
+      ++g;
+    }
+    chain.push_back(m);
+    if (!goal()) open();
+  }
+  std::vector<Visit> visits;
+  std::uint64_t gs_done = 0;
+  for (std::size_t k = 0; k < chain.size(); ++k) {
+    if (k > 0 && chain[k].event == nf) ++gs_done;
+    visits.push_back({state_of(rd, gs_done, chain[k].label.last), chain[k].label.r, chain[k].label.tau});
+  }
+  return visits;
 }
 
-std::optional<std::vector<Step>> Solver::full_search(const Reduced& rd) const {
+Solved Solver::full_search(const Reduced& rd, bool earliest, std::int64_t bound, std::size_t max_labels) const {
   const int nf = rd.nf();
-  const std::uint64_t goal = rd.goal();
+  const std::uint64_t full = (std::uint64_t{1} << nf) - 1;
+  const std::uint64_t goal = (rd.ng() << nf) | full;
   // Every transition increases the key, so popping keys in increasing order finalizes a
-  // key's labels before any successor is derived from them.
+  // key's labels before any successor is derived from them; the goal key is the largest.
   std::unordered_map<std::uint64_t, std::vector<Label>> table;
   std::priority_queue<std::uint64_t, std::vector<std::uint64_t>, std::greater<>> pending;
   std::size_t labels_total = 0;
-  std::optional<std::pair<std::uint64_t, std::size_t>> reached;
+  bool reached = false;
+  bool overflow = false;
   auto insert = [&](std::uint64_t key, const Label& label) {
+    if (label.tau >= bound) return;  // settles no earlier than the best run known
     auto [it, fresh] = table.try_emplace(key);
     if (fresh) pending.push(key);
     std::vector<Label>& labels = it->second;
@@ -391,59 +449,94 @@ std::optional<std::vector<Step>> Solver::full_search(const Reduced& rd) const {
       if (l.last == label.last && l.r <= label.r && l.tau <= label.tau) return;
     std::erase_if(labels, [&](const Label& l) { return l.last == label.last && label.r <= l.r && label.tau <= l.tau; });
     labels.push_back(label);
-    if (++labels_total > kMaxLabels)
-      throw InvalidArgument("synthesize: search space too large (more than " + std::to_string(kMaxLabels) +
-                            " partial runs); use fewer F terms with wide windows");
-    if (key == goal) reached = {key, labels.size() - 1};
+    if (++labels_total > max_labels) overflow = true;
+    if (key == goal) {
+      reached = true;
+      if (earliest) bound = std::min(bound, label.tau);  // from now on only strictly earlier runs count
+    }
   };
   insert(0, {e0_, e0_, nf, -1});
-  std::vector<Step> next;
-  while (!pending.empty() && !reached) {
+  std::vector<Move> next;
+  while (!pending.empty() && !overflow && !(reached && !earliest)) {
     const std::uint64_t key = pending.top();
     pending.pop();
+    if (key == goal) break;
+    const std::uint64_t g = key >> nf;
+    const std::uint64_t fmask = key & full;
+    const auto is_done = [&](int j) { return ((fmask >> j) & 1U) != 0; };
     const std::vector<Label>& labels = table.at(key);
-    for (std::size_t li = 0; li < labels.size() && !reached; ++li) {
-      if (!expand(rd, key, labels[li], next)) continue;
-      for (Step& s : next) {
-        s.label.parent = static_cast<int>(li);
-        insert(s.key, s.label);
-        if (reached) break;
+    for (std::size_t li = 0; li < labels.size() && !overflow; ++li) {
+      if (labels[li].tau >= bound || !expand(rd, g, is_done, labels[li], next)) continue;
+      for (Move& m : next) {
+        m.label.parent = static_cast<int>(li);
+        insert(m.event == nf ? key + (std::uint64_t{1} << nf) : key | (std::uint64_t{1} << m.event), m.label);
+        if (overflow || (reached && !earliest)) break;
       }
     }
   }
-  if (!reached) return std::nullopt;
-  std::vector<Step> chain;
-  auto [key, index] = *reached;
+  Solved out;
+  if (!reached) {
+    out.verdict = overflow ? Verdict::Unknown : Verdict::Infeasible;
+    return out;
+  }
+  // The goal label that settles earliest (least tau, then least r).
+  const std::vector<Label>& finals = table.at(goal);
+  std::size_t index = 0;
+  for (std::size_t k = 1; k < finals.size(); ++k)
+    if (std::pair(finals[k].tau, finals[k].r) < std::pair(finals[index].tau, finals[index].r)) index = k;
+  std::vector<std::pair<std::uint64_t, Label>> chain;
+  std::uint64_t key = goal;
   for (;;) {
     const Label& l = table.at(key)[index];
-    chain.push_back({key, l});
+    chain.emplace_back(key, l);
     if (l.parent < 0) break;
     key = l.last == nf ? key - (std::uint64_t{1} << nf) : key & ~(std::uint64_t{1} << l.last);
     index = static_cast<std::size_t>(l.parent);
   }
   std::reverse(chain.begin(), chain.end());
-  return chain;
+  out.verdict = Verdict::Found;
+  out.earliest = earliest && !overflow;
+  for (const auto& [k, l] : chain) out.visits.push_back({state_of(rd, k >> nf, l.last), l.r, l.tau});
+  return out;
 }
 
-std::vector<Visit> Solver::visits_of(const Reduced& rd, const std::vector<Step>& chain) const {
-  std::vector<Visit> visits;
-  for (const Step& s : chain) visits.push_back({state_of(rd, s.key >> rd.nf(), s.label.last), s.label.r, s.label.tau});
-  return visits;
-}
-
-std::optional<std::vector<Visit>> Solver::solve(const std::vector<int>& subset) const {
+Solved Solver::solve(const std::vector<int>& subset, bool earliest) const {
   const std::optional<Reduced> rd = reduce(subset);
-  if (!rd) return std::nullopt;
-  if (auto chain = quick_search(*rd)) return visits_of(*rd, *chain);
-  if (auto chain = full_search(*rd)) return visits_of(*rd, *chain);
-  return std::nullopt;
+  if (!rd) return {};
+  const int nf = rd->nf();
+  // The DP key packs the F mask and the G count into 64 bits.
+  const bool exact = nf <= std::min(p_.limits.max_exact_eventually, 20) && rd->ng() < (std::uint64_t{1} << (62 - nf));
+  if (!exact) {
+    Solved out;
+    if (auto visits = depth_first(*rd, p_.limits.anytime_nodes)) {
+      out.verdict = Verdict::Found;
+      out.visits = std::move(*visits);
+    } else {
+      out.verdict = Verdict::Unknown;
+    }
+    return out;
+  }
+  std::optional<std::vector<Visit>> quick;
+  if (nf >= kQuickMinEventually) quick = depth_first(*rd, kQuickBudget);
+  if (quick && !earliest) return {Verdict::Found, std::move(*quick), false};
+  // With a run in hand the DP only improves it: a smaller table, then the incumbent stands.
+  const std::size_t labels = quick ? std::min(p_.limits.max_labels, kImproveLabels) : p_.limits.max_labels;
+  Solved dp = full_search(*rd, earliest, quick ? quick->back().tau : kInf, labels);
+  if (dp.verdict == Verdict::Found) return dp;
+  if (quick) return {Verdict::Found, std::move(*quick), dp.verdict == Verdict::Infeasible};
+  if (dp.verdict == Verdict::Infeasible) return dp;
+  // The DP ran out of labels with nothing in hand: try the anytime search before giving up.
+  if (auto visits = depth_first(*rd, p_.limits.anytime_nodes)) return {Verdict::Found, std::move(*visits), false};
+  return dp;
 }
 
-Plan Solver::build_plan(const std::vector<Visit>& visits) const {
+std::optional<Plan> Solver::build_plan(const std::vector<Visit>& visits) const {
+  // The path covers every finite window end, every start of an unbounded window, and every
+  // arrival; after it the robot parks on its last state.
   Tick horizon = p_.start_tick;
-  for (const TimedTerm& t : p_.terms) horizon = std::max(horizon, t.hi);
-  if (horizon - p_.start_tick >= kMaxPathTicks)
-    throw InvalidArgument("synthesize: plan horizon too long for a per-tick path");
+  for (const TimedTerm& t : p_.terms) horizon = std::max(horizon, t.hi < kTickInfinity ? t.hi : t.lo);
+  for (const Visit& v : visits) horizon = std::max<Tick>(horizon, v.r * step_);
+  if (horizon - p_.start_tick >= p_.limits.max_path_ticks) return std::nullopt;
   Plan plan;
   plan.start_tick = p_.start_tick;
   plan.path.reserve(static_cast<std::size_t>(horizon - p_.start_tick + 1));
@@ -459,9 +552,10 @@ Plan Solver::build_plan(const std::vector<Visit>& visits) const {
     const Transition* first = nullptr;
     [[maybe_unused]] const std::int64_t arrive = arrival(from.state, from.r, from.tau, to.state, &first);
     assert(first != nullptr && arrive == to.r);
+    // The departure may be dated at e0, before start_tick: the arrival is what counts.
     const Tick depart = std::max({from.r, from.tau - first->steps + 1, e_dep_});
     hold_until(depart * step_);
-    hold_until(now + first->steps * step_);
+    hold_until((depart + first->steps) * step_);
     at = first->to;
     ++plan.moves;
     const TreeTo& to_v = tree(to.state);
@@ -476,10 +570,49 @@ Plan Solver::build_plan(const std::vector<Visit>& visits) const {
   return plan;
 }
 
+/// Whether `plan` meets every term of `p`, tick by tick (the parked tail included): the
+/// anytime search's answers are checked before they leave synthesize().
+bool meets_all(const SynthesisProblem& p, const Plan& plan) {
+  const auto n = static_cast<Tick>(plan.path.size());
+  auto at = [&](Tick t) { return plan.path[static_cast<std::size_t>(std::min(t - plan.start_tick, n - 1))]; };
+  const Tick last = plan.start_tick + n - 1;
+  for (const TimedTerm& t : p.terms) {
+    const Tick lo = std::max(t.lo, p.start_tick);
+    if (lo > t.hi) {
+      if (t.kind == TermKind::Eventually) return false;
+      continue;
+    }
+    const Tick top = std::min(t.hi, last);
+    bool any = false, all = true;
+    for (Tick k = lo; k <= top; ++k) {
+      const bool on = at(k) == t.state;
+      any = any || on;
+      all = all && on;
+    }
+    if (t.hi > last) {  // the parked tail
+      const bool parked = at(last) == t.state;
+      any = any || parked;
+      all = all && parked;
+    }
+    if (t.kind == TermKind::Eventually ? !any : !all) return false;
+  }
+  // Moves only at step boundaries, along transitions of the WTS (weights as holds).
+  for (Tick k = 1; k < n; ++k) {
+    const StateId a = plan.path[static_cast<std::size_t>(k - 1)], b = plan.path[static_cast<std::size_t>(k)];
+    if (a == b) continue;
+    if ((plan.start_tick + k) % p.wts->step_ticks() != 0) return false;
+    const auto out = p.wts->out(a);
+    if (std::none_of(out.begin(), out.end(), [&](const Transition& tr) { return tr.to == b; })) return false;
+  }
+  return true;
+}
+
+std::string bound_text(Tick t) { return t >= kTickInfinity ? "inf" : std::to_string(t); }
+
 std::string describe(const SynthesisProblem& p, int i) {
   const TimedTerm& t = p.terms[static_cast<std::size_t>(i)];
   return "term " + std::to_string(i) + " (" + (t.kind == TermKind::Eventually ? "F[" : "G[") + std::to_string(t.lo) +
-         "," + std::to_string(t.hi) + "] " + to_string(p.wts->label(t.state)) + ")";
+         "," + bound_text(t.hi) + "] " + to_string(p.wts->label(t.state)) + ")";
 }
 
 /// One sentence explaining a minimal conflict.
@@ -512,7 +645,16 @@ void validate(const SynthesisProblem& p) {
   for (const TimedTerm& t : p.terms) {
     if (t.state < 0 || t.state >= n) throw InvalidArgument("synthesize: term on an unknown state");
     if (t.lo > t.hi) throw InvalidArgument("synthesize: term with lo > hi");
+    if (t.lo < 0 || t.hi > kTickInfinity) throw InvalidArgument("synthesize: term bound outside [0, kTickInfinity]");
   }
+  if (p.start_tick < 0 || p.start_tick >= kTickInfinity) throw InvalidArgument("synthesize: start tick out of range");
+}
+
+Result<Plan, Infeasible> out_of_budget(std::string reason) {
+  Infeasible why;
+  why.out_of_budget = true;
+  why.reason = std::move(reason);
+  return Result<Plan, Infeasible>::failure(std::move(why));
 }
 
 }  // namespace
@@ -522,15 +664,33 @@ Result<Plan, Infeasible> synthesize(const SynthesisProblem& problem) {
   const Solver solver(problem);
   std::vector<int> all(problem.terms.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
-  if (auto visits = solver.solve(all)) return solver.build_plan(*visits);
+  Solved solved = solver.solve(all, problem.earliest);
+  if (solved.verdict == Verdict::Found) {
+    std::optional<Plan> plan = solver.build_plan(solved.visits);
+    if (!plan)
+      return out_of_budget("the plan would be longer than " + std::to_string(problem.limits.max_path_ticks) +
+                           " ticks (the planner stores one state per tick)");
+    plan->earliest = solved.earliest;
+    // The exact searches are proven sound; the anytime one is too, but its answer is checked
+    // anyway because nothing else vouches for it beyond the limits.
+    if (!solved.earliest && !meets_all(problem, *plan))
+      return out_of_budget("the anytime search produced a run that fails a term (a bug: please report it)");
+    return std::move(*plan);
+  }
+  if (solved.verdict == Verdict::Unknown)
+    return out_of_budget("out of budget: the planner could not decide these terms within its limits (" +
+                         std::to_string(problem.terms.size()) + " terms; the exact search handles up to " +
+                         std::to_string(problem.limits.max_exact_eventually) +
+                         " independent F terms with wide windows)");
 
-  // Deletion filter: a term stays only if dropping it makes the rest feasible.
+  // Deletion filter: a term leaves the conflict only if the rest is proven infeasible without
+  // it (an undecided rest keeps it, so the set stays a proven conflict).
   std::vector<int> conflict = all;
   for (int i : all) {
     std::vector<int> without;
     for (int k : conflict)
       if (k != i) without.push_back(k);
-    if (!solver.solve(without)) conflict = std::move(without);
+    if (solver.solve(without, false).verdict == Verdict::Infeasible) conflict = std::move(without);
   }
   Infeasible why;
   why.reason = explain(problem, solver, conflict);

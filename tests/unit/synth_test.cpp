@@ -29,7 +29,7 @@ StateId at(const Wts& w, int r, int c) { return w.find({r, c}).value(); }
 
 Tick horizon_of(const SynthesisProblem& p) {
   Tick h = p.start_tick;
-  for (const TimedTerm& t : p.terms) h = std::max(h, t.hi);
+  for (const TimedTerm& t : p.terms) h = std::max(h, t.hi < kTickInfinity ? t.hi : t.lo);
   return h;
 }
 
@@ -51,15 +51,19 @@ Formula formula_of(const SynthesisProblem& p) {
 }
 
 /// Motion rules: changes only at boundaries, along a transition whose full duration was spent
-/// on the origin after the robot got there (and after start_tick).
+/// on the origin after the robot got there (or since the boundary before start_tick).
 ::testing::AssertionResult obeys_motion(const SynthesisProblem& p, const Plan& plan) {
   const Wts& w = *p.wts;
   const Tick s = w.step_ticks();
   if (plan.start_tick != p.start_tick) return ::testing::AssertionFailure() << "wrong start_tick";
   if (plan.path.empty() || plan.path[0] != p.start) return ::testing::AssertionFailure() << "path must begin at start";
-  if (static_cast<Tick>(plan.path.size()) != horizon_of(p) - p.start_tick + 1)
+  // With an unbounded window the path may go on to the last arrival; it then parks.
+  const bool unbounded = std::any_of(p.terms.begin(), p.terms.end(), [](const TimedTerm& t) { return t.hi >= kTickInfinity; });
+  const auto want = static_cast<std::size_t>(horizon_of(p) - p.start_tick + 1);
+  if (unbounded ? plan.path.size() < want : plan.path.size() != want)
     return ::testing::AssertionFailure() << "path length " << plan.path.size() << " does not end at the last window";
-  Tick since = p.start_tick;
+  // The robot has stood on the start since the last boundary at or before start_tick.
+  Tick since = p.start_tick - p.start_tick % s;
   int moves = 0;
   for (std::size_t k = 1; k < plan.path.size(); ++k) {
     const StateId u = plan.path[k - 1];
@@ -218,15 +222,24 @@ TEST_F(SynthTest, StepTicksEleven) {
   EXPECT_EQ(ok->path.size(), 45U);
 }
 
-TEST_F(SynthTest, StartTickOffABoundary) {
+TEST_F(SynthTest, MidStepReplanMayArriveAtTheNextBoundary) {
   const Wts w = Wts::from_grid(open_, 11);
   const StateId s = at(w, 0, 0);
   const StateId n = at(w, 0, 1);
-  // The first departure is at tick 11, so the neighbour is reached at tick 22.
-  EXPECT_FALSE(checked({&w, s, 5, {fterm(n, 5, 21)}}).ok());
-  auto r = checked({&w, s, 5, {fterm(n, 5, 22)}});
+  // Planning at tick 5, inside the step [0, 11): the robot has stood on s since tick 0 and the
+  // world lets it arrive on n at tick 11, exactly what a plan made at tick 0 could do.
+  EXPECT_FALSE(checked({&w, s, 5, {fterm(n, 5, 10)}}).ok());
+  auto r = checked({&w, s, 5, {fterm(n, 5, 11)}});
   ASSERT_TRUE(r.ok());
-  EXPECT_EQ(r->path.size(), 18U);
+  EXPECT_EQ(r->path.size(), 7U);
+  EXPECT_EQ(r->path.back(), n);
+  const Tick from_tick_zero = [&] {
+    auto z = synthesize({&w, s, 0, {fterm(n, 5, 11)}});
+    return z.ok() ? 11 : -1;
+  }();
+  EXPECT_EQ(from_tick_zero, 11);
+  // Two steps away: tick 22, not 33.
+  EXPECT_TRUE(checked({&w, s, 5, {fterm(at(w, 0, 2), 5, 22)}}).ok());
   // Standing on the start at tick 5 satisfies a window that includes it...
   EXPECT_TRUE(checked({&w, s, 5, {fterm(s, 0, 5), fterm(n, 0, 22)}}).ok());
   // ...but a window that ended before tick 5 is gone.
@@ -300,8 +313,55 @@ TEST(SynthLimits, TwentyWideTermsManyAlwaysAndTooMany) {
   auto s = checked(snake);
   ASSERT_TRUE(s.ok());
   EXPECT_TRUE(satisfies(snake, *s));
-  p.terms.push_back(fterm(at(w, 9, 9), 0, 2000));  // the 21st distinct F
-  EXPECT_THROW((void)synthesize(p), InvalidArgument);
+  p.terms.push_back(fterm(at(w, 9, 9), 0, 2000));  // the 21st distinct F: beyond the exact DP
+  auto beyond = synthesize(p);
+  ASSERT_TRUE(beyond.ok()) << beyond.error().reason;  // easy: the anytime search finds a run
+  EXPECT_FALSE(beyond->earliest);
+  EXPECT_TRUE(obeys_motion(p, *beyond));
+  EXPECT_TRUE(satisfies(p, *beyond));
+}
+
+TEST(SynthLimits, ManyWaypointsBeyondTheExactLimitGetAPlanWhenOneIsEasy) {
+  const Grid g(12, 12, std::vector<bool>(144, false));
+  const Wts w = Wts::from_grid(g, 3);
+  for (int count : {30, 60}) {
+    // A tour of `count` waypoints, each with a generous window after the previous one.
+    SynthesisProblem p{&w, at(w, 0, 0), 0, {}};
+    for (int k = 0; k < count; ++k) {
+      const int row = (k / 12) % 12;
+      const int col = row % 2 == 0 ? k % 12 : 11 - k % 12;
+      p.terms.push_back(fterm(at(w, row, col), 0, Tick{3} * 4 * (k + 1) + 60));
+    }
+    auto r = synthesize(p);
+    ASSERT_TRUE(r.ok()) << count << ": " << r.error().reason;
+    EXPECT_FALSE(r->earliest);
+    EXPECT_TRUE(obeys_motion(p, *r));
+    EXPECT_TRUE(satisfies(p, *r)) << count;
+  }
+}
+
+TEST(SynthLimits, OutOfBudgetIsAnHonestUnknownNotAnException) {
+  const Grid g(10, 10, std::vector<bool>(100, false));
+  const Wts w = Wts::from_grid(g, 2);
+  SynthesisProblem p{&w, at(w, 0, 0), 0, {}};
+  // 25 wide F terms whose cells are scattered, and a budget too small to find anything.
+  for (int k = 0; k < 25; ++k) p.terms.push_back(fterm(at(w, (7 * k) % 10, (3 * k + k / 10) % 10), 0, 60 + 4 * k));
+  p.limits.anytime_nodes = 3;
+  auto r = synthesize(p);
+  ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(r.error().out_of_budget);
+  EXPECT_TRUE(r.error().conflict.empty());
+  EXPECT_NE(r.error().reason.find("out of budget"), std::string::npos) << r.error().reason;
+  // The same within the exact limit but with a tiny DP table: unknown again, never a throw.
+  SynthesisProblem q{&w, at(w, 0, 0), 0, {}};
+  for (int k = 0; k < 6; ++k) q.terms.push_back(fterm(at(w, (7 * k) % 10, (3 * k) % 10), 0, 400));
+  q.limits.max_labels = 2;
+  q.limits.anytime_nodes = 1;
+  auto u = synthesize(q);
+  ASSERT_FALSE(u.ok());
+  EXPECT_TRUE(u.error().out_of_budget);
+  q.limits = {};
+  EXPECT_TRUE(synthesize(q).ok());
 }
 
 // ---------------------------------------------------------------- randomized comparison
@@ -462,6 +522,34 @@ TEST(SynthRandom, ManyTermsAgreeWithBruteForce) {
   std::cout << "[ synth ] " << kGrid + kWeighted << " instances (7-8 terms) agree: " << feasible << " feasible, "
             << kGrid + kWeighted - feasible << " infeasible\n";
   EXPECT_GT(feasible, (kGrid + kWeighted) / 10);
+}
+
+
+// ---------------------------------------------------------------- unbounded windows
+
+TEST_F(SynthTest, UnboundedAlwaysParksOnItsCell) {
+  const StateId s = at(w1_, 0, 0);
+  const StateId c = at(w1_, 2, 3);
+  auto r = checked({&w1_, s, 0, {gterm(c, 6, kTickInfinity)}});
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->path.back(), c);
+  EXPECT_EQ(r->path.size(), 7U);  // to the window's start; parked on c after that
+  // Nothing can follow it on another cell, and two of them on different cells conflict.
+  EXPECT_FALSE(checked({&w1_, s, 0, {gterm(c, 6, kTickInfinity), fterm(s, 20, 30)}}).ok());
+  EXPECT_FALSE(checked({&w1_, s, 0, {gterm(c, 6, kTickInfinity), gterm(s, 40, kTickInfinity)}}).ok());
+  // Before it, anything reachable in time.
+  EXPECT_TRUE(checked({&w1_, s, 0, {fterm(at(w1_, 0, 5), 0, 8), gterm(c, 14, kTickInfinity)}}).ok());
+}
+
+TEST_F(SynthTest, UnboundedEventuallyIsMetSomeTime) {
+  const StateId s = at(w1_, 0, 0);
+  const StateId far = at(w1_, 2, 5);
+  auto r = checked({&w1_, s, 0, {fterm(far, 0, kTickInfinity), gterm(s, 0, 10)}});
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->path.back(), far);
+  // An unbounded F after an unbounded G on the same cell is implied; on another cell it is lost.
+  EXPECT_TRUE(checked({&w1_, s, 0, {gterm(far, 20, kTickInfinity), fterm(far, 30, kTickInfinity)}}).ok());
+  EXPECT_FALSE(checked({&w1_, s, 0, {gterm(far, 20, kTickInfinity), fterm(s, 30, kTickInfinity)}}).ok());
 }
 
 }  // namespace

@@ -12,6 +12,10 @@ namespace mitl {
 /// many ticks make one time unit of the formulas.
 using Tick = std::int64_t;
 
+/// An unbounded window end (`F[a,inf)`, `G[a,inf)`) in ticks: later than any tick a run or a
+/// plan reaches, and small enough that adding a few steps to it cannot overflow.
+inline constexpr Tick kTickInfinity = Tick{1} << 60;
+
 /// A grid cell, row 0 is the top row, col 0 the left column.
 struct Cell {
   int row = 0;

@@ -38,6 +38,9 @@ struct NoSolution {
   std::vector<std::string> conflict;  ///< texts of a minimal set of conflicting terms of ϕi
   std::string reason;
   int syntheses = 0;
+  /// true: the planner ran out of budget (too many terms for it); nothing is known about
+  /// feasibility and `conflict` is empty.
+  bool out_of_budget = false;
 };
 
 /// Runs Alg. 1 for `mission` (of robot mission.robot, which must be a heavy robot of

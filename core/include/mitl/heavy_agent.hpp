@@ -2,7 +2,9 @@
 /// \file heavy_agent.hpp
 /// A heavy-duty robot (Alg. 2 of the paper): decomposes its mission at tick 0, follows a run
 /// of its independent task inside its region, hands its requests to the agile robot when it
-/// is in range, and replans when requests are delivered (Sec. IV-4).
+/// is in range, and replans when requests are delivered (Sec. IV-4): a request is accepted only
+/// if its whole window, the recorded past included, will hold (replan.hpp), and the reply says
+/// per request what became of it.
 #include <cstdint>
 #include <map>
 #include <set>
@@ -35,7 +37,6 @@ class HeavyAgent : public Agent {
  private:
   void start(const Observation& obs, Decision& out);
   void on_delivery(const RadioMessage& msg, const Observation& obs, Decision& out);
-  [[nodiscard]] bool done(const MissionTerm& t, Tick now) const;
   [[nodiscard]] Cell planned(Tick t) const;
 
   Scenario sc_;

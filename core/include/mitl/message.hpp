@@ -57,6 +57,41 @@ struct Observation {
   friend bool operator==(const Observation&, const Observation&) = default;
 };
 
+/// Why a delivered request was not taken (Replan reports, one per delivered request).
+enum class RejectReason : std::uint8_t {
+  None = 0,             ///< accepted
+  Past = 1,             ///< its window is already lost on the robot's own recorded run
+  Conflict = 2,         ///< no run meets it together with the terms already held
+  Budget = 3,           ///< the planner ran out of budget before deciding
+  NotForMe = 4,         ///< addressed to another robot
+  OutsideFragment = 5,  ///< does not parse, or is not a conjunction of the recipient's own terms
+};
+
+/// Lower-case trace name: "accepted" for None, then "past", "conflict", "budget", "not-for-me",
+/// "outside-fragment".
+inline const char* to_string(RejectReason r) {
+  switch (r) {
+    case RejectReason::None: return "accepted";
+    case RejectReason::Past: return "past";
+    case RejectReason::Conflict: return "conflict";
+    case RejectReason::Budget: return "budget";
+    case RejectReason::NotForMe: return "not-for-me";
+    case RejectReason::OutsideFragment: return "outside-fragment";
+  }
+  return "?";
+}
+
+/// What became of one delivered request.
+struct RequestOutcome {
+  bool accepted = false;
+  RejectReason reason = RejectReason::None;  ///< None iff accepted
+  /// For humans, may be empty. Conflict: the conflicting terms, " & "-joined (own obligations
+  /// and requests already accepted, cells as (row,col)); Past: the term whose window is lost
+  /// and why; Budget / OutsideFragment: the planner's or the parser's message.
+  std::string detail;
+  friend bool operator==(const RequestOutcome&, const RequestOutcome&) = default;
+};
+
 /// Something an agent did that the world records in the trace (it cannot see it otherwise).
 struct AgentReport {
   enum class Kind : std::uint8_t {
@@ -68,6 +103,7 @@ struct AgentReport {
   bool accepted = false;
   std::string mission;                ///< the formula now followed (or the conflicting terms)
   std::vector<std::string> requests;  ///< Replan: the delivered requests considered
+  std::vector<RequestOutcome> outcomes;  ///< Replan: one per entry of `requests`, same order
   friend bool operator==(const AgentReport&, const AgentReport&) = default;
 };
 
