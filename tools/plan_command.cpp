@@ -80,6 +80,15 @@ int run_plan(const PlanOptions& o) {
                                         : Result<Plan, Infeasible>::failure(terms.error());
   const auto us = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0).count();
 
+  if (!plan && plan.error().out_of_budget) {
+    if (o.json) {
+      nlohmann::json j = {{"robot", r.name},        {"feasible", nullptr}, {"out_of_budget", true},
+                          {"reason", plan.error().reason}, {"synthesis_us", us}};
+      std::cout << j.dump() << "\n";
+    }
+    std::cerr << "mitl plan: " << r.name << ": unknown: " << plan.error().reason << "\n";
+    return 3;
+  }
   std::vector<Cell> path;
   std::vector<std::string> conflict;
   if (plan) {
@@ -90,10 +99,13 @@ int run_plan(const PlanOptions& o) {
   if (o.json) {
     nlohmann::json j = {{"robot", r.name},     {"feasible", plan.ok()}, {"start_tick", 0},
                         {"path", cells_json(path)}, {"conflict", conflict},  {"synthesis_us", us}};
+    if (plan) j["earliest"] = plan->earliest;
     std::cout << j.dump() << "\n";
   } else if (plan) {
     std::cout << r.name << ": feasible" << (o.region_only ? " inside " + r.region : std::string()) << ", "
-              << plan->moves << " moves, path over ticks 0.." << path.size() - 1 << " (" << us << " us)\n";
+              << plan->moves << " moves, path over ticks 0.." << path.size() - 1 << " (" << us << " us)"
+              << (plan->earliest ? "" : "; found by the anytime search beyond the exact limits (not proven earliest)")
+              << "\n";
     Cell prev = path.front();
     std::cout << "  t=0 " << to_string(prev) << "\n";
     for (std::size_t k = 1; k < path.size(); ++k)
