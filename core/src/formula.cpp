@@ -42,6 +42,8 @@ std::pair<std::int64_t, std::int64_t> split(const TimeValue& v) {
 Formula make_node(Op op, std::vector<Formula> kids, Interval interval = {}) {
   for (const auto& k : kids)
     if (!k) throw InvalidArgument("formula factory: null child formula");
+  // No text spells a window opening at infinity, so such a node could not round-trip.
+  if (interval.lo.infinite) throw InvalidArgument("formula factory: the lower bound of an interval cannot be inf");
   auto n = std::make_shared<Node>();
   n->op = op;
   n->kids = std::move(kids);
@@ -67,8 +69,6 @@ int precedence(Op op) {
   }
   return kPrimary;
 }
-
-std::string interval_text(const Interval& i) { return "[" + i.lo.to_string() + "," + i.hi.to_string() + "]"; }
 
 void print(const Formula& f, int min_prec, std::string& out) {
   if (!f) {
@@ -96,7 +96,7 @@ void print(const Formula& f, int min_prec, std::string& out) {
     case Op::Eventually:
     case Op::Always:
       out += f->op == Op::Eventually ? "F" : "G";
-      out += interval_text(f->interval) + " ";
+      out += to_string(f->interval) + " ";
       kid(0, kUnary);
       break;
     // Left-associative operators: the right operand must bind tighter; -> is right-associative.
@@ -112,7 +112,7 @@ void print(const Formula& f, int min_prec, std::string& out) {
       break;
     case Op::Until:
       kid(0, kUntil);
-      out += " U" + interval_text(f->interval) + " ";
+      out += " U" + to_string(f->interval) + " ";
       kid(1, kUntil + 1);
       break;
     case Op::Implies:
@@ -129,7 +129,9 @@ bool has_interval(Op op) { return op == Op::Eventually || op == Op::Always || op
 }  // namespace
 
 std::optional<Tick> TimeValue::to_ticks(int ticks_per_unit) const {
-  if (ticks_per_unit < 1 || mantissa < 0 || !exact_scale(scale)) return std::nullopt;
+  if (ticks_per_unit < 1) return std::nullopt;
+  if (infinite) return kTickInfinity;
+  if (mantissa < 0 || !exact_scale(scale)) return std::nullopt;
   const std::int64_t p = kPow10[scale];
   const std::int64_t whole = mantissa / p;
   const std::int64_t frac = mantissa % p;
@@ -144,6 +146,7 @@ std::optional<Tick> TimeValue::to_ticks(int ticks_per_unit) const {
 }
 
 std::string TimeValue::to_string() const {
+  if (infinite) return "inf";
   std::string digits = std::to_string(mantissa);
   std::string sign;
   if (!digits.empty() && digits[0] == '-') {
@@ -164,13 +167,22 @@ std::string TimeValue::to_string() const {
 }
 
 bool operator==(const TimeValue& a, const TimeValue& b) {
+  if (a.infinite || b.infinite) return a.infinite == b.infinite;
   if (exact_scale(a.scale) && exact_scale(b.scale)) return split(a) == split(b);
   return a.mantissa == b.mantissa && a.scale == b.scale;  // outside the documented domain
 }
 
 bool operator<(const TimeValue& a, const TimeValue& b) {
+  if (a.infinite || b.infinite) return !a.infinite;  // finite < inf; inf is not below anything
   if (exact_scale(a.scale) && exact_scale(b.scale)) return split(a) < split(b);
   return std::pair(a.mantissa, a.scale) < std::pair(b.mantissa, b.scale);
+}
+
+std::string to_string(const Interval& i) {
+  // "[a,inf)": the window is open at infinity. The parser also reads "[a,inf]"; this is the
+  // canonical spelling.
+  if (i.hi.infinite) return "[" + i.lo.to_string() + ",inf)";
+  return "[" + i.lo.to_string() + "," + i.hi.to_string() + "]";
 }
 
 bool equal(const Formula& a, const Formula& b) {

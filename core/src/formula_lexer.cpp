@@ -17,14 +17,16 @@ struct Alias {
   Tok kind;
 };
 
-// Unicode spellings of the operators (UTF-8 bytes written out so the source stays ASCII).
-constexpr std::array<Alias, 6> kUnicode = {{
+// Unicode spellings of the operators and of infinity (UTF-8 bytes written out so the source
+// stays ASCII).
+constexpr std::array<Alias, 7> kUnicode = {{
     {"\xC2\xAC", Tok::Not},          // ¬ U+00AC
     {"\xE2\x88\xA7", Tok::And},      // ∧ U+2227
     {"\xE2\x88\xA8", Tok::Or},       // ∨ U+2228
     {"\xE2\x86\x92", Tok::Implies},  // → U+2192
     {"\xE2\x97\x87", Tok::Eventually},  // ◇ U+25C7
     {"\xE2\x96\xA1", Tok::Always},      // □ U+25A1
+    {"\xE2\x88\x9E", Tok::Infinity},    // ∞ U+221E (an interval's upper bound)
 }};
 
 // Length of the (possibly malformed) UTF-8 sequence starting at text[i], at least 1, so an

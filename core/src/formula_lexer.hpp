@@ -26,6 +26,7 @@ enum class Tok {
   Until,       ///< U (only when followed by '[')
   True,        ///< "true" not followed by '@'
   False,       ///< "false" not followed by '@'
+  Infinity,    ///< the sign U+221E; the word "inf" lexes as Ident (it may name a robot or cell)
   Invalid,     ///< a byte (or UTF-8 sequence) that starts no token
 };
 

@@ -307,18 +307,31 @@ class Parser {
     return v;
   }
 
+  /// "[a,b]", "[a,inf)" or "[a,inf]" (inf also spelled as the infinity sign). The upper end
+  /// decides the closer: ')' only after inf, since a finite end is always included.
   std::optional<Interval> parse_interval(const Token& op) {
     const Token open = lex_.next();
     if (open.kind != Tok::LBracket) {
       fail(open, "expected an interval '[a,b]' after " + quoted(op.text) + ", found " + quoted_or_end(open));
       return std::nullopt;
     }
-    std::optional<TimeValue> lo = parse_bound();
+    std::optional<TimeValue> lo = parse_bound(/*upper=*/false);
     if (!lo) return std::nullopt;
     if (!expect(Tok::Comma, "',' between the interval bounds")) return std::nullopt;
-    std::optional<TimeValue> hi = parse_bound();
+    std::optional<TimeValue> hi = parse_bound(/*upper=*/true);
     if (!hi) return std::nullopt;
     const Token close = lex_.next();
+    if (hi->infinite) {
+      if (close.kind != Tok::RParen && close.kind != Tok::RBracket) {
+        fail(close, "expected ')' to close the interval [" + lo->to_string() + ",inf, found " + quoted_or_end(close));
+        return std::nullopt;
+      }
+      return Interval{*lo, *hi};
+    }
+    if (close.kind == Tok::RParen) {
+      fail(close, "a finite upper bound is included: close the interval with ']' (only [a,inf) is open)");
+      return std::nullopt;
+    }
     if (close.kind != Tok::RBracket) {
       fail(close, "expected ']' to close the interval, found " + quoted_or_end(close));
       return std::nullopt;
@@ -331,17 +344,28 @@ class Parser {
     return Interval{*lo, *hi};
   }
 
+  /// Whether t spells infinity: the word "inf" or the infinity sign.
+  static bool is_infinity(const Token& t) {
+    return t.kind == Tok::Infinity || (t.kind == Tok::Ident && t.text == "inf");
+  }
+
   /// A non-negative decimal: digits, optionally '.' and at most 9 fractional digits, whose
-  /// digits read as one integer (the mantissa) fit in int64.
-  std::optional<TimeValue> parse_bound() {
+  /// digits read as one integer (the mantissa) fit in int64; or, for the `upper` bound, inf.
+  std::optional<TimeValue> parse_bound(bool upper) {
     const Token t = lex_.next();
+    if (is_infinity(t)) {
+      if (upper) return TimeValue::infinity();
+      fail(t, "the lower bound cannot be inf: only the upper bound may be unbounded, e.g. F[0,inf)");
+      return std::nullopt;
+    }
     if (t.kind == Tok::Minus) {
       const Token num = lex_.peek();
       fail(t.begin, num.kind == Tok::Number ? num.end : t.end, "interval bounds must be non-negative");
       return std::nullopt;
     }
     if (t.kind != Tok::Number) {
-      fail(t, "expected an interval bound (a non-negative number), found " + quoted_or_end(t));
+      fail(t, std::string("expected an interval bound (a non-negative number") + (upper ? " or inf" : "") +
+                  "), found " + quoted_or_end(t));
       return std::nullopt;
     }
     TimeValue v;

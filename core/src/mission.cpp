@@ -91,12 +91,15 @@ Result<Mission> classify_mission(const Formula& resolved, std::string_view robot
     MissionTerm mt;
     mt.kind = t.op == Op::Eventually ? TermKind::Eventually : TermKind::Always;
     mt.interval = t.interval;
+    // An infinite hi becomes kTickInfinity ticks. A finite bound must stay below it, or the
+    // planner and the world (which see only ticks) would take [a,b] for [a,inf) or an
+    // unbounded window for an empty one (lo > hi).
     auto lo = t.interval.lo.to_ticks(sc.ticks_per_unit);
     auto hi = t.interval.hi.to_ticks(sc.ticks_per_unit);
-    if (!lo || !hi)
-      return fail(t, "interval [" + t.interval.lo.to_string() + "," + t.interval.hi.to_string() +
-                         "] does not land on the tick grid (ticks_per_unit = " + std::to_string(sc.ticks_per_unit) +
-                         ") or is too large");
+    const bool beyond = (lo && *lo >= kTickInfinity) || (hi && !t.interval.unbounded() && *hi >= kTickInfinity);
+    if (!lo || !hi || beyond)
+      return fail(t, "interval " + to_string(t.interval) + " does not land on the tick grid (ticks_per_unit = " +
+                         std::to_string(sc.ticks_per_unit) + ") or is too large");
     mt.lo = *lo;
     mt.hi = *hi;
     std::set<std::string> seen;

@@ -85,7 +85,9 @@ class Evaluator {
     return s;
   }
 
-  /// Interval bounds in ticks; throws when a bound is off the tick grid.
+  /// Interval bounds in ticks; throws when a bound is off the tick grid. An infinite upper
+  /// bound is kTickInfinity, which shift() maps to H + 1 like any end past the horizon: on a
+  /// run that is constant after H, [t+a, inf) and [t+a, H+1] contain the same truth values.
   std::pair<Tick, Tick> ticks(const Formula& f) const {
     const Node& n = *f;
     auto conv = [&](const TimeValue& v) {
@@ -98,8 +100,13 @@ class Evaluator {
     return {conv(n.interval.lo), conv(n.interval.hi)};
   }
 
-  /// t + d clamped to H + 1, which stands for "beyond the horizon" (d >= 0, t <= H).
+  /// t + d clamped to H + 1, which stands for "beyond the horizon" (d >= 0, t <= H). Compares
+  /// d with H - t rather than adding, so d = kTickInfinity (or INT64_MAX) cannot overflow.
   [[nodiscard]] Tick shift(Tick t, Tick d) const { return d > h_ - t ? h_ + 1 : t + d; }
+
+  /// Whether n's window is empty: a > b for a finite b. An unbounded window never is, even
+  /// when a finite lower bound has more ticks than kTickInfinity.
+  static bool empty_window(const Node& n, Tick a, Tick b) { return !n.interval.unbounded() && a > b; }
 
   static std::vector<std::int64_t> prefix(const Signal& s) {
     std::vector<std::int64_t> pre(s.size() + 1, 0);
@@ -111,7 +118,7 @@ class Evaluator {
   Signal window(const Formula& n, const Signal& s, bool all) const {
     const auto [a, b] = ticks(n);
     // An empty window: F is false, G vacuously true.
-    if (a > b) return Signal(n_, all ? 1 : 0);
+    if (empty_window(*n, a, b)) return Signal(n_, all ? 1 : 0);
     const std::vector<std::int64_t> pre = prefix(s);
     const auto last = static_cast<std::size_t>(h_);
     Signal out(n_);
@@ -136,7 +143,7 @@ class Evaluator {
   /// window is [t+a, min(t+b, nf(t))]: one prefix-sum query per t.
   Signal until(const Formula& n, const Signal& phi, const Signal& psi) const {
     const auto [a, b] = ticks(n);
-    if (a > b) return Signal(n_, 0);
+    if (empty_window(*n, a, b)) return Signal(n_, 0);
     const auto last = static_cast<std::size_t>(h_);
     std::vector<Tick> nf(n_);
     // Past H phi is constant: if phi[H] holds it never fails (H + 1 = "never").

@@ -1,14 +1,35 @@
-// libFuzzer target: parse_formula never crashes or throws, and whatever parses prints to text
-// that parses back to an equal formula.
+// libFuzzer target: parse_formula never crashes or throws, every interval it builds is well
+// formed (finite lower bound, lo <= hi unless unbounded), and whatever parses prints to text
+// that parses back to an equal formula and prints the same again.
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "mitl/formula.hpp"
 #include "mitl/formula_parser.hpp"
+
+namespace {
+
+/// Whether every interval in f is one the grammar can spell: [a,b] with a <= b or [a,inf).
+/// Iterative: the parser's depth limit is 200, but a walk should not rely on it.
+bool intervals_well_formed(const mitl::Formula& f) {
+  std::vector<const mitl::Node*> stack{f.get()};
+  while (!stack.empty()) {
+    const mitl::Node* n = stack.back();
+    stack.pop_back();
+    const bool temporal = n->op == mitl::Op::Eventually || n->op == mitl::Op::Always || n->op == mitl::Op::Until;
+    if (temporal && (n->interval.lo.infinite || (!n->interval.unbounded() && n->interval.hi < n->interval.lo)))
+      return false;
+    for (const auto& k : n->kids) stack.push_back(k.get());
+  }
+  return true;
+}
+
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
@@ -21,6 +42,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     return 0;
   }
+  if (!intervals_well_formed(parsed.value())) {
+    std::fprintf(stderr, "parser built an ill-formed interval: %s\n", mitl::to_string(parsed.value()).c_str());
+    std::abort();
+  }
   const std::string printed = mitl::to_string(parsed.value());
   const mitl::Result<mitl::Formula> again = mitl::parse_formula(printed);
   if (!again) {
@@ -29,6 +54,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   if (!mitl::equal(parsed.value(), again.value())) {
     std::fprintf(stderr, "round trip changed the formula: %s -> %s\n", printed.c_str(),
+                 mitl::to_string(again.value()).c_str());
+    std::abort();
+  }
+  // The printed form is canonical ([a,inf] and the infinity sign print as [a,inf)).
+  if (mitl::to_string(again.value()) != printed) {
+    std::fprintf(stderr, "printing is not a fixed point: %s -> %s\n", printed.c_str(),
                  mitl::to_string(again.value()).c_str());
     std::abort();
   }

@@ -51,7 +51,7 @@ inline std::string soundness_scenario_yaml(std::uint64_t seed, const SoundnessOp
   for (int i = 0; i < n; ++i) starts.push_back(free_in(i));
   auto window = [&](bool always) {
     const int a = uni(0, span);
-    const int len = o.tight ? uni(0, 2) : always ? uni(0, 4) : uni(0, 8);
+    const int len = o.tight ? uni(1, 3) : always ? uni(0, 4) : uni(0, 8);
     return "[" + std::to_string(a) + "," + std::to_string(a + len) + "]";
   };
 

@@ -39,6 +39,8 @@ Formula at_named(const std::string& robot, const std::string& name) {
   return make_atom(robot, CellRef{CellRef::Named{name}});
 }
 Interval iv(std::int64_t lo, std::int64_t hi) { return Interval{TimeValue{lo, 0}, TimeValue{hi, 0}}; }
+/// [lo, inf)
+Interval from(std::int64_t lo) { return Interval{TimeValue{lo, 0}, TimeValue::infinity()}; }
 
 #define EXPECT_PARSES_TO(text, expected)                                                            \
   do {                                                                                            \
@@ -138,6 +140,40 @@ TEST(FormulaParser, DecimalBounds) {
   EXPECT_PARSES_TO("G[9223372036854775807,9223372036854775807] R1@A",
                    make_always(iv(INT64_MAX, INT64_MAX), a));
   EXPECT_PARSES_TO("G[3,3] R1@A", make_always(iv(3, 3), a));
+}
+
+TEST(FormulaParser, InfiniteUpperBound) {
+  EXPECT_PARSES_TO("F[3,inf) R1@A", make_eventually(from(3), a));
+  EXPECT_PARSES_TO("G[0,inf) R1@A", make_always(from(0), a));
+  EXPECT_PARSES_TO("R1@A U[2,inf) R1@B", make_until(from(2), a, b));
+  EXPECT_PARSES_TO("F[ 3 , inf ) R1@A", make_eventually(from(3), a));
+  EXPECT_PARSES_TO("F[3,inf] R1@A", make_eventually(from(3), a));  // convenience spelling
+  EXPECT_PARSES_TO("F[3,\xE2\x88\x9E) R1@A", make_eventually(from(3), a));  // ∞
+  EXPECT_PARSES_TO("F[3,\xE2\x88\x9E] R1@A", make_eventually(from(3), a));
+  EXPECT_PARSES_TO("<>[3,inf) R1@A", make_eventually(from(3), a));
+  EXPECT_PARSES_TO("[][3,inf) R1@A", make_always(from(3), a));
+  EXPECT_PARSES_TO("\xE2\x96\xA1[3,inf) R1@A", make_always(from(3), a));
+  EXPECT_PARSES_TO("F[2.5,inf) R1@A", make_eventually(Interval{{25, 1}, TimeValue::infinity()}, a));
+  EXPECT_PARSES_TO("F[9223372036854775807,inf) R1@A", make_eventually(from(INT64_MAX), a));
+  EXPECT_PARSES_TO("F[0,inf) G[1,inf) R1@A", make_eventually(from(0), make_always(from(1), a)));
+  EXPECT_PARSES_TO("G[0,5] F[1,inf) R1@A", make_always(iv(0, 5), make_eventually(from(1), a)));
+  EXPECT_PARSES_TO("!F[0,inf) R1@A & R1@B", make_and(make_not(make_eventually(from(0), a)), b));
+  EXPECT_PARSES_TO("R1@A U[0,inf) R1@B U[1,2] R1@C", make_until(iv(1, 2), make_until(from(0), a, b), c));
+  EXPECT_PARSES_TO("F[0,inf) (R1@A | R1@B)", make_eventually(from(0), make_or(a, b)));
+  // The bound is canonical in the AST: [a,inf] and [a,inf) are the same formula.
+  const Formula closed = parse_ok("G[1,inf] R1@A");
+  ASSERT_TRUE(closed);
+  EXPECT_TRUE(closed->interval.unbounded());
+  EXPECT_EQ(to_string(closed), "G[1,inf) R1@A");
+  EXPECT_EQ(to_string(parse_ok("F[3,\xE2\x88\x9E) R1@A")), "F[3,inf) R1@A");
+}
+
+TEST(FormulaParser, InfIsStillANameOutsideBounds) {
+  EXPECT_PARSES_TO("inf@(0,0)", at("inf", 0, 0));
+  EXPECT_PARSES_TO("R1@inf", at_named("R1", "inf"));
+  EXPECT_PARSES_TO("R1@inf.2", make_atom("R1", CellRef{CellRef::RegionIndex{"inf", 2}}));
+  EXPECT_PARSES_TO("F[0,inf) inf@inf", make_eventually(from(0), at_named("inf", "inf")));
+  EXPECT_PARSES_TO("F[0,3] R1@inf", make_eventually(iv(0, 3), at_named("R1", "inf")));
 }
 
 TEST(FormulaParser, PaperMissions) {
@@ -261,6 +297,58 @@ TEST(FormulaParserErrors, BadBounds) {
   EXPECT_EQ(caret_text(d), ".");
 }
 
+TEST(FormulaParserErrors, BadInfiniteBounds) {
+  // inf only as the upper bound.
+  Diagnostic d = parse_err("F[inf,inf) R1@A");
+  EXPECT_EQ(caret_text(d), "inf");
+  EXPECT_EQ(d.column, 3);
+  EXPECT_NE(d.message.find("lower bound cannot be inf"), std::string::npos) << d.message;
+  d = parse_err("G[\xE2\x88\x9E,5] R1@A");
+  EXPECT_EQ(caret_text(d), "\xE2\x88\x9E");
+  EXPECT_NE(d.message.find("lower bound"), std::string::npos) << d.message;
+  d = parse_err("R1@A U[inf,inf] R1@B");
+  EXPECT_EQ(d.caret_begin, 7);
+  EXPECT_EQ(caret_text(d), "inf");
+
+  // An unclosed [a,inf: the caret is on what came instead of the closer.
+  d = parse_err("F[0,inf R1@A");
+  EXPECT_EQ(caret_text(d), "R1");
+  EXPECT_NE(d.message.find("expected ')'"), std::string::npos) << d.message;
+  EXPECT_NE(d.message.find("[0,inf"), std::string::npos) << d.message;
+  d = parse_err("F[0,inf");
+  EXPECT_EQ(d.caret_begin, 7);  // just past "inf", at end of input
+  EXPECT_NE(d.message.find("end of input"), std::string::npos) << d.message;
+  d = parse_err("F[0,inf,5] R1@A");
+  EXPECT_EQ(caret_text(d), ",");
+
+  // ')' closes only an unbounded interval: a finite upper bound is part of the window.
+  d = parse_err("F[0,5) R1@A");
+  EXPECT_EQ(caret_text(d), ")");
+  EXPECT_EQ(d.column, 6);
+  EXPECT_NE(d.message.find("']'"), std::string::npos) << d.message;
+  d = parse_err("G[1.5,2.5) R1@A");
+  EXPECT_EQ(caret_text(d), ")");
+
+  // Other spellings of infinity are not bounds (and say that inf would be).
+  d = parse_err("F[0,infinity) R1@A");
+  EXPECT_EQ(caret_text(d), "infinity");
+  EXPECT_NE(d.message.find("or inf"), std::string::npos) << d.message;
+  d = parse_err("F[0,INF) R1@A");
+  EXPECT_EQ(caret_text(d), "INF");
+  d = parse_err("F[0,-inf) R1@A");
+  EXPECT_EQ(caret_text(d), "-");
+  // The lower-bound message does not offer inf.
+  d = parse_err("F[x,inf) R1@A");
+  EXPECT_EQ(caret_text(d), "x");
+  EXPECT_EQ(d.message.find("or inf"), std::string::npos) << d.message;
+  // An interval opened with '(' is not an interval.
+  d = parse_err("F(0,inf) R1@A");
+  EXPECT_EQ(caret_text(d), "F");
+  // The sign outside an interval is just an unexpected token.
+  d = parse_err("R1@A & \xE2\x88\x9E");
+  EXPECT_EQ(caret_text(d), "\xE2\x88\x9E");
+}
+
 TEST(FormulaParserErrors, BadCoordinates) {
   Diagnostic d = parse_err("R1@(-1,3)");
   EXPECT_EQ(caret_text(d), "-1");
@@ -357,7 +445,7 @@ void check_robust(const std::string& text) {
 
 TEST(FormulaParserRobustness, RandomBytes) {
   std::mt19937 rng(12345);
-  const std::string alphabet = "RFGU1@().,[]!&|-><_ 0123456789truefalseW\n\t\xC2\xAC\xE2\x88\xA7\x97\x87\xFF";
+  const std::string alphabet = "RFGU1@().,[]!&|-><_ 0123456789truefalseWinf\n\t\xC2\xAC\xE2\x88\xA7\x97\x87\x9E\xFF";
   for (int i = 0; i < 20000; ++i) {
     std::string s(std::uniform_int_distribution<int>(0, 40)(rng), ' ');
     for (auto& ch : s) ch = alphabet[std::uniform_int_distribution<std::size_t>(0, alphabet.size() - 1)(rng)];
@@ -369,9 +457,11 @@ TEST(FormulaParserRobustness, MutatedMissions) {
   const std::vector<std::string> seeds = {
       "G[7,10] R1@W1.13 & F[50,55] (R1@W1.15 & R4@W1.15)",
       "F[8,12] R3@W3.43 & G[25,28] R3@W3.75 & G[60,65] (R3@W3.55 & R2@W3.55)",
-      "!(R1@(1,2) -> R2@T) U[0.5,2.25] \xE2\x97\x87[1,2] R1@(0,0) | []\xE2\x96\xA1[0,1] F@U"};
+      "!(R1@(1,2) -> R2@T) U[0.5,2.25] \xE2\x97\x87[1,2] R1@(0,0) | []\xE2\x96\xA1[0,1] F@U",
+      "G[3,inf) R1@W1.13 & F[0,\xE2\x88\x9E) inf@inf | R1@A U[2.5,inf] G[0,inf) R2@(1,1)"};
   const std::string pieces[] = {"(", ")", "[", "]", ",", ".", "@", "!", "&", "|", "->", "U", "F", "G",
-                                "<>", "[]", "-", "0", "9", "2.5", " ", "R1", "\xE2\x88\xA8", "\xE2"};
+                                "<>", "[]", "-", "0", "9", "2.5", " ", "R1", "\xE2\x88\xA8", "\xE2",
+                                "inf", ",inf)", "\xE2\x88\x9E"};
   std::mt19937 rng(777);
   for (int i = 0; i < 20000; ++i) {
     std::string s = seeds[static_cast<std::size_t>(i) % seeds.size()];

@@ -16,6 +16,9 @@ Formula named(const std::string& robot, const std::string& cell) {
   return make_atom(robot, CellRef{CellRef::Named{cell}});
 }
 Interval iv(std::int64_t lo, std::int64_t hi) { return Interval{TimeValue{lo, 0}, TimeValue{hi, 0}}; }
+/// [lo, inf)
+Interval from(std::int64_t lo) { return Interval{TimeValue{lo, 0}, TimeValue::infinity()}; }
+constexpr TimeValue kInf = TimeValue::infinity();
 
 const Formula a = named("R1", "A");
 const Formula b = named("R1", "B");
@@ -59,6 +62,41 @@ TEST(TimeValue, ToTicks) {
   EXPECT_EQ((TimeValue{-1, 0}).to_ticks(1), std::nullopt);
 }
 
+TEST(TimeValue, Infinity) {
+  EXPECT_TRUE(kInf.infinite);
+  EXPECT_FALSE((TimeValue{7, 0}).infinite);
+  EXPECT_EQ(kInf.to_string(), "inf");
+  // Equal only to itself, whatever the (ignored) mantissa and scale say.
+  EXPECT_EQ(kInf, kInf);
+  EXPECT_EQ(kInf, (TimeValue{5, 3, true}));
+  EXPECT_FALSE(kInf == (TimeValue{0, 0}));
+  EXPECT_FALSE((TimeValue{INT64_MAX, 0}) == kInf);
+  // Above every finite value, never below anything.
+  for (const TimeValue& v : {TimeValue{0, 0}, TimeValue{25, 1}, TimeValue{INT64_MAX, 0}, TimeValue{INT64_MAX, 9}}) {
+    EXPECT_LT(v, kInf) << v.to_string();
+    EXPECT_LE(v, kInf) << v.to_string();
+    EXPECT_FALSE(kInf < v) << v.to_string();
+    EXPECT_FALSE(kInf <= v) << v.to_string();
+  }
+  EXPECT_FALSE(kInf < kInf);
+  EXPECT_LE(kInf, kInf);
+  // In ticks: kTickInfinity for every valid ticks_per_unit, nothing for an invalid one.
+  EXPECT_EQ(kInf.to_ticks(1), kTickInfinity);
+  EXPECT_EQ(kInf.to_ticks(11), kTickInfinity);
+  EXPECT_EQ(kInf.to_ticks(0), std::nullopt);
+}
+
+TEST(Interval, Text) {
+  EXPECT_EQ(to_string(iv(2, 7)), "[2,7]");
+  EXPECT_EQ(to_string(Interval{{25, 1}, {7, 0}}), "[2.5,7]");
+  EXPECT_EQ(to_string(from(3)), "[3,inf)");
+  EXPECT_EQ(to_string(Interval{{25, 1}, kInf}), "[2.5,inf)");
+  EXPECT_TRUE(from(3).unbounded());
+  EXPECT_FALSE(iv(3, 3).unbounded());
+  EXPECT_EQ(from(3), (Interval{{30, 1}, kInf}));
+  EXPECT_FALSE(from(3) == iv(3, INT64_MAX));
+}
+
 TEST(FormulaPrinter, CellRefs) {
   EXPECT_EQ(to_string(CellRef{CellRef::Coord{Cell{1, 3}}}), "(1,3)");
   EXPECT_EQ(to_string(CellRef{CellRef::RegionIndex{"W1", 13}}), "W1.13");
@@ -91,6 +129,24 @@ TEST(FormulaPrinter, MinimalParentheses) {
   EXPECT_EQ(to_string(make_until(iv(0, 2), make_eventually(iv(0, 1), a), b)), "F[0,1] R1@A U[0,2] R1@B");
   EXPECT_EQ(to_string(make_eventually(Interval{{25, 1}, {500, 2}}, make_always(iv(0, 0), a))),
             "F[2.5,5] G[0,0] R1@A");
+}
+
+TEST(FormulaPrinter, InfiniteUpperBounds) {
+  EXPECT_EQ(to_string(make_eventually(from(3), a)), "F[3,inf) R1@A");
+  EXPECT_EQ(to_string(make_always(from(0), a)), "G[0,inf) R1@A");
+  EXPECT_EQ(to_string(make_until(from(2), a, b)), "R1@A U[2,inf) R1@B");
+  EXPECT_EQ(to_string(make_always(iv(0, 5), make_eventually(Interval{{25, 1}, kInf}, a))), "G[0,5] F[2.5,inf) R1@A");
+  EXPECT_EQ(to_string(make_not(make_until(from(0), a, make_always(from(1), b)))), "!(R1@A U[0,inf) G[1,inf) R1@B)");
+}
+
+TEST(FormulaAst, InfiniteBoundsInEqualityAndFactories) {
+  EXPECT_TRUE(equal(make_eventually(from(3), a), make_eventually(Interval{{30, 1}, kInf}, a)));
+  EXPECT_FALSE(equal(make_eventually(from(3), a), make_eventually(iv(3, INT64_MAX), a)));
+  EXPECT_FALSE(equal(make_always(from(3), a), make_always(from(4), a)));
+  // A window that opens at infinity has no text: the factories refuse it.
+  EXPECT_THROW(make_eventually(Interval{kInf, kInf}, a), InvalidArgument);
+  EXPECT_THROW(make_always(Interval{kInf, {5, 0}}, a), InvalidArgument);
+  EXPECT_THROW(make_until(Interval{kInf, kInf}, a, b), InvalidArgument);
 }
 
 TEST(FormulaAst, EqualIgnoresRangesAndComparesEverythingElse) {
@@ -174,10 +230,12 @@ class RandomFormula {
     return v;
   }
 
+  /// Ordered, as the parser produces them; about one in four is unbounded, [x,inf).
   Interval interval() {
     TimeValue x = value();
     TimeValue y = uniform(0, 3) == 0 ? x : value();
     if (y < x) std::swap(x, y);
+    if (uniform(0, 3) == 0) y = uniform(0, 1) ? TimeValue::infinity() : TimeValue{value().mantissa, 3, true};
     return {x, y};
   }
 
@@ -186,6 +244,7 @@ class RandomFormula {
 
 TEST(FormulaPrinter, RandomFormulasRoundTrip) {
   RandomFormula gen(20240611);
+  int unbounded = 0;
   for (int i = 0; i < 5000; ++i) {
     const Formula f = gen.make(1 + i % 6);
     const std::string text = to_string(f);
@@ -193,7 +252,9 @@ TEST(FormulaPrinter, RandomFormulasRoundTrip) {
     ASSERT_TRUE(r) << text << "\n" << r.error().format();
     EXPECT_TRUE(equal(f, r.value())) << text << "\nreparsed: " << to_string(r.value());
     EXPECT_EQ(to_string(r.value()), text);
+    if (text.find(",inf)") != std::string::npos) ++unbounded;
   }
+  EXPECT_GT(unbounded, 1000);  // the property is exercised on infinite bounds too
 }
 
 }  // namespace

@@ -109,6 +109,108 @@ TEST(Monitor, UntilCornerCases) {
   EXPECT_FALSE(Monitor(run2({P, S}, {S, Q}), 1).holds(parse("R1@(0,0) U[40,50] R2@(0,1)")));
 }
 
+// ---- unbounded windows [a,inf): the last position persists forever -------------------------
+
+/// The cell the robot parks on (1,3).
+constexpr Cell Dock{1, 3};
+
+TEST(Monitor, AlwaysUnboundedNeedsTheCellUpToTheParkedTail) {
+  const Formula g3 = parse("G[3,inf) R1@(1,3)");
+  // Parked on T from tick 3 on: holds; from tick 4 on: tick 3 breaks it.
+  EXPECT_TRUE(Monitor(JointRun{{{"R1", path({{P, 3}, {Dock, 2}})}}}, 1).holds(g3));
+  EXPECT_TRUE(Monitor(JointRun{{{"R1", path({{P, 3}, {Dock, 1}})}}}, 1).holds(g3));  // T only as the tail
+  EXPECT_FALSE(Monitor(JointRun{{{"R1", path({{P, 4}, {Dock, 2}})}}}, 1).holds(g3));
+  // On T over the whole recorded run after a, but leaving at the end: the tail breaks it.
+  EXPECT_FALSE(Monitor(JointRun{{{"R1", path({{P, 3}, {Dock, 5}, {P, 1}})}}}, 1).holds(g3));
+  EXPECT_FALSE(Monitor(JointRun{{{"R1", path({{P, 3}, {Dock, 5}, {P, 2}})}}}, 1).holds(g3));
+  // a beyond the run's end: only the parked cell matters.
+  EXPECT_TRUE(Monitor(JointRun{{{"R1", path({{P, 3}, {Dock, 1}})}}}, 1).holds(parse("G[50,inf) R1@(1,3)")));
+  EXPECT_FALSE(Monitor(JointRun{{{"R1", path({{Dock, 3}, {P, 1}})}}}, 1).holds(parse("G[50,inf) R1@(1,3)")));
+  // Per tick: G[2,inf) at t needs T on [t+2, inf).
+  const Monitor m(JointRun{{{"R1", path({{P, 3}, {Dock, 3}})}}}, 1);
+  EXPECT_EQ(m.signal(parse("G[2,inf) R1@(1,3)")), (std::vector<bool>{false, true, true, true, true, true}));
+  EXPECT_EQ(m.signal(parse("G[0,inf) R1@(1,3)")), (std::vector<bool>{false, false, false, true, true, true}));
+  // [a,inf] is the same window.
+  EXPECT_EQ(m.signal(parse("G[2,inf] R1@(1,3)")), m.signal(parse("G[2,inf) R1@(1,3)")));
+}
+
+TEST(Monitor, EventuallyUnboundedIsMetAfterAOrByTheParkedCell) {
+  // T visited only at tick 5.
+  const Monitor once(JointRun{{{"R1", path({{P, 5}, {Dock, 1}, {P, 3}})}}}, 1);
+  EXPECT_TRUE(once.holds(parse("F[0,inf) R1@(1,3)")));
+  EXPECT_TRUE(once.holds(parse("F[5,inf) R1@(1,3)")));
+  EXPECT_FALSE(once.holds(parse("F[6,inf) R1@(1,3)")));
+  EXPECT_EQ(once.signal(parse("F[2,inf) R1@(1,3)")),
+            (std::vector<bool>{true, true, true, true, false, false, false, false, false}));
+  EXPECT_FALSE(once.holds(parse("F[0,inf) R1@(1,0)")));  // never on S
+  EXPECT_TRUE(once.holds(parse("!F[0,inf) R1@(1,0)")));
+  // Parked on T: met for every a, however far beyond the run's end.
+  const Monitor parked(JointRun{{{"R1", path({{P, 3}, {Dock, 1}})}}}, 1);
+  for (const char* text : {"F[0,inf) R1@(1,3)", "F[3,inf) R1@(1,3)", "F[4,inf) R1@(1,3)", "F[1000,inf) R1@(1,3)",
+                           "F[9223372036854775807,inf) R1@(1,3)", "G[9223372036854775807,inf) R1@(1,3)"})
+    EXPECT_TRUE(parked.holds(parse(text))) << text;
+  EXPECT_FALSE(parked.holds(parse("F[4,inf) R1@(0,0)")));
+  EXPECT_FALSE(parked.holds(parse("F[3,inf) R1@(0,0)")));  // tick 3 is already on the dock
+  EXPECT_TRUE(parked.holds(parse("F[0,inf) R1@(1,3)"), 1000000000000));  // t far past the horizon
+  // A lower bound of more ticks than kTickInfinity is still a non-empty window.
+  EXPECT_TRUE(parked.holds(parse("F[2305843009213693952,inf) R1@(1,3)")));  // 2^61
+  EXPECT_FALSE(parked.holds(parse("G[2305843009213693952,inf) R1@(0,0)")));
+  // Bounds scale with ticks_per_unit; a finite lower bound must still land on a tick.
+  const Monitor halves(JointRun{{{"R1", path({{P, 3}, {Dock, 1}, {P, 1}})}}}, 2);
+  EXPECT_TRUE(halves.holds(parse("F[1.5,inf) R1@(1,3)")));
+  EXPECT_FALSE(halves.holds(parse("F[2,inf) R1@(1,3)")));
+  EXPECT_THROW((void)halves.holds(parse("F[0.25,inf) R1@(1,3)")), InvalidArgument);
+}
+
+TEST(Monitor, UnboundedWindowsNested) {
+  // F[0,10] G[0,inf): parks on T within 10.
+  const Formula settle = parse("F[0,10] G[0,inf) R1@(1,3)");
+  EXPECT_TRUE(Monitor(JointRun{{{"R1", path({{P, 4}, {Dock, 1}})}}}, 1).holds(settle));
+  EXPECT_TRUE(Monitor(JointRun{{{"R1", path({{P, 10}, {Dock, 1}})}}}, 1).holds(settle));
+  EXPECT_FALSE(Monitor(JointRun{{{"R1", path({{P, 11}, {Dock, 1}})}}}, 1).holds(settle));
+  EXPECT_FALSE(Monitor(JointRun{{{"R1", path({{P, 4}, {Dock, 8}, {P, 1}})}}}, 1).holds(settle));
+  // G[0,inf) F[0,3]: T recurs at least every 4 ticks, for ever (so it must end on T).
+  const Formula recur = parse("G[0,inf) F[0,3] R1@(1,3)");
+  EXPECT_TRUE(Monitor(JointRun{{{"R1", path({{P, 3}, {Dock, 1}, {P, 3}, {Dock, 1}})}}}, 1).holds(recur));
+  EXPECT_FALSE(Monitor(JointRun{{{"R1", path({{P, 3}, {Dock, 1}, {P, 4}, {Dock, 1}})}}}, 1).holds(recur));
+  EXPECT_FALSE(Monitor(JointRun{{{"R1", path({{P, 3}, {Dock, 1}, {P, 1}})}}}, 1).holds(recur));
+  // G[0,inf) F[0,inf): infinitely often = the parked cell.
+  EXPECT_TRUE(Monitor(JointRun{{{"R1", path({{P, 3}, {Dock, 1}})}}}, 1).holds(parse("G[0,inf) F[0,inf) R1@(1,3)")));
+  EXPECT_FALSE(Monitor(JointRun{{{"R1", path({{Dock, 3}, {P, 1}})}}}, 1).holds(parse("G[0,inf) F[0,inf) R1@(1,3)")));
+  // Inside a mission-like conjunction with finite terms and under negation.
+  const Monitor m(JointRun{{{"R1", path({{P, 2}, {Q, 3}, {Dock, 1}})}, {"R2", {S}}}}, 1);
+  EXPECT_TRUE(m.holds(parse("G[2,4] R1@(0,1) & F[5,inf) R1@(1,3) & G[0,inf) R2@(1,0)")));
+  EXPECT_FALSE(m.holds(parse("G[2,4] R1@(0,1) & G[4,inf) R1@(1,3)")));
+  EXPECT_TRUE(m.holds(parse("!G[4,inf) R1@(1,3)")));
+  EXPECT_TRUE(m.holds(parse("R1@(0,0) -> F[0,inf) (R1@(1,3) & R2@(1,0))")));
+}
+
+TEST(Monitor, UntilUnbounded) {
+  // phi = R1@P, psi = R2@Q.
+  const Formula u = parse("R1@(0,0) U[2,inf) R2@(0,1)");
+  // psi first at 7, phi on [0,7): holds.
+  EXPECT_TRUE(Monitor(run2(path({{P, 7}, {S, 2}}), path({{S, 7}, {Q, 1}, {S, 1}})), 1).holds(u));
+  // phi fails at 5, before psi: fails.
+  EXPECT_FALSE(Monitor(run2(path({{P, 5}, {S, 4}}), path({{S, 7}, {Q, 1}, {S, 1}})), 1).holds(u));
+  // psi only before the window opens: fails.
+  EXPECT_FALSE(Monitor(run2(path({{P, 9}}), path({{S, 1}, {Q, 1}, {S, 7}})), 1).holds(u));
+  // psi parked from tick 1: the witness is t' = 2, phi needed on [0,2) only.
+  EXPECT_TRUE(Monitor(run2(path({{P, 2}, {S, 1}}), path({{S, 1}, {Q, 1}})), 1).holds(u));
+  // psi only in the constant tail, far past the end of phi's path: phi must persist.
+  EXPECT_TRUE(Monitor(run2({P}, path({{S, 20}, {Q, 1}})), 1).holds(u));
+  EXPECT_FALSE(Monitor(run2(path({{P, 19}, {S, 1}}), path({{S, 20}, {Q, 1}})), 1).holds(u));
+  // a beyond the run's end: phi and psi both persist.
+  EXPECT_TRUE(Monitor(run2({P}, {S, Q}), 1).holds(parse("R1@(0,0) U[40,inf) R2@(0,1)")));
+  EXPECT_FALSE(Monitor(run2({P, S}, {S, Q}), 1).holds(parse("R1@(0,0) U[40,inf) R2@(0,1)")));
+  EXPECT_TRUE(Monitor(run2({P}, {S, Q}), 1).holds(parse("R1@(0,0) U[9223372036854775807,inf) R2@(0,1)")));
+  // true U[a,inf) psi is F[a,inf) psi.
+  const Monitor m(run2(path({{P, 3}, {S, 3}}), path({{S, 2}, {Q, 1}, {S, 2}, {Q, 1}, {S, 1}})), 1);
+  for (int lo = 0; lo < 9; ++lo) {
+    const std::string a = std::to_string(lo);
+    EXPECT_EQ(m.signal(parse("true U[" + a + ",inf) R2@(0,1)")), m.signal(parse("F[" + a + ",inf) R2@(0,1)"))) << a;
+  }
+}
+
 TEST(Monitor, FractionalBoundsWithTwoTicksPerUnit) {
   // Ticks 0..2 on P, 3 on Q, 4.. on S.
   const Monitor m(JointRun{{{"R1", path({{P, 3}, {Q, 1}, {S, 2}})}}}, 2);
@@ -171,7 +273,9 @@ TEST(Monitor, LongHorizonIsLinear) {
 /// The definitions of DESIGN.md §2 read literally, over unbounded ticks.
 class Reference {
  public:
-  Reference(const JointRun& run, int ticks_per_unit) : run_(run), k_(ticks_per_unit) {}
+  Reference(const JointRun& run, int ticks_per_unit) : run_(run), k_(ticks_per_unit) {
+    for (const auto& [robot, p] : run.paths) h_ = std::max(h_, static_cast<Tick>(p.size()) - 1);
+  }
 
   bool holds(const Formula& f, Tick t) {
     const auto key = std::make_pair(f.get(), t);
@@ -195,15 +299,15 @@ class Reference {
       case Op::Or: return holds(f->kids[0], t) || holds(f->kids[1], t);
       case Op::Implies: return !holds(f->kids[0], t) || holds(f->kids[1], t);
       case Op::Eventually:
-        for (Tick u = t + lo(f); u <= t + hi(f); ++u)
+        for (Tick u = t + lo(f); u <= t + hi(f, t); ++u)
           if (holds(f->kids[0], u)) return true;
         return false;
       case Op::Always:
-        for (Tick u = t + lo(f); u <= t + hi(f); ++u)
+        for (Tick u = t + lo(f); u <= t + hi(f, t); ++u)
           if (!holds(f->kids[0], u)) return false;
         return true;
       case Op::Until:
-        for (Tick u = t + lo(f); u <= t + hi(f); ++u) {
+        for (Tick u = t + lo(f); u <= t + hi(f, t); ++u) {
           if (!holds(f->kids[1], u)) continue;
           bool phi_before = true;
           for (Tick w = t; w < u && phi_before; ++w) phi_before = holds(f->kids[0], w);
@@ -214,10 +318,17 @@ class Reference {
     return false;
   }
   Tick lo(const Formula& f) const { return *f->interval.lo.to_ticks(k_); }
-  Tick hi(const Formula& f) const { return *f->interval.hi.to_ticks(k_); }
+  /// For [a,inf) the last tick scanned: every position, hence every subformula, is constant
+  /// from the horizon on, so ticks past max(t+a, H) repeat the last one scanned; a margin of a
+  /// few more ticks costs nothing and does not lean on that argument being tight.
+  Tick hi(const Formula& f, Tick t) const {
+    if (f->interval.hi.infinite) return std::max(t + lo(f), h_) + 4 - t;
+    return *f->interval.hi.to_ticks(k_);
+  }
 
   const JointRun& run_;
   int k_;
+  Tick h_ = 0;
   std::map<std::pair<const Node*, Tick>, bool> memo_;
 };
 
@@ -261,6 +372,7 @@ class RandomCase {
   }
   /// Bounds in ticks, written in units: halves ("1.5") when there are 2 ticks per unit.
   /// Occasionally reversed (only factories can build those): an empty window.
+  /// Occasionally unbounded, [lo,inf).
   Interval interval(int ticks_per_unit) {
     int lo = uniform(0, 8);
     int hi = lo + uniform(0, 8);
@@ -268,6 +380,7 @@ class RandomCase {
     auto units = [&](int ticks) {
       return ticks_per_unit == 2 ? TimeValue{ticks * 5, 1} : TimeValue{ticks, 0};
     };
+    if (uniform(0, 4) == 0) return {units(std::min(lo, hi)), TimeValue::infinity()};
     return {units(lo), units(hi)};
   }
   std::mt19937 rng_;
@@ -276,10 +389,12 @@ class RandomCase {
 TEST(Monitor, AgreesWithBruteForceOnRandomFormulasAndRuns) {
   RandomCase gen(4242);
   int compared = 0;
+  int unbounded = 0;
   for (int i = 0; i < 3000; ++i) {
     const int k = i % 2 == 0 ? 1 : 2;
     const JointRun run = gen.run();
     const Formula f = gen.formula(1 + i % 4, k);
+    if (to_string(f).find(",inf)") != std::string::npos) ++unbounded;
     const Monitor m(run, k);
     Reference ref(run, k);
     const std::vector<bool> s = m.signal(f);
@@ -294,6 +409,7 @@ TEST(Monitor, AgreesWithBruteForceOnRandomFormulasAndRuns) {
     }
   }
   EXPECT_GT(compared, 30000);
+  EXPECT_GT(unbounded, 600);
 }
 
 }  // namespace

@@ -15,6 +15,8 @@ struct ParseLimits {
 };
 
 /// Parses `text`. Accepts ASCII and Unicode operators (F <> ◇, G [] □, & ∧, | ∨, ! ¬, ->).
+/// Intervals are `[a,b]` with a <= b, or `[a,inf)` (also `[a,inf]`, `[a,∞)`) for an unbounded
+/// upper end; inf as a lower bound, and ')' after a finite upper bound, are errors.
 /// Precedence: unary tightest, then U, then &, then |, then -> (right-assoc); &, |, U are
 /// left-assoc. Never throws on bad input: returns a Diagnostic whose `source_line` is the
 /// input line and whose caret marks the offending range (column is 1-based in bytes).

@@ -24,7 +24,9 @@ class Monitor {
   Monitor(JointRun run, int ticks_per_unit);
 
   /// Whether f holds at tick t. Preconditions (InvalidArgument otherwise): every atom's cell
-  /// is a Coord (resolved), every atom's robot is in the run, every bound lands on a tick.
+  /// is a Coord (resolved), every atom's robot is in the run, every finite bound lands on a
+  /// tick. An unbounded window `[a,inf)` covers every tick from t+a on, the constant tail
+  /// after the horizon included (so `G[a,inf) φ` needs φ at the last position too).
   [[nodiscard]] bool holds(const Formula& f, Tick t = 0) const;
 
   /// The truth of f at every tick 0..horizon() (beyond that it is constant).
