@@ -30,11 +30,15 @@ struct Synth {
   const Wts& wts;
   StateId start;
   int calls = 0;
-  Result<Plan, Infeasible> run(const std::vector<MissionTerm>& terms) {
+  /// `earliest`: the run the robot will follow; false for the a' scan, which only asks "is
+  /// there one" (cheaper).
+  Result<Plan, Infeasible> run(const std::vector<MissionTerm>& terms, bool earliest = true) {
     ++calls;
     auto tt = timed_terms(terms, wts);
     if (!tt) return Result<Plan, Infeasible>::failure(tt.error());
-    return synthesize({&wts, start, 0, tt.value()});
+    SynthesisProblem p(&wts, start, 0, std::move(tt.value()));
+    p.earliest = earliest;
+    return synthesize(p);
   }
 };
 
@@ -133,7 +137,7 @@ Result<Decomposition, NoSolution> decompose(const Scenario& sc, const Mission& m
     };
     // An undecided candidate (out of budget) counts as infeasible: a' only grows, which keeps
     // the promise satisfiable by whatever plan is found in the end.
-    auto feasible = [&](std::int64_t k) { return synth.run(current(slot, candidate(k))).ok(); };
+    auto feasible = [&](std::int64_t k) { return synth.run(current(slot, candidate(k)), false).ok(); };
     std::int64_t found = -1;
     if (method == ScanMethod::Linear) {
       for (std::int64_t k = 0; k <= n && found < 0; ++k)
