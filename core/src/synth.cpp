@@ -220,8 +220,10 @@ class Solver {
   template <class Done>
   bool expand(const Reduced& rd, std::uint64_t g, const Done& done, const Label& cur, std::vector<Move>& out) const;
   /// Depth-first, earliest event first, within `budget` expansions; works for any number of
-  /// terms. Not exhaustive: nullopt says nothing. Returns the visits of the chain found.
-  [[nodiscard]] std::optional<std::vector<Visit>> depth_first(const Reduced& rd, long budget) const;
+  /// terms. It enumerates the same chains as the DP (without its dominance cuts), so running
+  /// out of chains before the budget proves infeasibility: Found with the chain's visits,
+  /// Infeasible, or Unknown (budget spent).
+  [[nodiscard]] Solved depth_first(const Reduced& rd, long budget) const;
   /// The exhaustive DP. `earliest`: keep going to the least final tau, cutting labels at or
   /// beyond `bound` (an incumbent's final tau). Found / Infeasible (nothing below `bound`) /
   /// Unknown (out of labels).
@@ -375,7 +377,7 @@ bool Solver::expand(const Reduced& rd, std::uint64_t g, const Done& done, const 
   return true;
 }
 
-std::optional<std::vector<Visit>> Solver::depth_first(const Reduced& rd, long budget) const {
+Solved Solver::depth_first(const Reduced& rd, long budget) const {
   const int nf = rd.nf();
   std::vector<char> done(static_cast<std::size_t>(nf), 0);
   std::uint64_t g = 0;
@@ -392,13 +394,17 @@ std::optional<std::vector<Visit>> Solver::depth_first(const Reduced& rd, long bu
     options.push_back(buffer);
   };
   auto goal = [&]() { return left == 0 && g == rd.ng(); };
+  Solved out;
   if (!goal()) open();
   while (!goal()) {
-    if (options.empty() || --budget < 0) return std::nullopt;
+    if (--budget < 0) {
+      out.verdict = Verdict::Unknown;
+      return out;
+    }
     std::vector<Move>& opts = options.back();
     if (opts.empty()) {  // backtrack
       options.pop_back();
-      if (chain.size() == 1) return std::nullopt;
+      if (chain.size() == 1) return out;  // every chain tried: infeasible
       const Move& m = chain.back();
       if (m.event < nf) {
         done[static_cast<std::size_t>(m.event)] = 0;
@@ -420,13 +426,13 @@ std::optional<std::vector<Visit>> Solver::depth_first(const Reduced& rd, long bu
     chain.push_back(m);
     if (!goal()) open();
   }
-  std::vector<Visit> visits;
+  out.verdict = Verdict::Found;
   std::uint64_t gs_done = 0;
   for (std::size_t k = 0; k < chain.size(); ++k) {
     if (k > 0 && chain[k].event == nf) ++gs_done;
-    visits.push_back({state_of(rd, gs_done, chain[k].label.last), chain[k].label.r, chain[k].label.tau});
+    out.visits.push_back({state_of(rd, gs_done, chain[k].label.last), chain[k].label.r, chain[k].label.tau});
   }
-  return visits;
+  return out;
 }
 
 Solved Solver::full_search(const Reduced& rd, bool earliest, std::int64_t bound, std::size_t max_labels) const {
@@ -506,28 +512,24 @@ Solved Solver::solve(const std::vector<int>& subset, bool earliest) const {
   const int nf = rd->nf();
   // The DP key packs the F mask and the G count into 64 bits.
   const bool exact = nf <= std::min(p_.limits.max_exact_eventually, 20) && rd->ng() < (std::uint64_t{1} << (62 - nf));
-  if (!exact) {
-    Solved out;
-    if (auto visits = depth_first(*rd, p_.limits.anytime_nodes)) {
-      out.verdict = Verdict::Found;
-      out.visits = std::move(*visits);
-    } else {
-      out.verdict = Verdict::Unknown;
-    }
-    return out;
-  }
-  std::optional<std::vector<Visit>> quick;
+  if (!exact) return depth_first(*rd, p_.limits.anytime_nodes);  // Found is not proven earliest
+  Solved quick;
+  quick.verdict = Verdict::Unknown;
   if (nf >= kQuickMinEventually) quick = depth_first(*rd, kQuickBudget);
-  if (quick && !earliest) return {Verdict::Found, std::move(*quick), false};
+  if (quick.verdict == Verdict::Infeasible) return quick;
+  const bool have = quick.verdict == Verdict::Found;
+  if (have && !earliest) return quick;
   // With a run in hand the DP only improves it: a smaller table, then the incumbent stands.
-  const std::size_t labels = quick ? std::min(p_.limits.max_labels, kImproveLabels) : p_.limits.max_labels;
-  Solved dp = full_search(*rd, earliest, quick ? quick->back().tau : kInf, labels);
+  const std::size_t labels = have ? std::min(p_.limits.max_labels, kImproveLabels) : p_.limits.max_labels;
+  Solved dp = full_search(*rd, earliest, have ? quick.visits.back().tau : kInf, labels);
   if (dp.verdict == Verdict::Found) return dp;
-  if (quick) return {Verdict::Found, std::move(*quick), dp.verdict == Verdict::Infeasible};
+  if (have) {
+    quick.earliest = dp.verdict == Verdict::Infeasible;  // nothing strictly earlier exists
+    return quick;
+  }
   if (dp.verdict == Verdict::Infeasible) return dp;
-  // The DP ran out of labels with nothing in hand: try the anytime search before giving up.
-  if (auto visits = depth_first(*rd, p_.limits.anytime_nodes)) return {Verdict::Found, std::move(*visits), false};
-  return dp;
+  // The DP ran out of labels with nothing in hand: the anytime search decides if it can.
+  return depth_first(*rd, p_.limits.anytime_nodes);
 }
 
 std::optional<Plan> Solver::build_plan(const std::vector<Visit>& visits) const {

@@ -340,6 +340,18 @@ TEST(SynthLimits, ManyWaypointsBeyondTheExactLimitGetAPlanWhenOneIsEasy) {
   }
 }
 
+TEST(SynthLimits, BeyondTheExactLimitAnExhaustedSearchStillProvesAConflict) {
+  const Grid g(10, 10, std::vector<bool>(100, false));
+  const Wts w = Wts::from_grid(g, 1);
+  SynthesisProblem p{&w, at(w, 0, 0), 0, {}};
+  for (int k = 0; k < 22; ++k) p.terms.push_back(fterm(at(w, k / 10, k % 10), 0, 400));
+  p.terms.push_back(fterm(at(w, 9, 9), 0, 5));  // 18 steps away: never in time
+  auto r = synthesize(p);
+  ASSERT_FALSE(r.ok());
+  EXPECT_FALSE(r.error().out_of_budget) << r.error().reason;
+  EXPECT_EQ(r.error().conflict, std::vector<int>{22});
+}
+
 TEST(SynthLimits, OutOfBudgetIsAnHonestUnknownNotAnException) {
   const Grid g(10, 10, std::vector<bool>(100, false));
   const Wts w = Wts::from_grid(g, 2);
@@ -524,6 +536,68 @@ TEST(SynthRandom, ManyTermsAgreeWithBruteForce) {
   EXPECT_GT(feasible, (kGrid + kWeighted) / 10);
 }
 
+
+/// The step at which `plan` settles every term of `p` (F: first visit inside the clipped
+/// window, the parked tail counted; G: its end), computed from the path alone.
+Tick settle_epoch(const SynthesisProblem& p, const Plan& plan) {
+  const Tick s = p.wts->step_ticks();
+  const auto n = static_cast<Tick>(plan.path.size());
+  Tick last = p.start_tick;
+  for (const TimedTerm& t : p.terms) {
+    const Tick lo = std::max(t.lo, p.start_tick);
+    if (lo > t.hi) continue;
+    if (t.kind == TermKind::Always) {
+      if (t.hi < kTickInfinity) last = std::max(last, t.hi);
+      continue;
+    }
+    Tick k = lo;
+    while (k - p.start_tick < n - 1 && k <= t.hi && plan.path[static_cast<std::size_t>(k - p.start_tick)] != t.state) ++k;
+    last = std::max(last, std::max(k, lo));
+  }
+  return last / s;
+}
+
+// The DP settles earliest: never later than the oracle's run (any satisfying run would do),
+// unbounded windows included; and the anytime search alone (exact limit 0) agrees with the
+// oracle whenever it decides, its runs checked by the monitor.
+TEST(SynthRandom, EarliestAndAnytimeAgreeWithBruteForceUnboundedWindowsIncluded) {
+  int decided = 0, feasible = 0;
+  for (int i = 0; i < 1200; ++i) {
+    const std::uint64_t seed = 0x5e771e00ULL + static_cast<std::uint64_t>(i);
+    RandomInstance inst = i % 4 == 3 ? random_weighted_instance(seed, 1, 5) : random_grid_instance(seed, 1, 5, 9);
+    std::mt19937_64 rng(seed ^ 0xabcdefULL);
+    for (TimedTerm& t : inst.problem.terms)
+      if (std::bernoulli_distribution(0.15)(rng)) t.hi = kTickInfinity;
+    const SynthesisProblem& p = inst.problem;
+    SCOPED_TRACE("seed " + std::to_string(seed) + ": " + dump(p));
+    const auto fast = synthesize(p);
+    const auto slow = synthesize_brute_force(p);
+    ASSERT_EQ(fast.ok(), slow.ok()) << (fast.ok() ? "only synthesize found a plan" : fast.error().reason);
+    if (fast.ok()) {
+      ++feasible;
+      EXPECT_TRUE(fast->earliest);
+      EXPECT_TRUE(obeys_motion(p, *fast));
+      EXPECT_TRUE(satisfies(p, *fast));
+      EXPECT_LE(settle_epoch(p, *fast), settle_epoch(p, *slow));
+    }
+    SynthesisProblem anytime = p;
+    anytime.limits.max_exact_eventually = 0;
+    const auto any = synthesize(anytime);
+    if (any.ok() || !any.error().out_of_budget) {
+      ++decided;
+      EXPECT_EQ(any.ok(), slow.ok());
+      if (any.ok()) {
+        EXPECT_TRUE(obeys_motion(p, *any));
+        EXPECT_TRUE(satisfies(p, *any));
+      }
+    }
+    if (::testing::Test::HasFailure()) return;
+  }
+  std::cout << "[ synth ] 1200 instances with unbounded windows: " << feasible << " feasible; the anytime search alone "
+            << "decided " << decided << "\n";
+  EXPECT_GT(feasible, 200);
+  EXPECT_GT(decided, 1000);
+}
 
 // ---------------------------------------------------------------- unbounded windows
 
