@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/replan_invariant.hpp"
 #include "mitl/heavy_agent.hpp"
 #include "mitl/mission.hpp"
 #include "mitl/replan.hpp"
@@ -196,23 +197,6 @@ TEST(Replan, HeavyAgentReportsAnOutcomePerDeliveredRequest) {
   EXPECT_EQ(d.outbox[0].accepted, (std::vector<bool>{false, false, false, false, true}));
 }
 
-/// The tick at which `terms` are all settled on `run` (F: first visit in the window, the
-/// parked tail included; G: the window's end), written independently of the planner.
-Tick settle_tick(const std::vector<Cell>& run, const std::vector<MissionTerm>& terms) {
-  Tick last = 0;
-  auto at = [&](Tick t) { return run[static_cast<std::size_t>(std::min<Tick>(t, static_cast<Tick>(run.size()) - 1))]; };
-  for (const MissionTerm& t : terms) {
-    if (t.kind == TermKind::Always) {
-      last = std::max(last, t.hi);
-      continue;
-    }
-    Tick k = t.lo;
-    while (k <= t.hi && k < static_cast<Tick>(run.size()) && at(k) != t.own_atom().cell) ++k;
-    last = std::max(last, k);
-  }
-  return last;
-}
-
 TEST(Replan, WithNoNewRequestNeverFailsAndNeverSettlesLaterAtAnyTickOfTheCaseStudy) {
   auto loaded = load_scenario_file(kRoot + "/deploy/scenarios/paper_case_study.yaml");
   ASSERT_TRUE(loaded.ok());
@@ -220,39 +204,7 @@ TEST(Replan, WithNoNewRequestNeverFailsAndNeverSettlesLaterAtAnyTickOfTheCaseStu
   World world(sc);
   InMemoryBus bus = InMemoryBus::for_scenario(sc);
   run_world(world, bus);
-  const Recording& rec = world.recording();
-  int checked = 0;
-  for (const RobotSpec& r : sc.robots) {
-    if (r.kind != RobotKind::Heavy || r.mission.empty()) continue;
-    // The obligations of the run it ended up following: the last plan or replan's mission.
-    std::string held_text;
-    for (const TraceEvent& e : rec.events)
-      if ((e.type == "plan" || (e.type == "replan" && e.ok)) && e.robot == r.name) held_text = e.mission;
-    ASSERT_FALSE(held_text.empty()) << r.name;
-    auto m = analyze_mission(sc, r.name, held_text, false);
-    ASSERT_TRUE(m.ok()) << m.error().format();
-    const std::vector<MissionTerm>& held = m->terms;
-    const std::vector<Cell>& path = rec.paths.at(r.name);
-    const Wts wts = Wts::from_grid(sc.grid, r.step_ticks);
-    const Tick step = r.step_ticks;
-    // The recorded run's last replan (the run we compare with is the one followed from then on).
-    Tick from = 0;
-    for (const TraceEvent& e : rec.events)
-      if (e.type == "replan" && e.ok && e.robot == r.name) from = e.tick;
-    ASSERT_TRUE(run_satisfies(sc, r.name, path, held)) << r.name;
-    const Tick old_settle = settle_tick(path, held);
-    for (Tick now = from; now < static_cast<Tick>(path.size()); ++now) {
-      const std::vector<Cell> history(path.begin(), path.begin() + now + 1);
-      auto p = plan_from_history(sc, r.name, wts, history, now, held);
-      ASSERT_TRUE(p.ok()) << r.name << " at tick " << now << ": " << p.error().detail;
-      std::vector<Cell> run(path.begin(), path.begin() + now);
-      run.insert(run.end(), p->path.begin(), p->path.end());
-      ASSERT_TRUE(run_satisfies(sc, r.name, run, held)) << r.name << " at tick " << now;
-      EXPECT_LE(settle_tick(run, held) / step, old_settle / step) << r.name << " at tick " << now;
-      ++checked;
-    }
-  }
-  EXPECT_GT(checked, 100);
+  EXPECT_GT(testing::check_replan_never_later(sc, world.recording(), 1), 100);
 }
 
 }  // namespace

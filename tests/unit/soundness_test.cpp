@@ -12,6 +12,7 @@
 #include <string>
 #include <utility>
 
+#include "../support/replan_invariant.hpp"
 #include "../support/soundness_scenario.hpp"
 #include "mitl/decompose.hpp"
 #include "mitl/mission.hpp"
@@ -108,6 +109,24 @@ TEST(Soundness, EveryRequestAcceptedImpliesEveryMissionHolds) {
   std::cout << "\n";
   EXPECT_GT(tally.with_requests, runs / 10);
   EXPECT_GT(tally.reasons["past"], 0);
+}
+
+// The replanning invariant on the same family: at every third tick after each robot's last
+// replan, replanning what it follows (no new request) never fails and never settles later.
+TEST(Soundness, ReplanningWithNoNewRequestNeverFailsNorSettlesLater) {
+  const int runs = std::max(1, runs_from_env(5000) / 10);
+  int checked = 0;
+  for (int seed = 1; seed <= runs; ++seed) {
+    auto loaded = load_scenario(testing::soundness_scenario_yaml(static_cast<std::uint64_t>(seed)), "soundness.yaml");
+    ASSERT_TRUE(loaded.ok());
+    World world(loaded.value());
+    InMemoryBus bus = InMemoryBus::for_scenario(loaded.value());
+    run_world(world, bus);
+    checked += testing::check_replan_never_later(loaded.value(), world.recording(), 3);
+    if (::testing::Test::HasFailure()) FAIL() << "seed " << seed;
+  }
+  std::cout << "[ soundness ] " << checked << " replans with no new request over " << runs << " scenarios\n";
+  EXPECT_GT(checked, runs);
 }
 
 }  // namespace
