@@ -24,7 +24,9 @@ Result<CentralSetup> central_setup(const Scenario& sc) {
     auto m = analyze_mission(sc, r.name, r.mission, true);
     if (!m) return Result<CentralSetup>::failure(m.error());
     for (const MissionTerm& t : m->terms) {
-      JointTerm jt{t.kind, t.lo, t.hi, {}};
+      // An unbounded window ends at kTickInfinity: decided by `infinite`, not by the tick count
+      // (formula.hpp); synthesize_central() plans such windows exactly.
+      JointTerm jt{t.kind, t.lo, t.interval.unbounded() ? kTickInfinity : t.hi, {}};
       for (const MissionAtom& a : t.atoms) {
         const int i = index(a.robot);
         jt.atoms.push_back({i, *out.wts.at(static_cast<std::size_t>(i))->find(a.cell)});

@@ -1,20 +1,27 @@
 // Tests of the centralized baseline (central.hpp). Every Found plan is checked twice, by
 // independent means: mitl::Monitor evaluates the mission formula over the returned joint run,
 // and check_motion() replays the motion rules of wts.hpp. Feasibility is compared with a naive
-// tick-by-tick reference search written here.
+// tick-by-tick reference search written here and, on one-robot instances, with the
+// single-robot planner synthesize() and its brute-force oracle. Unbounded windows
+// (hi = kTickInfinity) are judged on the parked tail by the monitor.
 #include "mitl/central.hpp"
 
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <numeric>
 #include <random>
 #include <set>
 #include <tuple>
 
+#include "mitl/central_scenario.hpp"
 #include "mitl/error.hpp"
 #include "mitl/formula.hpp"
 #include "mitl/grid.hpp"
+#include "mitl/mission.hpp"
 #include "mitl/monitor.hpp"
+#include "mitl/scenario.hpp"
+#include "mitl/synth.hpp"
 
 namespace mitl {
 namespace {
@@ -39,6 +46,17 @@ JointTerm term(TermKind kind, Tick lo, Tick hi, std::vector<JointAtom> atoms) {
   return JointTerm{kind, lo, hi, std::move(atoms)};
 }
 
+constexpr Tick kInf = kTickInfinity;
+
+bool unbounded(const JointTerm& t) { return t.hi >= kInf; }
+
+/// T0: the latest of start_tick, every finite window end and every unbounded window start.
+Tick settling_tick(const CentralProblem& p) {
+  Tick t0 = p.start_tick;
+  for (const JointTerm& t : p.terms) t0 = std::max(t0, unbounded(t) ? t.lo : t.hi);
+  return t0;
+}
+
 /// The mission as a formula, for the monitor (bounds in ticks, ticks_per_unit = 1).
 Formula mission_formula(const CentralProblem& p) {
   std::vector<Formula> items;
@@ -48,7 +66,7 @@ Formula mission_formula(const CentralProblem& p) {
       const CentralRobot& r = p.robots[static_cast<std::size_t>(a.robot)];
       atoms.push_back(make_atom(r.name, r.wts->label(a.state)));
     }
-    const Interval iv{TimeValue{t.lo, 0}, TimeValue{t.hi, 0}};
+    const Interval iv{TimeValue{t.lo, 0}, unbounded(t) ? TimeValue::infinity() : TimeValue{t.hi, 0}};
     const Formula body = make_conjunction(atoms);
     items.push_back(t.kind == TermKind::Eventually ? make_eventually(iv, body) : make_always(iv, body));
   }
@@ -91,12 +109,21 @@ JointRun joint_run(const CentralProblem& p, const CentralResult& r) {
   return ::testing::AssertionSuccess();
 }
 
-/// Found-plan validation: the right length, legal motion, and the monitor accepts the mission.
+/// Found-plan validation: the right length (up to the end of the last window; with unbounded
+/// windows at least up to the settling tick, the same for every robot), legal motion, and the
+/// monitor accepts the mission (unbounded windows on the parked tail).
 void expect_valid(const CentralProblem& p, const CentralResult& r) {
   ASSERT_EQ(r.status, CentralStatus::Found);
-  Tick horizon = p.start_tick;
-  for (const JointTerm& t : p.terms) horizon = std::max(horizon, t.hi);
-  for (const auto& path : r.paths) EXPECT_EQ(static_cast<Tick>(path.size()), horizon - p.start_tick + 1);
+  const Tick horizon = settling_tick(p);
+  const bool any_unbounded = std::any_of(p.terms.begin(), p.terms.end(), unbounded);
+  for (const auto& path : r.paths) {
+    if (any_unbounded) {
+      EXPECT_GE(static_cast<Tick>(path.size()), horizon - p.start_tick + 1);
+      EXPECT_EQ(path.size(), r.paths.front().size());
+    } else {
+      EXPECT_EQ(static_cast<Tick>(path.size()), horizon - p.start_tick + 1);
+    }
+  }
   EXPECT_TRUE(check_motion(p, r));
   const Monitor monitor(joint_run(p, r), 1);
   EXPECT_TRUE(monitor.holds(mission_formula(p), 0)) << to_string(mission_formula(p));
@@ -104,11 +131,18 @@ void expect_valid(const CentralProblem& p, const CentralResult& r) {
 
 /// Naive reference: explicit per-tick search over (per robot: state, transit target, arrival
 /// tick; satisfied F set), using the Wts transitions directly (no unrolling, no pruning).
+/// Unbounded windows without any horizon argument: from the settling tick T0 on, a state with
+/// every F met (having passed every G at that tick) parks and wins; after T0 nothing depends on
+/// time but the phase of the step boundaries, so the search stops when no state (arrival
+/// relative to now, phase modulo the steps' lcm) is new.
 bool reference_feasible(const CentralProblem& p) {
   using Local = std::tuple<int, int, Tick>;  // state, target (-1 at rest), arrival
   using State = std::pair<std::vector<Local>, unsigned>;
-  Tick horizon = p.start_tick;
-  for (const JointTerm& t : p.terms) horizon = std::max(horizon, t.hi);
+  const Tick horizon = settling_tick(p);
+  const bool any_unbounded = std::any_of(p.terms.begin(), p.terms.end(), unbounded);
+  Tick period = 1;
+  for (const CentralRobot& r : p.robots) period = std::lcm(period, static_cast<Tick>(r.wts->step_ticks()));
+  std::set<std::pair<State, Tick>> seen;  // after T0: (state with relative arrivals, phase)
   std::set<State> frontier;
   std::vector<Local> init;
   for (const CentralRobot& r : p.robots) init.emplace_back(r.start, -1, 0);
@@ -130,10 +164,21 @@ bool reference_feasible(const CentralProblem& p) {
         if (p.terms[j].kind == TermKind::Always) mask |= 1u << j;  // G bits: survival is the test
       if (alive) checked.insert({locals, mask});
     }
-    if (t == horizon) {
+    if (t >= horizon) {
       for (const auto& s : checked)
         if (s.second == all) return true;
-      return false;
+      if (!any_unbounded) return false;
+    }
+    if (t > horizon) {  // time-invariant from here on: keep only configurations not seen yet
+      std::set<State> fresh;
+      for (const auto& [locals, mask] : checked) {
+        std::vector<Local> rel = locals;
+        for (auto& [s, target, arrive] : rel)
+          if (target >= 0) arrive -= t;
+        if (seen.insert({{rel, mask}, t % period}).second) fresh.insert({locals, mask});
+      }
+      if (fresh.empty()) return false;
+      checked = std::move(fresh);
     }
     std::set<State> next;
     for (const auto& [locals, mask] : checked) {
@@ -358,15 +403,16 @@ TEST(Central, TinyMaxStatesIsOutOfMemory) {
 
 /// Random tiny instance: 3x3..4x4 grid (3x3 for 3 robots) with some obstacles, robots with step
 /// 1 or 2, sometimes confined to part of the grid or given extra multi-step transitions, 1-3
-/// terms over random robot subsets. Windows start at or after start_tick so the padded run the
-/// monitor sees is constrained exactly like the planner's.
+/// terms over random robot subsets, each unbounded ([lo, inf)) with probability unbounded_pct
+/// percent. Windows start at or after start_tick so the padded run the monitor sees is
+/// constrained exactly like the planner's.
 struct RandomCase {
   Grid grid;
   std::vector<Wts> wts;
   CentralProblem problem;
 };
 
-RandomCase random_case(std::mt19937& rng, int robots) {
+RandomCase random_case(std::mt19937& rng, int robots, int unbounded_pct = 0) {
   auto uni = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
   const int rows = robots == 2 ? uni(3, 4) : 3;
   const int cols = robots == 2 ? uni(3, 4) : 3;
@@ -401,6 +447,7 @@ RandomCase random_case(std::mt19937& rng, int robots) {
     t.kind = uni(0, 1) ? TermKind::Eventually : TermKind::Always;
     t.lo = p.start_tick + uni(0, 6);
     t.hi = t.lo + uni(0, t.kind == TermKind::Always ? 2 : 4);
+    if (unbounded_pct > 0 && uni(0, 99) < unbounded_pct) t.hi = kInf;  // no draw otherwise: same seeds
     const int who = uni(1, (1 << robots) - 1);  // non-empty subset of the robots
     for (int i = 0; i < robots; ++i) {
       if (!(who >> i & 1)) continue;
@@ -412,12 +459,14 @@ RandomCase random_case(std::mt19937& rng, int robots) {
   return rc;
 }
 
-void agree_with_reference(std::uint32_t seed, int robots, int cases, int min_each) {
+void agree_with_reference(std::uint32_t seed, int robots, int cases, int min_each, int unbounded_pct = 0) {
   std::mt19937 rng(seed);
   int found = 0;
   int infeasible = 0;
+  int with_unbounded = 0;
   for (int n = 0; n < cases; ++n) {
-    RandomCase rc = random_case(rng, robots);
+    RandomCase rc = random_case(rng, robots, unbounded_pct);
+    with_unbounded += std::any_of(rc.problem.terms.begin(), rc.problem.terms.end(), unbounded) ? 1 : 0;
     // Moving the case may move the Wts vector's owner: re-point the robots at the elements.
     for (std::size_t i = 0; i < rc.wts.size(); ++i) rc.problem.robots[i].wts = &rc.wts[i];
     const bool expected = reference_feasible(rc.problem);
@@ -435,11 +484,311 @@ void agree_with_reference(std::uint32_t seed, int robots, int cases, int min_eac
   // The generator must exercise both outcomes for the comparison to mean anything.
   EXPECT_GE(found, min_each);
   EXPECT_GE(infeasible, min_each);
+  if (unbounded_pct > 0) {
+    EXPECT_GE(with_unbounded, cases / 2);
+  }
 }
 
 TEST(Central, AgreesWithNaiveReferenceOnRandomTwoRobotInstances) { agree_with_reference(20240611, 2, 400, 60); }
 
 TEST(Central, AgreesWithNaiveReferenceOnRandomThreeRobotInstances) { agree_with_reference(7, 3, 100, 15); }
+
+TEST(Central, AgreesWithNaiveReferenceOnRandomUnboundedTwoRobotInstances) {
+  agree_with_reference(4242, 2, 400, 60, 40);
+}
+
+TEST(Central, AgreesWithNaiveReferenceOnRandomUnboundedThreeRobotInstances) { agree_with_reference(99, 3, 100, 15, 40); }
+
+// ---- Unbounded windows: F[a,inf) and G[a,inf) (hi = kTickInfinity) ----
+
+/// The robot's path with the parked tail made explicit: its state at absolute tick t.
+StateId state_at(const CentralProblem& p, const CentralResult& r, std::size_t robot, Tick t) {
+  const auto& path = r.paths.at(robot);
+  const auto k = static_cast<std::size_t>(std::min<Tick>(t - p.start_tick, static_cast<Tick>(path.size()) - 1));
+  return path[k];
+}
+
+TEST(Central, UnboundedAlwaysParks) {
+  const Grid g = open_grid(1, 5);
+  const Wts w = Wts::from_grid(g, 1);
+  const StateId c2 = at(w, {0, 2});
+  CentralProblem p{{{"R1", &w, at(w, {0, 0})}}, {term(TermKind::Always, 3, kInf, {{0, c2}})}};
+  CentralResult r = synthesize_central(p, generous());
+  ASSERT_NO_FATAL_FAILURE(expect_valid(p, r));
+  ASSERT_EQ(r.paths[0].size(), 4u);  // ticks 0..3: T0 is the window's start
+  EXPECT_EQ(r.paths[0].back(), c2);   // and it parks there
+  // Two moves away from (0,2): a window opening at tick 1 is too early.
+  p.terms[0].lo = 1;
+  EXPECT_EQ(synthesize_central(p, generous()).status, CentralStatus::Infeasible);
+  // A finite visit elsewhere first, then park: (0,4) at tick 4 at the earliest, back at 6.
+  p.terms = {term(TermKind::Eventually, 0, 4, {{0, at(w, {0, 4})}}), term(TermKind::Always, 6, kInf, {{0, c2}})};
+  r = synthesize_central(p, generous());
+  ASSERT_NO_FATAL_FAILURE(expect_valid(p, r));
+  EXPECT_EQ(state_at(p, r, 0, 1'000'000), c2);
+  p.terms[1].lo = 5;
+  EXPECT_EQ(synthesize_central(p, generous()).status, CentralStatus::Infeasible);
+  // After the park begins nothing may lead elsewhere, however late.
+  p.terms = {term(TermKind::Always, 2, kInf, {{0, at(w, {0, 1})}}), term(TermKind::Eventually, 50, 60, {{0, c2}})};
+  EXPECT_EQ(synthesize_central(p, generous()).status, CentralStatus::Infeasible);
+  // A G[a,inf) whose window began before start_tick is clipped, not dropped.
+  p = CentralProblem{{{"R1", &w, c2}}, {term(TermKind::Always, 0, kInf, {{0, c2}})}, 5};
+  r = synthesize_central(p, generous());
+  ASSERT_NO_FATAL_FAILURE(expect_valid(p, r));
+  EXPECT_EQ(r.paths[0], std::vector<StateId>{c2});
+  p.robots[0].start = at(w, {0, 1});
+  EXPECT_EQ(synthesize_central(p, generous()).status, CentralStatus::Infeasible);
+}
+
+TEST(Central, UnboundedEventuallyMetLate) {
+  const Grid g = open_grid(1, 5);
+  const Wts w = Wts::from_grid(g, 2);
+  const StateId c0 = at(w, {0, 0});
+  const StateId c4 = at(w, {0, 4});
+  // Pinned to (0,0) through tick 25: the first move may start at boundary 24 (in transit the
+  // robot is still on its origin) and lands at 26, then three more of 2 ticks each: (0,4) at
+  // tick 32 at the earliest, long after the F window opened and after every finite bound.
+  CentralProblem p{{{"R1", &w, c0}},
+                   {term(TermKind::Always, 0, 25, {{0, c0}}), term(TermKind::Eventually, 10, kInf, {{0, c4}})}};
+  CentralResult r = synthesize_central(p, generous());
+  ASSERT_NO_FATAL_FAILURE(expect_valid(p, r));
+  ASSERT_EQ(r.paths[0].size(), 33u);  // ticks 0..32: the path runs on to the visit
+  EXPECT_EQ(r.paths[0][25], c0);
+  EXPECT_EQ(r.paths[0][26], at(w, {0, 1}));
+  EXPECT_EQ(r.paths[0][31], at(w, {0, 3}));
+  EXPECT_EQ(r.paths[0][32], c4);
+  // Parking on the cell counts: on (0,4) early, the window opening at 1000 is met by the tail.
+  p.terms = {term(TermKind::Eventually, 0, 8, {{0, c4}}), term(TermKind::Eventually, 1000, kInf, {{0, c4}})};
+  r = synthesize_central(p, generous());
+  ASSERT_NO_FATAL_FAILURE(expect_valid(p, r));
+  EXPECT_EQ(r.paths[0].size(), 1001u);
+  EXPECT_EQ(r.paths[0].back(), c4);
+  // ...but not if it must be elsewhere at the end: on (0,4) at tick 1000 at the latest
+  // departure, then four moves back to (0,0), where it parks from 1008.
+  p.terms.push_back(term(TermKind::Always, 1008, kInf, {{0, c0}}));
+  r = synthesize_central(p, generous());
+  ASSERT_NO_FATAL_FAILURE(expect_valid(p, r));
+  ASSERT_EQ(r.paths[0].size(), 1009u);
+  EXPECT_EQ(r.paths[0][1000], c4);
+  EXPECT_EQ(r.paths[0].back(), c0);
+  p.terms.back().lo = 1007;
+  EXPECT_EQ(synthesize_central(p, generous()).status, CentralStatus::Infeasible);
+  p.terms.back().lo = 1000;  // (0,4) and (0,0) at once from tick 1000 on
+  EXPECT_EQ(synthesize_central(p, generous()).status, CentralStatus::Infeasible);
+  // One-way worlds: once on b there is no way back, and c is never reachable. Infeasible, and
+  // decided at the horizon rather than by searching forever.
+  Wts one_way(1);
+  const StateId a = one_way.add_state({0, 0});
+  const StateId b = one_way.add_state({0, 1});
+  const StateId c = one_way.add_state({0, 2});
+  one_way.add_transition(a, b, 3);
+  CentralProblem q{{{"R1", &one_way, a}},
+                   {term(TermKind::Eventually, 2, kInf, {{0, b}}), term(TermKind::Always, 7, kInf, {{0, a}})}};
+  EXPECT_EQ(synthesize_central(q, generous()).status, CentralStatus::Infeasible);
+  q.terms[1] = term(TermKind::Eventually, 7, kInf, {{0, a}});  // a at 7, then b: fine
+  r = synthesize_central(q, generous());
+  ASSERT_NO_FATAL_FAILURE(expect_valid(q, r));
+  EXPECT_EQ(r.paths[0].back(), b);
+  q.terms[1] = term(TermKind::Eventually, 0, kInf, {{0, c}});
+  EXPECT_EQ(synthesize_central(q, generous()).status, CentralStatus::Infeasible);
+  // On a through tick 5: the 3-step transition may start at 3 (in transit it is still on a).
+  q.terms[1] = term(TermKind::Always, 0, 5, {{0, a}});
+  r = synthesize_central(q, generous());
+  ASSERT_NO_FATAL_FAILURE(expect_valid(q, r));
+  ASSERT_EQ(r.paths[0].size(), 7u);
+  EXPECT_EQ(r.paths[0][5], a);
+  EXPECT_EQ(r.paths[0][6], b);
+}
+
+TEST(Central, TwoRobotsWithUnboundedTerms) {
+  const Grid g = open_grid(3, 5);
+  const Wts w1 = Wts::from_grid(g, 1);
+  const Wts w2 = Wts::from_grid(g, 2);
+  const StateId park1 = at(w1, {1, 2});
+  CentralProblem p{{{"R1", &w1, at(w1, {0, 0})}, {"R2", &w2, at(w2, {2, 4})}},
+                   {term(TermKind::Always, 4, kInf, {{0, park1}}),                                  // R1 parks
+                    term(TermKind::Eventually, 6, kInf, {{0, park1}, {1, at(w2, {1, 3})}}),          // meet
+                    term(TermKind::Eventually, 0, kInf, {{1, at(w2, {0, 4})}}),                      // R2 own
+                    term(TermKind::Always, 20, kInf, {{1, at(w2, {2, 0})}}),                         // R2 parks
+                    term(TermKind::Eventually, 9, kInf, {{0, park1}, {1, at(w2, {0, 4})}})}};        // late meet
+  CentralResult r = synthesize_central(p, generous());
+  ASSERT_NO_FATAL_FAILURE(expect_valid(p, r));
+  EXPECT_EQ(r.paths[0].back(), park1);
+  EXPECT_EQ(r.paths[1].back(), at(w2, {2, 0}));
+  // The joint F[a,inf) must be met with both robots at once, after R1 parked.
+  bool met = false;
+  for (Tick t = 6; t < p.start_tick + static_cast<Tick>(r.paths[0].size()); ++t)
+    met = met || (state_at(p, r, 0, t) == park1 && state_at(p, r, 1, t) == at(w2, {1, 3}));
+  EXPECT_TRUE(met);
+  // Both robots parked for good, on cells an unbounded joint F wants elsewhere once they are
+  // parked: infeasible.
+  p.terms.push_back(term(TermKind::Eventually, 25, kInf, {{0, park1}, {1, at(w2, {2, 1})}}));
+  EXPECT_EQ(synthesize_central(p, generous()).status, CentralStatus::Infeasible);
+  // Without R2's park that last meet is fine, after everything else.
+  p.terms.erase(p.terms.begin() + 3);
+  expect_valid(p, synthesize_central(p, generous()));
+}
+
+TEST(Central, ConflictingUnboundedAlwaysIsInfeasible) {
+  const Grid g = open_grid(3, 3);
+  const Wts w = Wts::from_grid(g, 1);
+  CentralProblem p{{{"R1", &w, at(w, {0, 0})}, {"R2", &w, at(w, {2, 2})}},
+                   {term(TermKind::Always, 2, kInf, {{0, at(w, {0, 1})}}),
+                    term(TermKind::Always, 40, kInf, {{0, at(w, {1, 1})}}),
+                    term(TermKind::Eventually, 0, kInf, {{1, at(w, {0, 2})}})}};
+  const auto t0 = std::chrono::steady_clock::now();
+  const CentralResult r = synthesize_central(p, generous());
+  EXPECT_EQ(r.status, CentralStatus::Infeasible);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+  // The same cell twice is one park, and R2 is free to go.
+  p.terms[1].atoms[0].state = at(w, {0, 1});
+  expect_valid(p, synthesize_central(p, generous()));
+  // Two robots pinned by one joint G[a,inf), one of them by another G[a,inf) elsewhere.
+  p.terms = {term(TermKind::Always, 3, kInf, {{0, at(w, {1, 1})}, {1, at(w, {1, 2})}}),
+             term(TermKind::Always, 5, kInf, {{1, at(w, {2, 2})}})};
+  EXPECT_EQ(synthesize_central(p, generous()).status, CentralStatus::Infeasible);
+}
+
+TEST(Central, HugeBoundsAreOutOfBudgetNotAHang) {
+  const Grid g = open_grid(2, 2);
+  const Wts w = Wts::from_grid(g, 1);
+  const auto t0 = std::chrono::steady_clock::now();
+  const Tick far = Tick{1} << 59;
+  // A per-tick run to a window end or start near 2^59 cannot be returned: OutOfMemory at once.
+  for (const JointTerm& t : {term(TermKind::Eventually, 0, far, {{0, 3}}), term(TermKind::Always, far, kInf, {{0, 3}}),
+                             term(TermKind::Eventually, far, kInf, {{0, 3}}), term(TermKind::Always, kInf - 1, kInf, {{0, 0}})}) {
+    CentralProblem p{{{"R1", &w, 0}}, {t, term(TermKind::Eventually, 0, kInf, {{0, 1}})}};
+    const CentralResult r = synthesize_central(p, generous());
+    EXPECT_EQ(r.status, CentralStatus::OutOfMemory);
+    EXPECT_EQ(r.paths.size(), 0u);
+  }
+  // A late start is fine: only the length of the run counts. (The monitor sees the run from
+  // start_tick on, where the clipped window F[0,inf) is F[0,inf) again.)
+  CentralProblem late{{{"R1", &w, 0}}, {term(TermKind::Eventually, 0, kInf, {{0, 3}})}, kInf - 10};
+  CentralResult r = synthesize_central(late, generous());
+  ASSERT_EQ(r.status, CentralStatus::Found);
+  EXPECT_TRUE(check_motion(late, r));
+  EXPECT_EQ(r.paths[0].back(), 3);
+  CentralProblem shifted = late;
+  shifted.start_tick = 0;
+  ASSERT_NO_FATAL_FAILURE(expect_valid(shifted, r));
+  // max_path_ticks bounds the search past T0 too: a visit at tick 2 needs 3 ticks of path.
+  CentralProblem p{{{"R1", &w, 0}}, {term(TermKind::Eventually, 0, kInf, {{0, 3}})}};
+  CentralOptions tight = generous();
+  tight.max_path_ticks = 2;
+  EXPECT_EQ(synthesize_central(p, tight).status, CentralStatus::OutOfMemory);
+  tight.max_path_ticks = 3;
+  expect_valid(p, synthesize_central(p, tight));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+  // A transition of 2^30 steps would unroll into 2^30 nodes: refused as over budget.
+  Wts heavy(1);
+  heavy.add_state({0, 0});
+  heavy.add_state({0, 1});
+  heavy.add_transition(0, 1, 1 << 30);
+  EXPECT_EQ(synthesize_central(CentralProblem{{{"R1", &heavy, 0}}, {term(TermKind::Eventually, 0, kInf, {{0, 1}})}},
+                               generous())
+                .status,
+            CentralStatus::OutOfMemory);
+  // Malformed: a window that opens at infinity, a start at infinity.
+  EXPECT_THROW(synthesize_central(CentralProblem{{{"R1", &w, 0}}, {term(TermKind::Always, kInf, kInf, {{0, 0}})}},
+                                  generous()),
+               InvalidArgument);
+  EXPECT_THROW(synthesize_central(CentralProblem{{{"R1", &w, 0}}, {}, kInf}, generous()), InvalidArgument);
+}
+
+/// One-robot random instances (finite and unbounded windows) against the single-robot planner
+/// and its brute-force oracle: the same verdict, and every plan of each accepted by the
+/// monitor. start_tick is put on a step boundary: inside a step synthesize() lets the robot
+/// arrive at the next boundary (it has stood on the start since the previous one), while the
+/// baseline's robot is at rest from start_tick on.
+TEST(Central, AgreesWithSingleRobotPlannerOnRandomInstances) {
+  std::mt19937 rng(31337);
+  int found = 0, infeasible = 0, with_unbounded = 0;
+  for (int n = 0; n < 600; ++n) {
+    RandomCase rc = random_case(rng, 1, n % 3 == 0 ? 0 : 45);
+    rc.problem.robots[0].wts = &rc.wts[0];
+    CentralProblem& p = rc.problem;
+    const Wts& w = rc.wts[0];
+    p.start_tick -= p.start_tick % w.step_ticks();  // windows still start at or after it
+    SynthesisProblem sp(&w, p.robots[0].start, p.start_tick, {});
+    for (const JointTerm& t : p.terms) {
+      ASSERT_EQ(t.atoms.size(), 1u);
+      sp.terms.push_back(TimedTerm{t.kind, t.atoms[0].state, t.lo, unbounded(t) ? kInf : t.hi});
+    }
+    with_unbounded += std::any_of(p.terms.begin(), p.terms.end(), unbounded) ? 1 : 0;
+    const CentralResult r = synthesize_central(p, generous());
+    const auto single = synthesize(sp);
+    const auto oracle = synthesize_brute_force(sp);
+    ASSERT_TRUE(single.ok() || !single.error().out_of_budget) << "case " << n;
+    ASSERT_TRUE(r.status == CentralStatus::Found || r.status == CentralStatus::Infeasible) << "case " << n;
+    const std::string what = "case " + std::to_string(n) + ": " + to_string(mission_formula(p));
+    ASSERT_EQ(r.status == CentralStatus::Found, single.ok()) << what;
+    ASSERT_EQ(oracle.ok(), single.ok()) << what;
+    if (!single.ok()) {
+      ++infeasible;
+      continue;
+    }
+    ++found;
+    ASSERT_NO_FATAL_FAILURE(expect_valid(p, r));
+    for (const Plan* plan : {&single.value(), &oracle.value()}) {
+      CentralResult as_central;
+      as_central.status = CentralStatus::Found;
+      as_central.paths = {plan->path};
+      EXPECT_TRUE(check_motion(p, as_central)) << what;
+      const Monitor monitor(joint_run(p, as_central), 1);
+      EXPECT_TRUE(monitor.holds(mission_formula(p), 0)) << what;
+    }
+    if (::testing::Test::HasFailure()) FAIL() << what;
+  }
+  EXPECT_GE(found, 100);
+  EXPECT_GE(infeasible, 100);
+  EXPECT_GE(with_unbounded, 200);
+}
+
+TEST(Central, ScenarioWithUnboundedMissions) {
+  const char* yaml = R"yaml(name: central-unbounded
+map: |
+  ....
+  .#..
+  ....
+regions:
+  A: {rows: [0, 2], cols: [0, 1]}
+  B: {rows: [0, 2], cols: [2, 3]}
+ticks_per_unit: 2
+robots:
+  R1:
+    kind: heavy
+    start: [0, 0]
+    region: A
+    sensing_radius: 1
+    mission: "F[1,inf) R1@(2,1) & G[6,inf) R1@(2,3)"
+  R2:
+    kind: heavy
+    start: [0, 3]
+    region: B
+    sensing_radius: 1
+    mission: "G[8,inf) R2@(0,2) & F[3,inf) (R2@(1,3) & R1@(2,3))"
+)yaml";
+  auto sc = load_scenario(yaml, "central_unbounded.yaml");
+  ASSERT_TRUE(sc.ok()) << sc.error().format();
+  auto setup = central_setup(sc.value());
+  ASSERT_TRUE(setup.ok()) << setup.error().format();
+  const CentralProblem& p = setup->problem;
+  ASSERT_EQ(p.terms.size(), 4u);
+  for (const JointTerm& t : p.terms) EXPECT_EQ(t.hi, kInf);
+  const CentralResult r = synthesize_central(p, generous());
+  ASSERT_EQ(r.status, CentralStatus::Found);
+  EXPECT_TRUE(check_motion(p, r));
+  // The monitor reads the missions as written, in time units.
+  const Monitor monitor(joint_run(p, r), sc->ticks_per_unit);
+  for (const RobotSpec& robot : sc->robots) {
+    if (robot.mission.empty()) continue;
+    auto m = analyze_mission(sc.value(), robot.name, robot.mission, true);
+    ASSERT_TRUE(m.ok());
+    EXPECT_TRUE(monitor.holds(m->formula, 0)) << robot.name;
+  }
+  EXPECT_EQ(r.paths[0].back(), *setup->wts[0]->find({2, 3}));
+  EXPECT_EQ(r.paths[1].back(), *setup->wts[1]->find({0, 2}));
+}
 
 }  // namespace
 }  // namespace mitl

@@ -21,7 +21,8 @@ struct CentralSetup {
 };
 
 /// Analyzes every heavy robot's mission (Diagnostic on the first bad one) and returns the
-/// joint problem starting at tick 0 from the robots' starts.
+/// joint problem starting at tick 0 from the robots' starts. A term `F[a,inf)` / `G[a,inf)`
+/// becomes a JointTerm with hi = kTickInfinity.
 Result<CentralSetup> central_setup(const Scenario& scenario);
 
 }  // namespace mitl
