@@ -1,19 +1,29 @@
 // `mitl check`: validate a scenario and every mission; show the term classes and sweep bounds.
 #include <iostream>
+#include <string>
 
 #include "cli_support.hpp"
 #include "command.hpp"
+#include "mitl/synth.hpp"
 #include "sweep_report.hpp"
 
 namespace mitl::cli {
 namespace {
 
+/// Where ticks_per_unit came from (scenario.cpp, finish_timing()).
+std::string ticks_origin(const Scenario& sc) {
+  if (sc.ticks_per_unit_given) return "";
+  const RobotSpec* a = sc.agile();
+  if (a == nullptr) return " (default)";
+  if (eq8_paper_min_ratio(sc.regions, a->sensing_radius, a->hatch)) return " (derived from Eq. 8)";
+  return " (Eq. 8 is impossible: the exact check's smallest proven ratio, 1 when it proves none)";
+}
+
 int run_check(const std::string& path) {
   const Scenario sc = load_or_fail(path);
   std::cout << "scenario " << sc.name << ": " << sc.grid.rows() << "x" << sc.grid.cols() << " grid, "
             << sc.regions.size() << " regions, " << sc.robots.size() << " robots, ticks_per_unit "
-            << sc.ticks_per_unit << (sc.ticks_per_unit_given ? "" : sc.agile() ? " (derived from Eq. 8)" : " (default)")
-            << "\n";
+            << sc.ticks_per_unit << ticks_origin(sc) << "\n";
   for (const RobotSpec& r : sc.robots) {
     if (r.kind == RobotKind::Agile) {
       std::cout << r.name << " (agile): start " << to_string(r.start) << ", sensing radius " << r.sensing_radius
@@ -27,6 +37,14 @@ int run_check(const std::string& path) {
     }
     const Mission m = mission_or_fail(sc, r.name, r.mission, true);
     for (const MissionTerm& t : m.terms) std::cout << "  " << to_string(t.cls) << "\t" << term_text(t) << "\n";
+    // The independent task keeps the own F terms (meets become G promises); past the exact
+    // planner's limit only the anytime search plans it, which may answer "unknown".
+    int own_f = 0;
+    for (const MissionTerm& t : m.terms) own_f += t.cls == TermClass::Own && t.kind == TermKind::Eventually;
+    if (const int limit = SynthesisLimits{}.max_exact_eventually; own_f > limit)
+      std::cout << "warning: " << r.name << " has " << own_f << " own F terms, more than the exact planner's limit of "
+                << limit << ": its run comes from the anytime search (sound, not proven earliest) and the robot "
+                << "reports \"no solution (unknown)\" if none is found within the budget\n";
   }
   print_sweep_report(std::cout, sc);
   std::cout << "valid\n";

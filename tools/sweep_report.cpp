@@ -1,31 +1,121 @@
 #include "sweep_report.hpp"
 
-#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+#include <string>
 
+#include "mitl/agile_agent.hpp"
 #include "mitl/sweep.hpp"
 
 namespace mitl::cli {
+namespace {
+
+/// A ratio as people write it: integers without a fraction, others with up to 4 digits.
+std::string ratio_text(double r) {
+  if (std::isinf(r)) return "inf";
+  std::ostringstream s;
+  if (r == std::floor(r) && std::abs(r) < 1e15) {
+    s << static_cast<long long>(r);
+  } else {
+    s << std::setprecision(4) << r;
+  }
+  return s.str();
+}
+
+std::string corner_text(SweepCorner c) {
+  switch (c) {
+    case SweepCorner::TopLeft: return "top-left";
+    case SweepCorner::TopRight: return "top-right";
+    case SweepCorner::BottomLeft: return "bottom-left";
+    case SweepCorner::BottomRight: return "bottom-right";
+  }
+  return "?";
+}
+
+/// What the exact check proves for one region, in words.
+std::string exact_text(const ExactRatio& e) {
+  std::ostringstream s;
+  if (e.min_ratio) {
+    s << "exact check proves every ratio " << (e.unbounded ? ">= " + std::to_string(*e.min_ratio)
+                                                             : "in [" + std::to_string(*e.min_ratio) + ", " +
+                                                                   std::to_string(e.upper) + "]");
+  } else if (e.undecided) {
+    s << "exact check undecided (work budget spent)";
+  } else if (e.unbounded) {
+    s << "exact check: a heavy robot escapes at every ratio";
+  } else {
+    s << "exact check: a heavy robot escapes at the paper's ratio " << e.upper;
+  }
+  if (e.min_ratio && e.paper && *e.min_ratio > *e.paper) s << " (the paper's " << *e.paper << " is not enough)";
+  if (e.undecided && e.min_ratio) s << " (budget spent below)";
+  if (e.escape_above) s << ", yet a robot escapes at ratio " << *e.escape_above << " (not monotone)";
+  return s.str();
+}
+
+}  // namespace
 
 void print_sweep_report(std::ostream& out, const Scenario& sc) {
-  const RobotSpec* agile = sc.agile();
-  if (!agile) return;
-  int heavy_step = 1;
-  for (const RobotSpec& r : sc.robots)
-    if (r.kind == RobotKind::Heavy) heavy_step = std::max(heavy_step, r.step_ticks);
-  const SweepParams p{agile->sensing_radius, agile->hatch, agile->flies, sc.metric};
-  const SweepBounds b = sweep_bounds(sc.grid, sc.regions, p, agile->step_ticks, heavy_step, agile->start);
+  const std::optional<ScenarioSweep> sw = scenario_sweep(sc);
+  if (!sw) return;
+  const SweepBounds& b = sw->bounds;
+  const RobotSpec& agile = *sc.agile();
   const double k = sc.ticks_per_unit;
   out << "sweep bounds (ticks; time units = ticks / " << sc.ticks_per_unit << "):\n";
-  for (std::size_t i = 0; i < sc.regions.size(); ++i)
+  for (std::size_t i = 0; i < sc.regions.size(); ++i) {
     out << "  " << sc.regions[i].name << ": t_pe " << b.t_pe[i] << " (Lemma IV-3), transfer <= " << b.t_transfer[i]
-        << "\n";
-  out << "  Eq. 8: heavy/agile step ratio " << b.eq8_actual_ratio << ", needs >= " << b.eq8_required_ratio << ": "
-      << (b.eq8_holds ? "holds" : "VIOLATED") << "\n";
-  out << "  t_total " << b.t_total << " ticks = " << static_cast<double>(b.t_total) / k << " time units (Lemma IV-5, "
-      << "2 rounds)\n";
-  if (!b.eq8_holds)
+        << " (from anywhere <= " << b.t_reach[i] << "); Eq. 8 ";
+    if (std::isinf(b.eq8_region_ratio[i])) {
+      out << "impossible (h_a >= 2 r0)";
+    } else {
+      out << "needs ratio >= " << ratio_text(b.eq8_region_ratio[i]) << " = (2*" << sc.regions[i].width() << " + "
+          << agile.hatch << ") / (2*" << ratio_text(agile.sensing_radius) << " - " << agile.hatch << ")";
+    }
+    out << "; " << exact_text(sw->exact[i]) << "\n";
+  }
+  out << "  speed: fastest heavy robot " << sw->heavy_step << " ticks per move, agile " << sw->agile_step
+      << ": ratio " << ratio_text(b.eq8_actual_ratio) << "\n";
+  out << "  Eq. 8 (paper, Lemma IV-4, sufficient): ";
+  if (!b.eq8_possible) {
+    out << "impossible (h_a >= 2 r0)\n";
+  } else {
+    out << "heavy/agile step ratio " << ratio_text(b.eq8_actual_ratio) << ", needs >= "
+        << ratio_text(b.eq8_required_ratio) << ": " << (b.eq8_holds ? "holds" : "VIOLATED") << "\n";
+  }
+  out << "  exact evasion check at ratio " << ratio_text(b.eq8_actual_ratio) << " (heavy robot of step "
+      << sw->heavy_step << ", sensing radius " << ratio_text(sw->heavy_radius) << ", in every region): ";
+  std::string failing;
+  for (std::size_t i = 0; i < sc.regions.size(); ++i) {
+    const EvasionResult& r = sw->at_actual[i];
+    if (r.verdict == Evasion::Detected) continue;
+    failing += failing.empty() ? "" : ", ";
+    failing += sc.regions[i].name;
+    failing += r.verdict == Evasion::Undecided
+                   ? " undecided (work budget)"
+                   : " escapes (sweep from " + corner_text(r.corner) + ", heavy moves at ticks " +
+                         std::to_string(r.phase) + " + m*" + std::to_string(sw->heavy_step) + ")";
+  }
+  out << (failing.empty() ? "detection proven" : "NOT proven: " + failing) << "\n";
+  out << "  t_total " << b.t_total << " ticks = " << static_cast<double>(b.t_total) / k
+      << " time units (Lemma IV-5, the paper's: 2 rounds, one sweep per region, instant exchanges)\n";
+  out << "  worst case " << sw->t_worst << " ticks = " << static_cast<double>(sw->t_worst) / k
+      << " time units (R0 as implemented: 2 rounds, up to " << AgileAgent::kMaxSweeps
+      << " sweeps per region from anywhere, exchange waits up to " << AgileAgent::kExchangeTimeout + 1
+      << " ticks each)\n";
+  if (!b.eq8_possible) {
+    out << "error: hatch h_a = " << agile.hatch << " >= 2 r0 = " << ratio_text(2 * agile.sensing_radius)
+        << ": Eq. 8 cannot hold for any speed\n";
+  } else if (!b.eq8_holds) {
     out << "warning: the agile robot is too slow for Eq. 8; a heavy robot may slip through the sweep and the "
-           "exchange bound t_total no longer holds\n";
+           "paper's bound t_total no longer holds\n";
+  }
+  if (!sw->exact_holds) {
+    out << "warning: the exact check does not prove detection at ratio " << ratio_text(b.eq8_actual_ratio)
+        << ": R0 may sweep a region without finding its robot (it gives up after " << AgileAgent::kMaxSweeps
+        << " sweeps)\n";
+  } else if (!b.eq8_holds) {
+    out << "note: the exact check proves detection at this ratio all the same\n";
+  }
 }
 
 }  // namespace mitl::cli

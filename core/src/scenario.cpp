@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -9,6 +10,7 @@
 #include <tuple>
 
 #include "mitl/error.hpp"
+#include "mitl/sweep.hpp"
 #include "yaml_reader.hpp"
 
 namespace mitl {
@@ -31,18 +33,43 @@ const RobotSpec* Scenario::agile() const {
   return nullptr;
 }
 
-int eq8_min_ratio(const std::vector<Region>& regions, int hatch) {
-  if (hatch < 1) throw InvalidArgument("eq8_min_ratio: hatch must be >= 1");
-  // The agile robot sweeps each region in lanes along its rows (boustrophedon). Eq. (8) asks
-  // that while a heavy robot makes one move, the agile robot can finish the lane it is on
-  // (width - 1 moves from one end of a row to the other) and shift h_a rows to the next lane
-  // (h_a moves), so a heavy robot cannot slip through the sensing band unseen. The widest
-  // region decides: 10 - 1 + 2 = 11 for the paper's 10x10 regions and h_a = 2. With no
-  // region there is nothing to sweep and any ratio >= 1 will do.
-  long long ratio = 1;
-  for (const Region& r : regions) ratio = std::max(ratio, static_cast<long long>(r.width()) - 1 + hatch);
-  if (ratio > std::numeric_limits<int>::max()) throw InvalidArgument("eq8_min_ratio: ratio does not fit an int");
-  return static_cast<int>(ratio);
+namespace {
+
+/// Relative slack of the Eq. (8) comparisons (see eq8_paper_min_ratio()).
+constexpr double kEq8Slack = 1e-9;
+
+}  // namespace
+
+double eq8_paper_ratio(const Region& region, double sensing_radius, int hatch) {
+  if (hatch < 1) throw InvalidArgument("eq8_paper_ratio: hatch must be >= 1, got " + std::to_string(hatch));
+  if (!std::isfinite(sensing_radius) || sensing_radius < 0)
+    throw InvalidArgument("eq8_paper_ratio: sensing radius must be finite and >= 0");
+  if (region.row_lo > region.row_hi || region.col_lo > region.col_hi)
+    throw InvalidArgument("eq8_paper_ratio: region " + region.name + " is empty");
+  // Two consecutive lanes h_a apart sense bands 2 r0 wide; unless they overlap a heavy robot
+  // can sit between them whatever the speeds (Lemma IV-4 needs 2 r0 - h_a > 0).
+  const double overlap = 2 * sensing_radius - hatch;
+  if (!(overlap > 0)) return std::numeric_limits<double>::infinity();
+  // N_x: the lanes span the region's columns (sweep.hpp), so the lane length is its width.
+  const double n_x = region.width();
+  return (2 * n_x + hatch) / overlap;
+}
+
+std::optional<long long> eq8_paper_min_ratio(const std::vector<Region>& regions, double sensing_radius, int hatch) {
+  double worst = 1;  // no region: nothing to sweep, any ratio will do
+  for (const Region& r : regions) worst = std::max(worst, eq8_paper_ratio(r, sensing_radius, hatch));
+  if (std::isinf(worst)) return std::nullopt;
+  const double k = std::ceil(worst * (1 - kEq8Slack));
+  if (!(k < 9.0e18)) throw InvalidArgument("eq8_paper_min_ratio: the ratio does not fit a long long");
+  return std::max(1LL, static_cast<long long>(k));
+}
+
+bool eq8_paper_holds(const std::vector<Region>& regions, double sensing_radius, int hatch, double ratio) {
+  for (const Region& r : regions) {
+    const double need = eq8_paper_ratio(r, sensing_radius, hatch);
+    if (std::isinf(need) || ratio < need * (1 - kEq8Slack)) return false;
+  }
+  return true;
 }
 
 namespace {
@@ -354,22 +381,58 @@ class Loader {
     }
   }
 
-  /// ticks_per_unit, when not given, is the smallest value meeting Eq. (8) for the agile
-  /// robot's step (or 1 without an agile robot); heavy robots then default to one move per
-  /// time unit.
+  /// ticks_per_unit, when not given and an agile robot exists, is the paper's Eq. (8) ratio
+  /// (eq8_paper_min_ratio(): the widest region decides) times the agile robot's step, 11 for
+  /// the case study. When h_a >= 2 r0 the paper has no value; then it is the smallest ratio
+  /// the exact evasion check (sweep.hpp) proves in every region, if it proves one, else 1 and
+  /// `mitl check` reports the error. Heavy robots then default to one move per time unit.
   void finish_timing() {
     if (!s_.ticks_per_unit_given) {
       if (const RobotSpec* a = s_.agile(); a != nullptr) {
-        const long long derived = static_cast<long long>(eq8_min_ratio(s_.regions, a->hatch)) * a->step_ticks;
+        std::optional<long long> ratio = eq8_paper_min_ratio(s_.regions, a->sensing_radius, a->hatch);
+        const bool paper = ratio.has_value();
+        if (!paper) ratio = exact_ratio(*a);
+        // Both factors are at most kMaxTicks, so the product fits; the ratio alone may not.
+        const long long derived = std::min(ratio.value_or(1), kMaxTicks + 1) * a->step_ticks;
         if (derived > kMaxTicks)
           src_.fail_at(agile_hatch_.mark(), "ticks_per_unit",
-                       "ticks_per_unit derived from Eq. (8) would be " + std::to_string(derived) + ", above " +
+                       std::string("ticks_per_unit derived from ") + (paper ? "Eq. (8)" : "the exact evasion check") +
+                           " would be " + (ratio.value_or(1) > kMaxTicks ? "above " : std::to_string(derived) + ", above ") +
                            std::to_string(kMaxTicks) + "; set ticks_per_unit explicitly");
         s_.ticks_per_unit = static_cast<int>(derived);
       }
     }
     for (RobotSpec& r : s_.robots)
       if (r.kind == RobotKind::Heavy && r.step_ticks == 0) r.step_ticks = s_.ticks_per_unit;
+  }
+
+  /// The smallest heavy/agile ratio the exact evasion check proves in every region for the
+  /// weakest heavy sensor (radius 0 without heavy robots), std::nullopt when some region has
+  /// none. Region i is proven on [K_i, upper_i] and detection need not be monotone, so the
+  /// largest K_i is checked again where that range is bounded and ends below it.
+  std::optional<long long> exact_ratio(const RobotSpec& agile) const {
+    RobotSpec heavy;
+    heavy.kind = RobotKind::Heavy;
+    heavy.sensing_radius = 0;
+    bool first = true;
+    for (const RobotSpec& r : s_.robots)
+      if (r.kind == RobotKind::Heavy) {
+        heavy.sensing_radius = first ? r.sensing_radius : std::min(heavy.sensing_radius, r.sensing_radius);
+        first = false;
+      }
+    const SweepParams p{agile.sensing_radius, agile.hatch, agile.flies, s_.metric};
+    std::vector<ExactRatio> per_region;
+    long long k = 1;
+    for (const Region& reg : s_.regions) {
+      per_region.push_back(exact_min_ratio(s_.grid, reg, p, heavy, agile.start, false));
+      if (!per_region.back().min_ratio) return std::nullopt;
+      k = std::max<long long>(k, *per_region.back().min_ratio);
+    }
+    for (std::size_t i = 0; i < s_.regions.size(); ++i)
+      if (!per_region[i].unbounded && per_region[i].upper < k &&
+          find_evasion(s_.grid, s_.regions[i], p, heavy, 1, static_cast<int>(k), agile.start).verdict != Evasion::Detected)
+        return std::nullopt;
+    return k;
   }
 
   const YamlSource& src_;

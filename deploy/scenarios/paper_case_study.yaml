@@ -1,8 +1,8 @@
 # Case study 1 of "Decentralized Multi-agent Coordination under MITL Specifications and
 # Communication Constraints": search and rescue on a 20x20 grid, four heavy-duty robots R1..R4
 # (one per work region) and one agile robot R0. Data from shared/reference/case_study_1.json.
-# ticks_per_unit is left out on purpose: Eq. (8) derives it (10 - 1 + h_a = 11 agile moves per
-# heavy move).
+# ticks_per_unit is left out on purpose: Eq. (8) as published derives it,
+# (2 N_x + h_a) / (2 r0 - h_a) = (20 + 2) / (4 - 2) = 11 agile moves per heavy move.
 name: paper-case-study-1
 exchange: paper
 map: |

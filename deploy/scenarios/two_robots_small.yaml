@@ -1,6 +1,6 @@
 # Two heavy robots in two 8x4 work regions and an agile messenger. R1 asks R2 to visit A.10
-# (a collab request); R2's last term is an F-meet with R1 at B.12. Eq. (8) derives
-# ticks_per_unit = 4 - 1 + 2 = 5.
+# (a collab request); R2's last term is an F-meet with R1 at B.12. Eq. (8) as published derives
+# ticks_per_unit = (2 * 4 + 2) / (2 * 2 - 2) = 5.
 name: two-robots-small
 map: |
   ........

@@ -3,6 +3,7 @@
 // heavy robot per region (some regions may stay unowned), an agile robot, light obstacles, and
 // missions mixing own, collab and meet terms. Emitted as YAML so the real loader validates them.
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <sstream>
 #include <string>
@@ -18,6 +19,11 @@ struct RandomScenarioOptions {
   double obstacles = 0.06;
   double p_collab = 0.5;  // per robot
   double p_meet = 0.4;    // per robot
+  // The agile robot and the timing (exchange_bound_test varies them; the defaults are the
+  // historical ones).
+  double agile_radius = 2;
+  int hatch = 2;
+  int ticks_per_unit = 0;  // 0: left out, the loader derives it from Eq. 8
 };
 
 inline std::string random_scenario_yaml(std::uint64_t seed, const RandomScenarioOptions& o = {}) {
@@ -45,11 +51,18 @@ inline std::string random_scenario_yaml(std::uint64_t seed, const RandomScenario
       if (map[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)] == '.') return std::pair{r, c};
     }
   };
-  const int k = w - 1 + 2;  // Eq. 8 with h_a = 2 (the loader derives the same)
+  // Ticks per time unit: Eq. 8 (2 w + h_a) / (2 r0 - h_a) rounded up, as the loader derives
+  // it (w + 1 for the default r0 = 2, h_a = 2), unless given.
+  const double overlap = 2 * o.agile_radius - o.hatch;
+  const int k = o.ticks_per_unit > 0 ? o.ticks_per_unit
+                : overlap > 0       ? static_cast<int>(std::ceil((2.0 * w + o.hatch) / overlap - 1e-9))
+                                    : 1;
   // Exchange takes about two sweeps of every region; late terms start after that.
   const int late = (2 * static_cast<int>(regs.size()) * (h * (w + 2) + h + w)) / k + 8;
   std::ostringstream y;
-  y << "name: random-" << seed << "\nmap: |\n";
+  y << "name: random-" << seed << "\n";
+  if (o.ticks_per_unit > 0) y << "ticks_per_unit: " << o.ticks_per_unit << "\n";
+  y << "map: |\n";
   for (const auto& line : map) y << "  " << line << "\n";
   y << "regions:\n";
   for (std::size_t i = 0; i < regs.size(); ++i)
@@ -57,7 +70,8 @@ inline std::string random_scenario_yaml(std::uint64_t seed, const RandomScenario
       << ", " << regs[i].c0 + w - 1 << "]}\n";
   y << "robots:\n";
   auto [ar, ac] = free_cell_in(regs[0]);
-  y << "  R0: {kind: agile, start: [" << ar << ", " << ac << "], sensing_radius: 2, hatch: 2}\n";
+  y << "  R0: {kind: agile, start: [" << ar << ", " << ac << "], sensing_radius: " << o.agile_radius
+    << ", hatch: " << o.hatch << "}\n";
   // Late (cross-robot) terms get disjoint time slots far enough apart to cross the grid, and
   // own terms start late enough to reach any cell of the region: most instances are feasible,
   // so the property tests exercise acceptance, not only rejection.

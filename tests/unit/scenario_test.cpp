@@ -7,9 +7,12 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
+
+#include "mitl/sweep.hpp"
 
 namespace {
 
@@ -94,7 +97,8 @@ TEST_F(ScenarioPaper, RegionsStartsAndParameters) {
   }
   EXPECT_EQ(s_.ticks_per_unit, 11);
   EXPECT_FALSE(s_.ticks_per_unit_given);
-  EXPECT_EQ(mitl::eq8_min_ratio(s_.regions, 2), 11);
+  // Eq. (8) as published: (2 N_x + h_a) / (2 r0 - h_a) = (2 * 10 + 2) / (2 * 2 - 2) = 11.
+  EXPECT_EQ(mitl::eq8_paper_min_ratio(s_.regions, 2, 2), 11);
   EXPECT_EQ(s_.metric, mitl::SensingMetric::Euclidean);
   EXPECT_EQ(s_.exchange, mitl::ExchangeMode::Paper);
   EXPECT_TRUE(s_.cells.empty());
@@ -170,7 +174,7 @@ TEST(ScenarioSmall, TwoRobotsSmall) {
   EXPECT_EQ(s.grid.rows(), 8);
   EXPECT_EQ(s.grid.cols(), 8);
   ASSERT_EQ(s.regions.size(), 2u);
-  EXPECT_EQ(s.ticks_per_unit, 4 - 1 + 2);
+  EXPECT_EQ(s.ticks_per_unit, (2 * 4 + 2) / (2 * 2 - 2));  // Eq. (8), 4 columns
   EXPECT_EQ(s.cells.at("DOCK"), (Cell{6, 2}));
   EXPECT_EQ(s.region("A")->free_cell(s.grid, 10), (Cell{2, 3}));
   EXPECT_EQ(s.region("B")->free_cell(s.grid, 4), (Cell{1, 4}));
@@ -336,18 +340,69 @@ TEST(ScenarioInline, MapAsSequenceOfRows) {
 
 TEST(ScenarioInline, DerivedTicksScaleWithAgileStep) {
   std::string text = kTiny;
-  text += "  R0: {kind: agile, start: [1, 1], sensing_radius: 1, hatch: 3, step_ticks: 2}\n";
+  // Eq. (8): (2 * 3 + 1) / (2 * 1.5 - 1) = 3.5, rounded up to 4, times the agile step.
+  text += "  R0: {kind: agile, start: [1, 1], sensing_radius: 1.5, hatch: 1, step_ticks: 2}\n";
   auto r = load_scenario(text);
   ASSERT_TRUE(r.ok()) << r.error().format();
-  EXPECT_EQ(r->ticks_per_unit, (3 - 1 + 3) * 2);
-  EXPECT_EQ(r->robot("R1")->step_ticks, 10);
+  EXPECT_FALSE(r->ticks_per_unit_given);
+  EXPECT_EQ(r->ticks_per_unit, 4 * 2);
+  EXPECT_EQ(r->robot("R1")->step_ticks, 8);
   EXPECT_EQ(r->robot("R0")->step_ticks, 2);
-  // Derivation beyond the limit is an error, not an overflow.
+  // Derivation beyond the limit is an error, not an overflow: (6 + 1) / 1 * 1000000.
   std::string big = kTiny;
-  big += "  R0: {kind: agile, start: [1, 1], sensing_radius: 1, hatch: 1000000, step_ticks: 1000000}\n";
+  big += "  R0: {kind: agile, start: [1, 1], sensing_radius: 1, hatch: 1, step_ticks: 1000000}\n";
   const mitl::Diagnostic d = load_bad(big);
   EXPECT_EQ(d.key, "ticks_per_unit");
   EXPECT_EQ(d.line, 9);
+  EXPECT_NE(d.message.find("Eq. (8)"), std::string::npos) << d.message;
+}
+
+constexpr const char* kOpen = R"(name: open
+map: |
+  .......
+  .......
+  .......
+  .......
+  .......
+  .......
+  .......
+regions:
+  A: {rows: [0, 6], cols: [0, 6]}
+robots:
+  R1: {kind: heavy, start: [0, 0], region: A, sensing_radius: 1}
+)";
+
+TEST(ScenarioInline, DerivedTicksFollowThePapersEq8) {
+  // r0 = 1, h_a = 1, width 7: (2 * 7 + 1) / (2 * 1 - 1) = 15 (the old reading gave 7).
+  auto r = load_scenario(std::string(kOpen) + "  R0: {kind: agile, start: [0, 0], sensing_radius: 1, hatch: 1}\n");
+  ASSERT_TRUE(r.ok()) << r.error().format();
+  EXPECT_EQ(r->ticks_per_unit, 15);
+  EXPECT_EQ(r->robot("R1")->step_ticks, 15);
+  // Given explicitly, it is kept whatever Eq. (8) says.
+  auto given = load_scenario(std::string("ticks_per_unit: 3\n") + kOpen +
+                             "  R0: {kind: agile, start: [0, 0], sensing_radius: 1, hatch: 1}\n");
+  ASSERT_TRUE(given.ok()) << given.error().format();
+  EXPECT_EQ(given->ticks_per_unit, 3);
+}
+
+TEST(ScenarioInline, DerivedTicksWhenEq8IsImpossible) {
+  // h_a = 2 r0: the paper has no value. On the grid the lanes (spacing min(h_a, 2 floor(r0) + 1))
+  // still leave no row unsensed, and the exact evasion check proves a ratio: that is used.
+  auto r = load_scenario(std::string(kOpen) + "  R0: {kind: agile, start: [0, 0], sensing_radius: 2, hatch: 4}\n");
+  ASSERT_TRUE(r.ok()) << r.error().format();
+  EXPECT_FALSE(mitl::eq8_paper_min_ratio(r->regions, 2, 4).has_value());
+  const mitl::SweepParams p{2, 4, true, mitl::SensingMetric::Euclidean};
+  mitl::RobotSpec heavy = *r->robot("R1");
+  const mitl::ExactRatio e = mitl::exact_min_ratio(r->grid, r->regions[0], p, heavy, {0, 0});
+  ASSERT_TRUE(e.min_ratio.has_value());
+  EXPECT_TRUE(e.unbounded);
+  EXPECT_EQ(r->ticks_per_unit, *e.min_ratio);
+  EXPECT_GT(r->ticks_per_unit, 1);
+  // r0 = 1, h_a = 3: lanes 3 rows apart leave bands that only touch; a heavy robot steps across
+  // at any speed, nothing is proven, and ticks_per_unit stays 1 (`mitl check` reports it).
+  auto none = load_scenario(std::string(kOpen) + "  R0: {kind: agile, start: [0, 0], sensing_radius: 1, hatch: 3}\n");
+  ASSERT_TRUE(none.ok()) << none.error().format();
+  EXPECT_EQ(none->ticks_per_unit, 1);
 }
 
 TEST(ScenarioInline, MapErrorLinesFollowTheBlock) {
@@ -399,11 +454,12 @@ TEST(ScenarioInline, HostileInputIsADiagnostic) {
   EXPECT_GT(load_bad(deep_block).line, 0);
 }
 
-TEST(ScenarioEq8, MinRatio) {
+TEST(ScenarioEq8, PaperMinRatio) {
   std::vector<mitl::Region> regions = {{"A", 0, 9, 0, 9}, {"B", 0, 4, 10, 29}};
-  EXPECT_EQ(mitl::eq8_min_ratio(regions, 2), 20 - 1 + 2);
-  EXPECT_EQ(mitl::eq8_min_ratio({}, 2), 1);
-  EXPECT_THROW((void)mitl::eq8_min_ratio(regions, 0), mitl::InvalidArgument);
+  EXPECT_EQ(mitl::eq8_paper_min_ratio(regions, 2, 2), (2 * 20 + 2) / (2 * 2 - 2));  // the widest region
+  EXPECT_EQ(mitl::eq8_paper_min_ratio({}, 2, 2), 1);
+  EXPECT_EQ(mitl::eq8_paper_min_ratio(regions, 2, 4), std::nullopt);
+  EXPECT_THROW((void)mitl::eq8_paper_min_ratio(regions, 2, 0), mitl::InvalidArgument);
 }
 
 }  // namespace

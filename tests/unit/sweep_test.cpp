@@ -4,15 +4,20 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <deque>
 #include <filesystem>
 #include <optional>
+#include <numeric>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "mitl/error.hpp"
 #include "mitl/scenario.hpp"
+#include "mitl/world.hpp"
 
 namespace mitl {
 namespace {
@@ -353,10 +358,17 @@ TEST(Sweep, PaperCaseStudyBounds) {
   // symmetry the same for W2 (from W4's (19,0)), W3 (from W1's (0,0)), W4 (from W2's (0,19));
   // agile_start (0,4) is at most 33 away. t_total = 2 rounds x 4 x (37 + 53) = 720 ticks.
   const SweepBounds b = sweep_bounds(*grid, regs, p, 1, heavy_step, start);
-  EXPECT_EQ(b.eq8_required_ratio, 11);
-  EXPECT_EQ(b.eq8_required_ratio, eq8_min_ratio(regs, p.hatch));
+  // Eq. 8 as published: (2 N_x + h_a) / (2 r0 - h_a) = (20 + 2) / (4 - 2) = 11.
+  EXPECT_DOUBLE_EQ(b.eq8_required_ratio, 11.0);
+  EXPECT_EQ(b.eq8_region_ratio, (std::vector<double>{11, 11, 11, 11}));
+  EXPECT_EQ(b.eq8_min_ratio, 11);
+  EXPECT_EQ(eq8_paper_min_ratio(regs, p.sensing_radius, p.hatch), 11);
+  EXPECT_TRUE(b.eq8_possible);
   EXPECT_DOUBLE_EQ(b.eq8_actual_ratio, 11.0);
   EXPECT_TRUE(b.eq8_holds);
+  // From anywhere on the 20x20 grid: W1's start corners (1,0) (1,9) (8,0) (8,9), the farthest
+  // grid corner (19,19) -> (1,0) is 18 + 19 = 37, as from W3 (the grid corner is W3's).
+  EXPECT_EQ(b.t_reach, (std::vector<Tick>{37, 37, 37, 37}));
   EXPECT_EQ(b.t_pe, (std::vector<Tick>{53, 53, 53, 53}));
   EXPECT_EQ(b.t_transfer, (std::vector<Tick>{37, 37, 37, 37}));
   EXPECT_EQ(b.t_total, 720);
@@ -390,7 +402,9 @@ TEST(Sweep, PaperCaseStudyBounds) {
 }
 
 TEST(Sweep, Eq8MakesEscapeImpossibleWhenBandsOverlap) {
-  // Exact: for h_a <= 2*floor(r0) - 1 no heavy trajectory escapes a full serpentine at K = Eq. 8.
+  // Exact, for a heavy robot freer than the world's (it may move whenever its last move is K
+  // ticks old, not only at its step boundaries): for h_a < 2 r0 (integer r0) no trajectory
+  // escapes a full serpentine at the paper's K.
   for (int r0 = 1; r0 <= 3; ++r0)
     for (int hatch = 1; hatch <= 2 * r0 - 1; ++hatch)
       for (SensingMetric m : kMetrics)
@@ -399,7 +413,7 @@ TEST(Sweep, Eq8MakesEscapeImpossibleWhenBandsOverlap) {
             const Grid g = open_grid(h, w);
             const Region reg{"R", 0, h - 1, 0, w - 1};
             const SweepParams p{static_cast<double>(r0), hatch, true, m};
-            const int K = eq8_min_ratio({reg}, hatch);
+            const int K = static_cast<int>(eq8_paper_min_ratio({reg}, p.sensing_radius, hatch).value());
             // The other three starts are mirror images of these two on a symmetric rectangle.
             for (SweepCorner corner : {SweepCorner::TopLeft, SweepCorner::TopRight})
               ASSERT_FALSE(can_escape(reg, serpentine_from_corner(g, reg, p, corner, {0, 0}), p, K))
@@ -415,9 +429,11 @@ TEST(Sweep, EscapesWhenTheConditionFails) {
   EXPECT_FALSE(can_escape(reg, path, p, 11));
   EXPECT_TRUE(can_escape(reg, path, p, 1));  // as fast as R0
   EXPECT_TRUE(can_escape(reg, path, p, 5));
-  // h_a = 2*floor(r0): Eq. 8 is met yet the bands overlap too little.
+  // h_a = 2 r0: the bands overlap too little. The old reading of Eq. 8 (width - 1 + h_a = 13)
+  // was met, yet a heavy robot escapes; the paper's Eq. 8 says no speed suffices.
   const SweepParams wide{2, 4, true, SensingMetric::Chebyshev};
-  EXPECT_TRUE(can_escape(reg, serpentine(g, reg, wide, {0, 0}), wide, eq8_min_ratio({reg}, 4)));
+  EXPECT_TRUE(can_escape(reg, serpentine(g, reg, wide, {0, 0}), wide, 13));
+  EXPECT_FALSE(eq8_paper_min_ratio({reg}, 2, 4).has_value());
   // Lanes inset by floor(r0) under Euclidean sensing: the edge row is touched in one column
   // only, and one timed sideways move slips past (why the edge lanes use the robust reach).
   std::vector<Cell> inset;
@@ -440,13 +456,294 @@ TEST(Sweep, RandomHeavyRobotIsSensedAtEq8Speed) {
     const Grid g = open_grid(h, w);
     const Region reg{"R", 0, h - 1, 0, w - 1};
     const auto path = serpentine_from_corner(g, reg, p, kCorners[seed % 4], {0, 0});
-    const int K = eq8_min_ratio({reg}, p.hatch);
+    const int K = static_cast<int>(eq8_paper_min_ratio({reg}, p.sensing_radius, p.hatch).value());
     ASSERT_TRUE(random_robot_sensed(reg, path, p, K, seed % 3 != 0, rng)) << "seed " << seed;
     // Same sweep, a heavy robot moving every agile tick: it gets away now and then.
     if (!random_robot_sensed(reg, path, p, 1, true, rng)) ++fast_misses;
   }
   EXPECT_GT(fast_misses, 0);
   RecordProperty("fast_misses_of_3000", std::to_string(fast_misses));
+}
+
+/// Reference for find_evasion(), written for clarity: world ticks (no gcd reduction), a set of
+/// cells per (corner, phase), linked() straight from world.hpp. Phases are those a sweep that
+/// starts on an agile boundary can see: multiples of gcd(a, h).
+bool reference_escapes(const Grid& g, const Region& reg, const SweepParams& p, const RobotSpec& heavy, int a, int h,
+                       Cell reach_from) {
+  RobotSpec agile;
+  agile.kind = RobotKind::Agile;
+  agile.sensing_radius = p.sensing_radius;
+  const std::vector<Cell> free = reg.free_cells(g);
+  if (free.empty()) return false;
+  const int step = std::gcd(a, h);
+  for (SweepCorner corner : kCorners) {
+    const auto path = serpentine_from_corner(g, reg, p, corner, reach_from);
+    if (path.empty()) return true;
+    for (int phase = 0; phase < h; phase += step) {
+      std::set<Cell> s;
+      auto unlinked = [&](Cell c, long t) {
+        return !linked(g, agile, path[static_cast<std::size_t>(t / a)], heavy, c, p.metric);
+      };
+      for (const Cell& c : free)
+        if (unlinked(c, 0)) s.insert(c);
+      const long end = static_cast<long>(path.size() - 1) * a;
+      for (long t = 1; t <= end; ++t) {
+        std::set<Cell> next;
+        for (const Cell& c : s) {
+          next.insert(c);
+          if (t % h != phase) continue;
+          for (const Cell& n : {Cell{c.row - 1, c.col}, Cell{c.row + 1, c.col}, Cell{c.row, c.col - 1}, Cell{c.row, c.col + 1}})
+            if (reg.contains(n) && g.is_free(n)) next.insert(n);
+        }
+        s.clear();
+        for (const Cell& c : next)
+          if (unlinked(c, t)) s.insert(c);
+      }
+      if (!s.empty()) return true;
+    }
+  }
+  return false;
+}
+
+std::string ascii(const Grid& g) {
+  std::string out;
+  for (const std::string& row : g.to_ascii()) out += row + "\n";
+  return out;
+}
+
+RobotSpec heavy_robot(double radius) {
+  RobotSpec r;
+  r.name = "H";
+  r.kind = RobotKind::Heavy;
+  r.sensing_radius = radius;
+  return r;
+}
+
+TEST(Sweep, Eq8AsPublished) {
+  // (2 N_x + h_a) / (2 r0 - h_a), N_x the width: the lanes run along rows over all columns.
+  const Region paper{"W", 0, 9, 0, 9};
+  EXPECT_DOUBLE_EQ(eq8_paper_ratio(paper, 2, 2), 11.0);
+  EXPECT_EQ(eq8_paper_min_ratio({paper}, 2, 2), 11);
+  const Region seven{"S", 0, 3, 0, 6};
+  EXPECT_DOUBLE_EQ(eq8_paper_ratio(seven, 1, 1), 15.0);  // (14 + 1) / (2 - 1)
+  EXPECT_EQ(eq8_paper_min_ratio({seven}, 1, 1), 15);
+  // The height does not enter; the widest region decides; ratios round up.
+  EXPECT_DOUBLE_EQ(eq8_paper_ratio({"T", 0, 0, 0, 9}, 2, 2), 11.0);
+  EXPECT_EQ(eq8_paper_min_ratio({paper, {"B", 0, 4, 10, 29}}, 2, 2), 21);  // (40 + 2) / 2
+  EXPECT_EQ(eq8_paper_min_ratio({paper}, 3, 1), 5);                         // 21 / 5 = 4.2
+  EXPECT_EQ(eq8_paper_min_ratio({paper}, 1.5, 2), 22);                      // 22 / 1
+  // A decimal radius gets the ratio it stands for: 22 / 2.2 is 10, not 10.000000000000002.
+  EXPECT_EQ(eq8_paper_min_ratio({paper}, 2.1, 2), 10);
+  EXPECT_EQ(eq8_paper_min_ratio({}, 2, 2), 1);
+  // h_a >= 2 r0: the bands do not overlap, no speed suffices.
+  EXPECT_TRUE(std::isinf(eq8_paper_ratio(paper, 2, 4)));
+  EXPECT_FALSE(eq8_paper_min_ratio({paper}, 2, 4).has_value());
+  EXPECT_FALSE(eq8_paper_min_ratio({paper}, 1, 3).has_value());
+  EXPECT_FALSE(eq8_paper_holds({paper}, 2, 4, 1e9));
+  EXPECT_TRUE(eq8_paper_holds({paper}, 2, 2, 11));
+  EXPECT_FALSE(eq8_paper_holds({paper}, 2, 2, 10.99));
+  EXPECT_TRUE(eq8_paper_holds({paper}, 3, 1, 4.2));  // a fractional ratio can meet it
+  EXPECT_THROW((void)eq8_paper_ratio(paper, 2, 0), InvalidArgument);
+  EXPECT_THROW((void)eq8_paper_ratio(paper, -1, 1), InvalidArgument);
+
+  const Grid g = open_grid(10, 10);
+  const SweepBounds impossible = sweep_bounds(g, {paper}, {2, 4, true, SensingMetric::Euclidean}, 1, 1000, {0, 0});
+  EXPECT_FALSE(impossible.eq8_possible);
+  EXPECT_FALSE(impossible.eq8_holds);
+  EXPECT_EQ(impossible.eq8_min_ratio, 0);
+  EXPECT_TRUE(std::isinf(impossible.eq8_required_ratio));
+}
+
+TEST(Sweep, FastestHeavyRobotDecides) {
+  // R1 is slow enough for Eq. 8 (11 ticks per move); R2, the fastest, decides.
+  const std::string head = R"(name: fastest
+ticks_per_unit: 11
+map: |
+  ....................
+  ....................
+  ....................
+  ....................
+  ....................
+  ....................
+  ....................
+  ....................
+  ....................
+  ....................
+regions:
+  A: {rows: [0, 9], cols: [0, 9]}
+  B: {rows: [0, 9], cols: [10, 19]}
+robots:
+  R0: {kind: agile, start: [0, 0], sensing_radius: 2, hatch: 2}
+  R1: {kind: heavy, start: [0, 0], region: A, sensing_radius: 3}
+)";
+  auto with_r2 = [&](int step) {
+    auto sc = load_scenario(head + "  R2: {kind: heavy, start: [0, 10], region: B, sensing_radius: 1, step_ticks: " +
+                            std::to_string(step) + "}\n");
+    EXPECT_TRUE(sc.ok()) << sc.error().format();
+    return scenario_sweep(sc.value()).value();
+  };
+  // 8 < 11: Eq. 8 fails, but the exact check proves every ratio from 7 up in open 10x10
+  // regions, 8 included.
+  const ScenarioSweep s8 = with_r2(8);
+  EXPECT_EQ(s8.heavy_step, 8);
+  EXPECT_DOUBLE_EQ(s8.heavy_radius, 1.0);
+  EXPECT_DOUBLE_EQ(s8.bounds.eq8_actual_ratio, 8.0);
+  EXPECT_FALSE(s8.bounds.eq8_holds);
+  ASSERT_EQ(s8.exact.size(), 2u);
+  for (const ExactRatio& e : s8.exact) EXPECT_EQ(e.min_ratio, 7);
+  EXPECT_TRUE(s8.exact_holds);
+  // 6: both fail, and the exact check names an escape.
+  const ScenarioSweep s6 = with_r2(6);
+  EXPECT_FALSE(s6.bounds.eq8_holds);
+  EXPECT_FALSE(s6.exact_holds);
+  EXPECT_EQ(s6.at_actual[0].verdict, Evasion::Escapes);
+  // Without R2 the slowest and the fastest coincide and Eq. 8 holds.
+  auto slow = load_scenario(head);
+  ASSERT_TRUE(slow.ok()) << slow.error().format();
+  const auto s11 = scenario_sweep(slow.value(), false);
+  EXPECT_EQ(s11->heavy_step, 11);
+  EXPECT_TRUE(s11->bounds.eq8_holds);
+  EXPECT_TRUE(s11->exact.empty());
+}
+
+TEST(Sweep, EvasionCheckMatchesReference) {
+  std::mt19937 rng(7);
+  int escapes = 0, detected = 0;
+  for (int iter = 0; iter < 300; ++iter) {
+    const int h = 1 + static_cast<int>(rng() % 6), w = 1 + static_cast<int>(rng() % 7);
+    std::vector<bool> blocked(static_cast<std::size_t>((h + 2) * (w + 2)), false);
+    for (auto&& b : blocked) b = rng() % 100 < 12;
+    const Grid g(h + 2, w + 2, blocked);
+    const Region reg{"R", 1, h, 1, w};
+    const SweepParams p{std::array<double, 5>{1, 1.5, 2, 2.5, 3}[rng() % 5], 1 + static_cast<int>(rng() % 3),
+                        rng() % 4 != 0, kMetrics[rng() % 2]};
+    const RobotSpec heavy = heavy_robot(static_cast<double>(rng() % 4));
+    const int a = 1 + static_cast<int>(rng() % 3), k = 1 + static_cast<int>(rng() % 9);
+    Cell from{static_cast<int>(rng() % static_cast<unsigned>(h + 2)), static_cast<int>(rng() % static_cast<unsigned>(w + 2))};
+    if (!p.flies && !g.is_free(from)) continue;
+    const bool ref = reference_escapes(g, reg, p, heavy, a, k, from);
+    const EvasionResult got = find_evasion(g, reg, p, heavy, a, k, from);
+    ASSERT_NE(got.verdict, Evasion::Undecided);
+    ASSERT_EQ(got.verdict == Evasion::Escapes, ref)
+        << "iter " << iter << ": " << h << "x" << w << " r0=" << p.sensing_radius << " h_a=" << p.hatch
+        << " flies=" << p.flies << " heavy r=" << heavy.sensing_radius << " a=" << a << " K=" << k << " from "
+        << to_string(from) << "\n"
+        << ascii(g);
+    (ref ? escapes : detected) += 1;
+  }
+  EXPECT_GT(escapes, 20);
+  EXPECT_GT(detected, 20);
+  // The world's heavy robot moves only at its step boundaries; the one of can_escape() may move
+  // whenever its last move is K ticks old, so it escapes whenever ours does.
+  for (int h = 2; h <= 8; ++h)
+    for (int w = 2; w <= 8; ++w)
+      for (int k = 1; k <= 8; ++k) {
+        const Grid g = open_grid(h, w);
+        const Region reg{"R", 0, h - 1, 0, w - 1};
+        const SweepParams p{1, 1, true, SensingMetric::Euclidean};
+        if (find_evasion(g, reg, p, heavy_robot(0), 1, k, {0, 0}).verdict == Evasion::Escapes)
+          for (SweepCorner c : kCorners)
+            if (!can_escape(reg, serpentine_from_corner(g, reg, p, c, {0, 0}), p, k)) ADD_FAILURE() << h << "x" << w << " K=" << k;
+      }
+  EXPECT_THROW((void)find_evasion(open_grid(3, 3), {"R", 0, 2, 0, 2}, {1, 1, true, SensingMetric::Euclidean},
+                                  RobotSpec{}, 1, 0, {0, 0}),
+               InvalidArgument);
+}
+
+TEST(Sweep, EvasionCheckOnThePaperCaseStudy) {
+  const Grid g = *Grid::from_ascii(kPaperMap);
+  const std::vector<Region> regs{{"W1", 0, 9, 0, 9}, {"W2", 0, 9, 10, 19}, {"W3", 10, 19, 10, 19}, {"W4", 10, 19, 0, 9}};
+  const SweepParams p{2, 2, true, SensingMetric::Euclidean};
+  const RobotSpec heavy = heavy_robot(1);
+  for (const Region& reg : regs) {
+    SCOPED_TRACE(reg.name);
+    // At the paper's speed no heavy robot escapes, from any corner, at any phase.
+    EXPECT_EQ(find_evasion(g, reg, p, heavy, 1, 11, {0, 4}).verdict, Evasion::Detected);
+    // As fast as R0 it gets away.
+    const EvasionResult fast = find_evasion(g, reg, p, heavy, 1, 1, {0, 4});
+    EXPECT_EQ(fast.verdict, Evasion::Escapes);
+    const ExactRatio e = exact_min_ratio(g, reg, p, heavy, {0, 4});
+    EXPECT_EQ(e.paper, 11);
+    // Checked past the paper's ratio up to the sweep's 54 cells: every ratio from min_ratio up.
+    EXPECT_TRUE(e.unbounded);
+    EXPECT_EQ(e.upper, 54);
+    EXPECT_FALSE(e.escape_above.has_value());
+    ASSERT_TRUE(e.min_ratio.has_value());
+    EXPECT_LE(*e.min_ratio, 11);
+    EXPECT_EQ(find_evasion(g, reg, p, heavy, 1, *e.min_ratio - 1, {0, 4}).verdict, Evasion::Escapes);
+    RecordProperty("exact_min_ratio_" + reg.name, std::to_string(*e.min_ratio));
+  }
+  // On the ground R0 detours around obstacles and the paper's ratio can fall short: in W3 a
+  // heavy robot escapes at 11; every ratio from 14 up is proven.
+  SweepParams ground = p;
+  ground.flies = false;
+  EXPECT_EQ(find_evasion(g, regs[2], ground, heavy, 1, 11, {0, 4}).verdict, Evasion::Escapes);
+  const ExactRatio w3 = exact_min_ratio(g, regs[2], ground, heavy, {0, 4});
+  EXPECT_EQ(w3.min_ratio, 14);
+  EXPECT_TRUE(w3.unbounded);
+  EXPECT_EQ(exact_min_ratio(g, regs[2], ground, heavy, {0, 4}, false).min_ratio, std::nullopt);
+  // Scaled steps are the same problem: agile 3 ticks, heavy 33 ticks.
+  EXPECT_EQ(find_evasion(g, regs[0], p, heavy, 3, 33, {0, 4}).verdict, Evasion::Detected);
+  // The authors' video run: 7 agile moves per heavy move.
+  EXPECT_EQ(find_evasion(g, regs[0], p, heavy, 3, 21, {0, 4}).verdict,
+            find_evasion(g, regs[0], p, heavy, 1, 7, {0, 4}).verdict);
+  // A tiny budget is reported, not guessed.
+  EXPECT_EQ(find_evasion(g, regs[0], p, heavy, 1, 11, {0, 4}, 10).verdict, Evasion::Undecided);
+  EXPECT_TRUE(exact_min_ratio(g, regs[0], p, heavy, {0, 4}, true, 10).undecided);
+}
+
+TEST(Sweep, ExactMinimumIsAtMostThePapersRatio) {
+  // The paper's Eq. 8 is a sufficient condition; on the grid it stays sufficient for r0 >= 1:
+  // the exact check proves a ratio <= the paper's for every open region up to 10x10, both
+  // metrics, integer and fractional radii, every hatch with h_a < 2 r0.
+  int cases = 0;
+  for (SensingMetric m : kMetrics)
+    for (double r0 : {1.0, 1.5, std::sqrt(2.0), 2.0, 2.5, 3.0})
+      for (int hatch = 1; hatch < 2 * r0; ++hatch)
+        for (int h = 1; h <= 10; h += 3)
+          for (int w = 1; w <= 10; ++w) {
+            const Grid g = open_grid(h, w);
+            const Region reg{"R", 0, h - 1, 0, w - 1};
+            const SweepParams p{r0, hatch, true, m};
+            const ExactRatio e = exact_min_ratio(g, reg, p, heavy_robot(1), {0, 0}, false);
+            ASSERT_FALSE(e.undecided);
+            ASSERT_TRUE(e.min_ratio.has_value()) << h << "x" << w << " r0=" << r0 << " h_a=" << hatch;
+            ASSERT_LE(*e.min_ratio, e.paper.value());
+            ++cases;
+          }
+  RecordProperty("cases", std::to_string(cases));
+  // r0 < 1: a lane senses its own row only, and one sidestep timed with R0's pass escapes
+  // whatever the speed, although Eq. 8 asks only for 4 * width + 2.
+  const Grid g = open_grid(10, 10);
+  const ExactRatio small =
+      exact_min_ratio(g, {"R", 0, 9, 0, 9}, {0.75, 1, true, SensingMetric::Euclidean}, heavy_robot(0), {0, 0}, false);
+  EXPECT_EQ(small.paper, 42);
+  EXPECT_EQ(small.upper, 42);
+  EXPECT_FALSE(small.min_ratio.has_value());
+  for (int k : {42, 100, 1000})
+    EXPECT_EQ(find_evasion(g, {"R", 0, 9, 0, 9}, {0.75, 1, true, SensingMetric::Euclidean}, heavy_robot(0), 1, k, {0, 0}).verdict,
+              Evasion::Escapes);
+  // h_a >= 2 r0: impossible for the paper, yet on the grid a slow enough heavy robot is found
+  // (r0 = 2, h_a = 4: lanes 2k + 1 = 5 rows apart never leave a row between two bands).
+  const ExactRatio wide =
+      exact_min_ratio(g, {"R", 0, 9, 0, 9}, {2, 4, true, SensingMetric::Euclidean}, heavy_robot(1), {0, 0});
+  EXPECT_FALSE(wide.paper.has_value());
+  EXPECT_TRUE(wide.unbounded);
+  ASSERT_TRUE(wide.min_ratio.has_value());
+  RecordProperty("wide_hatch_min_ratio", std::to_string(*wide.min_ratio));
+}
+
+TEST(Sweep, ExchangeWorstCase) {
+  SweepBounds b;
+  b.t_pe = {53, 53, 10};
+  b.t_reach = {37, 37, 5};
+  // Two rounds x (2 sweeps x (37 + 53 + 41)) for each owned region, + 2 for the last answers.
+  EXPECT_EQ(exchange_worst_case(b, {true, true, false}, 2, 40), 2 * 2 * 2 * (37 + 53 + 41) + 2);
+  EXPECT_EQ(exchange_worst_case(b, {false, false, false}, 2, 40), 2);
+  EXPECT_EQ(exchange_worst_case(b, {true, false, false}, 1, 0, 1), 37 + 53 + 1 + 2);
+  EXPECT_THROW((void)exchange_worst_case(b, {true}, 2, 40), InvalidArgument);
+  EXPECT_THROW((void)exchange_worst_case(b, {true, true, true}, 0, 40), InvalidArgument);
+  EXPECT_THROW((void)exchange_worst_case(b, {true, true, true}, 2, -1), InvalidArgument);
 }
 
 }  // namespace

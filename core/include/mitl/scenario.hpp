@@ -65,10 +65,29 @@ Result<Scenario> load_scenario(std::string_view yaml_text, std::string_view file
 /// Reads the file and calls load_scenario(); a missing/unreadable file is a Diagnostic.
 Result<Scenario> load_scenario_file(const std::string& path);
 
-/// The agile speed condition of Eq. (8) as we read it: during one heavy step the agile robot
-/// must be able to finish one sweep lane and move on to the next, i.e.
-/// heavy_step_ticks / agile_step_ticks >= max over regions of (width - 1 + h_a).
-/// Returns that minimum ratio (11 for the paper's 10x10 regions with h_a = 2).
-int eq8_min_ratio(const std::vector<Region>& regions, int hatch);
+/// Eq. (8) of the paper (Lemma IV-4) as published: the agile robot's step t0 and a heavy robot's
+/// step t_i must satisfy t0 <= (2 r0 - h_a) t_i / (2 N_x + h_a), i.e.
+///     heavy_step / agile_step >= (2 N_x + h_a) / (2 r0 - h_a),
+/// with r0 the agile sensing radius, h_a the hatch and N_x the region's extent along the sweep
+/// lanes. Our lanes run along rows over the whole width (sweep.hpp), so N_x = region.width() in
+/// columns: between two passes over one column on consecutive lanes R0 covers at most 2 N_x + h_a
+/// cells, and in that time a heavy robot must not cross the 2 r0 - h_a wide overlap of the two
+/// sensing bands. Returns that ratio for `region` (11 for 10x10, r0 = 2, h_a = 2; 15 for width 7,
+/// r0 = 1, h_a = 1), or +infinity when h_a >= 2 r0: the bands do not overlap and no speed
+/// suffices. Throws InvalidArgument when hatch < 1, r0 is negative or not finite, or the region
+/// is empty.
+double eq8_paper_ratio(const Region& region, double sensing_radius, int hatch);
+
+/// The smallest integer heavy/agile step ratio meeting eq8_paper_ratio() in every region (the
+/// widest region decides), 1 with no regions; std::nullopt when h_a >= 2 r0 and there is a
+/// region. A ratio within a relative 1e-9 of an integer counts as that integer, so a radius
+/// written as a rounded decimal gets the ratio it stands for. Throws as eq8_paper_ratio(), and
+/// InvalidArgument when the ratio does not fit a long long (only for radii a scenario cannot hold).
+std::optional<long long> eq8_paper_min_ratio(const std::vector<Region>& regions, double sensing_radius, int hatch);
+
+/// Whether a heavy/agile step ratio `ratio` meets eq8_paper_ratio() in every region (with the
+/// slack of eq8_paper_min_ratio()); false whenever h_a >= 2 r0 and there is a region. Throws as
+/// eq8_paper_ratio().
+bool eq8_paper_holds(const std::vector<Region>& regions, double sensing_radius, int hatch, double ratio);
 
 }  // namespace mitl
