@@ -27,9 +27,23 @@ int print_run_summary(std::ostream& out, const Scenario& sc, const Recording& re
     } else if (e.type == "deliver" && !e.requests.empty()) {
       out << "delivered " << e.requests.size() << " request(s) to " << e.to << " at " << when(e.tick) << "\n";
     } else if (e.type == "replan") {
-      out << e.robot << (e.ok ? " accepted" : " rejected") << " requests at " << when(e.tick);
-      for (const auto& r : e.requests) out << "  [" << r << "]";
-      out << "\n";
+      if (e.outcomes.size() == e.requests.size()) {
+        // One line per delivered request: which were taken, and why the others were not.
+        for (std::size_t i = 0; i < e.requests.size(); ++i) {
+          const RequestOutcome& o = e.outcomes[i];
+          out << e.robot << (o.accepted ? " accepted [" : " rejected [") << e.requests[i] << "] at " << when(e.tick);
+          if (!o.accepted) {
+            out << ": " << to_string(o.reason);
+            if (!o.detail.empty()) out << (o.reason == RejectReason::Conflict ? " with " : ": ") << o.detail;
+          }
+          out << "\n";
+        }
+      } else {
+        // A trace from before per-request outcomes: only whether the robot switched runs.
+        out << e.robot << (e.ok ? " accepted" : " rejected") << " requests at " << when(e.tick);
+        for (const auto& r : e.requests) out << "  [" << r << "]";
+        out << "\n";
+      }
       last_exchange = std::max(last_exchange, e.tick);
     } else if (e.type == "drop") {
       out << e.robot << " dropped at " << when(e.tick) << ": " << e.reason << "\n";
@@ -38,13 +52,22 @@ int print_run_summary(std::ostream& out, const Scenario& sc, const Recording& re
     }
   }
   if (const RobotSpec* agile = sc.agile(); agile && last_exchange >= 0) {
-    int heavy_step = 1;
-    for (const RobotSpec& r : sc.robots)
-      if (r.kind == RobotKind::Heavy) heavy_step = std::max(heavy_step, r.step_ticks);
-    const SweepParams p{agile->sensing_radius, agile->hatch, agile->flies, sc.metric};
-    const SweepBounds b = sweep_bounds(sc.grid, sc.regions, p, agile->step_ticks, heavy_step, agile->start);
-    out << "exchange finished at " << when(last_exchange) << "; bound t_total = " << when(b.t_total)
-        << (last_exchange <= b.t_total ? " (within)" : " (EXCEEDED)") << "\n";
+    // The exchange ends with its last event of any kind (an ack can follow the last replan).
+    Tick last_event = last_exchange;
+    for (const TraceEvent& e : rec.events)
+      if (e.type == "collect" || e.type == "deliver" || e.type == "ack" || e.type == "replan")
+        last_event = std::max(last_event, e.tick);
+    // The bounds only (the exact evasion checks are `mitl check`'s business); the fastest heavy
+    // robot decides Eq. 8.
+    const ScenarioSweep sw = scenario_sweep(sc, false).value();
+    out << "exchange finished at " << when(last_event) << "; worst-case bound " << when(sw.t_worst)
+        << (last_event <= sw.t_worst ? " (within)" : " (EXCEEDED)")
+        << " [R0 as implemented: re-sweeps and exchange waits included]\n";
+    out << "  the paper's t_total (Lemma IV-5) = " << when(sw.bounds.t_total)
+        << (last_event <= sw.bounds.t_total ? " (within)" : " (beyond)")
+        << ": one sweep per region, no waits; not a guarantee for this implementation\n";
+    if (!sw.bounds.eq8_holds)
+      out << "  Eq. 8 does not hold at the fastest heavy robot's speed: R0 may sweep past a robot (mitl check)\n";
   }
   bool all = true;
   for (const auto& [robot, v] : rec.verdict) {

@@ -6,6 +6,34 @@
 #include "command.hpp"
 
 namespace mitl::cli {
+namespace {
+
+/// A replan's "outcomes"; exits 2 naming the key for a reason that is not one of the names of
+/// to_string(RejectReason). Whether they fit the requests is check_trace()'s business.
+std::vector<RequestOutcome> read_outcomes(const std::string& path, std::size_t event, const nlohmann::json& list) {
+  std::vector<RequestOutcome> out;
+  for (std::size_t q = 0; q < list.size(); ++q) {
+    const auto& o = list.at(q);
+    RequestOutcome r;
+    r.accepted = o.at("accepted").get<bool>();
+    r.detail = o.value("detail", "");
+    const std::string reason = o.value("reason", to_string(RejectReason::None));
+    bool known = false;
+    for (RejectReason k : {RejectReason::None, RejectReason::Past, RejectReason::Conflict, RejectReason::Budget,
+                           RejectReason::NotForMe, RejectReason::OutsideFragment})
+      if (reason == to_string(k)) {
+        r.reason = k;
+        known = true;
+      }
+    if (!known)
+      fail(path + ": key 'events[" + std::to_string(event) + "].outcomes[" + std::to_string(q) +
+           "].reason': unknown reason '" + reason + "'");
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace
 
 Recording read_recording(const std::string& path) {
   std::ifstream f(path);
@@ -30,6 +58,8 @@ Recording read_recording(const std::string& path) {
       else ev.accepted = e.value("accepted", std::vector<bool>{});
       ev.mission = e.value("mission", "");
       ev.reason = e.value("reason", "");
+      // Replans carry one outcome per request (docs/trace.md); older traces have none.
+      if (e.contains("outcomes")) ev.outcomes = read_outcomes(path, rec.events.size(), e.at("outcomes"));
       rec.events.push_back(std::move(ev));
     }
     for (const auto& [name, v] : j.at("verdict").items()) {

@@ -7,8 +7,8 @@
 
 namespace mitl::cli {
 
-/// Paths, events and verdict of the trace at `path`; exits 2 naming the file when it does not
-/// parse as a trace.
+/// Paths, events (replans with their per-request outcomes, docs/trace.md) and verdict of the
+/// trace at `path`; exits 2 naming the file when it does not parse as a trace.
 Recording read_recording(const std::string& path);
 
 }  // namespace mitl::cli

@@ -152,7 +152,7 @@ int main(int argc, char** argv) {
         if (e.type == "collect" && first) collected += static_cast<int>(e.requests.size());
         if (e.type == "deliver" && first) delivered += static_cast<int>(e.requests.size());
         if (e.type == "replan")
-          for (std::size_t i = 0; i < e.requests.size(); ++i) accepted += e.ok ? 1 : 0;
+          for (const auto& o : e.outcomes) accepted += o.accepted ? 1 : 0;
         if (e.type == "drop" && reported_drops.insert(e.robot).second)
           std::cout << "drop robot=" << e.robot << " tick=" << e.tick << " reason=" << e.reason << std::endl;
       }

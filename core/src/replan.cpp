@@ -164,7 +164,7 @@ UpdateResult update_plan(const UpdateInput& in) {
       }
       const PlanRefusal& why = p.error();
       RequestOutcome o{false, why.reason, why.detail};
-      if (why.reason == RejectReason::Conflict) o.detail = "conflict with " + terms_text(trial, why.terms);
+      if (why.reason == RejectReason::Conflict) o.detail = terms_text(trial, why.terms);
       // The held terms alone were planned before (the running run): a Past refusal here can
       // only come from the request, which was judged above, so it is reported as a conflict.
       if (why.reason == RejectReason::Past) o.reason = RejectReason::Conflict;

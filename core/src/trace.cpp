@@ -18,6 +18,25 @@ Json number_json(double x) {
   return x;
 }
 
+/// A replan's "outcomes": one object per reported outcome, parallel to "requests". Fields at
+/// their default are left out (an accepted outcome has no "reason", an empty detail no
+/// "detail"), so the common case reads {"request": "...", "accepted": true}.
+Json outcomes_json(const TraceEvent& e) {
+  Json out = Json::array();
+  for (std::size_t i = 0; i < e.outcomes.size(); ++i) {
+    const RequestOutcome& o = e.outcomes[i];
+    Json j;
+    // An agent that reported more outcomes than requests wrote an inconsistent report; the
+    // extra ones are kept without a request text and check_trace() reports the count.
+    if (i < e.requests.size()) j["request"] = e.requests[i];
+    j["accepted"] = o.accepted;
+    if (o.reason != RejectReason::None || !o.accepted) j["reason"] = to_string(o.reason);
+    if (!o.detail.empty()) j["detail"] = o.detail;
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
 Json event_json(const TraceEvent& e) {
   Json j;
   j["tick"] = e.tick;
@@ -44,6 +63,7 @@ Json event_json(const TraceEvent& e) {
     j["accepted"] = e.ok;
     j["mission"] = e.mission;
     j["requests"] = e.requests;
+    if (t == "replan") j["outcomes"] = outcomes_json(e);
   } else if (t == "drop" || t == "invalid_move") {
     j["robot"] = e.robot;
     j["reason"] = e.reason;
@@ -54,6 +74,7 @@ Json event_json(const TraceEvent& e) {
     if (!e.robot.empty()) j["robot"] = e.robot;
     if (e.seq != 0) j["seq"] = e.seq;
     if (!e.requests.empty()) j["requests"] = e.requests;
+    if (!e.outcomes.empty()) j["outcomes"] = outcomes_json(e);
     if (!e.accepted.empty()) j["accepted"] = e.accepted;
     if (!e.mission.empty()) j["mission"] = e.mission;
     if (!e.reason.empty()) j["reason"] = e.reason;

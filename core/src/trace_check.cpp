@@ -1,6 +1,7 @@
 // check_trace(): a trace checked on its own rules (DESIGN.md §4), rebuilding the scenario from
 // the trace alone. Every accessor reports what it cannot read instead of throwing, so a
 // damaged trace yields a list of problems rather than the first exception.
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <map>
@@ -8,8 +9,11 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
+#include "mitl/message.hpp"
 #include "mitl/mission.hpp"
 #include "mitl/trace.hpp"
 
@@ -389,17 +393,186 @@ class Checker {
       last = std::max(last, t);
       if (messages.count(ty)) {
         check_message(e, t, ty);
+        remember_message(e, t, ty, i);
       } else if (!others.count(ty)) {
         problem(where + ": unknown event type '" + ty + "'");
       } else if (ty == "lost" || ty == "invalid_message") {
         event_robot(e, "from", t, ty);
       } else if (const RobotTrace* r = event_robot(e, "robot", t, ty)) {
-        check_robot_event(*r, e, t, ty);
+        check_robot_event(*r, e, t, ty, i);
+      }
+    }
+    check_replans_against_acks();
+  }
+
+  /// The deliver and ack events check_replans_against_acks() pairs replans with; events whose
+  /// fields cannot be read were reported by check_message() and are left out.
+  void remember_message(const Json& e, Tick t, const std::string& ty, std::size_t index) {
+    const Json* from = member(e, "from");
+    const Json* to = member(e, "to");
+    if (!from || !from->is_string() || !to || !to->is_string()) return;
+    if (ty == "deliver") {
+      const Json* seq = member(e, "seq");
+      auto requests = string_list(member(e, "requests"));
+      auto sv = seq ? as_int(*seq) : std::nullopt;
+      if (!sv || !requests) return;
+      // Retries repeat (sender, seq) with the same requests; the first one stands for all.
+      deliveries_.try_emplace({from->get<std::string>(), to->get<std::string>(), *sv}, Delivery{t, std::move(*requests)});
+    } else if (ty == "ack") {
+      const Json* ack_seq = member(e, "ack_seq");
+      const Json* acc = member(e, "accepted");
+      auto av = ack_seq ? as_int(*ack_seq) : std::nullopt;
+      if (!av || !acc || !acc->is_array()) return;
+      AckSeen a{index, t, from->get<std::string>(), to->get<std::string>(), *av, {}};
+      for (const Json& b : *acc) {
+        if (!b.is_boolean()) return;
+        a.accepted.push_back(b.get<bool>());
+      }
+      acks_.push_back(std::move(a));
+    }
+  }
+
+  /// A replan is reported in the decision whose outbox carries the ack of that delivery, and
+  /// the world stamps outbox messages with the tick they are sent at, one later than the
+  /// decision's: the ack of a replan at tick t is an ack event from the robot at tick t + 1 whose
+  /// ack_seq names a delivery to it (at or before t) of the same requests. A delivery answered
+  /// again (a duplicate) repeats its first ack, so each delivery pairs once, with the first
+  /// replan that matches; a replan whose ack was lost or not recorded is not cross-checked.
+  void check_replans_against_acks() {
+    // Indexed by (sender, tick) so that a long trace full of retried acks stays linear.
+    std::map<std::pair<std::string, Tick>, std::vector<std::size_t>> by_sender;
+    for (std::size_t k = 0; k < acks_.size(); ++k) by_sender[{acks_[k].from, acks_[k].tick}].push_back(k);
+    std::set<std::tuple<std::string, std::string, std::int64_t>> paired;  // deliveries
+    std::set<std::size_t> used;                                          // acks_ indices
+    for (const ReplanSeen& rp : replans_) {
+      if (rp.tick == std::numeric_limits<Tick>::max()) continue;  // reported as outside the run
+      auto candidates = by_sender.find({rp.robot, rp.tick + 1});
+      if (candidates == by_sender.end()) continue;
+      for (std::size_t k : candidates->second) {
+        const AckSeen& a = acks_[k];
+        if (used.count(k)) continue;
+        const std::tuple<std::string, std::string, std::int64_t> key{a.to, a.from, a.ack_seq};
+        auto d = deliveries_.find(key);
+        if (d == deliveries_.end() || d->second.tick > rp.tick || d->second.requests != rp.requests || paired.count(key))
+          continue;
+        used.insert(k);
+        paired.insert(key);
+        const std::string ack = "its ack (events[" + std::to_string(a.index) + "], " + a.from + " -> " + a.to +
+                                " at tick " + std::to_string(a.tick) + ", ack_seq " + std::to_string(a.ack_seq) + ")";
+        if (a.accepted.size() != rp.accepted.size()) {
+          problem_at(rp.tick, rp.robot,
+                     "replan (events[" + std::to_string(rp.index) + "]) has " + std::to_string(rp.accepted.size()) +
+                         " outcome(s), " + ack + " " + std::to_string(a.accepted.size()) + " accepted flag(s)");
+          break;
+        }
+        for (std::size_t q = 0; q < rp.accepted.size(); ++q)
+          if (a.accepted[q] != rp.accepted[q])
+            problem_at(rp.tick, rp.robot,
+                       "replan (events[" + std::to_string(rp.index) + "]) outcomes[" + std::to_string(q) + "] '" +
+                           rp.requests[q] + "' is " + (rp.accepted[q] ? "accepted" : "rejected") + ", " + ack + " says " +
+                           (a.accepted[q] ? "accepted" : "rejected"));
+        break;
       }
     }
   }
 
-  void check_robot_event(const RobotTrace& r, const Json& e, Tick t, const std::string& ty) {
+  /// The strings of a JSON array of strings; nullopt when `v` is absent or not one.
+  static std::optional<std::vector<std::string>> string_list(const Json* v) {
+    if (!v || !v->is_array()) return std::nullopt;
+    std::vector<std::string> out;
+    for (const Json& s : *v) {
+      if (!s.is_string()) return std::nullopt;
+      out.push_back(s.get<std::string>());
+    }
+    return out;
+  }
+
+  /// A replan's "outcomes" (DESIGN.md §4, docs/trace.md): one object per entry of "requests",
+  /// same order, {"request": text, "accepted": bool, "reason": name, "detail": text} with
+  /// "reason" absent or "accepted" exactly when accepted; the event's "accepted" (switched to a
+  /// new run) is true exactly when some outcome is. Traces written before outcomes were recorded
+  /// have no "outcomes" and are not checked here. Consistent replans are kept for the ack check.
+  void check_outcomes(const RobotTrace& r, const Json& e, Tick t, std::size_t index) {
+    const std::string& name = r.spec.name;
+    const std::string label = "replan (events[" + std::to_string(index) + "])";
+    auto requests = string_list(member(e, "requests"));
+    if (!requests) {
+      problem_at(t, name, label + " without a 'requests' list of strings");
+      return;
+    }
+    const Json* outcomes = member(e, "outcomes");
+    if (!outcomes) return;
+    if (!outcomes->is_array()) {
+      problem_at(t, name, label + ": 'outcomes' is not an array");
+      return;
+    }
+    if (outcomes->size() != requests->size()) {
+      problem_at(t, name, label + " has " + std::to_string(outcomes->size()) + " outcome(s) for " +
+                              std::to_string(requests->size()) + " request(s)");
+      return;
+    }
+    static const std::set<std::string> keys = {"request", "accepted", "reason", "detail"};
+    std::set<std::string> reasons;
+    for (RejectReason k : {RejectReason::None, RejectReason::Past, RejectReason::Conflict, RejectReason::Budget,
+                           RejectReason::NotForMe, RejectReason::OutsideFragment})
+      reasons.insert(to_string(k));
+    ReplanSeen seen{index, t, name, *requests, {}};
+    bool readable = true;
+    for (std::size_t q = 0; q < outcomes->size(); ++q) {
+      const Json& o = (*outcomes)[q];
+      const std::string at = label + " outcomes[" + std::to_string(q) + "]";
+      if (!o.is_object()) {
+        problem_at(t, name, at + ": expected an object");
+        readable = false;
+        continue;
+      }
+      for (const auto& [key, value] : o.items())
+        if (!keys.count(key)) problem_at(t, name, at + ": unknown key '" + key + "'");
+      const Json* text = member(o, "request");
+      if (!text || !text->is_string()) {
+        problem_at(t, name, at + ": no string 'request'");
+      } else if (text->get<std::string>() != (*requests)[q]) {
+        problem_at(t, name, at + ": request '" + text->get<std::string>() + "' is not requests[" + std::to_string(q) +
+                                "] '" + (*requests)[q] + "'");
+      }
+      if (const Json* detail = member(o, "detail"); detail && !detail->is_string())
+        problem_at(t, name, at + ": 'detail' is not a string");
+      const Json* acc = member(o, "accepted");
+      if (!acc || !acc->is_boolean()) {
+        problem_at(t, name, at + ": no boolean 'accepted'");
+        readable = false;
+        continue;
+      }
+      const bool accepted = acc->get<bool>();
+      seen.accepted.push_back(accepted);
+      const Json* reason = member(o, "reason");
+      if (reason && (!reason->is_string() || !reasons.count(reason->get<std::string>()))) {
+        problem_at(t, name, at + ": reason " + reason->dump() +
+                                " is not one of accepted, past, conflict, budget, not-for-me, outside-fragment");
+        continue;
+      }
+      const bool says_accepted = !reason || reason->get<std::string>() == to_string(RejectReason::None);
+      if (accepted && !says_accepted) {
+        problem_at(t, name, at + ": accepted, but with reason '" + reason->get<std::string>() + "'");
+      } else if (!accepted && !reason) {
+        problem_at(t, name, at + ": rejected without a reason");
+      } else if (!accepted && says_accepted) {
+        problem_at(t, name, at + ": rejected, but with reason 'accepted'");
+      }
+    }
+    if (!readable) return;
+    const Json* acc = member(e, "accepted");
+    if (acc && acc->is_boolean()) {
+      const bool any = std::find(seen.accepted.begin(), seen.accepted.end(), true) != seen.accepted.end();
+      if (acc->get<bool>() && !any)
+        problem_at(t, name, label + " says accepted (switched to a new run), but no outcome is accepted");
+      if (!acc->get<bool>() && any)
+        problem_at(t, name, label + " says not accepted, but some outcome is accepted");
+    }
+    replans_.push_back(std::move(seen));
+  }
+
+  void check_robot_event(const RobotTrace& r, const Json& e, Tick t, const std::string& ty, std::size_t index) {
     const std::string& name = r.spec.name;
     if (ty == "drop") {
       if (dropped_.count(name)) {
@@ -420,6 +593,11 @@ class Checker {
     } else if (ty == "plan" || ty == "replan" || ty == "no_solution") {
       const Json* acc = member(e, "accepted");
       if (!acc || !acc->is_boolean()) problem_at(t, name, ty + " event without a boolean 'accepted'");
+      if (ty == "replan") {
+        check_outcomes(r, e, t, index);
+      } else if (member(e, "outcomes")) {
+        problem_at(t, name, ty + " event with 'outcomes' (only a replan has them)");
+      }
     }
   }
 
@@ -490,6 +668,29 @@ class Checker {
   std::vector<RobotTrace> robots_;
   std::map<std::string, std::size_t> index_;
   std::map<std::string, Tick> dropped_;
+  /// A deliver event's tick and requests, keyed by (from, to, seq).
+  struct Delivery {
+    Tick tick = 0;
+    std::vector<std::string> requests;
+  };
+  struct AckSeen {
+    std::size_t index = 0;  ///< in "events"
+    Tick tick = 0;
+    std::string from, to;
+    std::int64_t ack_seq = 0;
+    std::vector<bool> accepted;
+  };
+  /// A replan whose outcomes were consistent on their own, for the ack cross-check.
+  struct ReplanSeen {
+    std::size_t index = 0;  ///< in "events"
+    Tick tick = 0;
+    std::string robot;
+    std::vector<std::string> requests;
+    std::vector<bool> accepted;  ///< per outcome
+  };
+  std::map<std::tuple<std::string, std::string, std::int64_t>, Delivery> deliveries_;
+  std::vector<AckSeen> acks_;
+  std::vector<ReplanSeen> replans_;
   Tick len_ = -1;  ///< common path length: that of the first readable path, len_robot_'s
   std::string len_robot_;
   bool grid_ok_ = true;

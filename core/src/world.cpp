@@ -64,7 +64,9 @@ Tick default_end_tick(const Scenario& scenario) {
     if (r.mission.empty()) continue;
     auto m = analyze_mission(scenario, r.name, r.mission);
     if (!m) throw InvalidArgument("mission of " + r.name + ": " + m.error().format());
-    for (const MissionTerm& t : m->terms) last = std::max(last, t.hi);
+    // An unbounded window has no end to wait for: once it has opened, the monitor judges the
+    // rest on the last position, which persists (DESIGN.md §2).
+    for (const MissionTerm& t : m->terms) last = std::max(last, t.interval.unbounded() ? t.lo : t.hi);
   }
   return last + step;
 }
@@ -187,6 +189,9 @@ void World::advance(const std::map<std::string, Decision>& decisions) {
       e.ok = rep.accepted;
       e.mission = rep.mission;
       e.requests = rep.requests;
+      // Recorded as reported, even when inconsistent with `requests` or `accepted`: the
+      // world does not second-guess an agent, check_trace() reports such a trace.
+      e.outcomes = rep.outcomes;
       rec_.events.push_back(std::move(e));
     }
     if (std::string why = move_problem(sc_, r, pos_.at(r.name), d.next, t); !why.empty()) {

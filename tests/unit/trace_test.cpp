@@ -49,7 +49,19 @@ Scenario make_scenario() {
   return s;
 }
 
-/// A scripted run with moves, a collect, a deliver, an ack, a lost message, a report and a drop.
+/// The two requests R0 delivers to R1 at tick 3: R1 takes the first and rejects the second.
+const std::vector<std::string> kDelivered = {"F[4,5] R1@(0,1)", "G[0,1] R1@(2,3)"};
+
+/// R1's replan of that delivery: mixed outcomes, so "accepted" (switched to a new run) is true.
+mitl::AgentReport mixed_replan() {
+  mitl::AgentReport rep{mitl::AgentReport::Kind::Replan, true, "F[1,3] R1@(0,2) & F[4,5] R1@(0,1)", kDelivered, {}};
+  rep.outcomes = {{true, mitl::RejectReason::None, ""},
+                  {false, mitl::RejectReason::Conflict, "G[0,1] R1@(2,3) & F[1,3] R1@(0,2)"}};
+  return rep;
+}
+
+/// A scripted run with moves, a collect, a deliver, a replan with mixed outcomes and its ack, a
+/// lost message, reports and a drop.
 World scripted_run(const Scenario& s) {
   World w(s);
   const std::vector<Cell> r1 = {{0, 0}, {0, 0}, {0, 1}, {0, 1}, {0, 2}};
@@ -60,16 +72,21 @@ World scripted_run(const Scenario& s) {
     const auto t = static_cast<std::size_t>(w.tick());
     if (t + 1 < r1.size()) d["R1"].next = r1[t + 1];
     if (t == 0) {
-      d["R1"].reports.push_back({mitl::AgentReport::Kind::Plan, true, "F[1,3] R1@(0,2)", {}});
+      d["R1"].reports.push_back({mitl::AgentReport::Kind::Plan, true, "F[1,3] R1@(0,2)", {}, {}});
       RadioMessage m{"R1", "R0", 1, MessageKind::Requests, {{"R1", "R2", "F[3,4] R2@(2,2)"}}, 0, {}};
       d["R1"].outbox.push_back(m);
     }
     if (t == 2) {
-      d["R0"].outbox.push_back(RadioMessage{"R0", "R1", 5, MessageKind::Requests, {{"R2", "R1", "F[4,5] R1@(0,1)"}}, 0, {}});
+      d["R0"].outbox.push_back(RadioMessage{
+          "R0", "R1", 5, MessageKind::Requests, {{"R2", "R1", kDelivered[0]}, {"R2", "R1", kDelivered[1]}}, 0, {}});
       d["R0"].outbox.push_back(RadioMessage{"R0", "R2", 6, MessageKind::Requests, {}, 0, {}});  // too far: lost
     }
     if (t == 3) d["R0"].next = {1, 1};  // flies over the obstacle to stay in range of R1
-    if (t == 3) d["R1"].outbox.push_back(RadioMessage{"R1", "R0", 2, MessageKind::Ack, {}, 5, {false}});
+    if (t == 3) {
+      // Delivered now; the report is recorded at tick 3, the ack (sent at tick + 1) at tick 4.
+      d["R1"].reports.push_back(mixed_replan());
+      d["R1"].outbox.push_back(RadioMessage{"R1", "R0", 2, MessageKind::Ack, {}, 5, {true, false}});
+    }
     if (t == 4) d.erase("R2");
     w.advance(d);
   }
@@ -131,12 +148,17 @@ TEST(Trace, ScriptedRunChecksClean) {
   EXPECT_EQ(j["run"]["transport"], "inmemory");
   std::vector<std::string> types;
   for (const auto& e : j["events"]) types.push_back(e["type"]);
-  EXPECT_EQ(types, (std::vector<std::string>{"plan", "collect", "deliver", "lost", "ack", "drop"}));
+  EXPECT_EQ(types, (std::vector<std::string>{"plan", "collect", "deliver", "lost", "replan", "ack", "drop"}));
   // Only the fields of each type.
   EXPECT_EQ(j["events"][0].dump(), R"j({"tick":0,"type":"plan","robot":"R1","accepted":true,"mission":"F[1,3] R1@(0,2)","requests":[]})j");
   EXPECT_EQ(j["events"][1].dump(), R"j({"tick":1,"type":"collect","from":"R1","to":"R0","seq":1,"requests":["F[3,4] R2@(2,2)"]})j");
-  EXPECT_EQ(j["events"][4].dump(), R"j({"tick":4,"type":"ack","from":"R1","to":"R0","seq":2,"ack_seq":5,"accepted":[false]})j");
-  EXPECT_EQ(j["events"][5].dump(), R"j({"tick":4,"type":"drop","robot":"R2","reason":"missed deadline"})j");
+  // Outcomes parallel "requests"; an accepted one has neither "reason" nor (empty) "detail".
+  EXPECT_EQ(j["events"][4].dump(),
+            R"j({"tick":3,"type":"replan","robot":"R1","accepted":true,"mission":"F[1,3] R1@(0,2) & F[4,5] R1@(0,1)",)j"
+            R"j("requests":["F[4,5] R1@(0,1)","G[0,1] R1@(2,3)"],"outcomes":[{"request":"F[4,5] R1@(0,1)","accepted":true},)j"
+            R"j({"request":"G[0,1] R1@(2,3)","accepted":false,"reason":"conflict","detail":"G[0,1] R1@(2,3) & F[1,3] R1@(0,2)"}]})j");
+  EXPECT_EQ(j["events"][5].dump(), R"j({"tick":4,"type":"ack","from":"R1","to":"R0","seq":2,"ack_seq":5,"accepted":[true,false]})j");
+  EXPECT_EQ(j["events"][6].dump(), R"j({"tick":4,"type":"drop","robot":"R2","reason":"missed deadline"})j");
 }
 
 TEST(Trace, OutputIsByteIdentical) {
@@ -222,6 +244,147 @@ TEST(Trace, GarbageIsReported) {
   EXPECT_TRUE(mentions(p, {"R2", "path has 8 entries"})) << dump(p);
 }
 
+/// Index of the scripted run's replan and ack events.
+constexpr std::size_t kReplan = 4, kAck = 5;
+
+/// check_trace() of the scripted trace after `edit` of its replan event.
+mitl::TraceProblems check_replan(const std::function<void(Json&)>& edit) {
+  return mitl::check_trace(tampered([&](Json& j) { edit(j["events"][kReplan]); }));
+}
+
+TEST(TraceOutcomes, EveryReasonIsWrittenByName) {
+  const Scenario s = make_scenario();
+  mitl::Recording rec = scripted_run(s).recording();
+  mitl::TraceEvent e;
+  e.tick = 3;
+  e.type = "replan";
+  e.robot = "R1";
+  using mitl::RejectReason;
+  for (RejectReason r : {RejectReason::None, RejectReason::Past, RejectReason::Conflict, RejectReason::Budget,
+                         RejectReason::NotForMe, RejectReason::OutsideFragment}) {
+    e.requests.push_back(std::string("F[4,5] R1@(0,") + std::to_string(e.requests.size()) + ")");
+    e.outcomes.push_back({r == RejectReason::None, r, r == RejectReason::Budget ? "" : "why"});
+  }
+  e.ok = true;
+  rec.events.insert(rec.events.begin() + kReplan + 1, e);
+  const Json j = Json::parse(mitl::write_trace(s, rec, {}));
+  const Json& out = j["events"][kReplan + 1]["outcomes"];
+  ASSERT_EQ(out.size(), 6U);
+  EXPECT_EQ(out[0].dump(), R"j({"request":"F[4,5] R1@(0,0)","accepted":true,"detail":"why"})j");
+  std::vector<std::string> names;
+  for (std::size_t i = 1; i < out.size(); ++i) names.push_back(out[i]["reason"]);
+  EXPECT_EQ(names, (std::vector<std::string>{"past", "conflict", "budget", "not-for-me", "outside-fragment"}));
+  EXPECT_FALSE(out[3].contains("detail"));  // an empty detail is left out
+  EXPECT_EQ(out[2]["request"], "F[4,5] R1@(0,2)");
+}
+
+TEST(TraceOutcomes, InconsistentReportIsWrittenAsIs) {
+  // The writer does not repair what an agent reported: check_trace() has to see it.
+  const Scenario s = make_scenario();
+  mitl::Recording rec = scripted_run(s).recording();
+  rec.events[kReplan].outcomes[1].reason = mitl::RejectReason::None;  // rejected, "accepted" reason
+  rec.events[kReplan].outcomes.push_back({true, mitl::RejectReason::None, ""});  // one too many
+  const std::string text = mitl::write_trace(s, rec, {});
+  const Json j = Json::parse(text);
+  EXPECT_EQ(j["events"][kReplan]["outcomes"][1]["reason"], "accepted");
+  EXPECT_FALSE(j["events"][kReplan]["outcomes"][2].contains("request"));
+  const auto p = mitl::check_trace(text);
+  EXPECT_TRUE(mentions(p, {"tick 3", "R1", "3 outcome(s) for 2 request(s)"})) << dump(p);
+}
+
+TEST(TraceOutcomes, AlternativeSpellingsAndOldTracesCheckClean) {
+  // reason "accepted" on an accepted outcome is the same as no reason.
+  auto p = check_replan([](Json& e) { e["outcomes"][0]["reason"] = "accepted"; });
+  EXPECT_TRUE(p.problems.empty()) << dump(p);
+  // A rejected outcome without a detail.
+  p = check_replan([](Json& e) { e["outcomes"][1].erase("detail"); });
+  EXPECT_TRUE(p.problems.empty()) << dump(p);
+  // A trace written before outcomes were recorded.
+  p = check_replan([](Json& e) { e.erase("outcomes"); });
+  EXPECT_TRUE(p.problems.empty()) << dump(p);
+  // Every reason name is known.
+  for (const char* r : {"past", "conflict", "budget", "not-for-me", "outside-fragment"}) {
+    p = check_replan([&](Json& e) { e["outcomes"][1]["reason"] = r; });
+    EXPECT_TRUE(p.problems.empty()) << r << "\n" << dump(p);
+  }
+}
+
+TEST(TraceOutcomes, ShapeProblemsAreReported) {
+  auto p = check_replan([](Json& e) { e["outcomes"].erase(1); });
+  EXPECT_TRUE(mentions(p, {"tick 3", "robot R1", "replan (events[4]) has 1 outcome(s) for 2 request(s)"})) << dump(p);
+  p = check_replan([](Json& e) { e["outcomes"] = "all good"; });
+  EXPECT_TRUE(mentions(p, {"R1", "'outcomes' is not an array"})) << dump(p);
+  p = check_replan([](Json& e) { e["outcomes"][0] = true; });
+  EXPECT_TRUE(mentions(p, {"R1", "outcomes[0]: expected an object"})) << dump(p);
+  p = check_replan([](Json& e) { e["outcomes"][0]["why"] = "x"; });
+  EXPECT_TRUE(mentions(p, {"R1", "outcomes[0]: unknown key 'why'"})) << dump(p);
+  p = check_replan([](Json& e) { e["outcomes"][1]["detail"] = 7; });
+  EXPECT_TRUE(mentions(p, {"R1", "outcomes[1]: 'detail' is not a string"})) << dump(p);
+  p = check_replan([](Json& e) { e["outcomes"][1].erase("accepted"); });
+  EXPECT_TRUE(mentions(p, {"R1", "outcomes[1]: no boolean 'accepted'"})) << dump(p);
+  p = check_replan([](Json& e) { e["outcomes"][0].erase("request"); });
+  EXPECT_TRUE(mentions(p, {"R1", "outcomes[0]: no string 'request'"})) << dump(p);
+  p = check_replan([](Json& e) { e["requests"] = Json::array({1, 2}); });
+  EXPECT_TRUE(mentions(p, {"R1", "without a 'requests' list of strings"})) << dump(p);
+  // Only a replan has outcomes.
+  const auto q = mitl::check_trace(tampered([](Json& j) { j["events"][0]["outcomes"] = Json::array(); }));
+  EXPECT_TRUE(mentions(q, {"tick 0", "R1", "plan event with 'outcomes' (only a replan has them)"})) << dump(q);
+}
+
+TEST(TraceOutcomes, ContentProblemsAreReported) {
+  auto p = check_replan([](Json& e) { e["outcomes"][1]["request"] = "G[0,1] R1@(2,2)"; });
+  EXPECT_TRUE(mentions(p, {"R1", "outcomes[1]: request 'G[0,1] R1@(2,2)' is not requests[1] 'G[0,1] R1@(2,3)'"}))
+      << dump(p);
+  p = check_replan([](Json& e) { e["outcomes"][1]["reason"] = "tired"; });
+  EXPECT_TRUE(mentions(p, {"R1", "outcomes[1]: reason \"tired\" is not one of accepted, past, conflict"})) << dump(p);
+  p = check_replan([](Json& e) { e["outcomes"][1]["reason"] = 2; });  // the wire byte is not a name
+  EXPECT_TRUE(mentions(p, {"R1", "outcomes[1]: reason 2 is not one of"})) << dump(p);
+  p = check_replan([](Json& e) { e["outcomes"][0]["reason"] = "budget"; });
+  EXPECT_TRUE(mentions(p, {"R1", "outcomes[0]: accepted, but with reason 'budget'"})) << dump(p);
+  p = check_replan([](Json& e) { e["outcomes"][1].erase("reason"); });
+  EXPECT_TRUE(mentions(p, {"R1", "outcomes[1]: rejected without a reason"})) << dump(p);
+  p = check_replan([](Json& e) { e["outcomes"][1]["reason"] = "accepted"; });
+  EXPECT_TRUE(mentions(p, {"R1", "outcomes[1]: rejected, but with reason 'accepted'"})) << dump(p);
+}
+
+TEST(TraceOutcomes, EventAcceptedMustMatchTheOutcomes) {
+  // "accepted" says the robot switched to a new run: true exactly when some outcome is accepted.
+  auto p = check_replan([](Json& e) { e["accepted"] = false; });
+  EXPECT_TRUE(mentions(p, {"tick 3", "R1", "says not accepted, but some outcome is accepted"})) << dump(p);
+  p = check_replan([](Json& e) {
+    e["outcomes"][0]["accepted"] = false;
+    e["outcomes"][0]["reason"] = "past";
+  });
+  EXPECT_TRUE(mentions(p, {"tick 3", "R1", "says accepted (switched to a new run), but no outcome is accepted"})) << dump(p);
+}
+
+TEST(TraceOutcomes, AckMustAgreeWithTheOutcomes) {
+  // The ack of the delivery (tick 4, one after the replan) carries the same flags.
+  auto p = mitl::check_trace(tampered([](Json& j) { j["events"][kAck]["accepted"] = Json::array({true, true}); }));
+  EXPECT_TRUE(mentions(p, {"tick 3", "R1", "outcomes[1] 'G[0,1] R1@(2,3)' is rejected",
+                           "its ack (events[5], R1 -> R0 at tick 4, ack_seq 5) says accepted"}))
+      << dump(p);
+  p = mitl::check_trace(tampered([](Json& j) { j["events"][kAck]["accepted"] = Json::array({true}); }));
+  EXPECT_TRUE(mentions(p, {"tick 3", "R1", "has 2 outcome(s), its ack (events[5]", "1 accepted flag(s)"})) << dump(p);
+  p = check_replan([](Json& e) {
+    e["outcomes"][1]["accepted"] = true;
+    e["outcomes"][1].erase("reason");
+  });
+  EXPECT_TRUE(mentions(p, {"R1", "outcomes[1] 'G[0,1] R1@(2,3)' is accepted", "says rejected"})) << dump(p);
+  // An ack of another delivery (other ack_seq) is not this replan's: nothing to compare.
+  p = mitl::check_trace(tampered([](Json& j) {
+    j["events"][kAck]["ack_seq"] = 6;
+    j["events"][kAck]["accepted"] = Json::array({false});
+  }));
+  EXPECT_TRUE(p.problems.empty()) << dump(p);
+  // Nor is an ack at another tick (the replan's ack is stamped one tick later).
+  p = mitl::check_trace(tampered([](Json& j) {
+    j["events"][kReplan]["tick"] = 4;
+    j["events"][kAck]["accepted"] = Json::array({false, false});
+  }));
+  EXPECT_FALSE(mentions(p, {"its ack"})) << dump(p);
+}
+
 TEST(Trace, WorldRunOfAScenarioFileChecksClean) {
   auto s = mitl::load_scenario_file(std::string(MITL_SOURCE_DIR) + "/deploy/scenarios/two_robots_small.yaml");
   ASSERT_TRUE(s) << s.error().format();
@@ -235,6 +398,22 @@ TEST(Trace, WorldRunOfAScenarioFileChecksClean) {
   auto bus2 = mitl::InMemoryBus::for_scenario(s.value());
   mitl::run_world(again, bus2);
   EXPECT_EQ(mitl::write_trace(s.value(), again.recording(), {}), text);
+
+  // The real agents' acks pair with their replans: flipping the heavy robots' ack flags is
+  // caught once per outcome (a re-sent ack of a duplicate delivery is not paired again).
+  Json j = Json::parse(text);
+  std::size_t outcomes = 0;
+  for (Json& e : j["events"]) {
+    if (e["type"] == "replan") outcomes += e["outcomes"].size();
+    if (e["type"] == "ack" && e["to"] == "R0")
+      for (auto& a : e["accepted"]) a = !a.get<bool>();
+  }
+  ASSERT_GT(outcomes, 0U);
+  const auto flipped = mitl::check_trace(j.dump());
+  std::size_t caught = 0;
+  for (const auto& line : flipped.problems) caught += line.find("its ack") != std::string::npos ? 1 : 0;
+  EXPECT_EQ(caught, outcomes) << dump(flipped);
+  EXPECT_EQ(flipped.problems.size(), outcomes) << dump(flipped);
 }
 
 }  // namespace

@@ -54,6 +54,7 @@ AgentReport sample_report() {
   r.accepted = true;
   r.mission = "F[0,5] R1@(3,4) & G[6,8] R1@(3,5)";
   r.requests = {"F[0,5] R1@(3,4)", "G[6,8] R1@(3,5)"};
+  r.outcomes = {{true, RejectReason::None, ""}, {false, RejectReason::Conflict, "G[6,8] R1@(3,5) & G[5,9] R1@(0,0)"}};
   return r;
 }
 
@@ -62,7 +63,7 @@ Decision sample_decision() {
   d.tick = 42;
   d.next = {8, 11};
   d.outbox = {sample_ack()};
-  d.reports = {sample_report(), AgentReport{AgentReport::Kind::NoSolution, false, "G[0,3] R1@(0,0)", {}}};
+  d.reports = {sample_report(), AgentReport{AgentReport::Kind::NoSolution, false, "G[0,3] R1@(0,0)", {}, {}}};
   return d;
 }
 
@@ -136,6 +137,22 @@ TEST(TransportConvert, ReportRoundTripEveryKind) {
     ASSERT_TRUE(back.ok()) << back.error().key << ": " << back.error().message;
     EXPECT_EQ(back.value(), r);
   }
+}
+
+TEST(TransportConvert, OutcomeRoundTripEveryReason) {
+  for (auto reason : {RejectReason::None, RejectReason::Past, RejectReason::Conflict, RejectReason::Budget,
+                      RejectReason::NotForMe, RejectReason::OutsideFragment}) {
+    const RequestOutcome o{reason == RejectReason::None, reason, std::string("because ") + to_string(reason)};
+    const mitl_wire::WireOutcome w = convert(o);
+    EXPECT_EQ(w.reason(), static_cast<std::uint8_t>(reason));
+    auto back = convert(w);
+    ASSERT_TRUE(back.ok()) << back.error().key << ": " << back.error().message;
+    EXPECT_EQ(back.value(), o);
+  }
+  RequestOutcome big{false, RejectReason::Conflict, std::string(kMaxDetailBytes, 'G')};
+  auto back = convert(convert(big));
+  ASSERT_TRUE(back.ok());
+  EXPECT_EQ(back->detail.size(), kMaxDetailBytes);
 }
 
 TEST(TransportConvert, FormulaAtTheBoundIsAccepted) {
@@ -318,6 +335,70 @@ TEST(TransportConvert, MalformedReportsRejected) {
   expect_rejected(convert(d, in), "reports[0].requests[1]");
 }
 
+TEST(TransportConvert, MalformedOutcomesRejected) {
+  // sample_report(): requests[0] accepted, requests[1] rejected (conflict).
+  const auto decision = [] { return convert(sample_decision(), Outbound{kRoster, 1, kRun}); };
+  const Inbound in = inbound(1, TickRange::exactly(42));
+  mitl_wire::Decision d = decision();
+  for (std::uint8_t reason : {6, 77, 255}) {
+    d.reports()[0].outcomes()[1].reason(reason);
+    expect_rejected(convert(d, in), "reports[0].outcomes[1].reason");
+  }
+  // The reason is 0 exactly when the request was accepted.
+  d = decision();
+  d.reports()[0].outcomes()[1].accepted(true);
+  expect_rejected(convert(d, in), "reports[0].outcomes[1].accepted");
+  d = decision();
+  d.reports()[0].outcomes()[0].accepted(false);
+  expect_rejected(convert(d, in), "reports[0].outcomes[0].accepted");
+  d = decision();
+  d.reports()[0].outcomes()[1].reason(0);
+  expect_rejected(convert(d, in), "reports[0].outcomes[1].accepted");
+  // One outcome per request, no more, no fewer.
+  d = decision();
+  d.reports()[0].outcomes().pop_back();
+  expect_rejected(convert(d, in), "reports[0].outcomes");
+  d = decision();
+  d.reports()[0].outcomes().push_back(d.reports()[0].outcomes()[0]);
+  expect_rejected(convert(d, in), "reports[0].outcomes");
+  d = decision();
+  d.reports()[1].outcomes().push_back(d.reports()[0].outcomes()[0]);  // a report without requests
+  expect_rejected(convert(d, in), "reports[1].outcomes");
+  d = decision();
+  d.reports()[0].outcomes().assign(kMaxOutcomes + 1, d.reports()[0].outcomes()[0]);
+  expect_rejected(convert(d, in), "reports[0].outcomes");
+  // The detail is bounded and NUL-free like every other string.
+  d = decision();
+  d.reports()[0].outcomes()[1].detail(std::string(kMaxDetailBytes + 1, 'G'));
+  expect_rejected(convert(d, in), "reports[0].outcomes[1].detail");
+  d = decision();
+  d.reports()[0].outcomes()[1].detail(std::string(10u << 20, 'G'));
+  expect_rejected(convert(d, in), "reports[0].outcomes[1].detail");
+  d = decision();
+  d.reports()[0].outcomes()[1].detail(std::string("G[6,8] R1@(3,5)") + '\0' + " & junk");
+  expect_rejected(convert(d, in), "reports[0].outcomes[1].detail");
+  // A replan switched to a new run exactly when it accepted some request.
+  d = decision();
+  d.reports()[0].accepted(false);
+  expect_rejected(convert(d, in), "reports[0].accepted");
+  d = decision();
+  d.reports()[0].outcomes()[0].accepted(false);
+  d.reports()[0].outcomes()[0].reason(static_cast<std::uint8_t>(RejectReason::Past));
+  expect_rejected(convert(d, in), "reports[0].accepted");
+  // ...which says nothing about other kinds (a plan's "accepted" is "feasible").
+  d = decision();
+  d.reports()[0].kind(static_cast<std::uint8_t>(AgentReport::Kind::Plan));
+  d.reports()[0].accepted(false);
+  EXPECT_TRUE(convert(d, in).ok());
+  // A replan of an empty delivery accepts nothing.
+  d = decision();
+  d.reports()[0].requests().clear();
+  d.reports()[0].outcomes().clear();
+  expect_rejected(convert(d, in), "reports[0].accepted");
+  d.reports()[0].accepted(false);
+  EXPECT_TRUE(convert(d, in).ok());
+}
+
 // ---- outbound misuse throws ----
 
 TEST(TransportConvert, OutboundMisuseThrows) {
@@ -351,6 +432,21 @@ TEST(TransportConvert, OutboundMisuseThrows) {
   EXPECT_THROW((void)convert(rep), InvalidArgument);
   rep = sample_report();
   rep.requests.assign(1, std::string(kMaxFormulaBytes + 1, 'x'));
+  EXPECT_THROW((void)convert(rep), InvalidArgument);
+  rep = sample_report();
+  rep.outcomes.pop_back();  // not one outcome per request
+  EXPECT_THROW((void)convert(rep), InvalidArgument);
+  rep = sample_report();
+  rep.outcomes[1].reason = static_cast<RejectReason>(9);
+  EXPECT_THROW((void)convert(rep), InvalidArgument);
+  rep = sample_report();
+  rep.outcomes[1].accepted = true;  // accepted, reason conflict
+  EXPECT_THROW((void)convert(rep), InvalidArgument);
+  rep = sample_report();
+  rep.outcomes[1].detail.assign(kMaxDetailBytes + 1, 'x');
+  EXPECT_THROW((void)convert(rep), InvalidArgument);
+  rep = sample_report();
+  rep.outcomes[1].detail = std::string("a") + '\0' + "b";  // fastcdr would cut it
   EXPECT_THROW((void)convert(rep), InvalidArgument);
 }
 

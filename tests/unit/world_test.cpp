@@ -242,13 +242,19 @@ TEST(World, ReportsAreRecordedAtTheDecisionTick) {
   World w(s, {}, 10);
   w.advance(idle(w));
   auto d = idle(w);
-  d["R1"].reports.push_back({mitl::AgentReport::Kind::Replan, true, "F[2,3] R1@(0,1)", {"F[2,3] R1@(0,1)"}});
+  const std::vector<mitl::RequestOutcome> outcomes = {{true, mitl::RejectReason::None, ""},
+                                                       {false, mitl::RejectReason::Past, "G[0,0.5] R1@(2,2): window lost"}};
+  d["R1"].reports.push_back(
+      {mitl::AgentReport::Kind::Replan, true, "F[2,3] R1@(0,1)", {"F[2,3] R1@(0,1)", "G[0,0.5] R1@(2,2)"}, outcomes});
   w.advance(d);
   const auto rep = events_of(w, "replan");
   ASSERT_EQ(rep.size(), 1U);
   EXPECT_EQ(rep[0].tick, 1);
   EXPECT_TRUE(rep[0].ok);
   EXPECT_EQ(rep[0].mission, "F[2,3] R1@(0,1)");
+  // Each request's outcome is kept, in the order of the requests.
+  EXPECT_EQ(rep[0].requests, (std::vector<std::string>{"F[2,3] R1@(0,1)", "G[0,0.5] R1@(2,2)"}));
+  EXPECT_EQ(rep[0].outcomes, outcomes);
   // A decision stamped with another tick is not acted upon.
   d = idle(w);
   d["R1"].tick = 0;

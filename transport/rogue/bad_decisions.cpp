@@ -56,7 +56,20 @@ Decision with_report(const Context& c, std::uint8_t kind, std::string mission, s
   return d;
 }
 
-const std::array<Variant<Decision>, 25> kTable = {{
+/// A replan of one request whose one outcome is rejected for `reason` (a wire byte) with
+/// `detail`: wrong when the byte names no RejectReason or the detail is over its bound.
+Decision with_outcome(const Context& c, std::uint8_t reason, std::string detail) {
+  Decision d = with_report(c, 2, kFormula, 1);
+  d.reports()[0].accepted(false);
+  mitl_wire::WireOutcome o;
+  o.accepted(false);
+  o.reason(reason);
+  o.detail(std::move(detail));
+  d.reports()[0].outcomes().push_back(o);
+  return d;
+}
+
+const std::array<Variant<Decision>, 27> kTable = {{
     {Category::ForeignId, [](const Context& c) { return with_robot(c, kNotARobot); }},
     {Category::ForeignId, [](const Context& c) { return with_robot(c, kMaxId); }},
     {Category::ForeignId, [](const Context& c) { return with_robot(c, stranger(c)); }},
@@ -135,6 +148,9 @@ const std::array<Variant<Decision>, 25> kTable = {{
        return with_radio(c, radio(c.robot, c.other, std::string(transport::kMaxFormulaBytes + 1, 'F')));
      }},
     {Category::Oversize, [](const Context& c) { return with_report(c, 2, "", transport::kMaxRequests + 1); }},
+    {Category::BadEnum, [](const Context& c) { return with_outcome(c, 200, "no such reason"); }},
+    {Category::Oversize,
+     [](const Context& c) { return with_outcome(c, 2, std::string(transport::kMaxDetailBytes + 1, 'G')); }},
 }};
 
 }  // namespace

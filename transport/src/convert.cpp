@@ -167,6 +167,63 @@ Result<RadioMessage> convert(const mitl_wire::WireRadio& wire, const Roster& ros
   return m;
 }
 
+// ---- request outcomes ----
+
+namespace {
+
+/// The RejectReason named by a wire byte; nullopt for a byte no reason has.
+std::optional<RejectReason> reject_reason(std::uint8_t byte) {
+  if (byte > static_cast<std::uint8_t>(RejectReason::OutsideFragment)) return std::nullopt;
+  return static_cast<RejectReason>(byte);
+}
+
+std::string reason_text(std::uint8_t byte) {
+  auto r = reject_reason(byte);
+  return std::to_string(byte) + " (" + (r ? to_string(*r) : "unknown") + ")";
+}
+
+}  // namespace
+
+mitl_wire::WireOutcome convert(const RequestOutcome& outcome) {
+  const auto byte = static_cast<std::uint8_t>(outcome.reason);
+  if (!reject_reason(byte)) throw InvalidArgument("request outcome with unknown reason " + std::to_string(byte));
+  if (outcome.accepted != (outcome.reason == RejectReason::None)) {
+    throw InvalidArgument(std::string("request outcome ") + (outcome.accepted ? "accepted" : "rejected") +
+                          " with reason " + reason_text(byte));
+  }
+  if (outcome.detail.size() > kMaxDetailBytes) {
+    throw InvalidArgument("request outcome detail of " + std::to_string(outcome.detail.size()) +
+                          " bytes, the wire allows " + std::to_string(kMaxDetailBytes));
+  }
+  if (outcome.detail.find('\0') != std::string::npos) {
+    throw InvalidArgument("request outcome detail contains a NUL byte, the wire would cut it there");
+  }
+  mitl_wire::WireOutcome w;
+  w.accepted(outcome.accepted);
+  w.reason(byte);
+  w.detail(outcome.detail);
+  return w;
+}
+
+Result<RequestOutcome> convert(const mitl_wire::WireOutcome& wire) {
+  auto reason = reject_reason(wire.reason());
+  if (!reason) return reject<RequestOutcome>("reason", "unknown reject reason " + std::to_string(wire.reason()));
+  // An outcome that contradicts itself cannot be recorded as either: the trace would claim a
+  // request was taken for a reason it was refused, or the other way round.
+  if (wire.accepted() != (*reason == RejectReason::None)) {
+    return reject<RequestOutcome>("accepted", std::string(wire.accepted() ? "accepted" : "rejected") +
+                                                  " outcome with reason " + reason_text(wire.reason()));
+  }
+  if (wire.detail().size() > kMaxDetailBytes) {
+    return reject<RequestOutcome>("detail", "detail of " + std::to_string(wire.detail().size()) + " bytes, at most " +
+                                                std::to_string(kMaxDetailBytes) + " allowed");
+  }
+  if (wire.detail().find('\0') != std::string::npos) {
+    return reject<RequestOutcome>("detail", "detail contains a NUL byte");
+  }
+  return RequestOutcome{wire.accepted(), *reason, wire.detail()};
+}
+
 // ---- agent reports ----
 
 mitl_wire::WireReport convert(const AgentReport& report) {
@@ -186,6 +243,12 @@ mitl_wire::WireReport convert(const AgentReport& report) {
     }
     w.requests().push_back(q);
   }
+  if (report.outcomes.size() != report.requests.size()) {
+    throw InvalidArgument("report with " + std::to_string(report.outcomes.size()) + " outcomes for " +
+                          std::to_string(report.requests.size()) + " requests (one per request)");
+  }
+  w.outcomes().reserve(report.outcomes.size());
+  for (const RequestOutcome& o : report.outcomes) w.outcomes().push_back(convert(o));
   return w;
 }
 
@@ -218,6 +281,30 @@ Result<AgentReport> convert(const mitl_wire::WireReport& wire) {
       return reject<AgentReport>(indexed("requests", i), "request contains a NUL byte");
     }
     r.requests.push_back(wire.requests()[i]);
+  }
+  if (wire.outcomes().size() > kMaxOutcomes) {
+    return reject<AgentReport>("outcomes", std::to_string(wire.outcomes().size()) + " outcomes, at most " +
+                                               std::to_string(kMaxOutcomes) + " allowed");
+  }
+  if (wire.outcomes().size() != wire.requests().size()) {
+    return reject<AgentReport>("outcomes", std::to_string(wire.outcomes().size()) + " outcomes for " +
+                                               std::to_string(wire.requests().size()) +
+                                               " requests, expected one per request");
+  }
+  bool any = false;
+  r.outcomes.reserve(wire.outcomes().size());
+  for (std::size_t i = 0; i < wire.outcomes().size(); ++i) {
+    auto o = convert(wire.outcomes()[i]);
+    if (!o) return nest<AgentReport>(indexed("outcomes", i), o);
+    any = any || o->accepted;
+    r.outcomes.push_back(std::move(o.value()));
+  }
+  // A replan's `accepted` says it switched to a new run, which it does exactly when it took
+  // some request.
+  if (r.kind == AgentReport::Kind::Replan && r.accepted != any) {
+    return reject<AgentReport>("accepted", r.accepted
+                                               ? "replan says accepted (switched to a new run), but no outcome is accepted"
+                                               : "replan says not accepted, but some outcome is accepted");
   }
   return r;
 }

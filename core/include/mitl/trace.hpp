@@ -1,6 +1,6 @@
 #pragma once
 /// \file trace.hpp
-/// The `mitl-trace/1` JSON format (DESIGN.md §4): writing, reading back, and checking that a
+/// The `mitl-trace/1` JSON format (docs/trace.md, DESIGN.md §4): writing it, and checking that a
 /// trace obeys its own rules without the scenario file.
 #include <string>
 #include <vector>
@@ -29,8 +29,12 @@ struct TraceProblems {
 /// Checks a trace text on its own: format tag, dense paths of equal length, moves only to the
 /// same or 4-adjacent cells, never onto obstacles for heavy robots, cell changes only at each
 /// robot's step boundaries, every collect/deliver/ack event over a link at its tick (recomputed
-/// from the map, radii, kinds and metric in the trace), and the verdict re-evaluated by the
-/// monitor from the trace's missions equals the recorded verdict. Parse errors are problems too.
+/// from the map, radii, kinds and metric in the trace), every replan's per-request "outcomes"
+/// consistent (one per request with its text, a known reason exactly when rejected, the event's
+/// "accepted" true exactly when some outcome is, and the same flags as the robot's ack of that
+/// delivery when the trace has it), and the verdict re-evaluated by the monitor from the trace's
+/// missions equals the recorded verdict. Parse errors are problems too. docs/trace.md lists
+/// every rule.
 TraceProblems check_trace(const std::string& trace_json);
 
 }  // namespace mitl

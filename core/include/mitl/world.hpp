@@ -29,6 +29,7 @@ struct WorldFaults {
 ///  lost: from, to, seq, reason ("not linked", "loss fault", "recipient dropped");
 ///  invalid_message: from, to, seq, reason (refused: wrong sender field, unknown recipient);
 ///  plan / replan / no_solution: robot, ok (written "accepted"), mission, requests;
+///  replan also: outcomes, one per entry of requests in the same order (what became of each);
 ///  drop: robot, reason; invalid_move: robot, reason.
 struct TraceEvent {
   Tick tick = 0;
@@ -37,7 +38,10 @@ struct TraceEvent {
   std::uint32_t seq = 0;
   std::vector<std::string> requests;
   std::vector<bool> accepted;
-  bool ok = false;  ///< plan/replan: accepted
+  /// plan/replan: accepted. For a replan: switched to a new run, i.e. some outcome is accepted.
+  bool ok = false;
+  /// replan: per delivered request, as the agent reported it (AgentReport::outcomes).
+  std::vector<RequestOutcome> outcomes;
   std::string mission;
   std::string reason;
   std::uint32_t ack_seq = 0;  ///< ack: the acknowledged message's seq

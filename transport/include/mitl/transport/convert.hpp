@@ -59,11 +59,22 @@ struct Inbound {
 /// Checks robots, kind (1 or 2), entry counts and every request.
 [[nodiscard]] Result<RadioMessage> convert(const mitl_wire::WireRadio& wire, const Roster& roster);
 
+// ---- request outcomes (inside reports) ----
+/// Throws InvalidArgument for a reason outside RejectReason, `accepted` disagreeing with the
+/// reason (None exactly when accepted), or a detail over kMaxDetailBytes or with a NUL byte
+/// (fastcdr would cut the text there).
+[[nodiscard]] mitl_wire::WireOutcome convert(const RequestOutcome& outcome);
+/// Checks the reason byte (0..5), that it is 0 exactly when accepted, and the detail's length
+/// and NUL bytes; keys "reason", "accepted", "detail".
+[[nodiscard]] Result<RequestOutcome> convert(const mitl_wire::WireOutcome& wire);
+
 // ---- agent reports (inside decisions) ----
-/// Throws InvalidArgument for a mission over kMaxMissionBytes, more than kMaxRequests requests
-/// or a request over kMaxFormulaBytes.
+/// Throws InvalidArgument for a mission over kMaxMissionBytes, more than kMaxRequests requests,
+/// a request over kMaxFormulaBytes, not one outcome per request, or a bad outcome.
 [[nodiscard]] mitl_wire::WireReport convert(const AgentReport& report);
-/// Checks kind (1..3), mission length, request count and lengths.
+/// Checks kind (1..3), mission length, request count and lengths, one outcome per request
+/// (key "outcomes"), every outcome ("outcomes[i].reason" ...), and for a replan that
+/// `accepted` is true exactly when some outcome is (key "accepted").
 [[nodiscard]] Result<AgentReport> convert(const mitl_wire::WireReport& wire);
 
 // ---- observations (world -> robot) ----

@@ -13,6 +13,10 @@ inline constexpr std::size_t kMaxAccepted = 64;        ///< WireRadio::accepted
 inline constexpr std::size_t kMaxMessages = 64;        ///< Observation::inbox, Decision::outbox
 inline constexpr std::size_t kMaxReports = 8;          ///< Decision::reports
 inline constexpr std::size_t kMaxMissionBytes = 16384; ///< WireReport::mission
+inline constexpr std::size_t kMaxOutcomes = 64;        ///< WireReport::outcomes (one per request)
+/// WireOutcome::detail. A conflict lists terms of the mission followed, so it gets the
+/// mission's bound.
+inline constexpr std::size_t kMaxDetailBytes = 16384;
 inline constexpr std::size_t kMaxLinked = 64;          ///< Observation::linked
 inline constexpr std::size_t kMaxRoster = 65535;       ///< robot ids are uint16
 inline constexpr std::size_t kMaxProofBytes = 32;      ///< Observation::proof, Status::proof (HMAC-SHA256)
