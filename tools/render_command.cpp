@@ -217,9 +217,7 @@ std::vector<Mark> mission_marks(const TraceModel& m, const std::string& owner, c
   std::vector<Mark> out;
   for (const MissionTerm& t : mission->terms)
     for (const MissionAtom& a : t.atoms)
-      out.push_back({a.robot, a.cell,
-                     std::string(t.kind == TermKind::Eventually ? "F[" : "G[") + t.interval.lo.to_string() + "," +
-                         t.interval.hi.to_string() + "]"});
+      out.push_back({a.robot, a.cell, std::string(t.kind == TermKind::Eventually ? "F" : "G") + to_string(t.interval)});
   return out;
 }
 

@@ -48,7 +48,9 @@ int print_run_summary(std::ostream& out, const Scenario& sc, const Recording& re
     } else if (e.type == "drop") {
       out << e.robot << " dropped at " << when(e.tick) << ": " << e.reason << "\n";
     } else if (e.type == "no_solution") {
-      out << e.robot << ": no solution (conflict: " << e.mission << ")\n";
+      // An undecided task (the planner's budget) is reported as "unknown: why", not as a conflict.
+      if (e.mission.rfind("unknown:", 0) == 0) out << e.robot << ": no solution found (" << e.mission << ")\n";
+      else out << e.robot << ": no solution (conflict: " << e.mission << ")\n";
     }
   }
   if (const RobotSpec* agile = sc.agile(); agile && last_exchange >= 0) {

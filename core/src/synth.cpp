@@ -68,6 +68,7 @@
 #include <optional>
 #include <queue>
 #include <string>
+#include <tuple>
 #include <unordered_map>
 #include <vector>
 
@@ -386,10 +387,15 @@ Solved Solver::depth_first(const Reduced& rd, long budget) const {
   std::vector<std::vector<Move>> options;             // per depth: untried moves, best last
   const auto is_done = [&](int j) { return done[static_cast<std::size_t>(j)] != 0; };
   std::vector<Move> buffer;
+  // Earliest event first; ties go to the earliest deadline, then the earliest arrival.
+  auto deadline = [&](const Move& m) {
+    return m.event < nf ? rd.fs[static_cast<std::size_t>(m.event)].b : rd.gs[g].b;
+  };
   auto open = [&]() {
     if (!expand(rd, g, is_done, chain.back().label, buffer)) buffer.clear();
-    std::sort(buffer.begin(), buffer.end(), [](const Move& x, const Move& y) {
-      return x.label.tau != y.label.tau ? x.label.tau > y.label.tau : x.label.r > y.label.r;
+    std::sort(buffer.begin(), buffer.end(), [&](const Move& x, const Move& y) {
+      return std::tuple(x.label.tau, deadline(x), x.label.r, x.event) >
+             std::tuple(y.label.tau, deadline(y), y.label.r, y.event);
     });
     options.push_back(buffer);
   };

@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "../support/soundness_scenario.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -146,6 +148,69 @@ TEST(Cli, SimPaperCaseStudyHolds) {
   EXPECT_NE(r.out.find("verdict: all missions hold"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(out / "trace.json"));
   fs::remove_all(out);
+}
+
+
+/// A 5x5 region where R1 must visit all 24 other cells by tick `deadline` (24 moves needed).
+std::string tour_scenario(int deadline) {
+  std::string terms;
+  for (int r = 0; r < 5; ++r)
+    for (int c = 0; c < 5; ++c)
+      if (r || c)
+        terms += (terms.empty() ? "" : " & ") + std::string("F[0,") + std::to_string(deadline) + "] R1@(" +
+                 std::to_string(r) + "," + std::to_string(c) + ")";
+  const fs::path p = fs::temp_directory_path() / ("mitl_cli_tour_" + std::to_string(deadline) + "_" +
+                                                 std::to_string(::getpid()) + ".yaml");
+  std::ofstream(p) << "name: tour\nticks_per_unit: 1\nmap: |\n  .....\n  .....\n  .....\n  .....\n  .....\n"
+                   << "regions:\n  A: {rows: [0, 4], cols: [0, 4]}\nrobots:\n"
+                   << "  R1: {kind: heavy, start: [0, 0], region: A, sensing_radius: 1, mission: \"" << terms << "\"}\n";
+  return p.string();
+}
+
+// 24 F terms are beyond the exact planner's limit (20): no exception anywhere. The tight tour
+// is found by the anytime search; one step less is infeasible but beyond what the search can
+// prove in its budget, which is exit 3 ("unknown") for `mitl plan`, a warning for `mitl
+// check`, and a robot that reports "no solution (unknown)" in `mitl sim` (exit 1, a trace).
+TEST(Cli, MoreThanTwentyFTermsAreNeverACrash) {
+  const std::string easy = tour_scenario(24), hard = tour_scenario(23);
+  const Outcome found = mitl("plan " + easy + " --robot R1 --json");
+  ASSERT_EQ(found.code, 0) << found.err;
+  EXPECT_EQ(nlohmann::json::parse(found.out)["earliest"], false);
+  const Outcome unknown = mitl("plan " + hard + " --robot R1");
+  EXPECT_EQ(unknown.code, 3) << unknown.out << unknown.err;
+  EXPECT_NE(unknown.err.find("unknown"), std::string::npos) << unknown.err;
+  const Outcome check = mitl("check " + hard);
+  EXPECT_EQ(check.code, 0) << check.err;
+  EXPECT_NE(check.out.find("warning: R1 has 24 own F terms"), std::string::npos) << check.out;
+  const fs::path out = fs::temp_directory_path() / ("mitl_cli_tour_out_" + std::to_string(::getpid()));
+  for (const auto& [file, want] : {std::pair{easy, 0}, std::pair{hard, 1}}) {
+    const Outcome sim = mitl("sim " + file + " --out " + out.string());
+    EXPECT_EQ(sim.code, want) << sim.out << sim.err;
+    EXPECT_TRUE(fs::exists(out / "trace.json"));
+  }
+  fs::remove_all(out);
+  fs::remove(easy);
+  fs::remove(hard);
+}
+
+// The stress family of the soundness property, as a user runs it: `mitl check` accepts every
+// scenario, `mitl sim` exits 0 or 1 (never 2, 3 or a crash) and always writes a trace.
+TEST(Cli, SimOnStressScenariosExitsZeroOrOneWithATrace) {
+  const fs::path dir = fs::temp_directory_path() / ("mitl_cli_stress_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  int ones = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    const fs::path file = dir / ("s" + std::to_string(seed) + ".yaml");
+    std::ofstream(file) << mitl::testing::soundness_scenario_yaml(seed * 7919);
+    EXPECT_EQ(mitl("check " + file.string()).code, 0) << file;
+    const Outcome sim = mitl("sim " + file.string() + " --out " + (dir / "out").string());
+    EXPECT_TRUE(sim.code == 0 || sim.code == 1) << file << " exit " << sim.code << "\n" << sim.out << sim.err;
+    EXPECT_TRUE(fs::exists(dir / "out" / "trace.json")) << file;
+    fs::remove_all(dir / "out");
+    ones += sim.code == 1;
+  }
+  EXPECT_GT(ones, 0);  // the family is not all easy
+  fs::remove_all(dir);
 }
 
 }  // namespace
