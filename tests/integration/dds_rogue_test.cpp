@@ -291,13 +291,17 @@ TEST_F(DdsRogue, TenMegabyteFormulasDoNotPileUpInTheWorld) {
   EXPECT_EQ(rogue_code, std::optional<int>(0)) << rogue_out;
   const auto counts = rogue_counts(rogue_out);
   const long huge = counts.count("huge-formula") ? counts.at("huge-formula") : 0;
-  // More garbage than the world's whole budget (kMaxPeakRssMb), however slow the machine.
-  EXPECT_GT(huge * 10, kMaxPeakRssMb) << rogue_out;
+  // The world's peak is bounded by what is in flight at once (the rogue's writers keep 8
+  // samples in flight, each reassembled and decoded before it is rejected) plus its ~25 MB
+  // base, not by the volume sent: on a 2-core VM 130-160 MB while 1.1-1.3 GB arrive. A world
+  // that kept what it rejected would pass 1 GB. The bound asks for 4x less than the volume.
+  constexpr double kFloodPeakRssMb = 256;
+  EXPECT_GT(huge * 10, 4 * kFloodPeakRssMb) << rogue_out;
   ASSERT_TRUE(world_code) << "the world did not end:\n" << world_out;
   EXPECT_EQ(*world_code, 1) << "no agent ever joined, so every mission fails; anything else is a crash:\n"
                             << world_out;
-  EXPECT_LT(peak, kMaxPeakRssMb) << "the world peaked at " << peak << " MB after " << huge
-                                 << " rejected 10 MB decisions";
+  EXPECT_LT(peak, kFloodPeakRssMb) << "the world peaked at " << peak << " MB after " << huge
+                                   << " rejected 10 MB decisions";
   EXPECT_NE(world_out.find("rejected"), std::string::npos) << world_out.substr(0, 2000);
 }
 
