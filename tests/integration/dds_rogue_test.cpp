@@ -294,9 +294,10 @@ TEST_F(DdsRogue, TenMegabyteFormulasDoNotPileUpInTheWorld) {
   // The world's peak is bounded by what is in flight at once (the rogue's writers keep 8
   // samples in flight, each reassembled and decoded before it is rejected) plus its ~25 MB
   // base, not by the volume sent: on a 2-core VM 130-160 MB while 1.1-1.3 GB arrive. A world
-  // that kept what it rejected would pass 1 GB. The bound asks for 4x less than the volume.
+  // that kept what it rejected would pass 1 GB. The volume must be at least twice the bound,
+  // however loaded the machine (about 900 MB arrive while ctest runs other tests beside it).
   constexpr double kFloodPeakRssMb = 256;
-  EXPECT_GT(huge * 10, 4 * kFloodPeakRssMb) << rogue_out;
+  EXPECT_GT(huge * 10, 2 * kFloodPeakRssMb) << rogue_out;
   ASSERT_TRUE(world_code) << "the world did not end:\n" << world_out;
   EXPECT_EQ(*world_code, 1) << "no agent ever joined, so every mission fails; anything else is a crash:\n"
                             << world_out;
