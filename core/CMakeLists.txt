@@ -1,4 +1,4 @@
-# libmitl-core: pure C++20, no middleware, no I/O threads (DESIGN.md §3).
+# libmitl-core: pure C++20, no middleware, no I/O threads (docs/design.md §3).
 file(GLOB MITL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(mitl_core STATIC ${MITL_CORE_SOURCES})
 add_library(mitl::core ALIAS mitl_core)

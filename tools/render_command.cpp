@@ -1,4 +1,4 @@
-// `mitl render`: SVG pictures of a trace (DESIGN.md §4): the map, an overview of all paths, one
+// `mitl render`: SVG pictures of a trace (docs/design.md §4): the map, an overview of all paths, one
 // trajectory per robot (the paper's "Trajectory of heavy-duty robot Ri" figures) and, with
 // --tick, a snapshot of positions, sensing ranges and links. The trace is self-contained, so the
 // scenario file is not needed; the reader rebuilds the parts of a Scenario the pictures use.

@@ -1,4 +1,4 @@
-# mitl::transport: the only code that includes DDS headers (DESIGN.md §3).
+# mitl::transport: the only code that includes DDS headers (docs/design.md §3).
 # tinyxml2 (a Fast DDS dependency) reads which participant profile an XML file marks default.
 find_package(tinyxml2 REQUIRED)
 # OpenSSL (a Fast DDS dependency): HMAC-SHA256 for the run tag and proofs (src/run_secret.hpp).

@@ -51,7 +51,7 @@ Formula make_node(Op op, std::vector<Formula> kids, Interval interval = {}) {
   return n;
 }
 
-// Binding strength used by the printer; the parser's precedence ladder (DESIGN.md §4).
+// Binding strength used by the printer; the parser's precedence ladder (docs/design.md §4).
 enum Prec : int { kImplies = 1, kOr = 2, kAnd = 3, kUntil = 4, kUnary = 5, kPrimary = 6 };
 
 int precedence(Op op) {

@@ -1,6 +1,6 @@
 #pragma once
 /// \file formula_lexer.hpp
-/// Private tokenizer of the mission formula syntax (DESIGN.md §4), used by formula_parser.cpp.
+/// Private tokenizer of the mission formula syntax (docs/design.md §4), used by formula_parser.cpp.
 #include <string_view>
 
 namespace mitl::detail {

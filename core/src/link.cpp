@@ -1,4 +1,4 @@
-// Sensing and the link predicate of DESIGN.md §2: distance between cell centres under the
+// Sensing and the link predicate of docs/design.md §2: distance between cell centres under the
 // scenario's metric and, for heavy robots, a supercover line of sight.
 #include <algorithm>
 #include <cmath>

@@ -92,7 +92,7 @@ bool is_identifier(std::string_view s) {
   return std::all_of(s.begin() + 1, s.end(), [&](char c) { return alpha(c) || digit(c); });
 }
 
-// Words of the formula syntax (DESIGN.md §4): a robot, region or cell with one of these names
+// Words of the formula syntax (docs/design.md §4): a robot, region or cell with one of these names
 // could not be written in a mission.
 bool is_reserved(std::string_view s) { return s == "F" || s == "G" || s == "U" || s == "true" || s == "false"; }
 

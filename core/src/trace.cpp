@@ -1,4 +1,4 @@
-// Writing the mitl-trace/1 JSON format (DESIGN.md §4). The checker is in trace_check.cpp.
+// Writing the mitl-trace/1 JSON format (docs/design.md §4). The checker is in trace_check.cpp.
 #include "mitl/trace.hpp"
 
 #include <algorithm>

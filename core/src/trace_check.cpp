@@ -1,4 +1,4 @@
-// check_trace(): a trace checked on its own rules (DESIGN.md §4), rebuilding the scenario from
+// check_trace(): a trace checked on its own rules (docs/design.md §4), rebuilding the scenario from
 // the trace alone. Every accessor reports what it cannot read instead of throwing, so a
 // damaged trace yields a list of problems rather than the first exception.
 #include <algorithm>
@@ -487,7 +487,7 @@ class Checker {
     return out;
   }
 
-  /// A replan's "outcomes" (DESIGN.md §4, docs/trace.md): one object per entry of "requests",
+  /// A replan's "outcomes" (docs/design.md §4, docs/trace.md): one object per entry of "requests",
   /// same order, {"request": text, "accepted": bool, "reason": name, "detail": text} with
   /// "reason" absent or "accepted" exactly when accepted; the event's "accepted" (switched to a
   /// new run) is true exactly when some outcome is. Traces written before outcomes were recorded

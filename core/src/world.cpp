@@ -1,4 +1,4 @@
-// The lockstep world arbiter (DESIGN.md §3): move validation, radio gating over the link graph,
+// The lockstep world arbiter (docs/design.md §3): move validation, radio gating over the link graph,
 // faults, recording, and the final verdict.
 #include "mitl/world.hpp"
 
@@ -65,7 +65,7 @@ Tick default_end_tick(const Scenario& scenario) {
     auto m = analyze_mission(scenario, r.name, r.mission);
     if (!m) throw InvalidArgument("mission of " + r.name + ": " + m.error().format());
     // An unbounded window has no end to wait for: once it has opened, the monitor judges the
-    // rest on the last position, which persists (DESIGN.md §2).
+    // rest on the last position, which persists (docs/design.md §2).
     for (const MissionTerm& t : m->terms) last = std::max(last, t.interval.unbounded() ? t.lo : t.hi);
   }
   return last + step;

@@ -1,4 +1,4 @@
-// Parser of the mission formula syntax (DESIGN.md §4): operators, aliases, precedence,
+// Parser of the mission formula syntax (docs/design.md §4): operators, aliases, precedence,
 // diagnostics with carets, limits, and robustness against garbage.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The monitor against hand-made runs (semantics corner cases of DESIGN.md §2) and against a
+// The monitor against hand-made runs (semantics corner cases of docs/design.md §2) and against a
 // brute-force evaluator that follows the definitions literally.
 #include <gtest/gtest.h>
 
@@ -270,7 +270,7 @@ TEST(Monitor, LongHorizonIsLinear) {
 
 // ---- brute-force reference -----------------------------------------------------------------
 
-/// The definitions of DESIGN.md §2 read literally, over unbounded ticks.
+/// The definitions of docs/design.md §2 read literally, over unbounded ticks.
 class Reference {
  public:
   Reference(const JointRun& run, int ticks_per_unit) : run_(run), k_(ticks_per_unit) {

@@ -15,7 +15,7 @@
 
 namespace mitl::transport::detail {
 
-/// Topic names of the relay pattern (DESIGN.md §3): per robot, only the world writes "obs" and
+/// Topic names of the relay pattern (docs/design.md §3a): per robot, only the world writes "obs" and
 /// only that robot reads it; only that robot writes "dec" and "status" and only the world reads.
 inline std::string obs_topic(const std::string& robot) { return "mitl/obs/" + robot; }
 inline std::string dec_topic(const std::string& robot) { return "mitl/dec/" + robot; }

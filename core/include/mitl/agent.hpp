@@ -1,6 +1,6 @@
 #pragma once
 /// \file agent.hpp
-/// Agents are deterministic state machines (DESIGN.md §3): no clock, no threads, no hidden
+/// Agents are deterministic state machines (docs/design.md §3): no clock, no threads, no hidden
 /// randomness. The same objects run in one process over InMemoryBus and one per OS process
 /// over DDS, which is why both runs of a scenario give the same trace.
 #include <memory>

@@ -4,14 +4,14 @@
 /// the product WTS. Complete but exponential in the number of robots; it exists so the
 /// decentralized method has something to be compared with.
 ///
-/// Semantics (DESIGN.md §2, wts.hpp): integer ticks; robot i has its own Wts and may begin a
+/// Semantics (docs/design.md §2, wts.hpp): integer ticks; robot i has its own Wts and may begin a
 /// transition only at ticks that are multiples of its step_ticks (and >= start_tick); a
 /// transition of w steps begun at boundary t puts the robot on its target at t + w*step_ticks and
 /// on its origin until then; idling is always allowed. A JointTerm is `F` or `G` over the
 /// absolute ticks [lo, hi] (inclusive) of a conjunction of atoms "robot r is on state s":
 /// `F` holds iff at some tick in [lo, hi] all atoms hold at once, `G` iff all atoms hold at every
 /// tick in [lo, hi]. hi >= kTickInfinity (cell.hpp) makes the window unbounded, [lo, inf):
-/// DESIGN.md §2, a finite run ends parked on its last states forever, so `G[lo,inf)` holds iff
+/// docs/design.md §2, a finite run ends parked on its last states forever, so `G[lo,inf)` holds iff
 /// the atoms hold from lo on and the robots park on them, `F[lo,inf)` iff they hold together at
 /// some tick >= lo (parking there counts). The mission is the conjunction of all terms. Only
 /// ticks >= start_tick are constrained: a window is clipped to start at start_tick, and a term

@@ -1,6 +1,6 @@
 #pragma once
 /// \file formula.hpp
-/// MITL formula AST (DESIGN.md §4). Nodes are immutable and shared; build them with the
+/// MITL formula AST (docs/design.md §4). Nodes are immutable and shared; build them with the
 /// factory functions below or with parse_formula() (formula_parser.hpp).
 #include <cstdint>
 #include <memory>
@@ -15,7 +15,7 @@
 namespace mitl {
 
 /// An exact non-negative decimal time value in time units: mantissa / 10^scale, or the
-/// unbounded end ∞ of `F[a,inf)` (DESIGN.md §2 allows b = ∞).
+/// unbounded end ∞ of `F[a,inf)` (docs/design.md §2 allows b = ∞).
 /// "2.5" is {25, 1}; "7" is {7, 0}; ∞ is TimeValue::infinity(). Two finite values are equal
 /// when they denote the same number; ∞ equals only ∞ and is greater than every finite value.
 struct TimeValue {
@@ -110,7 +110,7 @@ Formula make_conjunction(const std::vector<Formula>& items);
 /// The top-level conjuncts of f: And nodes flattened left to right; a non-And is one conjunct.
 std::vector<Formula> conjuncts(const Formula& f);
 
-/// Prints f in the ASCII syntax of DESIGN.md §4 with minimal parentheses; an unbounded interval
+/// Prints f in the ASCII syntax of docs/design.md §4 with minimal parentheses; an unbounded interval
 /// prints as "[a,inf)". parse_formula() of the output gives a formula equal() to f (when every
 /// interval is ordered, lo <= hi, as the parser guarantees). Example: "G[7,10] R1@(1,3) & F[50,55] R1@(1,5)".
 std::string to_string(const Formula& f);

@@ -1,6 +1,6 @@
 #pragma once
 /// \file formula_parser.hpp
-/// Parser for the mission formula syntax of DESIGN.md §4.
+/// Parser for the mission formula syntax of docs/design.md §4.
 #include <string_view>
 
 #include "mitl/formula.hpp"

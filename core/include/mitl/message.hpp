@@ -1,6 +1,6 @@
 #pragma once
 /// \file message.hpp
-/// What agents and the world exchange each tick (DESIGN.md §3). These are the core types;
+/// What agents and the world exchange each tick (docs/design.md §3). These are the core types;
 /// transport/ converts them to and from the IDL wire types.
 #include <cstdint>
 #include <string>

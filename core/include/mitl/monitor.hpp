@@ -1,6 +1,6 @@
 #pragma once
 /// \file monitor.hpp
-/// The formula semantics of DESIGN.md §2 evaluated over a recorded joint run. This is the
+/// The formula semantics of docs/design.md §2 evaluated over a recorded joint run. This is the
 /// independent validator every test uses; it shares no code with the planner.
 #include <map>
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
 /// \file replan.hpp
-/// The update rule of Sec. IV-4, judged on the whole window (DESIGN.md §1, step 4).
+/// The update rule of Sec. IV-4, judged on the whole window (docs/design.md §1, step 4).
 ///
 /// A robot replanning at tick `now` knows its own recorded run: the cell it observed itself
 /// on at every tick before `now`. A term whose window began before `now` is judged on that

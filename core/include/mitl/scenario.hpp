@@ -1,6 +1,6 @@
 #pragma once
 /// \file scenario.hpp
-/// The scenario model (DESIGN.md §4) and its YAML loader.
+/// The scenario model (docs/design.md §4) and its YAML loader.
 #include <map>
 #include <optional>
 #include <string>

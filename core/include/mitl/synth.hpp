@@ -3,7 +3,7 @@
 /// Exact single-robot synthesis for conjunctions of `F[a,b] R@c` and `G[a,b] R@c` terms
 /// (replaces the UPPAAL call of the paper).
 ///
-/// Semantics (DESIGN.md §2, wts.hpp): the robot occupies one state per tick; it may leave a
+/// Semantics (docs/design.md §2, wts.hpp): the robot occupies one state per tick; it may leave a
 /// state only at step boundaries (ticks that are multiples of the WTS's step_ticks). A term
 /// `F` over [lo, hi] (absolute ticks, inclusive) holds when the robot is on `state` at some tick
 /// in [lo, hi]; `G` holds when it is on `state` at every tick in [lo, hi]. Ticks before

@@ -1,6 +1,6 @@
 #pragma once
 /// \file trace.hpp
-/// The `mitl-trace/1` JSON format (docs/trace.md, DESIGN.md §4): writing it, and checking that a
+/// The `mitl-trace/1` JSON format (docs/trace.md, docs/design.md §4): writing it, and checking that a
 /// trace obeys its own rules without the scenario file.
 #include <string>
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
 /// \file world.hpp
-/// The world arbiter's logic (DESIGN.md §3), free of clocks and middleware: validates moves,
+/// The world arbiter's logic (docs/design.md §3), free of clocks and middleware: validates moves,
 /// computes the link graph, gates radio messages over links, applies faults (loss, delay),
 /// records the joint run and events, and evaluates every mission at the end.
 #include <cstdint>
@@ -65,14 +65,14 @@ struct Recording {
   std::map<std::string, RobotVerdict> verdict;     ///< heavy robots with a mission
 };
 
-/// Link predicate of DESIGN.md §2: a senses b when dist(a,b) <= a's radius under the metric and,
+/// Link predicate of docs/design.md §2: a senses b when dist(a,b) <= a's radius under the metric and,
 /// for a heavy robot a, the segment between the cell centres touches no obstacle cell
 /// (supercover; end cells excluded). Two robots are linked when either senses the other.
 bool senses(const Grid& grid, const RobotSpec& a, Cell pa, Cell pb, SensingMetric metric);
 bool linked(const Grid& grid, const RobotSpec& a, Cell pa, const RobotSpec& b, Cell pb, SensingMetric metric);
 
 /// Ticks per move of robot r: r.step_ticks, or when it is 0 (a hand-built scenario) the
-/// default of DESIGN.md §2 (heavy: ticks_per_unit, agile: 1).
+/// default of docs/design.md §2 (heavy: ticks_per_unit, agile: 1).
 int effective_step_ticks(const Scenario& scenario, const RobotSpec& r);
 
 /// The default last tick of a run: the largest window end (in ticks) over the missions of all

@@ -2,7 +2,7 @@
 /// \file wts.hpp
 /// Weighted transition system: the planner's view of the world (Def. III-A of the paper).
 ///
-/// Semantics we commit to (DESIGN.md §2): time is measured in ticks; a robot may start a
+/// Semantics we commit to (docs/design.md §2): time is measured in ticks; a robot may start a
 /// transition only at a *step boundary*, a tick that is a multiple of `step_ticks`. A transition
 /// of weight w steps started at boundary t moves the robot to its target at tick t + w*step_ticks;
 /// until then it is labelled with its origin. Idle (stay one step) is always available and is not

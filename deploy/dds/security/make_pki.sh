@@ -12,7 +12,7 @@
 #   - every mitl topic is access controlled and its data encrypted;
 #   - the world may write mitl/obs/* and mitl/control and read mitl/dec/* and mitl/status/*;
 #     robot N may write only mitl/dec/N and mitl/status/N, and read only mitl/obs/N and
-#     mitl/control (the relay pattern of DESIGN.md §3, enforced by the middleware).
+#     mitl/control (the relay pattern of docs/design.md §3a, enforced by the middleware).
 set -euo pipefail
 [[ $# -ge 2 ]] || { echo "usage: $0 OUT_DIR SCENARIO.yaml | OUT_DIR world R0 R1 ..." >&2; exit 2; }
 out="$1"; shift
