@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <set>
 
 #include "mitl/mission.hpp"
@@ -104,9 +105,12 @@ int main(int argc, char** argv) {
     std::cerr << "mitl-world: --out: cannot create " << out_dir << ": " << ec.message() << "\n";
     return 2;
   }
-  if (run_id == 0)
-    run_id = (static_cast<std::uint64_t>(::getpid()) << 32) ^
-             static_cast<std::uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
+  if (run_id == 0) {
+    // No secret given: a fresh one from the system's entropy source (pid and time are
+    // guessable by anyone who sees the process start).
+    std::random_device entropy;
+    run_id = (static_cast<std::uint64_t>(entropy()) << 32 | entropy()) | 1;
+  }
 
   try {
     mitl::transport::BusOptions opt;
@@ -181,7 +185,7 @@ int main(int argc, char** argv) {
       if (auto pid = bus.agent_pid(r.name)) processes[r.name] = *pid;
     nlohmann::ordered_json run = {{"transport", "fastdds"},
                                   {"domain", domain},
-                                  {"run_id", run_id},
+                                  {"run_tag", bus.run_tag()},  // the secret itself is written nowhere
                                   {"processes", processes},
                                   {"dropped", bus.dropped()},
                                   {"discovery_s", discovery},

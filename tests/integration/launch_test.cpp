@@ -85,6 +85,9 @@ TEST_F(Launch, SixProcessesGiveTheSingleProcessTrace) {
   auto b = load(fs::path(out) / "trace.json");
   const auto procs = b["run"]["processes"];
   EXPECT_EQ(b["run"]["transport"], "fastdds");
+  // The run's secret (the HMAC key of the proofs) is written nowhere, only its public tag.
+  EXPECT_FALSE(b["run"].contains("run_id")) << b["run"].dump();
+  EXPECT_TRUE(b["run"].contains("run_tag")) << b["run"].dump();
   ASSERT_EQ(procs.size(), 6u) << procs.dump();  // world, R0, R1..R4
   std::set<int> pids;
   for (auto it = procs.begin(); it != procs.end(); ++it) pids.insert(static_cast<int>(it->get<double>()));

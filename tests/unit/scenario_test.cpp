@@ -62,9 +62,9 @@ class ScenarioPaper : public ::testing::Test {
  protected:
   void SetUp() override {
     s_ = load_ok(kScenarios + "paper_case_study.yaml");
-    // The reference data lives next to the repository (shared/reference); tests that need it
-    // skip when it is absent.
-    json_ = nlohmann::json::parse(read_text(kSource + "/../shared/reference/case_study_1.json"), nullptr, false);
+    // The authors' encoding of the case study, kept in the repository (a copy of the team's
+    // shared/reference/case_study_1.json) so that a clone checks itself against it.
+    json_ = nlohmann::json::parse(read_text(kSource + "/tests/data/case_study_1.json"), nullptr, false);
   }
   Scenario s_;
   nlohmann::json json_;

@@ -540,6 +540,8 @@ std::vector<std::string> FastDdsBus::dropped() const {
   return names;
 }
 
+std::uint64_t FastDdsBus::run_tag() const { return impl_->tag; }
+
 std::optional<int> FastDdsBus::agent_pid(const std::string& robot) const {
   const std::uint16_t id = impl_->roster.require_id(robot);
   std::lock_guard lock(impl_->mutex);

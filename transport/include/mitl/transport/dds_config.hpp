@@ -15,7 +15,7 @@ struct DdsConfig {
   /// port mapping.
   int domain_id = 0;
   /// Fast DDS XML profile file (see deploy/dds/). Empty: $MITL_DDS_PROFILE; empty too: the
-  /// built-in QoS (SHM + UDP, participant lease 3 s, writer lease `lease`).
+  /// built-in QoS (SHM + UDP, participant lease and writer lease `lease`).
   std::string profile_file;
   /// Participant lease and writer liveliness lease (AUTOMATIC): how long after a kill -9 or a
   /// SIGSTOP the peer is declared lost (its participant expires and its endpoints unmatch).

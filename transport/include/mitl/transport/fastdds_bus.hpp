@@ -78,6 +78,9 @@ class FastDdsBus final : public AgentBus {
 
   /// Robots dropped so far, in roster order.
   [[nodiscard]] std::vector<std::string> dropped() const;
+  /// The run's tag as samples carry it on the wire: derived from the secret, never the secret
+  /// (transport/src/run_secret.hpp), so it may be written where others can read it.
+  [[nodiscard]] std::uint64_t run_tag() const;
   /// The pid `robot` reported in its status; nullopt before its first status.
   [[nodiscard]] std::optional<int> agent_pid(const std::string& robot) const;
 
