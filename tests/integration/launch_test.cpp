@@ -12,10 +12,13 @@
 #include <nlohmann/json.hpp>
 
 #include "../support/shell.hpp"
+#include "../support/soundness_scenario.hpp"
 #include "../support/shm_segments.hpp"
 #include "../support/trace_compare.hpp"
 #include <set>
 #include <string>
+
+#include "mitl/simulation.hpp"
 
 namespace {
 
@@ -61,12 +64,13 @@ class Launch : public ::testing::Test {
     fs::remove_all(dir_);
   }
   // A fresh output dir and a DDS domain of its own (tests may run in parallel).
-  std::string launch(const std::string& name, const std::string& extra, Result& r) {
+  std::string launch(const std::string& name, const std::string& extra, Result& r,
+                     const std::string& scenario = kScenario) {
     const fs::path out = dir_ / name;
     dirs_.push_back(out);
     const int domain = 100 + static_cast<int>((::getpid() + dirs_.size() * 7) % 120);
     domains_.push_back(domain);
-    r = run(kCli + " launch " + kScenario + " --out " + out.string() + " --domain " + std::to_string(domain) + " " + extra);
+    r = run(kCli + " launch " + scenario + " --out " + out.string() + " --domain " + std::to_string(domain) + " " + extra);
     return out.string();
   }
   fs::path dir_;
@@ -164,6 +168,37 @@ TEST_F(Launch, BadFaultSpecIsBadInput) {
   EXPECT_NE(r.output.find("R9"), std::string::npos) << r.output;
   launch("bad2", "--fault explode:R1", r);
   EXPECT_EQ(r.code, 2);
+}
+
+// Partial acceptance across processes: scenarios of the soundness family in which some
+// delivered requests are accepted and others refused (as past and as conflict) give, over
+// Fast DDS, exactly the single-process trace, per-request outcomes included.
+TEST_F(Launch, MixedRequestOutcomesCrossTheWireUnchanged) {
+  int launched = 0;
+  for (std::uint64_t seed = 1; seed < 400 && launched < 2; ++seed) {
+    const std::string yaml = mitl::testing::soundness_scenario_yaml(seed);
+    auto sc = mitl::load_scenario(yaml, "mixed.yaml");
+    ASSERT_TRUE(sc.ok());
+    mitl::World world(sc.value());
+    mitl::InMemoryBus bus = mitl::InMemoryBus::for_scenario(sc.value());
+    mitl::run_world(world, bus);
+    std::set<std::string> seen;
+    for (const auto& e : world.recording().events)
+      for (const auto& o : e.outcomes) seen.insert(mitl::to_string(o.reason));
+    if (!seen.count("accepted") || !seen.count("past") || !seen.count("conflict")) continue;
+    const fs::path file = dir_ / ("mixed" + std::to_string(seed) + ".yaml");
+    std::ofstream(file) << yaml;
+    const Result sim = run(kCli + " sim " + file.string() + " --out " + (dir_ / ("sim" + std::to_string(seed))).string());
+    ASSERT_TRUE(sim.code == 0 || sim.code == 1) << sim.output;
+    Result r;
+    const std::string out = launch("mixed" + std::to_string(seed), "", r, file.string());
+    EXPECT_EQ(r.code, sim.code) << r.output;
+    const auto a = load(dir_ / ("sim" + std::to_string(seed)) / "trace.json");
+    const auto b = load(fs::path(out) / "trace.json");
+    mitl::testing::expect_trace_equal_apart_from_run(a, b);
+    ++launched;
+  }
+  EXPECT_EQ(launched, 2) << "the family should hold scenarios with every kind of outcome";
 }
 
 }  // namespace
