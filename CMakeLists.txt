@@ -37,6 +37,11 @@ find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
 
 add_subdirectory(core)
+# The run's secret (transport/include/mitl/transport/run_secret.hpp) is header-only and free of
+# DDS: `mitl launch` draws one in every build, with or without the transport.
+add_library(mitl_run_secret INTERFACE)
+add_library(mitl::run_secret ALIAS mitl_run_secret)
+target_include_directories(mitl_run_secret INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/transport/include)
 if(MITL_WITH_DDS)
   # Only transport/ (and the per-process executables built on it) include DDS headers.
   add_subdirectory(idl)

@@ -12,6 +12,7 @@
 #include "mitl/agent.hpp"
 #include "mitl/mission.hpp"
 #include "mitl/transport/fastdds_world_link.hpp"
+#include "mitl/transport/run_secret.hpp"
 
 namespace {
 
@@ -35,7 +36,8 @@ int main(int argc, char** argv) {
   CLI::App app{"mitl-" + kind + ": one " + kind + " robot of a mitl-coord run, over DDS"};
   std::string scenario_path, robot, profile, security;
   int domain = 0;
-  std::uint64_t run_id = 0;
+  std::string run_id;
+  bool insecure = false;
   // Longer than the world waits for every agent (30 s): when one robot never joins, the world
   // starts without it after that wait, and the others must still be there.
   int startup_ms = 60000, idle_ms = 10000;
@@ -45,10 +47,15 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--profile", profile, "Fast DDS XML profile (default: $MITL_DDS_PROFILE or built-in QoS)");
   app.add_option("--security", security, "DDS Security: directory made by deploy/dds/security/make_pki.sh (default: none)")->check(CLI::ExistingDirectory);
+  // Not envname("MITL_RUN_ID"): a malformed secret must be reported as coming from where it
+  // came from, which read_run_secret() knows and CLI11 does not say.
   app.add_option("--run-id", run_id,
-                 "The run's secret: follow only a world started with it, and prove to it that we were (default: "
-                 "follow the first world heard). Prefer $MITL_RUN_ID: a command line is readable by every local user")
-      ->envname("MITL_RUN_ID");
+                 "The run's secret, 32 lowercase hex digits: follow only a world started with it, and prove to it "
+                 "that we were. Default: $MITL_RUN_ID, which is preferred (a command line is readable by every "
+                 "local user)");
+  app.add_flag("--insecure", insecure,
+               "Allow running without a secret: then follow the first world heard, whoever runs it (a given "
+               "secret is still required of the world)");
   app.add_option("--startup-timeout-ms", startup_ms, "How long to wait for the world")->check(CLI::Range(100, 600000));
   app.add_option("--idle-timeout-ms", idle_ms, "How long to wait between ticks")->check(CLI::Range(100, 600000));
   app.add_option("--sched", sched, "Scheduling policy: batch (default; never preempts the world's thread) or normal")
@@ -58,6 +65,19 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);
     std::cerr << "mitl-" << kind << ": " << e.what() << "\n";
+    return 2;
+  }
+  // Before anything else: without a secret any participant on the domain could pass for the
+  // world and steer this robot, so that takes an explicit --insecure.
+  const mitl::transport::RunSecretInput secret = mitl::transport::read_run_secret(
+      app.count("--run-id") > 0 ? std::optional<std::string>(run_id) : std::nullopt);
+  if (!secret.error.empty()) {
+    std::cerr << "mitl-" << kind << ": " << secret.error << "\n";
+    return 2;
+  }
+  if (!secret.secret && !insecure) {
+    std::cerr << "mitl-" << kind << ": no run secret: pass the world's in $MITL_RUN_ID (32 lowercase hex digits; "
+                 "or --run-id), or --insecure to follow any world\n";
     return 2;
   }
   auto sc = mitl::load_scenario_file(scenario_path);
@@ -89,7 +109,7 @@ int main(int argc, char** argv) {
     for (const auto& r : sc->robots) opt.roster.push_back(r.name);
     opt.robot = robot;
     opt.grid = {sc->grid.rows(), sc->grid.cols()};
-    if (run_id != 0) opt.run_id = run_id;
+    opt.secret = secret.secret;  // nullopt (--insecure): follow the first world heard
     opt.startup_timeout = std::chrono::milliseconds(startup_ms);
     opt.idle_timeout = std::chrono::milliseconds(idle_ms);
     mitl::transport::FastDdsWorldLink link(opt);

@@ -9,12 +9,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
-#include <random>
 #include <sstream>
 #include <thread>
 
 #include "cli_support.hpp"
 #include "command.hpp"
+#include "mitl/transport/run_secret.hpp"
 #include "process_group.hpp"
 #include "run_summary.hpp"
 #include "trace_reader.hpp"
@@ -152,10 +152,13 @@ int run_launch(const LaunchOptions& o) {
   // One run secret for every process, fixed before any starts: an agent then follows only a world
   // that proves it knows it, and the world only agents that do (transport/src/run_secret.hpp).
   // It goes to the children in their environment, which only this user can read; a command line
-  // any local user can (/proc/PID/cmdline).
-  std::random_device entropy;
-  const std::uint64_t run_id = (static_cast<std::uint64_t>(entropy()) << 32 | entropy()) | 1;
-  if (::setenv("MITL_RUN_ID", std::to_string(run_id).c_str(), 1) != 0) fail("cannot set MITL_RUN_ID");
+  // any local user can (/proc/PID/cmdline). 128 bits from the kernel's CSPRNG; without one no
+  // run starts (the world and agents would refuse to run without a secret anyway).
+  try {
+    if (::setenv("MITL_RUN_ID", transport::RunSecret::generate().hex().c_str(), 1) != 0) fail("cannot set MITL_RUN_ID");
+  } catch (const transport::EntropyError& e) {
+    throw Exit{70, std::string("mitl launch: ") + e.what()};
+  }
   std::vector<std::string> world = {executable(o, "mitl-world"), "--scenario", o.scenario, "--out", o.out,
                                     "--domain", std::to_string(o.domain), "--deadline-ms", std::to_string(o.deadline_ms),
                                     "--seed", std::to_string(o.seed), "--progress"};

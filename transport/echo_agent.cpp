@@ -11,6 +11,7 @@
 
 #include "mitl/error.hpp"
 #include "mitl/transport/fastdds_world_link.hpp"
+#include "mitl/transport/run_secret.hpp"
 
 namespace {
 
@@ -54,7 +55,7 @@ int main(int argc, char** argv) {
   CLI::App app{"DDS echo agent for the mitl transport tests"};
   mitl::transport::LinkOptions options;
   std::string roster;
-  std::uint64_t run_id = 0;
+  std::string run_id;
   int lease_ms = 2000;
   int timeout_ms = 10000;
   app.add_option("--robot", options.robot, "this robot's name")->required();
@@ -62,13 +63,20 @@ int main(int argc, char** argv) {
   app.add_option("--domain", options.dds.domain_id, "DDS domain id")->required();
   app.add_option("--rows", options.grid.rows)->required();
   app.add_option("--cols", options.grid.cols)->required();
-  app.add_option("--run-id", run_id, "the run's secret (0: follow the first world heard)")->envname("MITL_RUN_ID");
+  // A test helper: with no secret (flag or $MITL_RUN_ID) it follows the first world heard.
+  app.add_option("--run-id", run_id, "the run's secret, 32 lowercase hex digits (default: $MITL_RUN_ID, else none)");
   app.add_option("--profile", options.dds.profile_file, "Fast DDS XML profile file");
   app.add_option("--lease-ms", lease_ms, "writer liveliness lease");
   app.add_option("--timeout-ms", timeout_ms, "startup and idle timeout");
   CLI11_PARSE(app, argc, argv);
   options.roster = split(roster, ',');
-  if (run_id != 0) options.run_id = run_id;
+  const mitl::transport::RunSecretInput secret = mitl::transport::read_run_secret(
+      app.count("--run-id") > 0 ? std::optional<std::string>(run_id) : std::nullopt);
+  if (!secret.error.empty()) {
+    std::cerr << "mitl_dds_echo_agent: " << secret.error << "\n";
+    return 2;
+  }
+  options.secret = secret.secret;
   options.dds.lease = std::chrono::milliseconds(lease_ms);
   options.dds.announcement = std::chrono::milliseconds(std::max(lease_ms / 4, 1));
   options.startup_timeout = options.idle_timeout = std::chrono::milliseconds(timeout_ms);

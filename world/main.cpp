@@ -9,13 +9,14 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <random>
+#include <optional>
 #include <set>
 
 #include "mitl/mission.hpp"
 #include "mitl/simulation.hpp"
 #include "mitl/trace.hpp"
 #include "mitl/transport/fastdds_bus.hpp"
+#include "mitl/transport/run_secret.hpp"
 
 namespace {
 
@@ -39,7 +40,9 @@ int main(int argc, char** argv) {
   CLI::App app{"mitl-world: the world arbiter of a mitl-coord run over DDS"};
   std::string scenario_path, out_dir, exchange, profile, security;
   double loss = 0;
-  std::uint64_t seed = 1, run_id = 0;
+  std::uint64_t seed = 1;
+  std::string run_id;
+  bool insecure = false;
   std::vector<std::string> delays;
   int domain = 0, deadline_ms = 2000, wait_ms = 30000;
   bool progress = false;
@@ -54,11 +57,14 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--profile", profile, "Fast DDS XML profile");
   app.add_option("--security", security, "DDS Security: directory made by deploy/dds/security/make_pki.sh (default: none)")->check(CLI::ExistingDirectory);
+  // Not envname("MITL_RUN_ID"): a malformed secret must be reported as coming from where it
+  // came from, which read_run_secret() knows and CLI11 does not say.
   app.add_option("--run-id", run_id,
-                 "The run's secret; when given, only agents started with the same one are accepted (default: "
-                 "derived from pid and time, any agent accepted). Prefer $MITL_RUN_ID: a command line is readable "
-                 "by every local user")
-      ->envname("MITL_RUN_ID");
+                 "The run's secret, 32 lowercase hex digits: only agents started with the same one are accepted. "
+                 "Default: $MITL_RUN_ID, which is preferred (a command line is readable by every local user)");
+  app.add_flag("--insecure", insecure,
+               "Also accept agents that prove no secret (anyone on the domain can then pass for a robot); "
+               "with no secret given, run with a fresh one that no agent knows");
   app.add_option("--deadline-ms", deadline_ms, "Per-tick deadline for decisions")->check(CLI::Range(10, 600000));
   app.add_option("--wait-agents-ms", wait_ms, "How long to wait for every agent to be ready")
       ->check(CLI::Range(100, 3600000));
@@ -72,6 +78,19 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);
     std::cerr << "mitl-world: " << e.what() << "\n";
+    return 2;
+  }
+  // Before anything else: without a secret any participant on the domain could pass for an
+  // agent, so that takes an explicit --insecure.
+  const mitl::transport::RunSecretInput secret = mitl::transport::read_run_secret(
+      app.count("--run-id") > 0 ? std::optional<std::string>(run_id) : std::nullopt);
+  if (!secret.error.empty()) {
+    std::cerr << "mitl-world: " << secret.error << "\n";
+    return 2;
+  }
+  if (!secret.secret && !insecure) {
+    std::cerr << "mitl-world: no run secret: pass one in $MITL_RUN_ID (32 lowercase hex digits, e.g. `openssl rand "
+                 "-hex 16`; or --run-id), or --insecure to accept any agent\n";
     return 2;
   }
   auto loaded = mitl::load_scenario_file(scenario_path);
@@ -105,12 +124,6 @@ int main(int argc, char** argv) {
     std::cerr << "mitl-world: --out: cannot create " << out_dir << ": " << ec.message() << "\n";
     return 2;
   }
-  if (run_id == 0) {
-    // No secret given: a fresh one from the system's entropy source (pid and time are
-    // guessable by anyone who sees the process start).
-    std::random_device entropy;
-    run_id = (static_cast<std::uint64_t>(entropy()) << 32 | entropy()) | 1;
-  }
 
   try {
     mitl::transport::BusOptions opt;
@@ -120,10 +133,11 @@ int main(int argc, char** argv) {
     opt.dds.security_identity = "world";
     for (const auto& r : sc.robots) opt.roster.push_back(r.name);
     opt.grid = {sc.grid.rows(), sc.grid.cols()};
-    opt.run_id = run_id;
+    opt.secret = secret.secret;  // nullopt (--insecure): the bus draws one that no agent knows
     opt.tick_deadline = std::chrono::milliseconds(deadline_ms);
-    // A run id given on the command line was given to the agents too: only they know it.
-    opt.require_agent_run_id = app.count("--run-id") > 0;
+    // The secret was given to the agents too: only they can prove it. --insecure keeps
+    // accepting agents that prove nothing (a wrong proof is still refused).
+    opt.require_agent_run_id = !insecure;
     mitl::transport::FastDdsBus bus(opt);
     const auto t_discovery = std::chrono::steady_clock::now();
     const auto missing = bus.wait_for_agents(std::chrono::milliseconds(wait_ms));

@@ -112,10 +112,8 @@ class DdsBus : public ::testing::Test {
  protected:
   void SetUp() override {
     ::unsetenv(kProfileEnvVar);
-    // Separate domains keep parallel ctest processes apart; the run id rejects any stray.
+    // Separate domains keep parallel ctest processes apart; the run's secret rejects any stray.
     domain_ = 10 + static_cast<int>(::getpid() % 130);
-    run_id_ = (static_cast<std::uint64_t>(::getpid()) << 32) ^
-              static_cast<std::uint64_t>(Clock::now().time_since_epoch().count());
   }
 
   BusOptions options(const std::string& profile = "") const {
@@ -124,7 +122,7 @@ class DdsBus : public ::testing::Test {
     o.dds.profile_file = profile;
     o.roster = kRoster;
     o.grid = kGrid;
-    o.run_id = run_id_;
+    o.secret = secret_;
     o.tick_deadline = 2000ms;
     return o;
   }
@@ -133,7 +131,7 @@ class DdsBus : public ::testing::Test {
                                       int timeout_ms = 10000) const {
     std::vector<std::string> a{MITL_DDS_ECHO_AGENT, "--robot", robot, "--roster", "R1,R2",
                                "--domain", std::to_string(domain_), "--rows", "10", "--cols", "10",
-                               "--run-id", std::to_string(run_id_), "--timeout-ms", std::to_string(timeout_ms)};
+                               "--run-id", secret_.hex(), "--timeout-ms", std::to_string(timeout_ms)};
     if (!profile.empty()) {
       a.push_back("--profile");
       a.push_back(profile);
@@ -165,7 +163,8 @@ class DdsBus : public ::testing::Test {
   }
 
   int domain_ = 0;
-  std::uint64_t run_id_ = 0;
+  /// Drawn the way `mitl launch` draws it, fresh for every test.
+  RunSecret secret_ = RunSecret::generate();
 };
 
 TEST_F(DdsBus, FiftyRoundsWithTwoAgentProcesses) {
@@ -358,7 +357,7 @@ TEST_F(DdsBus, DriveRethrowsWhatAdvanceThrowsAndTheRunCanStillEnd) {
 /// content, but no proof that it knows the run's secret.
 class Impostor {
  public:
-  Impostor(int domain, std::uint64_t secret) : tag_(detail::run_tag(secret)) {
+  Impostor(int domain, const RunSecret& secret) : tag_(detail::run_tag(secret)) {
     DdsConfig config;
     config.domain_id = domain;
     factory_ = std::make_unique<ParticipantFactory>(config);
@@ -393,7 +392,7 @@ TEST_F(DdsBus, AnAgentToldTheSecretFollowsNoWorldThatCannotProveIt) {
   Child r2(agent_args("R2"));
   // Before any world exists, the impostor's observations are the first R1 hears: forged
   // tick-0 observations and a forged "the run ended", over and over.
-  Impostor impostor(domain_, run_id_);
+  Impostor impostor(domain_, secret_);
   for (int i = 0; i < 40; ++i) {
     impostor.forge(i % 2 == 0 ? 0 : 1);
     std::this_thread::sleep_for(25ms);

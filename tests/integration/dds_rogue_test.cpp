@@ -33,6 +33,7 @@
 #include "../support/process_watch.hpp"
 #include "../support/shm_segments.hpp"
 #include "../support/trace_compare.hpp"
+#include "mitl/transport/run_secret.hpp"
 
 namespace {
 
@@ -41,6 +42,7 @@ using mitl::testing::ProcessWatch;
 using mitl::testing::new_port_segments;
 using mitl::testing::shm_segments;
 using mitl::testing::slurp;
+using mitl::transport::RunSecret;
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
@@ -272,8 +274,9 @@ double sample_peak_mb(pid_t pid, Done done) {
 // The world runs alone, without `mitl launch`, so that nothing else shares its memory budget.
 TEST_F(DdsRogue, TenMegabyteFormulasDoNotPileUpInTheWorld) {
   const std::string domain = std::to_string(domain_);
+  // With a secret, as `mitl launch` starts it (on the command line: no other user shares this test).
   Child world({MITL_DDS_WORLD, "--scenario", kScenario, "--out", (dir_ / "world").string(), "--domain", domain,
-               "--wait-agents-ms", "9000"},
+               "--wait-agents-ms", "9000", "--run-id", RunSecret::generate().hex()},
               dir_ / "world.out");
   pids_["world"].insert(world.pid());
   std::this_thread::sleep_for(500ms);
@@ -313,7 +316,7 @@ TEST_F(DdsRogue, RogueLeavingBeforeTheWorldDoesNotEndAnAgent) {
   const std::string domain = std::to_string(domain_);
   // Exit codes of mitl_dds_echo_agent: 4 world lost, 5 no observation in time.
   Child agent({MITL_DDS_ECHO_AGENT, "--robot", "R1", "--roster", "R0,R1,R2,R3,R4", "--domain", domain, "--rows",
-               "20", "--cols", "20", "--run-id", "4242", "--timeout-ms", "5000"},
+               "20", "--cols", "20", "--run-id", RunSecret::generate().hex(), "--timeout-ms", "5000"},
               dir_ / "agent.out");
   pids_["agent"].insert(agent.pid());
   std::this_thread::sleep_for(300ms);
@@ -386,8 +389,10 @@ TEST_F(DdsRogue, AnIdentityMayUseOnlyItsOwnTopics) {
   for (const std::string leaf : {".cert.pem", ".key.pem", ".permissions.p7s"}) {
     fs::copy_file(pki / ("R2" + leaf), pki / ("R1" + leaf), fs::copy_options::overwrite_existing);
   }
+  // With a run secret, as if it had stolen one: access control stops it before any proof counts.
   Child impostor({std::string(MITL_BINARY_DIR) + "/agents/mitl-heavy", "--scenario", kScenario, "--robot", "R1",
-                  "--domain", std::to_string(domain_), "--security", pki.string(), "--startup-timeout-ms", "3000"},
+                  "--domain", std::to_string(domain_), "--security", pki.string(), "--startup-timeout-ms", "3000",
+                  "--run-id", RunSecret::generate().hex()},
                  dir_ / "impostor.out");
   pids_["impostor"].insert(impostor.pid());
   const std::optional<int> code = impostor.wait(15s);

@@ -34,6 +34,7 @@
 #include "../support/shell.hpp"
 #include "../support/shm_segments.hpp"
 #include "../support/trace_compare.hpp"
+#include "mitl/transport/run_secret.hpp"
 
 namespace {
 
@@ -407,10 +408,13 @@ TEST_F(Netns, WorldAndRobotsOnThreeHostsGiveTheSingleProcessTrace) {
   // Exactly the commands of deploy/dds/README.md ("Several hosts"), one namespace per host, with
   // the run's secret exported on every host: the world and the agents prove themselves to each
   // other across the hosts.
+  // Drawn as `mitl launch` draws it (`export MITL_RUN_ID=$(openssl rand -hex 16)` in the README).
   struct SecretInEnvironment {
-    explicit SecretInEnvironment(std::uint64_t secret) { ::setenv("MITL_RUN_ID", std::to_string(secret).c_str(), 1); }
+    explicit SecretInEnvironment(const mitl::transport::RunSecret& secret) {
+      ::setenv("MITL_RUN_ID", secret.hex().c_str(), 1);
+    }
     ~SecretInEnvironment() { ::unsetenv("MITL_RUN_ID"); }
-  } secret(0x5eed'0000'0000'0000ULL ^ static_cast<std::uint64_t>(Clock::now().time_since_epoch().count()));
+  } secret(mitl::transport::RunSecret::generate());
   const fs::path out = dir_ / "dds";
   const std::string domain = std::to_string(domain_);
   fs::create_directories(out / "logs");

@@ -111,8 +111,18 @@ struct FastDdsBus::Impl {
     std::size_t index_;
   };
 
+  /// `o` with its secret: the one given, or a fresh one when no agent needs to know it.
+  static BusOptions with_secret(BusOptions o) {
+    if (!o.secret) {
+      if (o.require_agent_run_id) throw InvalidArgument("bus: agents must prove a secret, but none was given");
+      o.secret = RunSecret::generate();
+    }
+    return o;
+  }
+
   explicit Impl(BusOptions o)
-      : options(std::move(o)), roster(options.roster), factory(options.dds), tag(detail::run_tag(options.run_id)) {
+      : options(with_secret(std::move(o))), roster(options.roster), factory(options.dds),
+        tag(detail::run_tag(*options.secret)) {
     if (options.grid.rows <= 0 || options.grid.cols <= 0) throw InvalidArgument("bus: grid must be at least 1x1");
     if (options.tick_deadline.count() <= 0) throw InvalidArgument("bus: tick deadline must be positive");
     slots.resize(roster.size());
@@ -149,7 +159,7 @@ struct FastDdsBus::Impl {
       }
     }
     for (RobotSlot& s : slots) {
-      s.world_proof = detail::run_proof(options.run_id, detail::ProofRole::World, participant->guid().guidPrefix, s.id);
+      s.world_proof = detail::run_proof(*options.secret, detail::ProofRole::World, participant->guid().guidPrefix, s.id);
     }
     auto* control = detail::make_topic(*participant, detail::kControlTopic, control_type);
     control_writer = publisher->create_datawriter(control, stream_w, nullptr, dds::StatusMask::none());
@@ -230,7 +240,7 @@ struct FastDdsBus::Impl {
       }
       const auto state = static_cast<AgentState>(wire.state());
       if ((options.require_agent_run_id || !wire.proof().empty()) &&
-          !detail::run_proof_holds(wire.proof(), options.run_id, detail::ProofRole::Agent, writer, s.id)) {
+          !detail::run_proof_holds(wire.proof(), *options.secret, detail::ProofRole::Agent, writer, s.id)) {
         log_limited("status-proof-" + s.name, "ignored status on " + detail::status_topic(s.name) +
                                                   " from participant " + detail::to_string(writer) +
                                                   ": it does not prove it was started for this run");
@@ -403,7 +413,7 @@ struct FastDdsBus::Impl {
   BusOptions options;
   Roster roster;
   ParticipantFactory factory;
-  std::uint64_t tag;  ///< the run's tag on the wire; options.run_id is its secret
+  std::uint64_t tag;  ///< the run's tag on the wire; options.secret is its secret
   std::vector<RobotSlot> slots;
   std::vector<std::unique_ptr<ReaderListener>> dec_listeners;
   std::vector<std::unique_ptr<ReaderListener>> status_listeners;

@@ -58,7 +58,7 @@ struct FastDdsWorldLink::Impl {
 
   explicit Impl(LinkOptions o)
       : options(std::move(o)), roster(options.roster), factory(options.dds), id(roster.require_id(options.robot)),
-        run(options.run_id ? std::optional<std::uint64_t>(detail::run_tag(*options.run_id)) : std::nullopt),
+        run(options.secret ? std::optional<std::uint64_t>(detail::run_tag(*options.secret)) : std::nullopt),
         obs_listener(*this), control_listener(*this) {
     if (options.grid.rows <= 0 || options.grid.cols <= 0) throw InvalidArgument("link: grid must be at least 1x1");
     participant = factory.create("mitl-agent-" + options.robot);
@@ -83,8 +83,8 @@ struct FastDdsWorldLink::Impl {
     if (!obs_reader || !control_reader || !dec_writer || !status_writer) {
       throw TransportError("link: cannot create the endpoints of robot " + options.robot);
     }
-    if (options.run_id) {
-      proof = detail::run_proof(*options.run_id, detail::ProofRole::Agent, participant->guid().guidPrefix, id);
+    if (options.secret) {
+      proof = detail::run_proof(*options.secret, detail::ProofRole::Agent, participant->guid().guidPrefix, id);
     }
     write_status(AgentState::Starting, 0);
   }
@@ -144,8 +144,8 @@ struct FastDdsWorldLink::Impl {
         // afterwards only that participant is heard. This is what keeps a rogue that read the
         // run tag off the wire from winning the race to our first observation (or from ending
         // our run with a forged "ended" before it starts).
-        if (!world && options.run_id &&
-            !detail::run_proof_holds(wire.proof(), *options.run_id, detail::ProofRole::World, writer, id)) {
+        if (!world && options.secret &&
+            !detail::run_proof_holds(wire.proof(), *options.secret, detail::ProofRole::World, writer, id)) {
           log_limited("obs-proof", "rejected observation on " + detail::obs_topic(options.robot) +
                                        " from participant " + detail::to_string(writer) +
                                        ": it does not prove it is this run's world");

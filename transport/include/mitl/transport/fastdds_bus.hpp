@@ -12,6 +12,7 @@
 
 #include "mitl/bus.hpp"
 #include "mitl/transport/dds_config.hpp"
+#include "mitl/transport/run_secret.hpp"
 #include "mitl/transport/wire_limits.hpp"
 
 namespace mitl::transport {
@@ -25,11 +26,13 @@ struct BusOptions {
   /// The run's secret. It is on no wire: samples carry a tag derived from it (samples with
   /// another tag are rejected), and every observation carries the world's proof that it knows
   /// it, so that agents told the secret follow no other participant (transport/src/run_secret.hpp).
-  std::uint64_t run_id = 0;
+  /// nullopt: a fresh one from RunSecret::generate(), which no agent can know, so that only
+  /// makes sense with require_agent_run_id off.
+  std::optional<RunSecret> secret;
   /// How long round() waits for the decisions of one tick, from the moment it publishes.
   std::chrono::milliseconds tick_deadline{2000};
-  /// Accept an agent only if its status proves it was started with the secret `run_id`, so that
-  /// a participant we did not start cannot pass for a robot's agent. Off: agents that were not
+  /// Accept an agent only if its status proves it was started with `secret`, so that a
+  /// participant we did not start cannot pass for a robot's agent. Off: agents that were not
   /// told the run (no proof) are accepted too; a wrong proof never is.
   bool require_agent_run_id = false;
 };
@@ -49,7 +52,8 @@ struct BusOptions {
 class FastDdsBus final : public AgentBus {
  public:
   /// Creates the participant and every endpoint. Throws mitl::InvalidArgument for a bad roster,
-  /// grid or deadline, TransportError when the middleware refuses.
+  /// grid or deadline or for require_agent_run_id without a secret, TransportError when the
+  /// middleware refuses, EntropyError when no secret was given and none can be drawn.
   explicit FastDdsBus(BusOptions options);
   /// Deletes every DDS entity (releases /dev/shm segments and ports).
   ~FastDdsBus() override;

@@ -10,6 +10,7 @@
 
 #include "mitl/bus.hpp"
 #include "mitl/transport/dds_config.hpp"
+#include "mitl/transport/run_secret.hpp"
 #include "mitl/transport/wire_limits.hpp"
 
 namespace mitl::transport {
@@ -26,7 +27,7 @@ struct LinkOptions {
   /// observation proves it knows it, and prove to the world that we do. nullopt: follow the
   /// first world whose observation passes validation and adopt its run tag (any participant on
   /// the domain can be that world).
-  std::optional<std::uint64_t> run_id;
+  std::optional<RunSecret> secret;
   /// How long next() waits for the first observation (the world may start later).
   std::chrono::milliseconds startup_timeout{10000};
   /// How long next() waits for any later observation. Must exceed the world's tick deadline:
