@@ -331,6 +331,53 @@ TEST_F(DdsRogue, RogueLeavingBeforeTheWorldDoesNotEndAnAgent) {
   EXPECT_NE(out.find("rejected"), std::string::npos) << out.substr(0, 2000);
 }
 
+// A participant that reads a robot's observation topic and then stalls (SIGSTOP: it neither
+// acknowledges nor leaves) is not that robot: the world must end the run on time and blame no
+// robot for it. The world takes the end as seen when each agent it follows says it is exiting,
+// not when every matched reader has acknowledged (the stalled one never does).
+TEST_F(DdsRogue, AStalledUnrelatedReaderNeitherDelaysTheEndNorIsBlamedOnARobot) {
+  ASSERT_TRUE(simulate()) << slurp(dir_ / "sim.out");
+  const std::string domain = std::to_string(domain_);
+  // An agent for R1 with a secret of its own: it reads R1's observations, rejects them (the
+  // world cannot prove itself to it) and is never followed by the world.
+  Child reader({MITL_DDS_ECHO_AGENT, "--robot", "R1", "--roster", "R0,R1,R2,R3,R4", "--domain", domain, "--rows",
+                "20", "--cols", "20", "--run-id", RunSecret::generate().hex(), "--timeout-ms", "4000"},
+               dir_ / "reader.out");
+  pids_["reader"].insert(reader.pid());
+  const fs::path out = dir_ / "run";
+  std::optional<int> launch_code;
+  bool stalled = false;
+  {
+    Child launch({kCli, "launch", kScenario, "--out", out.string(), "--domain", domain}, dir_ / "launch.out");
+    ProcessWatch watch(launch.pid());
+    // Stall the reader as soon as it has heard the world (it then is a matched reader of R1's
+    // observation topic), while the run goes on.
+    for (int i = 0; i < 4000 && !stalled && !launch.wait(0ms); ++i) {
+      if (slurp(dir_ / "reader.out").find("rejected") != std::string::npos) {
+        reader.signal(SIGSTOP);
+        stalled = true;
+      }
+      std::this_thread::sleep_for(1ms);
+    }
+    launch_code = launch.wait(kLaunchBudget);
+    if (!launch_code) launch.kill_group();
+    watch.stop();
+    pids_.insert(watch.seen().begin(), watch.seen().end());
+  }
+  // Woken, it ends by itself (no world it can follow within its start-up time: exit 5) and
+  // cleans up after itself.
+  reader.signal(SIGCONT);
+  EXPECT_EQ(reader.wait(10s), std::optional<int>(5)) << slurp(dir_ / "reader.out");
+  ASSERT_TRUE(stalled) << "the reader never heard the world:\n" << slurp(dir_ / "reader.out");
+  ASSERT_TRUE(launch_code) << slurp(dir_ / "launch.out");
+  EXPECT_EQ(*launch_code, 0) << slurp(dir_ / "launch.out");
+  const std::string world_log = slurp(out / "logs" / "world.log");
+  EXPECT_EQ(world_log.find("not acknowledged"), std::string::npos) << lines_with(world_log, "not acknowledged");
+  const auto sim = nlohmann::json::parse(slurp(dir_ / "sim" / "trace.json"));
+  const auto dds = nlohmann::json::parse(slurp(out / "trace.json"));
+  mitl::testing::expect_trace_equal_apart_from_run(sim, dds);
+}
+
 // The run's processes authenticate each other (PKI-DH), may use only their topics of the relay
 // pattern (signed permissions) and encrypt their data: a participant without a certificate of
 // the run's CA is not even matched, so nothing it writes reaches a reader, which is stronger

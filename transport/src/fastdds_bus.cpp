@@ -1,5 +1,7 @@
 #include "mitl/transport/fastdds_bus.hpp"
 
+#include <algorithm>
+
 #include <condition_variable>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
@@ -51,6 +53,8 @@ struct RobotSlot {
   std::optional<Decision> decision;  ///< the valid decision of the open round, if any
   std::vector<std::uint8_t> world_proof;  ///< in every observation to it (run_secret.hpp)
   bool dropped = false;
+  /// Its agent said it is exiting (a status from the pinned participant): it has seen the end.
+  bool exited = false;
 
   [[nodiscard]] bool ready() const { return agent.has_value(); }
   /// Its agent was there and is no more: its decision writer left or lost liveliness.
@@ -250,6 +254,10 @@ struct FastDdsBus::Impl {
       if (s.agent) {
         if (writer == *s.agent) {
           s.pid = static_cast<int>(wire.pid());
+          if (state == AgentState::Exiting) {
+            s.exited = true;
+            cv.notify_all();
+          }
         } else {
           log_limited("status-foreign-" + s.name, "ignored status on " + detail::status_topic(s.name) +
                                                       " from participant " + detail::to_string(writer) + ": " +
@@ -530,15 +538,16 @@ void FastDdsBus::finish(Tick final_tick) {
   }
   for (RobotSlot* s : live) m.send_status(*s, final_tick, ObservationStatus::Ended);
   m.send_control(ControlCommand::End, final_tick);
-  // A clean exit right after the last write could cut it off: let the readers acknowledge.
+  // A clean exit right after the last write could cut it off, so wait until every live agent
+  // has seen the end: its Exiting status (from the participant we follow) says so, as does its
+  // leaving. Not DDS acknowledgements: every matched reader must acknowledge those, so an
+  // unrelated reader that stalls would delay the end and have the robot blamed for it.
   const auto deadline = Clock::now() + std::chrono::seconds(1);
-  for (RobotSlot* s : live) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
-    if (left.count() <= 0) break;
-    if (s->obs_writer->wait_for_acknowledgments(detail::to_dds(left)) != ReturnCode_t::RETCODE_OK) {
-      log_line("end of run not acknowledged by " + s->name);
-    }
-  }
+  std::unique_lock lock(m.mutex);
+  auto seen_end = [](const RobotSlot* s) { return s->exited || s->lost() || !s->agent; };
+  m.cv.wait_until(lock, deadline, [&] { return std::all_of(live.begin(), live.end(), seen_end); });
+  for (const RobotSlot* s : live)
+    if (!seen_end(s)) log_line("end of run not acknowledged by " + s->name + " (no exit status within 1 s)");
 }
 
 std::vector<std::string> FastDdsBus::dropped() const {
