@@ -6,6 +6,16 @@
 #include "mitl/synth.hpp"
 
 namespace mitl {
+namespace {
+
+AgentReport no_solution(std::string why) {
+  AgentReport rep;
+  rep.kind = AgentReport::Kind::NoSolution;
+  rep.mission = std::move(why);
+  return rep;
+}
+
+}  // namespace
 
 HeavyAgent::HeavyAgent(const Scenario& scenario, const std::string& robot, ScanMethod scan)
     : sc_(scenario), name_(robot), scan_(scan), world_(Wts::from_grid(scenario.grid, 1)) {
@@ -37,19 +47,12 @@ void HeavyAgent::start(const Observation& obs, Decision& out) {
     std::string conflict;
     for (const auto& c : dec.error().conflict) conflict += (conflict.empty() ? "" : " & ") + c;
     if (dec.error().out_of_budget) conflict = "unknown: " + dec.error().reason;
-    AgentReport rep;
-    rep.kind = AgentReport::Kind::NoSolution;
-    rep.mission = conflict;
-    out.reports.push_back(std::move(rep));
+    out.reports.push_back(no_solution(conflict));
     return;
   }
   // The Monitor vouches for the run before the robot follows it (history is only tick 0).
-  std::vector<Cell> run = dec->path;
-  if (!run_satisfies(sc_, name_, run, dec->independent)) {
-    AgentReport rep;
-    rep.kind = AgentReport::Kind::NoSolution;
-    rep.mission = "unknown: the planned run failed the monitor check";
-    out.reports.push_back(std::move(rep));
+  if (!run_satisfies(sc_, name_, dec->path, dec->independent)) {
+    out.reports.push_back(no_solution("unknown: the planned run failed the monitor check"));
     return;
   }
   solved_ = true;

@@ -162,13 +162,10 @@ UpdateResult update_plan(const UpdateInput& in) {
         res.outcomes[i] = {true, RejectReason::None, {}};
         continue;
       }
+      // Neither the held terms nor this request are lost (both judged above), so the refusal
+      // is a conflict (its terms named) or the planner's budget.
       const PlanRefusal& why = p.error();
-      RequestOutcome o{false, why.reason, why.detail};
-      if (why.reason == RejectReason::Conflict) o.detail = terms_text(trial, why.terms);
-      // The held terms alone were planned before (the running run): a Past refusal here can
-      // only come from the request, which was judged above, so it is reported as a conflict.
-      if (why.reason == RejectReason::Past) o.reason = RejectReason::Conflict;
-      res.outcomes[i] = std::move(o);
+      res.outcomes[i] = {false, why.reason, why.reason == RejectReason::Conflict ? terms_text(trial, why.terms) : why.detail};
     }
   }
   res.obligations = std::move(chosen);

@@ -27,6 +27,12 @@ int runs_from_env(int fallback) {
   return v ? std::max(1, std::atoi(v)) : fallback;
 }
 
+/// First seed of the family (MITL_SOUNDNESS_SEED, default 1): other seeds, same property.
+std::uint64_t first_seed() {
+  const char* v = std::getenv("MITL_SOUNDNESS_SEED");
+  return v ? std::strtoull(v, nullptr, 10) : 1;
+}
+
 struct Tally {
   int runs = 0;
   int premise = 0;        ///< every request accepted (and every robot had a plan)
@@ -39,8 +45,8 @@ struct Tally {
 TEST(Soundness, EveryRequestAcceptedImpliesEveryMissionHolds) {
   const int runs = runs_from_env(5000);
   Tally tally;
-  for (int seed = 1; seed <= runs; ++seed) {
-    const std::string yaml = testing::soundness_scenario_yaml(static_cast<std::uint64_t>(seed));
+  for (std::uint64_t seed = first_seed(); seed < first_seed() + static_cast<std::uint64_t>(runs); ++seed) {
+    const std::string yaml = testing::soundness_scenario_yaml(seed);
     auto loaded = load_scenario(yaml, "soundness.yaml");
     ASSERT_TRUE(loaded.ok()) << "seed " << seed << ": " << loaded.error().format() << "\n" << yaml;
     const Scenario& sc = loaded.value();
@@ -116,8 +122,8 @@ TEST(Soundness, EveryRequestAcceptedImpliesEveryMissionHolds) {
 TEST(Soundness, ReplanningWithNoNewRequestNeverFailsNorSettlesLater) {
   const int runs = std::max(1, runs_from_env(5000) / 10);
   int checked = 0;
-  for (int seed = 1; seed <= runs; ++seed) {
-    auto loaded = load_scenario(testing::soundness_scenario_yaml(static_cast<std::uint64_t>(seed)), "soundness.yaml");
+  for (std::uint64_t seed = first_seed(); seed < first_seed() + static_cast<std::uint64_t>(runs); ++seed) {
+    auto loaded = load_scenario(testing::soundness_scenario_yaml(seed), "soundness.yaml");
     ASSERT_TRUE(loaded.ok());
     World world(loaded.value());
     InMemoryBus bus = InMemoryBus::for_scenario(loaded.value());
