@@ -36,22 +36,16 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
 
+# The dependency graph, bottom up (docs/design.md §3): core <- protocol, world, agents <- transport
+# (the only DDS code) <- the executables. world/ and agents/ do not depend on each other.
 add_subdirectory(core)
-# The run's secret (transport/include/mitl/transport/run_secret.hpp) is header-only and free of
-# DDS: `mitl launch` draws one in every build, with or without the transport.
-add_library(mitl_run_secret INTERFACE)
-add_library(mitl::run_secret ALIAS mitl_run_secret)
-target_include_directories(mitl_run_secret INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/transport/include)
+add_subdirectory(protocol)
 if(MITL_WITH_DDS)
-  # Only transport/ (and the per-process executables built on it) include DDS headers.
   add_subdirectory(idl)
   add_subdirectory(transport)
-  foreach(dir world agents)
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-      add_subdirectory(${dir})
-    endif()
-  endforeach()
 endif()
+add_subdirectory(world)
+add_subdirectory(agents)
 add_subdirectory(tools)
 
 include(CTest)

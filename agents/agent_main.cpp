@@ -9,10 +9,10 @@
 #include <sched.h>
 #include <unistd.h>
 
-#include "mitl/agent.hpp"
-#include "mitl/mission.hpp"
-#include "mitl/transport/fastdds_world_link.hpp"
-#include "mitl/transport/run_secret.hpp"
+#include "mitl/agents/make_agent.hpp"
+#include "mitl/formula/mission.hpp"
+#include "mitl/transport/dds_world_link.hpp"
+#include "mitl/protocol/run_secret.hpp"
 
 namespace {
 
@@ -34,7 +34,8 @@ bool set_policy(int policy, const std::string& kind) {
 int main(int argc, char** argv) {
   const std::string kind = MITL_AGENT_KIND;
   CLI::App app{"mitl-" + kind + ": one " + kind + " robot of a mitl-coord run, over DDS"};
-  std::string scenario_path, robot, profile, security;
+  std::string scenario_path, robot, profile, security, cyclone_config;
+  std::string transport = "fastdds";
   int domain = 0;
   std::string run_id;
   bool insecure = false;
@@ -45,7 +46,11 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", scenario_path, "Scenario YAML file")->required();
   app.add_option("--robot", robot, "Robot name")->required();
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--transport", transport, "DDS implementation: fastdds or cyclone")
+      ->check(CLI::IsMember({"fastdds", "cyclone"}));
   app.add_option("--profile", profile, "Fast DDS XML profile (default: $MITL_DDS_PROFILE or built-in QoS)");
+  app.add_option("--cyclone-config", cyclone_config, "Cyclone DDS XML configuration (default: $CYCLONEDDS_URI or built-in)")
+      ->check(CLI::ExistingFile);
   app.add_option("--security", security, "DDS Security: directory made by deploy/dds/security/make_pki.sh (default: none)")->check(CLI::ExistingDirectory);
   // Not envname("MITL_RUN_ID"): a malformed secret must be reported as coming from where it
   // came from, which read_run_secret() knows and CLI11 does not say.
@@ -69,7 +74,7 @@ int main(int argc, char** argv) {
   }
   // Before anything else: without a secret any participant on the domain could pass for the
   // world and steer this robot, so that takes an explicit --insecure.
-  const mitl::transport::RunSecretInput secret = mitl::transport::read_run_secret(
+  const mitl::protocol::RunSecretInput secret = mitl::protocol::read_run_secret(
       app.count("--run-id") > 0 ? std::optional<std::string>(run_id) : std::nullopt);
   if (!secret.error.empty()) {
     std::cerr << "mitl-" << kind << ": " << secret.error << "\n";
@@ -102,8 +107,10 @@ int main(int argc, char** argv) {
   try {
     auto agent = mitl::make_agent(sc.value(), robot);  // keeps only this robot's mission
     mitl::transport::LinkOptions opt;
+    opt.vendor = *mitl::transport::parse_vendor(transport);
     opt.dds.domain_id = domain;
     opt.dds.profile_file = profile;
+    opt.dds.cyclone_config = cyclone_config;
     opt.dds.security_dir = security;
     opt.dds.security_identity = robot;
     for (const auto& r : sc->robots) opt.roster.push_back(r.name);
@@ -112,7 +119,7 @@ int main(int argc, char** argv) {
     opt.secret = secret.secret;  // nullopt (--insecure): follow the first world heard
     opt.startup_timeout = std::chrono::milliseconds(startup_ms);
     opt.idle_timeout = std::chrono::milliseconds(idle_ms);
-    mitl::transport::FastDdsWorldLink link(opt);
+    mitl::transport::DdsWorldLink link(opt);
     const std::int64_t ticks = link.serve([&](const mitl::Observation& o) { return agent->step(o); });
     using mitl::transport::LinkEnd;
     switch (link.end_reason()) {

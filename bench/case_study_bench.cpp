@@ -2,8 +2,9 @@
 // Alg. 1 per robot, all planning of a run, and the whole single-process simulation.
 #include <benchmark/benchmark.h>
 
-#include "mitl/decompose.hpp"
-#include "mitl/simulation.hpp"
+#include "mitl/exchange/decompose.hpp"
+#include "mitl/agents/make_agent.hpp"
+#include "mitl/world/lockstep.hpp"
 
 namespace {
 
@@ -55,7 +56,7 @@ BENCHMARK(BM_CaseStudyDecompose)->DenseRange(1, 4)->Unit(benchmark::kMicrosecond
 void BM_CaseStudySimulation(benchmark::State& state) {
   for (auto _ : state) {
     mitl::World world(paper());
-    mitl::InMemoryBus bus = mitl::InMemoryBus::for_scenario(paper());
+    mitl::InMemoryBus bus = mitl::in_memory_bus_for(paper());
     mitl::run_world(world, bus);
     benchmark::DoNotOptimize(world.recording());
   }

@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
-#include "mitl/central.hpp"
-#include "mitl/grid.hpp"
-#include "mitl/wts.hpp"
+#include "mitl/planning/central.hpp"
+#include "mitl/model/grid.hpp"
+#include "mitl/model/wts.hpp"
 
 namespace {
 

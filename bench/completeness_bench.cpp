@@ -14,9 +14,10 @@
 #include <string>
 
 #include "../tests/support/soundness_scenario.hpp"
-#include "mitl/central.hpp"
-#include "mitl/central_scenario.hpp"
-#include "mitl/simulation.hpp"
+#include "mitl/planning/central.hpp"
+#include "mitl/planning/central_scenario.hpp"
+#include "mitl/agents/make_agent.hpp"
+#include "mitl/world/lockstep.hpp"
 
 int main(int argc, char** argv) {
   const int per_size = argc > 1 ? std::max(1, std::atoi(argv[1])) : 60;
@@ -39,7 +40,7 @@ int main(int argc, char** argv) {
         return 2;
       }
       mitl::World world(sc.value());
-      mitl::InMemoryBus bus = mitl::InMemoryBus::for_scenario(sc.value());
+      mitl::InMemoryBus bus = mitl::in_memory_bus_for(sc.value());
       mitl::run_world(world, bus);
       bool all = true;
       for (const auto& [r, v] : world.recording().verdict) all = all && v.satisfied;

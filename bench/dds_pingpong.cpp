@@ -28,7 +28,7 @@
 #include <vector>
 
 #include "mitlPubSubTypes.h"
-#include "mitl/transport/participant_factory.hpp"
+#include "participant_factory.hpp"
 
 namespace {
 namespace dds = eprosima::fastdds::dds;

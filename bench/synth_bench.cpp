@@ -9,10 +9,10 @@
 #include <random>
 #include <vector>
 
-#include "mitl/grid.hpp"
-#include "mitl/region.hpp"
-#include "mitl/synth.hpp"
-#include "mitl/wts.hpp"
+#include "mitl/model/grid.hpp"
+#include "mitl/model/region.hpp"
+#include "mitl/planning/synth.hpp"
+#include "mitl/model/wts.hpp"
 
 namespace {
 

@@ -1,6 +1,36 @@
-# libmitl-core: pure C++20, no middleware, no I/O threads (docs/design.md §3).
-file(GLOB MITL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(mitl_core STATIC ${MITL_CORE_SOURCES})
+# libmitl-core: pure C++20, no middleware, no I/O threads (docs/design.md §3). One folder per
+# module under src/, mirrored by include/mitl/<module>/:
+#   base      errors, results, diagnostics
+#   model     cells, grid, regions, scenario (YAML), weighted transition system, messages, links
+#   formula   MITL formulas, parser, missions, monitor, verdicts
+#   planning  synthesis (exact DP, brute-force oracle), replanning, centralized baseline
+#   exchange  decomposition into tasks and requests, sweeps and the exchange bound
+#   trace     the recording and its JSON trace format
+#   runtime   the ports between world and agents (AgentBus, WorldLink, Agent), InMemoryBus
+add_library(mitl_core STATIC
+  src/base/diagnostic.cpp
+  src/model/grid.cpp
+  src/model/link.cpp
+  src/model/region.cpp
+  src/model/scenario.cpp
+  src/model/wts.cpp
+  src/model/yaml_reader.cpp
+  src/formula/formula.cpp
+  src/formula/formula_lexer.cpp
+  src/formula/formula_parser.cpp
+  src/formula/mission.cpp
+  src/formula/monitor.cpp
+  src/formula/verdict.cpp
+  src/planning/central.cpp
+  src/planning/central_scenario.cpp
+  src/planning/replan.cpp
+  src/planning/synth.cpp
+  src/planning/synth_brute_force.cpp
+  src/exchange/decompose.cpp
+  src/exchange/sweep.cpp
+  src/trace/trace.cpp
+  src/trace/trace_check.cpp
+  src/runtime/in_memory_bus.cpp)
 add_library(mitl::core ALIAS mitl_core)
 target_include_directories(mitl_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

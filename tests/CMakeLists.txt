@@ -1,52 +1,69 @@
-# One GoogleTest executable per tests/unit/<module>_test.cpp, label "unit".
+# Tests mirror the modules: unit/<module>/<name>_test.cpp (label "unit"), integration/ (label
+# "integration": real processes), netns/ (label "netns": several network namespaces, root),
+# fuzz/ (libFuzzer, MITL_FUZZ=ON), programs/ (processes only the tests start: an echo agent and
+# a hostile participant). Every source is listed: nothing is picked up by a glob.
 include(GoogleTest)
-file(GLOB MITL_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
-# transport_* and dds_* tests need the DDS transport (transport/tests.cmake links it to them).
-if(NOT MITL_WITH_DDS)
-  list(FILTER MITL_UNIT_TESTS EXCLUDE REGEX "/(transport|dds)_[^/]*$")
-endif()
-foreach(src ${MITL_UNIT_TESTS})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE mitl::core GTest::gtest GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json)
-  target_compile_definitions(${name} PRIVATE MITL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                             MITL_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  if(name MATCHES "^transport_")
-    # Creates DDS participants: serialized with the process tests that watch /dev/shm.
-    gtest_discover_tests(${name} PROPERTIES LABELS unit RESOURCE_LOCK dds DISCOVERY_TIMEOUT 60)
-  else()
-    gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
-  endif()
-endforeach()
 
-# Integration tests run the real executables (label "integration").
-file(GLOB MITL_INTEGRATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp)
-if(NOT MITL_WITH_DDS)
-  list(FILTER MITL_INTEGRATION_TESTS EXCLUDE REGEX "/(transport|dds|launch)_[^/]*$")
-endif()
-foreach(src ${MITL_INTEGRATION_TESTS})
-  get_filename_component(name ${src} NAME_WE)
+# mitl_add_test(NAME SOURCE LABEL [DDS] LIBS ...): one GoogleTest executable registered with ctest.
+# DDS: it creates DDS participants or processes, so it is serialized with the others that do
+# (they share /dev/shm and the machine's ports).
+function(mitl_add_test name src label)
+  cmake_parse_arguments(T "DDS" "" "LIBS" ${ARGN})
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE mitl::core GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock
+                                        nlohmann_json::nlohmann_json)
   target_compile_definitions(${name} PRIVATE MITL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              MITL_BINARY_DIR="${PROJECT_BINARY_DIR}"
                                              MITL_CLI="$<TARGET_FILE:mitl>")
-  add_dependencies(${name} mitl)
-  foreach(exe mitl-world mitl-heavy mitl-agile)
-    if(TARGET ${exe})
-      add_dependencies(${name} ${exe})
-    endif()
-  endforeach()
-  # Tests that start DDS processes share /dev/shm and the machine's ports: one at a time.
-  if(name MATCHES "^(launch|dds)_")
-    gtest_discover_tests(${name} PROPERTIES LABELS integration RESOURCE_LOCK dds DISCOVERY_TIMEOUT 60)
-  else()
-    gtest_discover_tests(${name} PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
+  if(label STREQUAL "integration")
+    add_dependencies(${name} mitl)
   endif()
+  if(T_DDS)
+    gtest_discover_tests(${name} PROPERTIES LABELS ${label} RESOURCE_LOCK dds DISCOVERY_TIMEOUT 60)
+  else()
+    gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  endif()
+endfunction()
+
+# ---- unit: core ----
+foreach(t central decompose exchange_bound formula_parser formula_printer link mission monitor replan scenario
+          soundness sweep synth trace)
+  mitl_add_test(${t}_test unit/core/${t}_test.cpp unit LIBS mitl::core mitl::world mitl::agents)
+endforeach()
+# ---- unit: world (with the agents over InMemoryBus) ----
+foreach(t world simulation)
+  mitl_add_test(${t}_test unit/world/${t}_test.cpp unit LIBS mitl::world mitl::agents)
+endforeach()
+# ---- unit: protocol (the sessions and the wire rules, no DDS) ----
+foreach(t convert run_secret world_session agent_session)
+  mitl_add_test(protocol_${t}_test unit/protocol/${t}_test.cpp unit LIBS mitl::protocol)
 endforeach()
 
-# The case study across network namespaces (label "netns"; needs root, else skipped).
+# ---- integration: the command line ----
+foreach(t cli render)
+  mitl_add_test(${t}_test integration/${t}_test.cpp integration LIBS mitl::world mitl::agents mitl::protocol)
+endforeach()
+
 if(MITL_WITH_DDS)
+  add_subdirectory(programs)
+  # ---- unit: transport (DDS participants in the test process) ----
+  foreach(t guarded_type profiles)
+    mitl_add_test(transport_${t}_test unit/transport/${t}_test.cpp unit DDS LIBS mitl::transport mitl_transport_fastdds)
+    target_compile_definitions(transport_${t}_test PRIVATE MITL_DDS_PROFILE_DIR="${PROJECT_SOURCE_DIR}/deploy/dds")
+  endforeach()
+  # ---- integration: DDS processes ----
+  foreach(t dds_bus dds_rogue dds_secret launch)
+    mitl_add_test(${t}_test integration/${t}_test.cpp integration DDS
+                  LIBS mitl::world mitl::agents mitl::transport mitl_transport_fastdds)
+    target_compile_definitions(${t}_test PRIVATE
+      MITL_DDS_ECHO_AGENT="$<TARGET_FILE:mitl_dds_echo_agent>"
+      MITL_DDS_ROGUE="$<TARGET_FILE:mitl-rogue>"
+      MITL_DDS_WORLD="$<TARGET_FILE:mitl-world>"
+      MITL_DDS_PROFILE_DIR="${PROJECT_SOURCE_DIR}/deploy/dds")
+    add_dependencies(${t}_test mitl_dds_echo_agent mitl-rogue mitl-world mitl-heavy mitl-agile)
+  endforeach()
+  # The case study across network namespaces (label "netns"; needs root, else skipped).
   add_subdirectory(netns)
 endif()
 

@@ -1,3 +1,16 @@
-file(GLOB MITL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(mitl ${MITL_CLI_SOURCES})
-target_link_libraries(mitl PRIVATE mitl::core mitl::run_secret CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The `mitl` command line: one file per subcommand, main() only dispatches.
+add_executable(mitl
+  check_command.cpp
+  cli_support.cpp
+  decompose_command.cpp
+  launch_command.cpp
+  main.cpp
+  plan_command.cpp
+  process_group.cpp
+  render_command.cpp
+  run_summary.cpp
+  sim_command.cpp
+  svg_writer.cpp
+  sweep_report.cpp
+  trace_reader.cpp)
+target_link_libraries(mitl PRIVATE mitl::agents mitl::world mitl::protocol CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -4,7 +4,7 @@
 
 #include "cli_support.hpp"
 #include "command.hpp"
-#include "mitl/synth.hpp"
+#include "mitl/planning/synth.hpp"
 #include "sweep_report.hpp"
 
 namespace mitl::cli {

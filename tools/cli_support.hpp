@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "mitl/mission.hpp"
-#include "mitl/scenario.hpp"
+#include "mitl/formula/mission.hpp"
+#include "mitl/model/scenario.hpp"
 
 namespace mitl::cli {
 

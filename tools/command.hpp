@@ -6,7 +6,7 @@
 #include <functional>
 #include <string>
 
-#include "mitl/diagnostic.hpp"
+#include "mitl/base/diagnostic.hpp"
 
 namespace mitl::cli {
 

@@ -3,7 +3,7 @@
 
 #include "cli_support.hpp"
 #include "command.hpp"
-#include "mitl/decompose.hpp"
+#include "mitl/exchange/decompose.hpp"
 
 namespace mitl::cli {
 namespace {

@@ -14,7 +14,7 @@
 
 #include "cli_support.hpp"
 #include "command.hpp"
-#include "mitl/transport/run_secret.hpp"
+#include "mitl/protocol/run_secret.hpp"
 #include "process_group.hpp"
 #include "run_summary.hpp"
 #include "trace_reader.hpp"
@@ -26,7 +26,7 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 struct LaunchOptions {
-  std::string scenario, out, transport = "fastdds", exchange, profile, security, bin_dir;
+  std::string scenario, out, transport = "fastdds", exchange, profile, cyclone_config, security, bin_dir;
   std::vector<std::string> faults;
   int domain = 0;
   std::uint64_t seed = 1;
@@ -150,21 +150,33 @@ int run_launch(const LaunchOptions& o) {
   const std::string logs = (fs::path(o.out) / "logs").string();
 
   // One run secret for every process, fixed before any starts: an agent then follows only a world
-  // that proves it knows it, and the world only agents that do (transport/src/run_secret.hpp).
+  // that proves it knows it, and the world only agents that do (mitl/protocol/run_proof.hpp).
   // It goes to the children in their environment, which only this user can read; a command line
   // any local user can (/proc/PID/cmdline). 128 bits from the kernel's CSPRNG; without one no
   // run starts (the world and agents would refuse to run without a secret anyway).
   try {
-    if (::setenv("MITL_RUN_ID", transport::RunSecret::generate().hex().c_str(), 1) != 0) fail("cannot set MITL_RUN_ID");
-  } catch (const transport::EntropyError& e) {
+    if (::setenv("MITL_RUN_ID", protocol::RunSecret::generate().hex().c_str(), 1) != 0) fail("cannot set MITL_RUN_ID");
+  } catch (const protocol::EntropyError& e) {
     throw Exit{70, std::string("mitl launch: ") + e.what()};
   }
   std::vector<std::string> world = {executable(o, "mitl-world"), "--scenario", o.scenario, "--out", o.out,
                                     "--domain", std::to_string(o.domain), "--deadline-ms", std::to_string(o.deadline_ms),
                                     "--seed", std::to_string(o.seed), "--progress"};
   if (!o.exchange.empty()) world.insert(world.end(), {"--exchange", o.exchange});
-  if (!o.profile.empty()) world.insert(world.end(), {"--profile", o.profile});
-  if (!o.security.empty()) world.insert(world.end(), {"--security", o.security});
+  // mixed: the world and every second robot (R1, R3, ...) on Fast DDS, the others (R0, R2, ...)
+  // on Cyclone, so that half of the world's links cross vendors and both vendors' agents run.
+  auto vendor_of = [&](std::size_t robot_index) -> std::string {
+    if (o.transport != "mixed") return o.transport;
+    return robot_index % 2 == 0 ? "cyclone" : "fastdds";
+  };
+  const std::string world_vendor = o.transport == "mixed" ? "fastdds" : o.transport;
+  auto add_dds = [&](std::vector<std::string>& argv, const std::string& vendor) {
+    argv.insert(argv.end(), {"--transport", vendor});
+    if (!o.profile.empty()) argv.insert(argv.end(), {"--profile", o.profile});
+    if (!o.cyclone_config.empty()) argv.insert(argv.end(), {"--cyclone-config", o.cyclone_config});
+    if (!o.security.empty()) argv.insert(argv.end(), {"--security", o.security});
+  };
+  add_dds(world, world_vendor);
   for (const Fault& f : faults) {
     // The world throttles its progress lines; the tick a kill or stall fires at must have one.
     if (f.kind == Fault::Kill || f.kind == Fault::Stall)
@@ -175,11 +187,11 @@ int run_launch(const LaunchOptions& o) {
   ProcessGroup group;
   const auto t0 = Clock::now();
   Child& w = group.spawn("world", world, logs + "/world.log", true);
-  for (const RobotSpec& r : sc.robots) {
+  for (std::size_t i = 0; i < sc.robots.size(); ++i) {
+    const RobotSpec& r = sc.robots[i];
     std::vector<std::string> argv = {executable(o, r.kind == RobotKind::Heavy ? "mitl-heavy" : "mitl-agile"),
                                      "--scenario", o.scenario, "--robot", r.name, "--domain", std::to_string(o.domain)};
-    if (!o.profile.empty()) argv.insert(argv.end(), {"--profile", o.profile});
-    if (!o.security.empty()) argv.insert(argv.end(), {"--security", o.security});
+    add_dds(argv, vendor_of(i));
     group.spawn(r.name, argv, logs + "/" + r.name + ".log", false);
   }
   std::cout << "launched world (pid " << w.pid << ") and " << sc.robots.size() << " robot processes; logs in " << logs
@@ -279,14 +291,19 @@ Runner add_launch(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("launch", "Run the world and one OS process per robot over DDS");
   sub->add_option("scenario", o->scenario, "Scenario YAML file")->required();
   sub->add_option("--out", o->out, "Output directory (trace.json, logs/)")->required();
-  sub->add_option("--transport", o->transport, "Middleware")->check(CLI::IsMember({"fastdds"}));
+  sub->add_option("--transport", o->transport,
+                  "DDS implementation of every process: fastdds, cyclone, or mixed (the world and R1, R3, ... on "
+                  "Fast DDS, R0, R2, ... on Cyclone)")
+      ->check(CLI::IsMember({"fastdds", "cyclone", "mixed"}));
   sub->add_option("--exchange", o->exchange, "paper | eager")->check(CLI::IsMember({"paper", "eager"}));
   sub->add_option("--fault", o->faults, "kill:R3@20 | stall:R1@10:5 | loss:0.3 | delay:R2:3 (repeatable)");
   sub->add_option("--domain", o->domain, "DDS domain id")->check(CLI::Range(0, 232));
   sub->add_option("--seed", o->seed, "Seed of the loss fault");
   sub->add_option("--deadline-ms", o->deadline_ms, "Per-tick deadline before a robot is dropped")
       ->check(CLI::Range(10, 600000));
-  sub->add_option("--profile", o->profile, "Fast DDS XML profile for every process (see deploy/dds/)");
+  sub->add_option("--profile", o->profile, "Fast DDS XML profile for every Fast DDS process (see deploy/dds/)");
+  sub->add_option("--cyclone-config", o->cyclone_config, "Cyclone DDS XML configuration for every Cyclone process (see deploy/dds/)")
+      ->check(CLI::ExistingFile);
   sub->add_option("--security", o->security, "DDS Security for every process: a directory made by deploy/dds/security/make_pki.sh")
       ->check(CLI::ExistingDirectory);
   sub->add_option("--bin-dir", o->bin_dir, "Directory with mitl-world, mitl-heavy, mitl-agile");

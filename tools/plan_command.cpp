@@ -4,9 +4,9 @@
 
 #include "cli_support.hpp"
 #include "command.hpp"
-#include "mitl/central_scenario.hpp"
-#include "mitl/synth.hpp"
-#include "mitl/wts.hpp"
+#include "mitl/planning/central_scenario.hpp"
+#include "mitl/planning/synth.hpp"
+#include "mitl/model/wts.hpp"
 
 namespace mitl::cli {
 namespace {

@@ -12,8 +12,8 @@
 #include <sstream>
 
 #include "command.hpp"
-#include "mitl/mission.hpp"
-#include "mitl/world.hpp"
+#include "mitl/formula/mission.hpp"
+#include "mitl/world/world.hpp"
 #include "svg_writer.hpp"
 
 namespace mitl::cli {

@@ -5,7 +5,7 @@
 #include <sstream>
 #include <tuple>
 
-#include "mitl/sweep.hpp"
+#include "mitl/exchange/sweep.hpp"
 #include "sweep_report.hpp"
 
 namespace mitl::cli {

@@ -4,8 +4,8 @@
 #include <ostream>
 #include <string>
 
-#include "mitl/scenario.hpp"
-#include "mitl/world.hpp"
+#include "mitl/model/scenario.hpp"
+#include "mitl/world/world.hpp"
 
 namespace mitl::cli {
 

@@ -6,8 +6,9 @@
 
 #include "cli_support.hpp"
 #include "command.hpp"
-#include "mitl/simulation.hpp"
-#include "mitl/trace.hpp"
+#include "mitl/agents/make_agent.hpp"
+#include "mitl/world/lockstep.hpp"
+#include "mitl/trace/trace.hpp"
 #include "run_summary.hpp"
 
 namespace mitl::cli {
@@ -35,7 +36,7 @@ int run_sim(const SimOptions& o) {
   faults.loss = o.loss;
   faults.seed = o.seed;
   World world(sc, faults);
-  InMemoryBus bus = InMemoryBus::for_scenario(sc);
+  InMemoryBus bus = in_memory_bus_for(sc);
   run_world(world, bus);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 

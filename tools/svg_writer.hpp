@@ -10,8 +10,8 @@
 #include <string_view>
 #include <vector>
 
-#include "mitl/grid.hpp"
-#include "mitl/region.hpp"
+#include "mitl/model/grid.hpp"
+#include "mitl/model/region.hpp"
 
 namespace mitl::cli {
 

@@ -5,8 +5,8 @@
 #include <sstream>
 #include <string>
 
-#include "mitl/agile_agent.hpp"
-#include "mitl/sweep.hpp"
+#include "mitl/agents/agile_agent.hpp"
+#include "mitl/exchange/sweep.hpp"
 
 namespace mitl::cli {
 namespace {

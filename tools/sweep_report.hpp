@@ -3,7 +3,7 @@
 /// The sweep numbers of Lemma IV-3/4/5 and the exact evasion check for `mitl check`.
 #include <ostream>
 
-#include "mitl/scenario.hpp"
+#include "mitl/model/scenario.hpp"
 
 namespace mitl::cli {
 

@@ -3,7 +3,7 @@
 /// Reads the recording part of a mitl-trace/1 file back (for `mitl launch`'s summary).
 #include <string>
 
-#include "mitl/world.hpp"
+#include "mitl/trace/recording.hpp"
 
 namespace mitl::cli {
 

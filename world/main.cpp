@@ -12,11 +12,11 @@
 #include <optional>
 #include <set>
 
-#include "mitl/mission.hpp"
-#include "mitl/simulation.hpp"
-#include "mitl/trace.hpp"
-#include "mitl/transport/fastdds_bus.hpp"
-#include "mitl/transport/run_secret.hpp"
+#include "mitl/formula/mission.hpp"
+#include "mitl/world/lockstep.hpp"
+#include "mitl/trace/trace.hpp"
+#include "mitl/transport/dds_bus.hpp"
+#include "mitl/protocol/run_secret.hpp"
 
 namespace {
 
@@ -38,7 +38,8 @@ bool parse_delay(const std::string& s, std::string& robot, int& ticks) {
 
 int main(int argc, char** argv) {
   CLI::App app{"mitl-world: the world arbiter of a mitl-coord run over DDS"};
-  std::string scenario_path, out_dir, exchange, profile, security;
+  std::string scenario_path, out_dir, exchange, profile, security, cyclone_config;
+  std::string transport = "fastdds";
   double loss = 0;
   std::uint64_t seed = 1;
   std::string run_id;
@@ -55,7 +56,11 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "Seed of the loss fault");
   app.add_option("--delay", delays, "ROBOT:TICKS extra delivery delay (repeatable)");
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--transport", transport, "DDS implementation: fastdds or cyclone")
+      ->check(CLI::IsMember({"fastdds", "cyclone"}));
   app.add_option("--profile", profile, "Fast DDS XML profile");
+  app.add_option("--cyclone-config", cyclone_config, "Cyclone DDS XML configuration (default: $CYCLONEDDS_URI or built-in)")
+      ->check(CLI::ExistingFile);
   app.add_option("--security", security, "DDS Security: directory made by deploy/dds/security/make_pki.sh (default: none)")->check(CLI::ExistingDirectory);
   // Not envname("MITL_RUN_ID"): a malformed secret must be reported as coming from where it
   // came from, which read_run_secret() knows and CLI11 does not say.
@@ -82,7 +87,7 @@ int main(int argc, char** argv) {
   }
   // Before anything else: without a secret any participant on the domain could pass for an
   // agent, so that takes an explicit --insecure.
-  const mitl::transport::RunSecretInput secret = mitl::transport::read_run_secret(
+  const mitl::protocol::RunSecretInput secret = mitl::protocol::read_run_secret(
       app.count("--run-id") > 0 ? std::optional<std::string>(run_id) : std::nullopt);
   if (!secret.error.empty()) {
     std::cerr << "mitl-world: " << secret.error << "\n";
@@ -127,8 +132,10 @@ int main(int argc, char** argv) {
 
   try {
     mitl::transport::BusOptions opt;
+    opt.vendor = *mitl::transport::parse_vendor(transport);
     opt.dds.domain_id = domain;
     opt.dds.profile_file = profile;
+    opt.dds.cyclone_config = cyclone_config;
     opt.dds.security_dir = security;
     opt.dds.security_identity = "world";
     for (const auto& r : sc.robots) opt.roster.push_back(r.name);
@@ -138,7 +145,7 @@ int main(int argc, char** argv) {
     // The secret was given to the agents too: only they can prove it. --insecure keeps
     // accepting agents that prove nothing (a wrong proof is still refused).
     opt.require_agent_run_id = !insecure;
-    mitl::transport::FastDdsBus bus(opt);
+    mitl::transport::DdsBus bus(opt);
     const auto t_discovery = std::chrono::steady_clock::now();
     const auto missing = bus.wait_for_agents(std::chrono::milliseconds(wait_ms));
     const auto t0 = std::chrono::steady_clock::now();
@@ -195,9 +202,13 @@ int main(int argc, char** argv) {
     std::sort(sorted.begin(), sorted.end());
     auto pct = [&](double p) { return sorted.empty() ? 0.0 : sorted[static_cast<std::size_t>(p * (sorted.size() - 1))]; };
     nlohmann::ordered_json processes = {{"world", ::getpid()}};
-    for (const auto& r : sc.robots)
+    nlohmann::ordered_json vendors = {{"world", transport}};
+    for (const auto& r : sc.robots) {
       if (auto pid = bus.agent_pid(r.name)) processes[r.name] = *pid;
-    nlohmann::ordered_json run = {{"transport", "fastdds"},
+      vendors[r.name] = bus.agent_vendor(r.name);
+    }
+    nlohmann::ordered_json run = {{"transport", transport},
+                                  {"vendors", vendors},
                                   {"domain", domain},
                                   {"run_tag", bus.run_tag()},  // the secret itself is written nowhere
                                   {"processes", processes},

@@ -9,8 +9,8 @@
 #include <string_view>
 #include <vector>
 
-#include "mitl/formula.hpp"
-#include "mitl/formula_parser.hpp"
+#include "mitl/formula/formula.hpp"
+#include "mitl/formula/formula_parser.hpp"
 
 namespace {
 

@@ -10,8 +10,8 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "../../transport/src/dds_util.hpp"
-#include "mitl/transport/convert.hpp"
+#include "dds_util.hpp"
+#include "mitl/protocol/convert.hpp"
 #include "mitlPubSubTypes.h"
 
 namespace {

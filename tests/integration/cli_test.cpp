@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "../support/soundness_scenario.hpp"
+#include "support/soundness_scenario.hpp"
 
 namespace {
 

@@ -1,10 +1,10 @@
-// FastDdsBus (this process, the world) against real agent processes (mitl_dds_echo_agent, one
+// DdsBus (this process, the world) against real agent processes (mitl_dds_echo_agent, one
 // per robot) over Fast DDS: lockstep rounds, drop detection after kill -9, clean shutdown, no
 // orphan processes, and /dev/shm cleaned after a kill -9 (`fastdds shm clean`).
 //
 // Cleaning after kill -9: a killed participant cannot unlink its shared-memory segments, so
 // they stay in /dev/shm; `fastdds shm clean` removes segments no live process holds. A clean
-// exit (entities deleted, as FastDdsBus/FastDdsWorldLink destructors do) leaves nothing behind.
+// exit (entities deleted, as DdsBus/DdsWorldLink destructors do) leaves nothing behind.
 #include <gtest/gtest.h>
 
 #include <cctype>
@@ -26,12 +26,12 @@
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
 
-#include "../../transport/src/run_entities.hpp"
-#include "../../transport/src/run_secret.hpp"
-#include "mitl/error.hpp"
-#include "mitl/transport/fastdds_bus.hpp"
-#include "mitl/transport/participant_factory.hpp"
-#include "../support/process_watch.hpp"
+#include "run_entities.hpp"
+#include "mitl/protocol/run_proof.hpp"
+#include "mitl/base/error.hpp"
+#include "mitl/transport/dds_bus.hpp"
+#include "participant_factory.hpp"
+#include "support/process_watch.hpp"
 
 namespace mitl::transport {
 namespace {
@@ -108,7 +108,7 @@ std::vector<std::string> clean_shm_after_kill(int domain) {
   return left;
 }
 
-class DdsBus : public ::testing::Test {
+class DdsBusTest : public ::testing::Test {
  protected:
   void SetUp() override {
     ::unsetenv(kProfileEnvVar);
@@ -167,8 +167,8 @@ class DdsBus : public ::testing::Test {
   RunSecret secret_ = RunSecret::generate();
 };
 
-TEST_F(DdsBus, FiftyRoundsWithTwoAgentProcesses) {
-  FastDdsBus bus(options());
+TEST_F(DdsBusTest, FiftyRoundsWithTwoAgentProcesses) {
+  DdsBus bus(options());
   Child r1(agent_args("R1"));
   Child r2(agent_args("R2"));
   ASSERT_TRUE(bus.wait_for_agents(15s).empty()) << "agents did not come up";
@@ -216,7 +216,7 @@ TEST_F(DdsBus, FiftyRoundsWithTwoAgentProcesses) {
 }
 
 /// Runs 5 rounds, kill -9s R2, and checks the next round reports it missing in time.
-void kill_and_check(FastDdsBus& bus, Child& r1, Child& r2, std::chrono::milliseconds limit,
+void kill_and_check(DdsBus& bus, Child& r1, Child& r2, std::chrono::milliseconds limit,
                     const std::function<std::map<std::string, Observation>(Tick)>& obs) {
   ASSERT_TRUE(bus.wait_for_agents(15s).empty()) << "agents did not come up";
   for (Tick t = 0; t < 5; ++t) ASSERT_EQ(bus.round(t, obs(t)).size(), 2u);
@@ -245,9 +245,9 @@ void kill_and_check(FastDdsBus& bus, Child& r1, Child& r2, std::chrono::millisec
   EXPECT_TRUE(gone(r2.pid()));
 }
 
-TEST_F(DdsBus, KilledAgentIsReportedMissingWithinThreeSeconds) {
+TEST_F(DdsBusTest, KilledAgentIsReportedMissingWithinThreeSeconds) {
   {
-    FastDdsBus bus(options());
+    DdsBus bus(options());
     Child r1(agent_args("R1"));
     Child r2(agent_args("R2"));
     kill_and_check(bus, r1, r2, 3000ms, observations);
@@ -259,12 +259,12 @@ TEST_F(DdsBus, KilledAgentIsReportedMissingWithinThreeSeconds) {
   EXPECT_EQ(clean_shm_after_kill(domain_), std::vector<std::string>{});
 }
 
-TEST_F(DdsBus, ShortLeaseProfileDetectsKillFaster) {
+TEST_F(DdsBusTest, ShortLeaseProfileDetectsKillFaster) {
   const std::string profile = std::string(MITL_DDS_PROFILE_DIR) + "/short_lease.xml";
   {
     BusOptions o = options(profile);
     o.tick_deadline = 5000ms;  // so that liveliness (1 s lease), not the deadline, reports the kill
-    FastDdsBus bus(o);
+    DdsBus bus(o);
     Child r1(agent_args("R1", profile));
     Child r2(agent_args("R2", profile));
     kill_and_check(bus, r1, r2, 2000ms, observations);
@@ -274,8 +274,8 @@ TEST_F(DdsBus, ShortLeaseProfileDetectsKillFaster) {
   }
 }
 
-TEST_F(DdsBus, DriveAdvancesOnTheListenerThreadAndDropsAKilledAgent) {
-  FastDdsBus bus(options());
+TEST_F(DdsBusTest, DriveAdvancesOnTheListenerThreadAndDropsAKilledAgent) {
+  DdsBus bus(options());
   Child r1(agent_args("R1"));
   Child r2(agent_args("R2"));
   ASSERT_TRUE(bus.wait_for_agents(15s).empty()) << "agents did not come up";
@@ -326,8 +326,8 @@ TEST_F(DdsBus, DriveAdvancesOnTheListenerThreadAndDropsAKilledAgent) {
   EXPECT_EQ(exit_code(r2.wait(1s)), 128 + SIGKILL);
 }
 
-TEST_F(DdsBus, DriveRethrowsWhatAdvanceThrowsAndTheRunCanStillEnd) {
-  FastDdsBus bus(options());
+TEST_F(DdsBusTest, DriveRethrowsWhatAdvanceThrowsAndTheRunCanStillEnd) {
+  DdsBus bus(options());
   Child r1(agent_args("R1"));
   Child r2(agent_args("R2"));
   ASSERT_TRUE(bus.wait_for_agents(15s).empty()) << "agents did not come up";
@@ -357,7 +357,7 @@ TEST_F(DdsBus, DriveRethrowsWhatAdvanceThrowsAndTheRunCanStillEnd) {
 /// content, but no proof that it knows the run's secret.
 class Impostor {
  public:
-  Impostor(int domain, const RunSecret& secret) : tag_(detail::run_tag(secret)) {
+  Impostor(int domain, const RunSecret& secret) : tag_(protocol::run_tag(secret)) {
     DdsConfig config;
     config.domain_id = domain;
     factory_ = std::make_unique<ParticipantFactory>(config);
@@ -385,7 +385,7 @@ class Impostor {
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
 };
 
-TEST_F(DdsBus, AnAgentToldTheSecretFollowsNoWorldThatCannotProveIt) {
+TEST_F(DdsBusTest, AnAgentToldTheSecretFollowsNoWorldThatCannotProveIt) {
   const std::filesystem::path r1_log =
       std::filesystem::path(::testing::TempDir()) / ("dds_bus_impostor_" + std::to_string(::getpid()) + ".log");
   Child r1(agent_args("R1"), r1_log);
@@ -399,7 +399,7 @@ TEST_F(DdsBus, AnAgentToldTheSecretFollowsNoWorldThatCannotProveIt) {
   }
   ASSERT_FALSE(r1.wait(0ms).has_value()) << "R1 ended on the impostor's word";
   // The real world still gets R1: it answers every round, and the run ends normally.
-  FastDdsBus bus(options());
+  DdsBus bus(options());
   ASSERT_TRUE(bus.wait_for_agents(15s).empty()) << "agents did not come up";
   for (Tick t = 0; t < 10; ++t) {
     impostor.forge(0);
@@ -414,11 +414,11 @@ TEST_F(DdsBus, AnAgentToldTheSecretFollowsNoWorldThatCannotProveIt) {
   std::filesystem::remove(r1_log);
 }
 
-TEST_F(DdsBus, AgentsLeaveWhenTheWorldDisappears) {
+TEST_F(DdsBusTest, AgentsLeaveWhenTheWorldDisappears) {
   Child r1(agent_args("R1"));
   Child r2(agent_args("R2"));
   {
-    FastDdsBus bus(options());
+    DdsBus bus(options());
     ASSERT_TRUE(bus.wait_for_agents(15s).empty());
     ASSERT_EQ(bus.round(0, observations(0)).size(), 2u);
   }  // destroyed without finish(): the agents see the world's writer go away
@@ -426,7 +426,7 @@ TEST_F(DdsBus, AgentsLeaveWhenTheWorldDisappears) {
   EXPECT_EQ(exit_code(r2.wait(5s)), 4);
 }
 
-TEST_F(DdsBus, AgentGivesUpWithoutAWorld) {
+TEST_F(DdsBusTest, AgentGivesUpWithoutAWorld) {
   Child r1(agent_args("R1", "", 1000));
   EXPECT_EQ(exit_code(r1.wait(5s)), 5);
 }

@@ -30,10 +30,10 @@
 #include <thread>
 #include <vector>
 
-#include "../support/process_watch.hpp"
-#include "../support/shm_segments.hpp"
-#include "../support/trace_compare.hpp"
-#include "mitl/transport/run_secret.hpp"
+#include "support/process_watch.hpp"
+#include "support/shm_segments.hpp"
+#include "support/trace_compare.hpp"
+#include "mitl/protocol/run_secret.hpp"
 
 namespace {
 
@@ -42,7 +42,7 @@ using mitl::testing::ProcessWatch;
 using mitl::testing::new_port_segments;
 using mitl::testing::shm_segments;
 using mitl::testing::slurp;
-using mitl::transport::RunSecret;
+using mitl::protocol::RunSecret;
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;

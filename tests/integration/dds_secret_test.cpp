@@ -12,14 +12,14 @@
 #include <string>
 #include <vector>
 
-#include "../support/process_watch.hpp"
-#include "mitl/transport/run_secret.hpp"
+#include "support/process_watch.hpp"
+#include "mitl/protocol/run_secret.hpp"
 
 namespace {
 
 using mitl::testing::Child;
 using mitl::testing::slurp;
-using mitl::transport::RunSecret;
+using mitl::protocol::RunSecret;
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 

@@ -11,14 +11,15 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "../support/shell.hpp"
-#include "../support/soundness_scenario.hpp"
-#include "../support/shm_segments.hpp"
-#include "../support/trace_compare.hpp"
+#include "support/shell.hpp"
+#include "support/soundness_scenario.hpp"
+#include "support/shm_segments.hpp"
+#include "support/trace_compare.hpp"
 #include <set>
 #include <string>
 
-#include "mitl/simulation.hpp"
+#include "mitl/agents/make_agent.hpp"
+#include "mitl/world/lockstep.hpp"
 
 namespace {
 
@@ -180,7 +181,7 @@ TEST_F(Launch, MixedRequestOutcomesCrossTheWireUnchanged) {
     auto sc = mitl::load_scenario(yaml, "mixed.yaml");
     ASSERT_TRUE(sc.ok());
     mitl::World world(sc.value());
-    mitl::InMemoryBus bus = mitl::InMemoryBus::for_scenario(sc.value());
+    mitl::InMemoryBus bus = mitl::in_memory_bus_for(sc.value());
     mitl::run_world(world, bus);
     std::set<std::string> seen;
     for (const auto& e : world.recording().events)

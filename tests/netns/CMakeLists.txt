@@ -1,7 +1,8 @@
 # The paper case study with the world and the robots on three "hosts" (network namespaces
 # joined by a bridge), label "netns". Needs root and iproute2 at run time; skips otherwise.
 add_executable(netns_test netns_test.cpp)
-target_link_libraries(netns_test PRIVATE mitl::run_secret GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(netns_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(netns_test PRIVATE mitl::protocol GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(netns_test PRIVATE MITL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                               MITL_CLI="$<TARGET_FILE:mitl>"
                                               MITL_WORLD_EXE="$<TARGET_FILE:mitl-world>"

@@ -31,10 +31,10 @@
 #include <thread>
 #include <vector>
 
-#include "../support/shell.hpp"
-#include "../support/shm_segments.hpp"
-#include "../support/trace_compare.hpp"
-#include "mitl/transport/run_secret.hpp"
+#include "support/shell.hpp"
+#include "support/shm_segments.hpp"
+#include "support/trace_compare.hpp"
+#include "mitl/protocol/run_secret.hpp"
 
 namespace {
 
@@ -410,11 +410,11 @@ TEST_F(Netns, WorldAndRobotsOnThreeHostsGiveTheSingleProcessTrace) {
   // other across the hosts.
   // Drawn as `mitl launch` draws it (`export MITL_RUN_ID=$(openssl rand -hex 16)` in the README).
   struct SecretInEnvironment {
-    explicit SecretInEnvironment(const mitl::transport::RunSecret& secret) {
+    explicit SecretInEnvironment(const mitl::protocol::RunSecret& secret) {
       ::setenv("MITL_RUN_ID", secret.hex().c_str(), 1);
     }
     ~SecretInEnvironment() { ::unsetenv("MITL_RUN_ID"); }
-  } secret(mitl::transport::RunSecret::generate());
+  } secret(mitl::protocol::RunSecret::generate());
   const fs::path out = dir_ / "dds";
   const std::string domain = std::to_string(domain_);
   fs::create_directories(out / "logs");

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "mitl/mission.hpp"
-#include "mitl/replan.hpp"
-#include "mitl/world.hpp"
-#include "mitl/wts.hpp"
+#include "mitl/formula/mission.hpp"
+#include "mitl/planning/replan.hpp"
+#include "mitl/world/world.hpp"
+#include "mitl/model/wts.hpp"
 
 namespace mitl::testing {
 

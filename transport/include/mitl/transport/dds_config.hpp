@@ -29,6 +29,12 @@ struct DdsConfig {
   std::string security_dir;
   /// Whose certificate and permissions: "world" or the robot's name.
   std::string security_identity;
+  /// Cyclone DDS XML configuration file (deploy/dds/cyclone.xml, cyclone_hosts.xml); used only by
+  /// the Cyclone transport, as profile_file is only by Fast DDS. Empty: $CYCLONEDDS_URI if set;
+  /// empty too: a built-in configuration (default interfaces, participant announced every
+  /// 100 ms). Whatever the file says, participant lease and writer lease are `lease` (set as
+  /// QoS, which overrides Discovery/LeaseDuration) and security comes from `security_dir`.
+  std::string cyclone_config;
 };
 
 }  // namespace mitl::transport

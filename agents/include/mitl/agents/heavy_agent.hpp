@@ -1,0 +1,60 @@
+#pragma once
+/// \file heavy_agent.hpp
+/// A heavy-duty robot (Alg. 2 of the paper): decomposes its mission at tick 0, follows a run
+/// of its independent task inside its region, hands its requests to the agile robot when it
+/// is in range, and replans when requests are delivered (Sec. IV-4): a request is accepted only
+/// if its whole window, the recorded past included, will hold (replan.hpp), and the reply says
+/// per request what became of it.
+#include <cstdint>
+#include <map>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "mitl/runtime/agent.hpp"
+#include "mitl/exchange/decompose.hpp"
+#include "mitl/formula/mission.hpp"
+#include "mitl/model/wts.hpp"
+
+namespace mitl {
+
+class HeavyAgent : public Agent {
+ public:
+  /// `scenario` should already be restricted to this robot (see restrict_to_robot); the agent
+  /// keeps its own copy. Throws InvalidArgument when `robot` is not a heavy robot or its
+  /// mission does not analyze (callers validate missions first, e.g. with `mitl check`).
+  HeavyAgent(const Scenario& scenario, const std::string& robot, ScanMethod scan = ScanMethod::Binary);
+
+  Decision step(const Observation& obs) override;
+  [[nodiscard]] const std::string& name() const override { return name_; }
+
+  /// The obligations the current run satisfies (ϕi plus accepted requests), absolute time.
+  [[nodiscard]] const std::vector<MissionTerm>& obligations() const { return obligations_; }
+  /// Requests for others produced by the decomposition.
+  [[nodiscard]] const std::vector<Request>& outgoing() const { return outgoing_; }
+
+ private:
+  void start(const Observation& obs, Decision& out);
+  void on_delivery(const RadioMessage& msg, const Observation& obs, Decision& out);
+  [[nodiscard]] Cell planned(Tick t) const;
+
+  Scenario sc_;
+  std::string name_;
+  ScanMethod scan_;
+  std::string agile_;                     ///< the agile robot's name, empty if none
+  Wts world_;                             ///< the whole free grid: replans may leave the region
+  bool started_ = false;
+  bool solved_ = false;                   ///< false after "no solution": the robot stays put
+  std::vector<MissionTerm> obligations_;
+  std::vector<Cell> plan_;                ///< plan_[k] is the cell at tick plan_start_ + k
+  Tick plan_start_ = 0;
+  std::vector<Cell> history_;             ///< own cell at every tick observed so far
+  std::vector<Request> outgoing_;
+  std::uint32_t next_seq_ = 1;
+  std::uint32_t bundle_seq_ = 0;          ///< seq of the request bundle for the agile robot
+  bool bundle_acked_ = false;
+  std::map<std::pair<std::string, std::uint32_t>, RadioMessage> answered_;  ///< deliveries → our Ack
+};
+
+}  // namespace mitl

@@ -1,0 +1,152 @@
+#include "mitl/agents/agile_agent.hpp"
+
+#include <algorithm>
+
+#include "mitl/exchange/sweep.hpp"
+
+namespace mitl {
+namespace {
+
+bool contains(const std::vector<std::string>& v, const std::string& x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
+
+}  // namespace
+
+AgileAgent::AgileAgent(const Scenario& scenario, const std::string& robot) : sc_(scenario), name_(robot) {
+  me_ = sc_.robot(robot);
+  if (!me_ || me_->kind != RobotKind::Agile) throw InvalidArgument("AgileAgent: " + robot + " is not the agile robot");
+  visited_.assign(sc_.regions.size(), false);
+}
+
+std::string AgileAgent::owner(int region) const {
+  for (const RobotSpec& r : sc_.robots)
+    if (r.kind == RobotKind::Heavy && r.region == sc_.regions.at(static_cast<std::size_t>(region)).name) return r.name;
+  return {};
+}
+
+bool AgileAgent::needs(const std::string& heavy) const {
+  if (heavy.empty()) return false;
+  if (round_ == 1) return !collected_.count(heavy);
+  auto c = carried_.find(heavy);
+  return (c != carried_.end() && !c->second.empty()) || in_flight_.count(heavy);
+}
+
+void AgileAgent::start_sweep(Cell from) {
+  const Region& reg = sc_.regions.at(static_cast<std::size_t>(region_));
+  const SweepParams params{me_->sensing_radius, me_->hatch, me_->flies, sc_.metric};
+  std::vector<Cell> lanes = serpentine(sc_.grid, reg, params, from);
+  route_.clear();
+  if (!lanes.empty()) {
+    for (const Cell& c : travel(sc_.grid, from, lanes.front(), me_->flies)) route_.push_back(c);
+    for (std::size_t i = 1; i < lanes.size(); ++i) route_.push_back(lanes[i]);
+  }
+  ++sweeps_;
+  mode_ = Mode::Sweep;
+}
+
+void AgileAgent::next_region(Cell from) {
+  if (region_ >= 0) visited_[static_cast<std::size_t>(region_)] = true;
+  // Regions with nothing to do this round count as visited: no detour for them.
+  for (;;) {
+    for (std::size_t i = 0; i < sc_.regions.size(); ++i)
+      if (!visited_[i] && !needs(owner(static_cast<int>(i)))) visited_[i] = true;
+    region_ = closest_region(sc_.regions, visited_, from, SweepParams{me_->sensing_radius, me_->hatch, me_->flies, sc_.metric});
+    if (region_ >= 0) break;
+    if (round_ == 2) {
+      mode_ = Mode::Done;
+      route_.clear();
+      return;
+    }
+    round_ = 2;
+    visited_.assign(sc_.regions.size(), false);
+  }
+  sweeps_ = 0;
+  start_sweep(from);
+}
+
+void AgileAgent::receive(const Observation& obs, Decision& out) {
+  for (const RadioMessage& msg : obs.inbox) {
+    if (msg.recipient != name_) continue;
+    if (msg.kind == MessageKind::Requests) {
+      // A bundle of requests from a heavy robot: keep it (once), always acknowledge.
+      if (seen_.insert({msg.sender, msg.seq}).second) {
+        collected_.insert(msg.sender);
+        for (const Request& r : msg.requests) carried_[r.target].push_back(r);
+      }
+      out.outbox.push_back(ack_for(msg, name_, next_seq_++));
+    } else if (msg.kind == MessageKind::Ack) {
+      auto it = in_flight_.find(msg.sender);
+      if (it != in_flight_.end() && it->second.seq == msg.ack_seq) in_flight_.erase(it);
+    }
+  }
+}
+
+void AgileAgent::send_deliveries(const Observation& obs, Decision& out) {
+  // Round 2 delivers; with exchange: eager round 1 also delivers what it already carries.
+  if (round_ == 1 && sc_.exchange != ExchangeMode::Eager) return;
+  for (const std::string& heavy : obs.linked) {
+    auto c = carried_.find(heavy);
+    if (!in_flight_.count(heavy) && c != carried_.end() && !c->second.empty()) {
+      in_flight_[heavy] = {next_seq_++, std::move(c->second)};
+      c->second.clear();
+    }
+    auto f = in_flight_.find(heavy);
+    if (f == in_flight_.end()) continue;
+    RadioMessage m;
+    m.sender = name_;
+    m.recipient = heavy;
+    m.seq = f->second.seq;
+    m.kind = MessageKind::Requests;
+    m.requests = f->second.requests;
+    out.outbox.push_back(std::move(m));  // resent every tick in range until acknowledged
+  }
+}
+
+Decision AgileAgent::step(const Observation& obs) {
+  Decision out;
+  out.tick = obs.tick;
+  out.next = obs.cell;
+  receive(obs, out);
+  send_deliveries(obs, out);
+  if (!started_) {
+    started_ = true;
+    next_region(obs.cell);
+  }
+  if (mode_ == Mode::Done) return out;
+
+  if (mode_ == Mode::Exchange) {
+    const std::string p = owner(region_);
+    const bool heard = std::any_of(obs.inbox.begin(), obs.inbox.end(), [&](const RadioMessage& m) { return m.sender == p; });
+    if (obs.tick - exchange_since_ > kExchangeTimeout) {
+      next_region(obs.cell);  // it does not answer: never wait forever
+    } else if (!needs(p)) {
+      // Done. While it still resends (our ack was lost) stay so the new ack can reach it.
+      if (heard && contains(obs.linked, p)) return out;
+      next_region(obs.cell);
+    } else if (!contains(obs.linked, p)) {
+      // Lost the robot before finishing: sweep the region again (bounded).
+      if (sweeps_ < kMaxSweeps) start_sweep(obs.cell);
+      else next_region(obs.cell);
+    } else {
+      return out;  // stay in range while the exchange completes
+    }
+  }
+  if (mode_ == Mode::Sweep && !needs(owner(region_))) next_region(obs.cell);  // served on the way
+  if (mode_ == Mode::Sweep && contains(obs.linked, owner(region_))) {
+    mode_ = Mode::Exchange;
+    exchange_since_ = obs.tick;
+    return out;
+  }
+  if (mode_ == Mode::Sweep && route_.empty()) {
+    if (sweeps_ < kMaxSweeps) start_sweep(obs.cell);
+    else next_region(obs.cell);
+  }
+  if (mode_ == Mode::Done || route_.empty()) return out;
+  if ((obs.tick + 1) % me_->step_ticks != 0) return out;  // moves only at step boundaries
+  out.next = route_.front();
+  route_.pop_front();
+  return out;
+}
+
+}  // namespace mitl

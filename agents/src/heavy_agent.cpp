@@ -1,0 +1,156 @@
+#include "mitl/agents/heavy_agent.hpp"
+
+#include <algorithm>
+
+#include "mitl/planning/replan.hpp"
+#include "mitl/planning/synth.hpp"
+
+namespace mitl {
+namespace {
+
+AgentReport no_solution(std::string why) {
+  AgentReport rep;
+  rep.kind = AgentReport::Kind::NoSolution;
+  rep.mission = std::move(why);
+  return rep;
+}
+
+}  // namespace
+
+HeavyAgent::HeavyAgent(const Scenario& scenario, const std::string& robot, ScanMethod scan)
+    : sc_(scenario), name_(robot), scan_(scan), world_(Wts::from_grid(scenario.grid, 1)) {
+  const RobotSpec* me = sc_.robot(robot);
+  if (!me || me->kind != RobotKind::Heavy) throw InvalidArgument("HeavyAgent: " + robot + " is not a heavy robot");
+  world_ = Wts::from_grid(sc_.grid, me->step_ticks);
+  if (const RobotSpec* a = sc_.agile()) agile_ = a->name;
+  plan_ = {me->start};
+}
+
+Cell HeavyAgent::planned(Tick t) const {
+  const Tick k = t - plan_start_;
+  if (k <= 0) return plan_.front();
+  if (k >= static_cast<Tick>(plan_.size())) return plan_.back();
+  return plan_[static_cast<std::size_t>(k)];
+}
+
+void HeavyAgent::start(const Observation& obs, Decision& out) {
+  started_ = true;
+  const RobotSpec& me = *sc_.robot(name_);
+  if (me.mission.empty()) {
+    solved_ = true;
+    return;
+  }
+  auto mission = analyze_mission(sc_, name_, me.mission, true);
+  if (!mission) throw InvalidArgument("HeavyAgent: mission of " + name_ + " is invalid: " + mission.error().format());
+  auto dec = decompose(sc_, mission.value(), scan_);
+  if (!dec) {
+    std::string conflict;
+    for (const auto& c : dec.error().conflict) conflict += (conflict.empty() ? "" : " & ") + c;
+    if (dec.error().out_of_budget) conflict = "unknown: " + dec.error().reason;
+    out.reports.push_back(no_solution(conflict));
+    return;
+  }
+  // The Monitor vouches for the run before the robot follows it (history is only tick 0).
+  if (!run_satisfies(sc_, name_, dec->path, dec->independent)) {
+    out.reports.push_back(no_solution("unknown: the planned run failed the monitor check"));
+    return;
+  }
+  solved_ = true;
+  obligations_ = dec->independent;
+  plan_ = dec->path;
+  plan_start_ = obs.tick;
+  for (const auto& [target, terms] : dec->requests)
+    outgoing_.push_back({name_, target, to_string(terms_formula(terms))});
+  AgentReport rep;
+  rep.kind = AgentReport::Kind::Plan;
+  rep.accepted = true;
+  rep.mission = to_string(independent_formula(dec.value()));
+  out.reports.push_back(std::move(rep));
+}
+
+void HeavyAgent::on_delivery(const RadioMessage& msg, const Observation& obs, Decision& out) {
+  RadioMessage ack = ack_for(msg, name_, next_seq_++);
+  ack.accepted.assign(msg.requests.size(), false);
+
+  // Parse what we can; a request that is not for us or not in the fragment is refused as such.
+  UpdateInput in;
+  in.scenario = &sc_;
+  in.robot = name_;
+  in.wts = &world_;
+  in.now = obs.tick;
+  in.history = &history_;
+  in.held = obligations_;
+  in.offered.resize(msg.requests.size());
+  in.refused.resize(msg.requests.size());
+  for (std::size_t i = 0; i < msg.requests.size(); ++i) {
+    const Request& r = msg.requests[i];
+    if (r.target != name_) {
+      in.refused[i] = RequestOutcome{false, RejectReason::NotForMe, "addressed to " + r.target};
+      continue;
+    }
+    auto m = analyze_mission(sc_, name_, r.formula, false);
+    if (!m) {
+      in.refused[i] = RequestOutcome{false, RejectReason::OutsideFragment, m.error().message};
+      continue;
+    }
+    const bool own = std::all_of(m->terms.begin(), m->terms.end(), [](const MissionTerm& t) { return t.cls == TermClass::Own; });
+    if (!own) {
+      in.refused[i] = RequestOutcome{false, RejectReason::OutsideFragment, "a request must constrain only " + name_};
+      continue;
+    }
+    in.offered[i] = m->terms;
+  }
+  if (!solved_) {  // no run to build on: every request that got this far is refused
+    for (std::size_t i = 0; i < in.refused.size(); ++i)
+      if (!in.refused[i]) in.refused[i] = RequestOutcome{false, RejectReason::Conflict, "the robot's own task has no solution"};
+  }
+  const UpdateResult res = update_plan(in);
+  bool any = false;
+  for (std::size_t i = 0; i < res.outcomes.size(); ++i) {
+    ack.accepted[i] = res.outcomes[i].accepted;
+    any = any || res.outcomes[i].accepted;
+  }
+  if (solved_) obligations_ = res.obligations;
+  if (res.plan) {
+    plan_ = res.plan->path;
+    plan_start_ = obs.tick;
+  }
+  AgentReport rep;
+  rep.kind = AgentReport::Kind::Replan;
+  rep.accepted = any;
+  rep.mission = to_string(terms_formula(obligations_));
+  for (const Request& r : msg.requests) rep.requests.push_back(r.formula);
+  rep.outcomes = res.outcomes;
+  out.reports.push_back(std::move(rep));
+  answered_[{msg.sender, msg.seq}] = ack;
+  out.outbox.push_back(std::move(ack));
+}
+
+Decision HeavyAgent::step(const Observation& obs) {
+  Decision out;
+  out.tick = obs.tick;
+  if (history_.size() <= static_cast<std::size_t>(obs.tick)) history_.resize(static_cast<std::size_t>(obs.tick) + 1, obs.cell);
+  history_[static_cast<std::size_t>(obs.tick)] = obs.cell;
+  if (!started_) start(obs, out);
+
+  for (const RadioMessage& msg : obs.inbox) {
+    if (msg.recipient != name_ || msg.sender != agile_) continue;  // the protocol goes through R0
+    if (msg.kind == MessageKind::Ack) {
+      if (msg.ack_seq == bundle_seq_ && bundle_seq_ != 0) bundle_acked_ = true;
+    } else if (auto it = answered_.find({msg.sender, msg.seq}); it != answered_.end()) {
+      out.outbox.push_back(it->second);  // duplicate delivery: answer again, apply nothing
+    } else {
+      on_delivery(msg, obs, out);
+    }
+  }
+  // Hand our requests (possibly none: R0 must still learn it can move on) to R0 while in range.
+  const bool agile_linked = !agile_.empty() && std::find(obs.linked.begin(), obs.linked.end(), agile_) != obs.linked.end();
+  if (agile_linked && !bundle_acked_) {
+    if (bundle_seq_ == 0) bundle_seq_ = next_seq_++;
+    out.outbox.push_back({name_, agile_, bundle_seq_, MessageKind::Requests, outgoing_, 0, {}});
+  }
+  out.next = solved_ ? planned(obs.tick + 1) : obs.cell;
+  return out;
+}
+
+}  // namespace mitl

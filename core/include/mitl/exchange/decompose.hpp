@@ -1,0 +1,58 @@
+#pragma once
+/// \file decompose.hpp
+/// Task decomposition (Sec. IV-1/2, Alg. 1, Eq. 4-6): a mission φi becomes an independent task
+/// ϕi (own terms plus a promise per meet term) that Ri can satisfy alone inside its region,
+/// and requests ϕi,j for the other robots.
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mitl/formula/formula.hpp"
+#include "mitl/formula/mission.hpp"
+#include "mitl/base/result.hpp"
+#include "mitl/model/scenario.hpp"
+#include "mitl/planning/synth.hpp"
+
+namespace mitl {
+
+/// How the smallest feasible a' of an F-meet is found. Feasibility is monotone in a' (a later
+/// start shortens the promise G[a',b]), so both give the same a'.
+enum class ScanMethod {
+  Linear,  ///< the paper's scan a' = a, a+1, ..., b
+  Binary,  ///< binary search over the same candidates: O(log(b-a)) syntheses
+};
+
+/// The result of Alg. 1 for one robot.
+struct Decomposition {
+  std::string robot;
+  std::vector<MissionTerm> independent;                       ///< ϕi: all Own terms of `robot`
+  std::map<std::string, std::vector<MissionTerm>> requests;   ///< ϕi,j by target robot j
+  int syntheses = 0;                                          ///< synthesis calls made
+  Plan plan;                                                  ///< a run of ϕi in the region
+  std::vector<Cell> path;                                     ///< plan.path as cells
+};
+
+/// Why a robot has no solution: its independent task is infeasible even with the latest a'.
+struct NoSolution {
+  std::vector<std::string> conflict;  ///< texts of a minimal set of conflicting terms of ϕi
+  std::string reason;
+  int syntheses = 0;
+  /// true: the planner ran out of budget (too many terms for it); nothing is known about
+  /// feasibility and `conflict` is empty.
+  bool out_of_budget = false;
+};
+
+/// Runs Alg. 1 for `mission` (of robot mission.robot, which must be a heavy robot of
+/// `scenario`): synthesis inside the robot's region from its start at tick 0.
+Result<Decomposition, NoSolution> decompose(const Scenario& scenario, const Mission& mission,
+                                            ScanMethod method = ScanMethod::Binary);
+
+/// ϕi as a formula (cells as (row,col)), e.g. "G[7,10] R1@(1,3) & G[50,55] R1@(1,5)".
+Formula independent_formula(const Decomposition& d);
+/// A conjunction of terms as a formula (cells as (row,col)).
+Formula terms_formula(const std::vector<MissionTerm>& terms);
+/// One term as a formula (cells as (row,col)).
+Formula term_formula(const MissionTerm& t);
+
+}  // namespace mitl

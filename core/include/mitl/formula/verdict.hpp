@@ -1,0 +1,35 @@
+#pragma once
+/// \file verdict.hpp
+/// Judging missions on a recorded run with the Monitor: what the world reports at the end of a
+/// run and what check_trace() recomputes from a trace.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "mitl/model/cell.hpp"
+#include "mitl/model/message.hpp"
+#include "mitl/model/scenario.hpp"
+
+namespace mitl {
+
+/// Verdict of one mission term under the monitor.
+struct TermVerdict {
+  std::string term;  ///< the term's text, cells as written in the mission
+  bool satisfied = false;
+};
+struct RobotVerdict {
+  bool satisfied = false;
+  std::vector<TermVerdict> terms;
+};
+
+/// The default last tick of a run: the largest window end (in ticks) over the missions of all
+/// heavy robots plus the largest heavy step. Throws InvalidArgument when a mission does not
+/// pass analyze_mission().
+Tick default_end_tick(const Scenario& scenario);
+/// Monitors every heavy robot's mission (robots without one are skipped) on `paths`. Terms are
+/// the top-level conjuncts as written; a robot is satisfied when all its terms are. Throws
+/// InvalidArgument when a mission does not pass analyze_mission() or a robot has no path.
+std::map<std::string, RobotVerdict> evaluate_missions(const Scenario& scenario,
+                                                      const std::map<std::string, std::vector<Cell>>& paths);
+
+}  // namespace mitl

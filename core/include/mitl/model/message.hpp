@@ -1,0 +1,119 @@
+#pragma once
+/// \file message.hpp
+/// What agents and the world exchange each tick (docs/design.md §3). These are the core types;
+/// transport/ converts them to and from the IDL wire types.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mitl/model/cell.hpp"
+
+namespace mitl {
+
+/// One request ϕi,j for robot `target`, issued by robot `origin`. `formula` is a conjunction of
+/// `F[a,b] target@(r,c)` / `G[a,b] target@(r,c)` terms in absolute time units, cells as (row,col).
+struct Request {
+  std::string origin;
+  std::string target;
+  std::string formula;
+  friend bool operator==(const Request&, const Request&) = default;
+};
+
+enum class MessageKind : std::uint8_t {
+  Requests = 1,  ///< carries `requests` (heavy → agile: collect; agile → heavy: deliver)
+  Ack = 2,       ///< acknowledges message `ack_seq` of the recipient; `accepted` per request
+};
+
+/// A radio message. (sender, seq) identifies it: receivers ignore duplicates, senders retry
+/// until acknowledged. The world delivers it only over a link at the tick it was sent.
+struct RadioMessage {
+  std::string sender;
+  std::string recipient;
+  std::uint32_t seq = 0;
+  MessageKind kind = MessageKind::Requests;
+  std::vector<Request> requests;   ///< Requests
+  std::uint32_t ack_seq = 0;       ///< Ack: the acknowledged message's seq
+  std::vector<bool> accepted;      ///< Ack of a delivery: per request, accepted by the replan
+  friend bool operator==(const RadioMessage&, const RadioMessage&) = default;
+};
+
+/// The acknowledgement `acker` sends for message `msg` it received, numbered `seq`.
+inline RadioMessage ack_for(const RadioMessage& msg, const std::string& acker, std::uint32_t seq) {
+  RadioMessage ack;
+  ack.sender = acker;
+  ack.recipient = msg.sender;
+  ack.seq = seq;
+  ack.kind = MessageKind::Ack;
+  ack.ack_seq = msg.seq;
+  return ack;
+}
+
+/// What the world tells one robot at tick `tick`.
+struct Observation {
+  Tick tick = 0;
+  Cell cell;                          ///< the robot's own cell at `tick`
+  std::vector<std::string> linked;    ///< robots it can talk to at `tick` (sorted)
+  std::vector<RadioMessage> inbox;    ///< messages delivered at `tick`
+  friend bool operator==(const Observation&, const Observation&) = default;
+};
+
+/// Why a delivered request was not taken (Replan reports, one per delivered request).
+enum class RejectReason : std::uint8_t {
+  None = 0,             ///< accepted
+  Past = 1,             ///< its window is already lost on the robot's own recorded run
+  Conflict = 2,         ///< no run meets it together with the terms already held
+  Budget = 3,           ///< the planner ran out of budget before deciding
+  NotForMe = 4,         ///< addressed to another robot
+  OutsideFragment = 5,  ///< does not parse, or is not a conjunction of the recipient's own terms
+};
+
+/// Lower-case trace name: "accepted" for None, then "past", "conflict", "budget", "not-for-me",
+/// "outside-fragment".
+inline const char* to_string(RejectReason r) {
+  switch (r) {
+    case RejectReason::None: return "accepted";
+    case RejectReason::Past: return "past";
+    case RejectReason::Conflict: return "conflict";
+    case RejectReason::Budget: return "budget";
+    case RejectReason::NotForMe: return "not-for-me";
+    case RejectReason::OutsideFragment: return "outside-fragment";
+  }
+  return "?";
+}
+
+/// What became of one delivered request.
+struct RequestOutcome {
+  bool accepted = false;
+  RejectReason reason = RejectReason::None;  ///< None iff accepted
+  /// For humans, may be empty. Conflict: the conflicting terms, " & "-joined (own obligations
+  /// and requests already accepted, cells as (row,col)); Past: the term whose window is lost
+  /// and why; Budget / OutsideFragment: the planner's or the parser's message.
+  std::string detail;
+  friend bool operator==(const RequestOutcome&, const RequestOutcome&) = default;
+};
+
+/// Something an agent did that the world records in the trace (it cannot see it otherwise).
+struct AgentReport {
+  enum class Kind : std::uint8_t {
+    Plan = 1,        ///< initial synthesis of the independent task (accepted = feasible)
+    Replan = 2,      ///< update after a delivery (accepted = switched to the new run)
+    NoSolution = 3,  ///< the independent task is infeasible; `mission` lists the conflict
+  };
+  Kind kind = Kind::Plan;
+  bool accepted = false;
+  std::string mission;                ///< the formula now followed (or the conflicting terms)
+  std::vector<std::string> requests;  ///< Replan: the delivered requests considered
+  std::vector<RequestOutcome> outcomes;  ///< Replan: one per entry of `requests`, same order
+  friend bool operator==(const AgentReport&, const AgentReport&) = default;
+};
+
+/// A robot's answer for tick `tick`: where it is at tick + 1 and what it sends now.
+struct Decision {
+  Tick tick = 0;
+  Cell next;                          ///< cell at tick + 1 (equal to the current cell to idle)
+  std::vector<RadioMessage> outbox;   ///< sent at tick + 1, delivered over the links of tick + 1
+  std::vector<AgentReport> reports;   ///< recorded by the world as events at `tick`
+  friend bool operator==(const Decision&, const Decision&) = default;
+};
+
+}  // namespace mitl

@@ -1,0 +1,97 @@
+#pragma once
+/// \file scenario.hpp
+/// The scenario model (docs/design.md §4) and its YAML loader.
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mitl/model/cell.hpp"
+#include "mitl/model/grid.hpp"
+#include "mitl/model/region.hpp"
+#include "mitl/base/result.hpp"
+
+namespace mitl {
+
+enum class RobotKind { Heavy, Agile };
+enum class SensingMetric { Euclidean, Chebyshev };
+enum class ExchangeMode { Paper, Eager };
+
+/// Where a value came from in the scenario file (for diagnostics raised after loading).
+struct SourceLocation {
+  int line = 0;    ///< 1-based, 0 unknown
+  int column = 0;  ///< 1-based, 0 unknown
+};
+
+/// One robot of the roster.
+struct RobotSpec {
+  std::string name;           ///< e.g. "R1"
+  RobotKind kind = RobotKind::Heavy;
+  Cell start;
+  double sensing_radius = 1;  ///< in cells, >= 0
+  int step_ticks = 0;         ///< ticks per move; heavy default ticks_per_unit, agile default 1
+  std::string region;         ///< heavy: its work region; agile: empty
+  int hatch = 0;              ///< agile: hatch distance h_a (>= 1)
+  bool flies = true;          ///< agile: may fly over obstacles
+  std::string mission;        ///< heavy: mission formula text (may be empty: no mission)
+  SourceLocation mission_location;  ///< where the mission string starts in the file
+};
+
+/// A loaded, validated scenario. Robots are kept in file order.
+struct Scenario {
+  std::string name;
+  std::string file;            ///< path it was loaded from (for diagnostics), may be empty
+  int ticks_per_unit = 1;
+  bool ticks_per_unit_given = false;  ///< false: derived (Eq. 8) or default 1
+  Grid grid{1, 1, {false}};
+  std::vector<Region> regions;  ///< file order
+  std::map<std::string, Cell> cells;  ///< named cells
+  SensingMetric metric = SensingMetric::Euclidean;
+  ExchangeMode exchange = ExchangeMode::Paper;
+  std::vector<RobotSpec> robots;
+
+  [[nodiscard]] const RobotSpec* robot(std::string_view name) const;
+  [[nodiscard]] const Region* region(std::string_view name) const;
+  /// The single agile robot, if any.
+  [[nodiscard]] const RobotSpec* agile() const;
+};
+
+/// Loads and validates a scenario from YAML text. `file` names the input in diagnostics.
+/// Checks: known keys only, map well-formed, regions inside the grid and partitioning the free
+/// cells... (see docs/scenario.md). Missions are kept as text; they are parsed and checked by
+/// check_missions() (mission.hpp) because that needs the formula layer.
+Result<Scenario> load_scenario(std::string_view yaml_text, std::string_view file = "");
+/// Reads the file and calls load_scenario(); a missing/unreadable file is a Diagnostic.
+Result<Scenario> load_scenario_file(const std::string& path);
+
+/// Eq. (8) of the paper (Lemma IV-4) as published: the agile robot's step t0 and a heavy robot's
+/// step t_i must satisfy t0 <= (2 r0 - h_a) t_i / (2 N_x + h_a), i.e.
+///     heavy_step / agile_step >= (2 N_x + h_a) / (2 r0 - h_a),
+/// with r0 the agile sensing radius, h_a the hatch and N_x the region's extent along the sweep
+/// lanes. Our lanes run along rows over the whole width (sweep.hpp), so N_x = region.width() in
+/// columns: between two passes over one column on consecutive lanes R0 covers at most 2 N_x + h_a
+/// cells, and in that time a heavy robot must not cross the 2 r0 - h_a wide overlap of the two
+/// sensing bands. Returns that ratio for `region` (11 for 10x10, r0 = 2, h_a = 2; 15 for width 7,
+/// r0 = 1, h_a = 1), or +infinity when h_a >= 2 r0: the bands do not overlap and no speed
+/// suffices. Throws InvalidArgument when hatch < 1, r0 is negative or not finite, or the region
+/// is empty.
+double eq8_paper_ratio(const Region& region, double sensing_radius, int hatch);
+
+/// The smallest integer heavy/agile step ratio meeting eq8_paper_ratio() in every region (the
+/// widest region decides), 1 with no regions; std::nullopt when h_a >= 2 r0 and there is a
+/// region. A ratio within a relative 1e-9 of an integer counts as that integer, so a radius
+/// written as a rounded decimal gets the ratio it stands for. Throws as eq8_paper_ratio(), and
+/// InvalidArgument when the ratio does not fit a long long (only for radii a scenario cannot hold).
+std::optional<long long> eq8_paper_min_ratio(const std::vector<Region>& regions, double sensing_radius, int hatch);
+
+/// Whether a heavy/agile step ratio `ratio` meets eq8_paper_ratio() in every region (with the
+/// slack of eq8_paper_min_ratio()); false whenever h_a >= 2 r0 and there is a region. Throws as
+/// eq8_paper_ratio().
+bool eq8_paper_holds(const std::vector<Region>& regions, double sensing_radius, int hatch, double ratio);
+
+/// Ticks per move of robot r: r.step_ticks, or when it is 0 (a hand-built scenario) the
+/// default of docs/design.md §2 (heavy: ticks_per_unit, agile: 1).
+int effective_step_ticks(const Scenario& scenario, const RobotSpec& r);
+
+}  // namespace mitl

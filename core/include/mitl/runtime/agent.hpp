@@ -1,0 +1,22 @@
+#pragma once
+/// \file agent.hpp
+/// Agents are deterministic state machines (docs/design.md §3): no clock, no threads, no hidden
+/// randomness. The same objects run in one process over InMemoryBus and one per OS process
+/// over DDS, which is why both runs of a scenario give the same trace.
+#include <memory>
+#include <string>
+
+#include "mitl/model/message.hpp"
+
+namespace mitl {
+
+/// One robot's controller.
+class Agent {
+ public:
+  virtual ~Agent() = default;
+  /// The decision for obs.tick. Observations arrive for ticks 0, 1, 2, ... in order.
+  virtual Decision step(const Observation& obs) = 0;
+  [[nodiscard]] virtual const std::string& name() const = 0;
+};
+
+}  // namespace mitl

@@ -1,0 +1,198 @@
+// Writing the mitl-trace/1 JSON format (docs/design.md §4). The checker is in trace_check.cpp.
+#include "mitl/trace/trace.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+namespace mitl {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json cell_json(Cell c) { return Json::array({c.row, c.col}); }
+
+/// Integral radii are written as integers ("2", not "2.0") so traces read like scenarios.
+Json number_json(double x) {
+  if (std::isfinite(x) && x == std::floor(x) && std::fabs(x) < 9.0e15) return static_cast<std::int64_t>(x);
+  return x;
+}
+
+/// A replan's "outcomes": one object per reported outcome, parallel to "requests". Fields at
+/// their default are left out (an accepted outcome has no "reason", an empty detail no
+/// "detail"), so the common case reads {"request": "...", "accepted": true}.
+Json outcomes_json(const TraceEvent& e) {
+  Json out = Json::array();
+  for (std::size_t i = 0; i < e.outcomes.size(); ++i) {
+    const RequestOutcome& o = e.outcomes[i];
+    Json j;
+    // An agent that reported more outcomes than requests wrote an inconsistent report; the
+    // extra ones are kept without a request text and check_trace() reports the count.
+    if (i < e.requests.size()) j["request"] = e.requests[i];
+    j["accepted"] = o.accepted;
+    if (o.reason != RejectReason::None || !o.accepted) j["reason"] = to_string(o.reason);
+    if (!o.detail.empty()) j["detail"] = o.detail;
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
+Json event_json(const TraceEvent& e) {
+  Json j;
+  j["tick"] = e.tick;
+  j["type"] = e.type;
+  const std::string& t = e.type;
+  if (t == "collect" || t == "deliver") {
+    j["from"] = e.from;
+    j["to"] = e.to;
+    j["seq"] = e.seq;
+    j["requests"] = e.requests;
+  } else if (t == "ack") {
+    j["from"] = e.from;
+    j["to"] = e.to;
+    j["seq"] = e.seq;
+    j["ack_seq"] = e.ack_seq;
+    j["accepted"] = e.accepted;
+  } else if (t == "lost" || t == "invalid_message") {
+    j["from"] = e.from;
+    j["to"] = e.to;
+    j["seq"] = e.seq;
+    j["reason"] = e.reason;
+  } else if (t == "plan" || t == "replan" || t == "no_solution") {
+    j["robot"] = e.robot;
+    j["accepted"] = e.ok;
+    j["mission"] = e.mission;
+    j["requests"] = e.requests;
+    if (t == "replan") j["outcomes"] = outcomes_json(e);
+  } else if (t == "drop" || t == "invalid_move") {
+    j["robot"] = e.robot;
+    j["reason"] = e.reason;
+  } else {
+    // A type this writer does not know: keep whatever was filled in rather than lose it.
+    if (!e.from.empty()) j["from"] = e.from;
+    if (!e.to.empty()) j["to"] = e.to;
+    if (!e.robot.empty()) j["robot"] = e.robot;
+    if (e.seq != 0) j["seq"] = e.seq;
+    if (!e.requests.empty()) j["requests"] = e.requests;
+    if (!e.outcomes.empty()) j["outcomes"] = outcomes_json(e);
+    if (!e.accepted.empty()) j["accepted"] = e.accepted;
+    if (!e.mission.empty()) j["mission"] = e.mission;
+    if (!e.reason.empty()) j["reason"] = e.reason;
+  }
+  return j;
+}
+
+Json robot_json(const Scenario& sc, const RobotSpec& r, const Recording& rec) {
+  Json j;
+  const bool heavy = r.kind == RobotKind::Heavy;
+  j["kind"] = heavy ? "heavy" : "agile";
+  j["sensing_radius"] = number_json(r.sensing_radius);
+  j["step_ticks"] = effective_step_ticks(sc, r);
+  j["start"] = cell_json(r.start);
+  if (heavy) {
+    j["region"] = r.region;
+  } else {
+    j["hatch"] = r.hatch;
+    j["flies"] = r.flies;
+  }
+  if (heavy) j["mission"] = r.mission;
+  Json path = Json::array();
+  if (auto it = rec.paths.find(r.name); it != rec.paths.end())
+    for (Cell c : it->second) path.push_back(cell_json(c));
+  j["path"] = std::move(path);
+  return j;
+}
+
+Json run_json(const RunInfo& run) {
+  Json j = Json::parse(run.json, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded() || !j.is_object()) {
+    Json raw;
+    raw["raw"] = run.json;
+    return raw;
+  }
+  return j;
+}
+
+/// Pretty printer with a 2-space indent that keeps arrays of numbers and booleans on one line:
+/// a path then reads one cell per line ("[3, 4]") instead of four lines per cell.
+void pretty(const Json& j, int indent, std::string& out) {
+  const auto scalar = [](const Json& v) { return v.is_number() || v.is_boolean() || v.is_null(); };
+  const auto atom = [](const Json& v) { return v.dump(-1, ' ', false, Json::error_handler_t::replace); };
+  const std::string pad(static_cast<std::size_t>(indent + 2), ' ');
+  const std::string close(static_cast<std::size_t>(indent), ' ');
+  if (j.is_object()) {
+    if (j.empty()) {
+      out += "{}";
+      return;
+    }
+    out += "{\n";
+    bool first = true;
+    for (const auto& [key, value] : j.items()) {
+      if (!first) out += ",\n";
+      first = false;
+      out += pad + atom(Json(key)) + ": ";
+      pretty(value, indent + 2, out);
+    }
+    out += "\n" + close + "}";
+  } else if (j.is_array()) {
+    if (j.empty()) {
+      out += "[]";
+    } else if (std::all_of(j.begin(), j.end(), scalar)) {
+      out += "[";
+      for (std::size_t i = 0; i < j.size(); ++i) out += (i ? ", " : "") + atom(j[i]);
+      out += "]";
+    } else {
+      out += "[\n";
+      for (std::size_t i = 0; i < j.size(); ++i) {
+        out += (i ? ",\n" : "") + pad;
+        pretty(j[i], indent + 2, out);
+      }
+      out += "\n" + close + "]";
+    }
+  } else {
+    out += atom(j);
+  }
+}
+
+}  // namespace
+
+std::string write_trace(const Scenario& sc, const Recording& rec, const RunInfo& run) {
+  Json j;
+  j["format"] = "mitl-trace/1";
+  j["scenario"] = sc.name;
+  j["ticks_per_unit"] = sc.ticks_per_unit;
+  j["map"] = sc.grid.to_ascii();
+  Json regions = Json::object();
+  for (const Region& r : sc.regions) {
+    Json g;
+    g["rows"] = Json::array({r.row_lo, r.row_hi});
+    g["cols"] = Json::array({r.col_lo, r.col_hi});
+    regions[r.name] = std::move(g);
+  }
+  j["regions"] = std::move(regions);
+  Json cells = Json::object();
+  for (const auto& [name, c] : sc.cells) cells[name] = cell_json(c);
+  j["cells"] = std::move(cells);
+  j["sensing"] = Json{{"metric", sc.metric == SensingMetric::Euclidean ? "euclidean" : "chebyshev"}};
+  j["exchange"] = sc.exchange == ExchangeMode::Paper ? "paper" : "eager";
+  Json robots = Json::object();
+  for (const RobotSpec& r : sc.robots) robots[r.name] = robot_json(sc, r, rec);
+  j["robots"] = std::move(robots);
+  Json events = Json::array();
+  for (const TraceEvent& e : rec.events) events.push_back(event_json(e));
+  j["events"] = std::move(events);
+  Json verdict = Json::object();
+  for (const auto& [name, v] : rec.verdict) {
+    Json terms = Json::array();
+    for (const TermVerdict& t : v.terms) terms.push_back(Json{{"term", t.term}, {"satisfied", t.satisfied}});
+    verdict[name] = Json{{"satisfied", v.satisfied}, {"terms", std::move(terms)}};
+  }
+  j["verdict"] = std::move(verdict);
+  j["run"] = run_json(run);
+  // Invalid UTF-8 (e.g. a reason string off the wire) is replaced, which keeps the writer total.
+  std::string out;
+  pretty(j, 0, out);
+  return out + "\n";
+}
+
+}  // namespace mitl

@@ -1,0 +1,45 @@
+#pragma once
+/// \file run_proof.hpp
+/// How the world and the agents of one run recognise each other.
+///
+/// `mitl launch` gives the world and every agent one random 128-bit secret (RunSecret,
+/// run_secret.hpp) in their environment (MITL_RUN_ID; not on a command line, which any local
+/// user can read). The secret itself is on no wire, ever:
+/// - samples carry the run's tag, run_tag(secret), so that samples of other runs are told apart;
+///   anyone on the domain can read the tag, but it does not give the secret away;
+/// - an agent's status carries run_proof(secret, Agent, its participant, its robot), and the
+///   world's observations carry run_proof(secret, World, the world's participant, the robot).
+///   A proof holds only for the participant that sent it and making one needs the secret, so a
+///   rogue participant can pass neither for a robot's agent nor for the world, not even after
+///   reading every sample of the run (without DDS Security, this is the one thing that ties a
+///   participant to a process we started).
+/// All three are HMAC-SHA256 keyed with the secret's 16 bytes; the role byte keeps a proof of
+/// one side from passing for the other's. The participant is its RTPS GUID prefix, which every
+/// DDS vendor puts on the wire the same way: a Fast DDS world and a Cyclone agent agree on it.
+#include <cstdint>
+#include <vector>
+
+#include "mitl/protocol/participant_id.hpp"
+#include "mitl/protocol/run_secret.hpp"
+
+namespace mitl::protocol {
+
+/// Which side a proof speaks for.
+enum class ProofRole : std::uint8_t { Agent = 1, World = 2, Tag = 3 };  ///< Tag: run_tag() only
+
+/// The proof that participant `peer` speaks as `role` for `robot` in the run of `secret`:
+/// HMAC-SHA256 keyed with the secret over role, participant and robot (32 bytes). Empty if
+/// OpenSSL fails; then no proof holds, which is the safe side.
+[[nodiscard]] std::vector<std::uint8_t> run_proof(const RunSecret& secret, ProofRole role, const ParticipantId& peer,
+                                                  std::uint16_t robot);
+
+/// Whether `proof` is the one run_proof() makes for these (constant time in its content).
+[[nodiscard]] bool run_proof_holds(const std::vector<std::uint8_t>& proof, const RunSecret& secret, ProofRole role,
+                                   const ParticipantId& peer, std::uint16_t robot);
+
+/// The tag samples of the run of `secret` carry in their run_id field: 64 bits of an HMAC keyed
+/// with the whole secret, so the tag tells runs apart without giving away any of its 128 bits.
+/// Never 0 (0 means "no run" to some readers).
+[[nodiscard]] std::uint64_t run_tag(const RunSecret& secret);
+
+}  // namespace mitl::protocol

@@ -1,0 +1,121 @@
+#pragma once
+/// \file world_session.hpp
+/// The world's side of the run protocol (docs/design.md §3), with no middleware: which
+/// participant is followed as each robot's agent (claims, proofs, pinning), which decisions
+/// count (run tag, tick, validation, duplicates), the lockstep rounds with their deadline, the
+/// drops, the Start/End control and the end of the run. A DDS adapter (transport/fastdds,
+/// transport/cyclone) creates the entities, turns every listener callback into one call of an
+/// on_*() method below, and publishes what the session hands to its WorldWire.
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <exception>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mitl/protocol/participant_id.hpp"
+#include "mitl/protocol/roster.hpp"
+#include "mitl/protocol/run_secret.hpp"
+#include "mitl/protocol/wire.hpp"
+#include "mitl/protocol/wire_limits.hpp"
+#include "mitl/runtime/bus.hpp"
+
+namespace mitl::protocol {
+
+/// What the world's session publishes through its adapter. Called from the session's callers'
+/// threads (the driver or a listener), never with the session's lock held, never concurrently
+/// for one robot's topic.
+class WorldWire {
+ public:
+  virtual ~WorldWire() = default;
+  /// Publishes `sample` on "mitl/obs/<roster[robot]>". False when the middleware refused.
+  virtual bool write_observation(std::uint16_t robot, const wire::Observation& sample) = 0;
+  /// Publishes `sample` on "mitl/control". False when the middleware refused.
+  virtual bool write_control(const wire::Control& sample) = 0;
+};
+
+struct WorldSessionOptions {
+  /// Every robot of the run, in scenario order; its index is the robot's wire id.
+  std::vector<std::string> roster;
+  /// Cells in decisions must lie on this grid.
+  GridSize grid;
+  /// The run's secret (run_proof.hpp). nullopt: a fresh one (RunSecret::generate()), which no
+  /// agent can know; only meaningful with require_agent_proof off.
+  std::optional<RunSecret> secret;
+  /// How long a round waits for decisions, from the moment it is published.
+  std::chrono::milliseconds tick_deadline{2000};
+  /// Follow only agents whose status proves they were started with `secret`. Off: agents that
+  /// carry no proof are accepted too; a wrong proof never is.
+  bool require_agent_proof = false;
+  /// The world's own participant: its observations carry a proof over this id.
+  ParticipantId self;
+};
+
+/// See file comment. Thread safe: the on_*() methods may be called from any thread (listener
+/// threads), the AgentBus methods and wait_for_agents() from one driver thread.
+///
+/// A robot is ready once one participant has claimed it (status Ready or Running, with a proof
+/// when one is required) AND the world has matched that participant's decision writer and its
+/// observation reader: from then on it is pinned as the robot's agent and nobody else is heard
+/// on the robot's topics. A robot that misses a round (no valid decision by the deadline, or its
+/// pinned decision writer unmatched or not alive) is dropped: told so (observation status
+/// Dropped), never waited for again, and whatever it still sends is ignored.
+class WorldSession final : public AgentBus {
+ public:
+  /// Throws mitl::InvalidArgument for a bad roster, grid or deadline, or require_agent_proof
+  /// without a secret; EntropyError when no secret was given and none can be drawn.
+  WorldSession(WorldSessionOptions options, WorldWire& wire);
+  ~WorldSession() override;
+  WorldSession(const WorldSession&) = delete;
+  WorldSession& operator=(const WorldSession&) = delete;
+
+  // ---- events from the adapter (any thread) ----
+
+  /// A sample on "mitl/dec/<roster[robot]>", written by a writer of participant `writer`.
+  void on_decision(std::uint16_t robot, const ParticipantId& writer, const wire::Decision& sample);
+  /// A sample on "mitl/status/<roster[robot]>".
+  void on_status(std::uint16_t robot, const ParticipantId& writer, const wire::Status& sample);
+  /// The world's reader of "mitl/dec/<robot>" matched (change > 0) or unmatched (< 0) `remote`.
+  void on_decision_writer(std::uint16_t robot, const EndpointId& remote, int change);
+  /// Liveliness of a matched writer of "mitl/dec/<robot>" changed (the counts' changes).
+  void on_decision_writer_liveliness(std::uint16_t robot, const EndpointId& remote, int alive_change,
+                                     int not_alive_change);
+  /// The world's writer of "mitl/obs/<robot>" matched or unmatched the reader `remote`.
+  void on_observation_reader(std::uint16_t robot, const EndpointId& remote, int change);
+
+  // ---- the driver ----
+
+  /// Blocks until every robot is ready or `timeout` passes, then (all ready) publishes
+  /// Control{Start}. Returns the robots not ready, in roster order.
+  std::vector<std::string> wait_for_agents(std::chrono::milliseconds timeout);
+  /// See AgentBus. Throws InvalidArgument for a robot not in the roster or an observation of
+  /// another tick, InvalidState after finish().
+  std::map<std::string, Decision> round(Tick tick, const std::map<std::string, Observation>& observations) override;
+  /// See AgentBus: the thread whose on_decision() completes a round calls `advance` and
+  /// publishes the next round; the driver wakes only at a deadline, a lost agent or the end.
+  void drive(Round first, const Advance& advance) override;
+  /// Status Ended to every robot still in the run and Control{End}; then waits up to one second
+  /// until each has said it is exiting (or left).
+  void finish(Tick final_tick) override;
+
+  [[nodiscard]] std::vector<std::string> dropped() const;
+  /// The run's tag (what samples carry): derived from the secret, never the secret.
+  [[nodiscard]] std::uint64_t run_tag() const;
+  /// The pid `robot`'s agent reported; nullopt before a claim was pinned.
+  [[nodiscard]] std::optional<int> agent_pid(const std::string& robot) const;
+  /// The DDS implementation `robot`'s pinned agent reported (Unknown before one was pinned).
+  [[nodiscard]] VendorCode agent_vendor(const std::string& robot) const;
+  /// The participant followed as `robot`'s agent; nullopt before one was pinned.
+  [[nodiscard]] std::optional<ParticipantId> agent_of(const std::string& robot) const;
+
+  struct State;
+
+ private:
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace mitl::protocol

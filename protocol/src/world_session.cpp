@@ -1,0 +1,515 @@
+#include "mitl/protocol/world_session.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "mitl/base/error.hpp"
+#include "mitl/protocol/convert.hpp"
+#include "mitl/protocol/log.hpp"
+#include "mitl/protocol/matched_peers.hpp"
+#include "mitl/protocol/run_proof.hpp"
+
+namespace mitl::protocol {
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+/// Claimants remembered per robot before one is pinned: bounds what a flood of forged statuses
+/// from fresh participants can make the world store.
+constexpr std::size_t kMaxClaims = 16;
+
+std::string dec_topic(const std::string& robot) { return "mitl/dec/" + robot; }
+std::string status_topic(const std::string& robot) { return "mitl/status/" + robot; }
+
+std::uint32_t wire_tick(Tick tick) {
+  return static_cast<std::uint32_t>(std::clamp<Tick>(tick, 0, std::numeric_limits<std::uint32_t>::max()));
+}
+
+/// Everything the world knows about one robot (guarded by State::mutex but for id and name).
+/// A participant that claimed a robot: who, and what its status said.
+struct Claim {
+  ParticipantId peer;
+  int pid = 0;
+  VendorCode vendor = VendorCode::Unknown;
+};
+
+struct RobotSlot {
+  std::uint16_t id = 0;
+  std::string name;
+  MatchedPeers dec_writers;  ///< remote writers on its decision topic, anyone's
+  MatchedPeers obs_readers;  ///< remote readers of its observation topic, anyone's
+  /// Participants whose status claimed to be this robot's agent (Ready or Running), in order of
+  /// arrival, with the pid they gave.
+  std::vector<Claim> claims;
+  /// The participant followed as this robot's agent: the first claimant that also has a decision
+  /// writer and an observation reader matched. Decisions from anyone else are rejected.
+  std::optional<ParticipantId> agent;
+  std::optional<int> pid;
+  VendorCode vendor = VendorCode::Unknown;
+  std::optional<Decision> decision;  ///< the valid decision of the open round, if any
+  std::vector<std::uint8_t> world_proof;  ///< in every observation to it (run_proof.hpp)
+  bool dropped = false;
+  /// Its agent said it is exiting (a status from the pinned participant): it has seen the end.
+  bool exited = false;
+
+  [[nodiscard]] bool ready() const { return agent.has_value(); }
+  /// Its agent was there and is no more: its decision writer left or lost liveliness.
+  [[nodiscard]] bool lost() const { return agent && dec_writers.gone(*agent); }
+  /// Pins the agent once a claimant is matched in both directions (claims and matches arrive in
+  /// any order).
+  void try_pin() {
+    if (agent) return;
+    for (const Claim& c : claims) {
+      if (dec_writers.has(c.peer) && obs_readers.has(c.peer)) {
+        agent = c.peer;
+        pid = c.pid;
+        vendor = c.vendor;
+        return;
+      }
+    }
+  }
+};
+
+/// `o` with its secret: the one given, or a fresh one when no agent needs to know it.
+WorldSessionOptions with_secret(WorldSessionOptions o) {
+  if (!o.secret) {
+    if (o.require_agent_proof) throw InvalidArgument("world session: agents must prove a secret, but none was given");
+    o.secret = RunSecret::generate();
+  }
+  return o;
+}
+
+}  // namespace
+
+struct WorldSession::State {
+  State(WorldSessionOptions o, WorldWire& w)
+      : options(with_secret(std::move(o))), roster(options.roster), wire(w), tag(protocol::run_tag(*options.secret)) {
+    if (options.grid.rows <= 0 || options.grid.cols <= 0) throw InvalidArgument("world session: grid must be at least 1x1");
+    if (options.tick_deadline.count() <= 0) throw InvalidArgument("world session: tick deadline must be positive");
+    slots.resize(roster.size());
+    for (std::size_t i = 0; i < roster.size(); ++i) {
+      slots[i].id = static_cast<std::uint16_t>(i);
+      slots[i].name = roster.names()[i];
+      slots[i].world_proof = run_proof(*options.secret, ProofRole::World, options.self, slots[i].id);
+    }
+  }
+
+  /// The slot of wire id `robot`; nullptr (never expected from an adapter) when out of range.
+  RobotSlot* slot(std::uint16_t robot) { return robot < slots.size() ? &slots[robot] : nullptr; }
+
+  /// Every robot the open round waits for has a decision or is lost. Needs `mutex`.
+  [[nodiscard]] bool round_complete() const {
+    if (!round_open) return false;
+    for (const std::size_t i : expected) {
+      if (!slots[i].decision && !slots[i].lost()) return false;
+    }
+    return true;
+  }
+
+  /// Opens the round of `tick` and publishes its observations. Everything is validated and
+  /// converted before anything is published: misuse must not leave half a round on the wire.
+  void open_round(Tick tick, const std::map<std::string, Observation>& observations) {
+    std::vector<std::pair<std::uint16_t, wire::Observation>> out;
+    {
+      std::lock_guard lock(mutex);
+      for (const auto& [name, obs] : observations) {
+        const std::uint16_t id = roster.require_id(name);
+        if (obs.tick != tick) {
+          throw InvalidArgument("observation of " + name + " is for tick " + std::to_string(obs.tick) +
+                                ", the round is " + std::to_string(tick));
+        }
+        if (slots[id].dropped) continue;
+        out.emplace_back(id, convert(obs, Outbound{roster, id, tag}));
+        out.back().second.proof = slots[id].world_proof;
+      }
+      current_tick = tick;
+      round_open = true;
+      expected.clear();
+      for (const auto& [id, sample] : out) expected.push_back(id);
+      for (RobotSlot& s : slots) s.decision.reset();
+      round_deadline = Clock::now() + options.tick_deadline;
+    }
+    // Written outside the lock: a write may deliver synchronously to a reader in this process,
+    // whose callback takes the lock.
+    for (const auto& [id, sample] : out) {
+      if (!wire.write_observation(id, sample)) {
+        log_line("could not publish the observation of " + slots[id].name + " for tick " + std::to_string(tick));
+      }
+    }
+  }
+
+  /// Closes the open round: takes its decisions and drops every robot it waited for in vain.
+  /// With `lock` (on `mutex`) held; released on return.
+  std::map<std::string, Decision> close_round(std::unique_lock<std::mutex>& lock) {
+    std::map<std::string, Decision> result;
+    std::vector<std::uint16_t> newly_dropped;
+    for (const std::size_t i : expected) {
+      RobotSlot& s = slots[i];
+      if (s.decision) {
+        result.emplace(s.name, std::move(*s.decision));
+        s.decision.reset();
+        continue;
+      }
+      s.dropped = true;
+      newly_dropped.push_back(s.id);
+      log_line("dropped " + s.name + " at tick " + std::to_string(current_tick) +
+               (s.lost() ? ": its decision writer is gone or lost liveliness"
+                         : ": no valid decision within " + std::to_string(options.tick_deadline.count()) + " ms"));
+    }
+    round_open = false;
+    expected.clear();
+    const Tick tick = current_tick;
+    lock.unlock();
+    for (std::uint16_t id : newly_dropped) send_status(id, tick, ObservationStatus::Dropped);
+    return result;
+  }
+
+  /// Under drive(): closes the round of `tick` if it is still open, hands its decisions to the
+  /// installed Advance and opens the round that returns. Whoever gets here first for a tick
+  /// (the thread that took the last decision, or the driver at the deadline or on a lost agent)
+  /// does it; step_mutex keeps the world's steps one at a time and in order.
+  void advance_from(Tick tick) {
+    std::lock_guard serving(step_mutex);
+    std::unique_lock lock(mutex);
+    if (!advance || drive_done || !round_open || current_tick != tick) return;
+    const AgentBus::Advance& step = *advance;
+    std::map<std::string, Decision> decisions = close_round(lock);
+    try {
+      std::optional<AgentBus::Round> next = step(decisions);
+      if (next) {
+        open_round(next->tick, next->observations);
+        return;
+      }
+      lock.lock();
+    } catch (...) {
+      if (!lock.owns_lock()) lock.lock();
+      drive_failure = std::current_exception();
+    }
+    drive_done = true;
+    cv.notify_all();
+  }
+
+  /// Writes a status-only observation (ended/dropped) to one robot; best effort.
+  void send_status(std::uint16_t id, Tick tick, ObservationStatus status) {
+    wire::Observation w;
+    w.robot = id;
+    w.tick = wire_tick(tick);
+    w.status = static_cast<std::uint8_t>(status);
+    w.run_id = tag;
+    w.proof = slots[id].world_proof;
+    if (!wire.write_observation(id, w)) {
+      log_line("could not tell " + slots[id].name + " its status " + std::to_string(static_cast<int>(status)));
+    }
+  }
+
+  void send_control(ControlCommand command, Tick tick) {
+    wire::Control c;
+    c.command = static_cast<std::uint8_t>(command);
+    c.tick = wire_tick(tick);
+    c.run_id = tag;
+    if (!wire.write_control(c)) log_line("could not write control");
+  }
+
+  WorldSessionOptions options;
+  Roster roster;
+  WorldWire& wire;
+  std::uint64_t tag;  ///< the run's tag on the wire; options.secret is its secret
+  std::vector<RobotSlot> slots;
+
+  mutable std::mutex mutex;
+  std::condition_variable cv;
+  // The open round, guarded by mutex.
+  bool round_open = false;
+  Tick current_tick = -1;
+  std::vector<std::size_t> expected;   ///< slots the open round waits for
+  Clock::time_point round_deadline{};  ///< when the open round gives up on missing decisions
+  // drive(), guarded by mutex.
+  const AgentBus::Advance* advance = nullptr;  ///< installed while drive() runs
+  bool drive_done = false;                     ///< advance returned nullopt or threw
+  std::exception_ptr drive_failure;            ///< what advance (or opening its round) threw
+  std::mutex step_mutex;                       ///< held while a round is closed and the next opened; before `mutex`
+  // driver thread only
+  bool started = false;
+  bool finished = false;
+};
+
+WorldSession::WorldSession(WorldSessionOptions options, WorldWire& wire)
+    : state_(std::make_unique<State>(std::move(options), wire)) {}
+
+WorldSession::~WorldSession() = default;
+
+// ---- events ----
+
+void WorldSession::on_decision(std::uint16_t robot, const ParticipantId& writer, const wire::Decision& sample) {
+  State& m = *state_;
+  RobotSlot* sp = m.slot(robot);
+  if (!sp) return;
+  RobotSlot& s = *sp;
+  bool close = false;
+  Tick tick = 0;
+  {
+    std::lock_guard lock(m.mutex);
+    if (s.dropped) return;  // it was told it is out; whatever it still sends is moot
+    if (!s.agent || writer != *s.agent) {
+      log_limited("decision-foreign-" + s.name, "rejected decision on " + dec_topic(s.name) + " from participant " +
+                                                    writer.hex() + ", which is not " + s.name + "'s agent");
+      return;
+    }
+    if (!m.round_open || sample.tick != m.current_tick) {
+      log_limited("decision-tick-" + s.name,
+                  "ignored decision of " + s.name + " for tick " + std::to_string(sample.tick) +
+                      (m.round_open ? " during tick " + std::to_string(m.current_tick) : std::string(" between rounds")));
+      return;
+    }
+    auto d = convert(sample, Inbound{m.roster, m.options.grid, s.id, m.tag, TickRange::exactly(m.current_tick)});
+    if (!d) {
+      log_limited("decision-invalid-" + s.name,
+                  "rejected decision of " + s.name + ": " + d.error().key + ": " + d.error().message);
+      return;
+    }
+    if (s.decision) {
+      log_limited("decision-dup-" + s.name,
+                  "ignored duplicate decision of " + s.name + " for tick " + std::to_string(m.current_tick));
+      return;
+    }
+    s.decision = std::move(d.value());
+    if (!m.round_complete()) return;
+    // Wake the driver once per round, not once per robot: on two cores every needless wake-up
+    // is a context switch on the critical path of the next decision. Under drive() nobody is
+    // woken: this thread closes the round and publishes the next one itself.
+    if (m.advance) {
+      close = true;
+      tick = m.current_tick;
+    } else {
+      m.cv.notify_all();
+    }
+  }
+  if (close) m.advance_from(tick);
+}
+
+void WorldSession::on_status(std::uint16_t robot, const ParticipantId& writer, const wire::Status& sample) {
+  State& m = *state_;
+  RobotSlot* sp = m.slot(robot);
+  if (!sp) return;
+  RobotSlot& s = *sp;
+  if (sample.robot != s.id || sample.state > static_cast<std::uint8_t>(AgentState::Exiting) || sample.pid == 0 ||
+      sample.pid > static_cast<std::uint32_t>(std::numeric_limits<int>::max()) ||
+      sample.proof.size() > kMaxProofBytes) {
+    log_limited("status-invalid-" + s.name, "rejected status on " + status_topic(s.name) + " from participant " +
+                                                writer.hex() + ": robot id " + std::to_string(sample.robot) +
+                                                ", state " + std::to_string(sample.state) + ", pid " +
+                                                std::to_string(sample.pid) + ", proof of " +
+                                                std::to_string(sample.proof.size()) + " bytes");
+    return;
+  }
+  const auto state = static_cast<AgentState>(sample.state);
+  if ((m.options.require_agent_proof || !sample.proof.empty()) &&
+      !run_proof_holds(sample.proof, *m.options.secret, ProofRole::Agent, writer, s.id)) {
+    log_limited("status-proof-" + s.name, "ignored status on " + status_topic(s.name) + " from participant " +
+                                              writer.hex() + ": it does not prove it was started for this run");
+    return;
+  }
+  std::lock_guard lock(m.mutex);
+  if (s.agent) {
+    if (writer == *s.agent) {
+      s.pid = static_cast<int>(sample.pid);
+      if (state == AgentState::Exiting) {
+        s.exited = true;
+        m.cv.notify_all();
+      }
+    } else {
+      log_limited("status-foreign-" + s.name, "ignored status on " + status_topic(s.name) + " from participant " +
+                                                  writer.hex() + ": " + s.name + "'s agent is " + s.agent->hex());
+    }
+    return;
+  }
+  if (state != AgentState::Ready && state != AgentState::Running) return;  // no claim
+  const Claim claim{writer, static_cast<int>(sample.pid),
+                    sample.vendor <= static_cast<std::uint8_t>(VendorCode::Cyclone) ? static_cast<VendorCode>(sample.vendor)
+                                                                                     : VendorCode::Unknown};
+  auto known = std::find_if(s.claims.begin(), s.claims.end(), [&](const Claim& c) { return c.peer == writer; });
+  if (known != s.claims.end()) {
+    *known = claim;
+  } else if (s.claims.size() < kMaxClaims) {
+    s.claims.push_back(claim);
+  } else {
+    // Full: a claimant that is not matched both ways cannot be pinned yet, so it gives way,
+    // first one with no endpoint matched at all (a mere status writer). Otherwise a flood of
+    // statuses from fresh participants (possible when no proof is required) would keep the
+    // real agent, whose endpoints are matched, from ever being heard.
+    auto idle = std::find_if(s.claims.begin(), s.claims.end(), [&](const Claim& c) {
+      return !s.dec_writers.has(c.peer) && !s.obs_readers.has(c.peer);
+    });
+    if (idle == s.claims.end()) {
+      idle = std::find_if(s.claims.begin(), s.claims.end(), [&](const Claim& c) {
+        return !(s.dec_writers.has(c.peer) && s.obs_readers.has(c.peer));
+      });
+    }
+    if (idle != s.claims.end()) {
+      s.claims.erase(idle);
+      s.claims.push_back(claim);
+    }
+  }
+  s.try_pin();
+  m.cv.notify_all();
+}
+
+void WorldSession::on_decision_writer(std::uint16_t robot, const EndpointId& remote, int change) {
+  State& m = *state_;
+  RobotSlot* s = m.slot(robot);
+  if (!s) return;
+  std::lock_guard lock(m.mutex);
+  s->dec_writers.matched(remote, change);
+  s->try_pin();
+  m.cv.notify_all();
+}
+
+void WorldSession::on_decision_writer_liveliness(std::uint16_t robot, const EndpointId& remote, int alive_change,
+                                                 int not_alive_change) {
+  State& m = *state_;
+  RobotSlot* s = m.slot(robot);
+  if (!s) return;
+  std::lock_guard lock(m.mutex);
+  s->dec_writers.liveliness(remote, alive_change, not_alive_change);
+  m.cv.notify_all();
+}
+
+void WorldSession::on_observation_reader(std::uint16_t robot, const EndpointId& remote, int change) {
+  State& m = *state_;
+  RobotSlot* s = m.slot(robot);
+  if (!s) return;
+  std::lock_guard lock(m.mutex);
+  s->obs_readers.matched(remote, change);
+  s->try_pin();
+  m.cv.notify_all();
+}
+
+// ---- driver ----
+
+std::vector<std::string> WorldSession::wait_for_agents(std::chrono::milliseconds timeout) {
+  State& m = *state_;
+  std::vector<std::string> missing;
+  {
+    std::unique_lock lock(m.mutex);
+    auto all_ready = [&] {
+      return std::all_of(m.slots.begin(), m.slots.end(), [](const RobotSlot& s) { return s.ready(); });
+    };
+    m.cv.wait_for(lock, timeout, all_ready);
+    for (const RobotSlot& s : m.slots) {
+      if (!s.ready()) missing.push_back(s.name);
+    }
+  }
+  if (missing.empty() && !m.started) {
+    m.send_control(ControlCommand::Start, 0);
+    m.started = true;
+  }
+  return missing;
+}
+
+std::map<std::string, Decision> WorldSession::round(Tick tick, const std::map<std::string, Observation>& observations) {
+  State& m = *state_;
+  if (m.finished) throw InvalidState("WorldSession::round after finish()");
+  m.open_round(tick, observations);
+  std::unique_lock lock(m.mutex);
+  m.cv.wait_until(lock, m.round_deadline, [&] { return m.round_complete(); });
+  return m.close_round(lock);
+}
+
+void WorldSession::drive(Round first, const Advance& advance) {
+  State& m = *state_;
+  if (m.finished) throw InvalidState("WorldSession::drive after finish()");
+  {
+    // Install before the first round opens: its last decision may arrive before open_round returns.
+    std::lock_guard serving(m.step_mutex);
+    {
+      std::lock_guard lock(m.mutex);
+      m.advance = &advance;
+      m.drive_done = false;
+      m.drive_failure = nullptr;
+    }
+    try {
+      m.open_round(first.tick, first.observations);  // throws before anything is published
+    } catch (...) {
+      std::lock_guard lock(m.mutex);
+      m.advance = nullptr;
+      throw;
+    }
+  }
+  std::unique_lock lock(m.mutex);
+  // Woken only by the end of the drive, an agent lost, or the deadline of the open round: the
+  // thread that takes a round's last decision closes the round itself.
+  while (!m.drive_done) {
+    const Tick tick = m.current_tick;
+    const bool complete = m.cv.wait_until(lock, m.round_deadline, [&] { return m.drive_done || m.round_complete(); });
+    if (m.drive_done) break;
+    if (!complete && (m.current_tick != tick || !m.round_open || Clock::now() < m.round_deadline)) continue;
+    lock.unlock();
+    m.advance_from(tick);
+    lock.lock();
+  }
+  lock.unlock();
+  // Uninstall: once we hold step_mutex no advance is running, and none starts afterwards.
+  std::lock_guard serving(m.step_mutex);
+  lock.lock();
+  m.advance = nullptr;
+  if (m.drive_failure) std::rethrow_exception(std::exchange(m.drive_failure, nullptr));
+}
+
+void WorldSession::finish(Tick final_tick) {
+  State& m = *state_;
+  if (m.finished) return;
+  m.finished = true;
+  std::vector<std::uint16_t> live;
+  {
+    std::lock_guard lock(m.mutex);
+    for (const RobotSlot& s : m.slots) {
+      if (!s.dropped) live.push_back(s.id);
+    }
+  }
+  for (std::uint16_t id : live) m.send_status(id, final_tick, ObservationStatus::Ended);
+  m.send_control(ControlCommand::End, final_tick);
+  // A clean exit right after the last write could cut it off, so wait until every live agent
+  // has seen the end: its Exiting status (from the participant we follow) says so, as does its
+  // leaving. Not DDS acknowledgements: every matched reader must acknowledge those, so an
+  // unrelated reader that stalls would delay the end and have the robot blamed for it.
+  const auto deadline = Clock::now() + std::chrono::seconds(1);
+  std::unique_lock lock(m.mutex);
+  auto seen_end = [&](std::uint16_t id) {
+    const RobotSlot& s = m.slots[id];
+    return s.exited || s.lost() || !s.agent;
+  };
+  m.cv.wait_until(lock, deadline, [&] { return std::all_of(live.begin(), live.end(), seen_end); });
+  for (std::uint16_t id : live)
+    if (!seen_end(id)) log_line("end of run not acknowledged by " + m.slots[id].name + " (no exit status within 1 s)");
+}
+
+std::vector<std::string> WorldSession::dropped() const {
+  std::lock_guard lock(state_->mutex);
+  std::vector<std::string> names;
+  for (const RobotSlot& s : state_->slots) {
+    if (s.dropped) names.push_back(s.name);
+  }
+  return names;
+}
+
+std::uint64_t WorldSession::run_tag() const { return state_->tag; }
+
+std::optional<int> WorldSession::agent_pid(const std::string& robot) const {
+  const std::uint16_t id = state_->roster.require_id(robot);
+  std::lock_guard lock(state_->mutex);
+  return state_->slots[id].pid;
+}
+
+VendorCode WorldSession::agent_vendor(const std::string& robot) const {
+  const std::uint16_t id = state_->roster.require_id(robot);
+  std::lock_guard lock(state_->mutex);
+  return state_->slots[id].agent ? state_->slots[id].vendor : VendorCode::Unknown;
+}
+
+std::optional<ParticipantId> WorldSession::agent_of(const std::string& robot) const {
+  const std::uint16_t id = state_->roster.require_id(robot);
+  std::lock_guard lock(state_->mutex);
+  return state_->slots[id].agent;
+}
+
+}  // namespace mitl::protocol

@@ -1,0 +1,225 @@
+#include "participant_factory.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+#include <malloc.h>
+#include <mutex>
+#include <fastdds/dds/core/policy/QosPolicies.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastrtps/types/TypesBase.h>
+#include <string_view>
+#include <tinyxml2.h>
+
+#include "dds_util.hpp"
+#include "mitl/base/error.hpp"
+#include "mitl/protocol/log.hpp"
+
+namespace mitl::transport {
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::Duration_t;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+
+constexpr std::int32_t kStreamDepth = 32;
+constexpr std::uint32_t kHeartbeatPeriodNs = 100'000'000;
+
+template <class Qos>
+void apply_common(Qos& q, TopicKind kind) {
+  q.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+  if (kind == TopicKind::Stream) {
+    q.durability().kind = dds::VOLATILE_DURABILITY_QOS;
+    q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+    q.history().depth = kStreamDepth;
+    q.resource_limits().max_samples_per_instance = kStreamDepth;
+  } else {
+    q.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+    q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+    q.history().depth = 1;
+  }
+  q.resource_limits().max_instances = 1;  // the topics are unkeyed (idl/mitl.idl)
+  // Small initial pools: the defaults preallocate 100 samples per endpoint.
+  q.resource_limits().allocated_samples = 4;
+  q.resource_limits().extra_samples = 1;
+  // Buffers are freed after each sample, not pooled at their largest size: anyone may write 10 MB
+  // samples on our topics (rejected, but received), and a pool of 32 such buffers per reader
+  // took the world to 0.5-1 GB within seconds.
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
+  q.data_sharing().off();
+}
+
+/// The profile_name of the <participant> element marked is_default_profile="true" in `path`,
+/// empty when there is none (or the file does not parse; Fast DDS reports that itself).
+std::string default_participant_profile(const std::string& path) {
+  tinyxml2::XMLDocument doc;
+  if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS) return {};
+  const tinyxml2::XMLElement* root = doc.RootElement();
+  if (!root) return {};
+  // Both layouts Fast DDS accepts: <dds><profiles>...</profiles></dds> and a bare <profiles>.
+  const tinyxml2::XMLElement* profiles =
+      std::string_view(root->Name()) == "profiles" ? root : root->FirstChildElement("profiles");
+  for (const tinyxml2::XMLElement* e = profiles ? profiles->FirstChildElement("participant") : nullptr; e;
+       e = e->NextSiblingElement("participant")) {
+    if (e->BoolAttribute("is_default_profile", false)) {
+      const char* name = e->Attribute("profile_name");
+      return name ? name : "";
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+void ParticipantDeleter::operator()(dds::DomainParticipant* participant) const {
+  if (!participant) return;
+  if (participant->delete_contained_entities() != ReturnCode_t::RETCODE_OK) {
+    log_line("could not delete the entities of a participant");
+  }
+  if (dds::DomainParticipantFactory::get_instance()->delete_participant(participant) != ReturnCode_t::RETCODE_OK) {
+    log_line("could not delete a participant; its /dev/shm segments may remain (fastdds shm clean)");
+  }
+}
+
+bool load_profile_file(const std::string& path) {
+  const ReturnCode_t rc = dds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(path);
+  if (rc != ReturnCode_t::RETCODE_OK) {
+    log_line("DDS profile file '" + path +
+             "' did not load (missing, unreadable, or invalid: one bad element fails the whole file)");
+    return false;
+  }
+  return true;
+}
+
+namespace {
+
+/// Large samples (anyone may send 10 MB formulas; they are rejected, but received first) must go
+/// back to the system when freed. glibc raises its mmap threshold to the size of every mmapped
+/// block that is freed, so after the first 10 MB sample the next ones came from the heap arenas
+/// of the receiving threads and stayed there: the world grew to 0.4-1 GB under such a flood.
+/// A fixed threshold turns that adjustment off. Process wide, once.
+void keep_large_blocks_mmapped() {
+  static std::once_flag once;
+  std::call_once(once, [] { (void)::mallopt(M_MMAP_THRESHOLD, 256 * 1024); });
+}
+
+}  // namespace
+
+ParticipantFactory::ParticipantFactory(DdsConfig config) : config_(std::move(config)) {
+  keep_large_blocks_mmapped();
+  if (config_.lease.count() <= 0 || config_.announcement.count() <= 0 || config_.announcement >= config_.lease) {
+    throw InvalidArgument("DDS liveliness: need 0 < announcement < lease");
+  }
+  if (config_.domain_id < 0 || config_.domain_id > 232) {
+    throw InvalidArgument("DDS domain id " + std::to_string(config_.domain_id) + " outside 0..232");
+  }
+  if (!config_.security_dir.empty()) check_security_files();
+  profile_file_ = config_.profile_file;
+  if (profile_file_.empty()) {
+    if (const char* env = std::getenv(kProfileEnvVar); env && *env) profile_file_ = env;
+  }
+  if (!profile_file_.empty()) {
+    if (!load_profile_file(profile_file_)) {
+      throw InvalidArgument("DDS profile file '" + profile_file_ + "' does not load");
+    }
+    participant_profile_ = default_participant_profile(profile_file_);
+  }
+}
+
+ParticipantPtr ParticipantFactory::create(const std::string& name) const {
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  // get_default_participant_qos(), not PARTICIPANT_QOS_DEFAULT: only the former carries an XML
+  // default profile loaded at start-up ($FASTRTPS_DEFAULT_PROFILES_FILE). But Fast DDS 2.9.1
+  // does not refresh it after load_XML_profiles_file (checked: the lease stays at 20 s, even
+  // after set_default_participant_qos(PARTICIPANT_QOS_DEFAULT)), so a file we load is applied
+  // by the name of its default participant profile.
+  dds::DomainParticipantQos qos = factory->get_default_participant_qos();
+  if (!participant_profile_.empty() &&
+      factory->get_participant_qos_from_profile(participant_profile_, qos) != ReturnCode_t::RETCODE_OK) {
+    throw TransportError("DDS participant profile '" + participant_profile_ + "' of '" + profile_file_ +
+                         "' cannot be applied");
+  }
+  qos.name(name);
+  if (!config_.security_dir.empty()) enable_security(qos);
+  if (profile_file_.empty()) {
+    auto& discovery = qos.wire_protocol().builtin.discovery_config;
+    discovery.leaseDuration = detail::to_dds(config_.lease);
+    discovery.leaseDuration_announcementperiod = detail::to_dds(config_.announcement);
+  }
+  dds::DomainParticipant* p = factory->create_participant(static_cast<dds::DomainId_t>(config_.domain_id), qos);
+  if (!p) {
+    throw TransportError("cannot create DDS participant '" + name + "' on domain " + std::to_string(config_.domain_id));
+  }
+  return ParticipantPtr(p);
+}
+
+void ParticipantFactory::check_security_files() const {
+  // Fast DDS only says that the participant could not be created; name the missing file here.
+  if (config_.security_identity.empty()) throw InvalidArgument("DDS security: no identity given");
+  const std::string& id = config_.security_identity;
+  for (const std::string& leaf : {std::string("ca.pem"), std::string("governance.p7s"), id + ".cert.pem",
+                                 id + ".key.pem", id + ".permissions.p7s"}) {
+    const auto path = std::filesystem::path(config_.security_dir) / leaf;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) {
+      throw InvalidArgument("DDS security: " + path.string() + " is missing (deploy/dds/security/make_pki.sh makes it)");
+    }
+  }
+}
+
+void ParticipantFactory::enable_security(dds::DomainParticipantQos& qos) const {
+  // The DDS Security 1.1 built-in plugins of Fast DDS, configured as participant properties.
+  const auto file = [&](const std::string& leaf) {
+    // PKIDH and Permissions take "file://" + a path (relative to the working directory, or
+    // absolute: "file:///...").
+    return "file://" + std::filesystem::absolute(std::filesystem::path(config_.security_dir) / leaf).string();
+  };
+  const std::string& id = config_.security_identity;
+  auto& p = qos.properties().properties();
+  p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", file("ca.pem"));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(id + ".cert.pem"));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", file(id + ".key.pem"));
+  p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", file("ca.pem"));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file("governance.p7s"));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file(id + ".permissions.p7s"));
+  p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+dds::DataWriterQos ParticipantFactory::writer_qos(const dds::Publisher& publisher, TopicKind kind) const {
+  dds::DataWriterQos q = publisher.get_default_datawriter_qos();
+  apply_common(q, kind);
+  // A reliable write blocks at most this long when the history is full (a stalled reader).
+  q.reliability().max_blocking_time = Duration_t(0, 100'000'000);
+  // A sample written while the peer's reader is still half-matched (it knows of no writer yet and
+  // drops the data) is repaired only at the next periodic heartbeat: 3 s by default, which made
+  // the first Ready status of an agent arrive 3 s late in about every second run.
+  q.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, kHeartbeatPeriodNs);
+  if (profile_file_.empty() || q.liveliness().lease_duration == eprosima::fastrtps::c_TimeInfinite) {
+    q.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
+    q.liveliness().lease_duration = detail::to_dds(config_.lease);
+    q.liveliness().announcement_period = detail::to_dds(config_.announcement);
+  }
+  return q;
+}
+
+dds::DataReaderQos ParticipantFactory::reader_qos(const dds::Subscriber& subscriber, TopicKind kind) const {
+  dds::DataReaderQos q = subscriber.get_default_datareader_qos();
+  apply_common(q, kind);
+  if (kind == TopicKind::Latched) {
+    // The writer keeps only its latest status, but anyone may write on the topic: with depth 1 a
+    // burst from a rogue writer could overwrite an agent's Ready before the listener took it.
+    q.history().depth = kStreamDepth;
+    q.resource_limits().max_samples_per_instance = kStreamDepth;
+  }
+  // No requested lease (infinite, compatible with any writer's): a reader with a finite one
+  // re-arms a liveliness timer for every sample it receives, which costs two wake-ups of the
+  // participant's event thread per sample. On two cores that was a tenth of every lockstep
+  // round. A dead or stopped peer is found by the participant lease instead (config().lease):
+  // when it expires the peer's endpoints are unmatched, which is what MatchedPeers::gone() sees.
+  // With a profile its reader setting is kept.
+  if (profile_file_.empty()) q.liveliness().lease_duration = eprosima::fastrtps::c_TimeInfinite;
+  return q;
+}
+
+}  // namespace mitl::transport
