@@ -11,6 +11,7 @@
 #include <cstdlib>
 
 #include "dds_util.hpp"
+#include "fastdds_wire.hpp"
 #include "mitl/protocol/convert.hpp"
 #include "mitlPubSubTypes.h"
 
@@ -18,6 +19,7 @@ namespace {
 
 using eprosima::fastrtps::rtps::SerializedPayload_t;
 using namespace mitl::transport;
+using namespace mitl::protocol;
 
 const Roster kRoster({"R0", "R1", "R2", "R3"});
 constexpr GridSize kGrid{20, 20};
@@ -60,18 +62,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (kind == 0) {
     mitl_wire::Observation w;
     if (!deserialize<mitl_wire::ObservationPubSubType>(data, size, w)) return 0;
-    auto o = convert(w, in);
+    auto o = convert(detail::to_neutral(w), in);
     if (!o) return 0;
-    auto again = convert(reencode<mitl_wire::ObservationPubSubType>(convert(*o, out)), in);
+    auto again = convert(detail::to_neutral(reencode<mitl_wire::ObservationPubSubType>(detail::to_fastdds(convert(*o, out)))), in);
     if (!again || !(*again == *o)) {
       fail("an accepted observation does not survive a round trip");
     }
   } else if (kind == 1) {
     mitl_wire::Decision w;
     if (!deserialize<mitl_wire::DecisionPubSubType>(data, size, w)) return 0;
-    auto d = convert(w, in);
+    auto d = convert(detail::to_neutral(w), in);
     if (!d) return 0;
-    auto again = convert(reencode<mitl_wire::DecisionPubSubType>(convert(*d, out)), in);
+    auto again = convert(detail::to_neutral(reencode<mitl_wire::DecisionPubSubType>(detail::to_fastdds(convert(*d, out)))), in);
     if (!again || !(*again == *d)) {
       fail("an accepted decision does not survive a round trip");
     }
