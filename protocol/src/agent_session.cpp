@@ -16,6 +16,14 @@
 namespace mitl::protocol {
 using Clock = std::chrono::steady_clock;
 
+namespace {
+/// How often Ready is published again while no observation has come: the world keeps a bounded
+/// list of claimants, and a flood of forged claims may push ours out before our endpoints are
+/// matched on its side; a repeated claim gets us back in (the status topic keeps only the last
+/// sample, so this costs one small sample per period during start-up only).
+constexpr std::chrono::milliseconds kReadyRepeat{500};
+}  // namespace
+
 struct AgentSession::State {
   State(AgentSessionOptions o, AgentWire& w)
       : options(std::move(o)), roster(options.roster), wire(w), id(roster.require_id(options.robot)),
@@ -51,7 +59,7 @@ struct AgentSession::State {
 
   /// Whether a waiting driver has something to do besides taking observations. Needs `mutex`.
   [[nodiscard]] bool must_wake() const {
-    return pending_end != LinkEnd::None || world_lost() || (matched_both_ways() && !ready_sent);
+    return pending_end != LinkEnd::None || world_lost() || (matched_both_ways() && !ready_sent && last_queued < 0);
   }
 
   /// Handles what must_wake() reported, with `lock` (on `mutex`) held: the end of the run for us
@@ -66,13 +74,22 @@ struct AgentSession::State {
       log_line(options.robot + ": the world went away");
       return true;
     }
-    if (matched_both_ways() && !ready_sent) {
+    const bool repeat = ready_sent && last_queued < 0 && Clock::now() >= ready_at + kReadyRepeat;
+    // Once an observation came, the world has us: Ready would say nothing (and come after Running).
+    if (matched_both_ways() && last_queued < 0 && (!ready_sent || repeat)) {
       ready_sent = true;
+      ready_at = Clock::now();
       lock.unlock();
       write_status(AgentState::Ready, 0);
       lock.lock();
     }
     return false;
+  }
+
+  /// `deadline`, or earlier when Ready is due again. Needs `mutex`.
+  [[nodiscard]] Clock::time_point wake_by(Clock::time_point deadline) const {
+    if (!ready_sent || last_queued >= 0) return deadline;
+    return std::min(deadline, ready_at + kReadyRepeat);
   }
 
   void time_out(std::chrono::milliseconds waited) {
@@ -152,6 +169,7 @@ struct AgentSession::State {
   LinkEnd end = LinkEnd::None;
   std::optional<Tick> last_returned;
   bool ready_sent = false;
+  Clock::time_point ready_at{};  ///< when Ready was last published
   bool running_sent = false;
 };
 
@@ -293,7 +311,7 @@ std::optional<Observation> AgentSession::next() {
   const auto deadline = Clock::now() + wait;
   std::unique_lock lock(m.mutex);
   for (;;) {
-    const bool woke = m.cv.wait_until(lock, deadline, [&] { return !m.queue.empty() || m.must_wake(); });
+    const bool woke = m.cv.wait_until(lock, m.wake_by(deadline), [&] { return !m.queue.empty() || m.must_wake(); });
     if (!m.queue.empty()) {
       Observation o = std::move(m.queue.front());
       m.queue.pop_front();
@@ -301,7 +319,7 @@ std::optional<Observation> AgentSession::next() {
       return o;
     }
     if (m.settle(lock)) return std::nullopt;
-    if (!woke) {
+    if (!woke && Clock::now() >= deadline) {
       m.time_out(wait);
       return std::nullopt;
     }
@@ -354,7 +372,7 @@ std::int64_t AgentSession::serve(const Step& step) {
   for (;;) {
     const bool first_pending = m.last_queued < 0;
     const bool woke = m.cv.wait_until(
-        lock, deadline(), [&] { return m.must_wake() || (first_pending && m.last_queued >= 0); });
+        lock, m.wake_by(deadline()), [&] { return m.must_wake() || (first_pending && m.last_queued >= 0); });
     if (m.settle(lock)) break;
     if (!woke && Clock::now() >= deadline()) {
       m.time_out(m.last_queued >= 0 ? m.options.idle_timeout : m.options.startup_timeout);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <thread>
 
 #include "mitl/base/error.hpp"
 #include "mitl/protocol/convert.hpp"
@@ -169,25 +170,60 @@ struct WorldSession::State {
   /// (the thread that took the last decision, or the driver at the deadline or on a lost agent)
   /// does it; step_mutex keeps the world's steps one at a time and in order.
   void advance_from(Tick tick) {
-    std::lock_guard serving(step_mutex);
-    std::unique_lock lock(mutex);
-    if (!advance || drive_done || !round_open || current_tick != tick) return;
-    const AgentBus::Advance& step = *advance;
-    std::map<std::string, Decision> decisions = close_round(lock);
-    try {
-      std::optional<AgentBus::Round> next = step(decisions);
-      if (next) {
-        open_round(next->tick, next->observations);
+    {
+      // A wire that delivers synchronously can hand us the round's last decision from inside
+      // open_round(), on the thread that holds step_mutex: note it and let that thread close
+      // the round once open_round() returned, instead of locking step_mutex twice.
+      std::lock_guard lock(mutex);
+      if (step_owner == std::this_thread::get_id()) {
+        deferred_close = tick;
         return;
       }
-      lock.lock();
-    } catch (...) {
-      if (!lock.owns_lock()) lock.lock();
-      drive_failure = std::current_exception();
     }
-    drive_done = true;
-    cv.notify_all();
+    std::lock_guard serving(step_mutex);
+    const StepOwner owner(*this);
+    for (;;) {
+      std::unique_lock lock(mutex);
+      if (!advance || drive_done || !round_open || current_tick != tick) return;
+      const AgentBus::Advance& step = *advance;
+      std::map<std::string, Decision> decisions = close_round(lock);
+      try {
+        std::optional<AgentBus::Round> next = step(decisions);
+        if (next) {
+          open_round(next->tick, next->observations);
+          lock.lock();
+          if (!deferred_close) return;
+          tick = *std::exchange(deferred_close, std::nullopt);  // completed while it opened
+          continue;
+        }
+        lock.lock();
+      } catch (...) {
+        if (!lock.owns_lock()) lock.lock();
+        drive_failure = std::current_exception();
+      }
+      drive_done = true;
+      cv.notify_all();
+      return;
+    }
   }
+
+  /// Marks the calling thread as the one holding step_mutex for as long as it lives.
+  class StepOwner {
+   public:
+    explicit StepOwner(State& s) : s_(s) {
+      std::lock_guard lock(s_.mutex);
+      s_.step_owner = std::this_thread::get_id();
+    }
+    ~StepOwner() {
+      std::lock_guard lock(s_.mutex);
+      s_.step_owner = std::thread::id{};
+    }
+    StepOwner(const StepOwner&) = delete;
+    StepOwner& operator=(const StepOwner&) = delete;
+
+   private:
+    State& s_;
+  };
 
   /// Writes a status-only observation (ended/dropped) to one robot; best effort.
   void send_status(std::uint16_t id, Tick tick, ObservationStatus status) {
@@ -228,6 +264,8 @@ struct WorldSession::State {
   bool drive_done = false;                     ///< advance returned nullopt or threw
   std::exception_ptr drive_failure;            ///< what advance (or opening its round) threw
   std::mutex step_mutex;                       ///< held while a round is closed and the next opened; before `mutex`
+  std::thread::id step_owner;                  ///< the thread holding step_mutex (guarded by mutex)
+  std::optional<Tick> deferred_close;          ///< a round completed on step_owner's own thread
   // driver thread only
   bool started = false;
   bool finished = false;
@@ -421,6 +459,7 @@ void WorldSession::drive(Round first, const Advance& advance) {
   {
     // Install before the first round opens: its last decision may arrive before open_round returns.
     std::lock_guard serving(m.step_mutex);
+    const State::StepOwner owner(m);
     {
       std::lock_guard lock(m.mutex);
       m.advance = &advance;
@@ -434,6 +473,9 @@ void WorldSession::drive(Round first, const Advance& advance) {
       m.advance = nullptr;
       throw;
     }
+    // A first round completed inside open_round() is closed by the loop below (round_complete).
+    std::lock_guard lock(m.mutex);
+    m.deferred_close.reset();
   }
   std::unique_lock lock(m.mutex);
   // Woken only by the end of the drive, an agent lost, or the deadline of the open round: the

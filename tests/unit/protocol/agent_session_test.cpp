@@ -361,6 +361,30 @@ TEST(AgentSessionReady, PublishedOnceAllThreeMatchesArePresentInAnyOrder) {
   } while (std::next_permutation(order.begin(), order.end()));
 }
 
+// Rule: until its first observation the agent repeats Ready every 500 ms (the world's claim list
+// is bounded; a flood of forged claims may have pushed ours out), and stops once it has one.
+TEST(AgentSessionReady, RepeatedUntilTheFirstObservation) {
+  Agent a(options(kSecret, Ms(1300), kShort));
+  a.session.start();
+  a.match_world();
+  EXPECT_FALSE(a.session.next());  // no observation: Ready at 0, ~500 and ~1000 ms, then Timeout
+  const auto states = a.wire.states();
+  ASSERT_GE(states.size(), 3u);
+  EXPECT_EQ(states[0], AgentState::Starting);
+  for (std::size_t i = 1; i < states.size(); ++i) EXPECT_EQ(states[i], AgentState::Ready);
+  EXPECT_GE(states.size(), 3u) << "Ready was not repeated";
+  EXPECT_LE(states.size(), 5u) << "Ready was repeated more often than every 500 ms";
+
+  Agent b(options(kSecret, Ms(1300), Ms(700)));
+  b.session.start();
+  b.match_world();
+  b.see(observation(0));
+  ASSERT_TRUE(b.session.next());
+  b.session.reply(decision(0));
+  EXPECT_FALSE(b.session.next());  // idle timeout: no Ready once an observation came
+  EXPECT_EQ(b.wire.states(), (std::vector<AgentState>{AgentState::Starting, AgentState::Running}));
+}
+
 // Rule: an agent not told the secret proves nothing: its statuses carry no proof.
 TEST(AgentSessionReady, WithoutASecretStatusesCarryNoProof) {
   Agent a(options(std::nullopt, kShort));
@@ -747,6 +771,22 @@ TEST(AgentSessionEnd, ObservationTakenBeforeItsWritersMatchIsNotWorldLost) {
   ASSERT_TRUE(o);
   EXPECT_FALSE(a.session.next());
   EXPECT_EQ(a.session.end_reason(), LinkEnd::Timeout) << "the world was reported lost before its writer ever matched";
+
+  // Once its writer's match is reported, the world leaving is noticed as usual.
+  Agent b(options());
+  b.session.on_decision_reader(endpoint(kWorld, kDecisionReader), +1);
+  b.session.on_control_writer(endpoint(kWorld, kControlWriter), +1);
+  b.see(observation(0));
+  ASSERT_TRUE(b.session.next());
+  b.match_observation_writer(kWorld, +1);
+  b.see(observation(1));
+  ASSERT_TRUE(b.session.next());
+  Listener listener;
+  auto next = std::async(std::launch::async, [&] { return b.session.next(); });
+  listener.post([&b] { b.match_observation_writer(kWorld, -1); });
+  ASSERT_EQ(next.wait_for(kPatience), std::future_status::ready);
+  EXPECT_FALSE(next.get());
+  EXPECT_EQ(b.session.end_reason(), LinkEnd::WorldLost);
 }
 
 // Rule: next() gives up with Timeout after startup_timeout when no first observation arrives, and

@@ -1150,5 +1150,22 @@ TEST(WorldSessionClaims, AFloodOfUnmatchedClaimsWithoutRequiredProofDoesNotLockO
   EXPECT_TRUE(w.session.wait_for_agents(20ms).empty());
 }
 
+// Rule (with require_agent_proof off): the claim list is bounded, so a flood of status-only claims
+// from fresh participants may push out the real agent's claim while its matches are still on
+// their way. It is not locked out: an agent repeats Ready until its first observation
+// (AgentSession, every 500 ms; see AgentSessionReady.RepeatedUntilTheFirstObservation), and a
+// repeated claim from a participant matched both ways is pinned at once, whatever the flood.
+TEST(WorldSessionClaims, AFloodOfUnmatchedClaimsCannotKeepOutTheRealAgentsRepeatedClaim) {
+  World w(options(kLongDeadline, false));
+  w.claim(0, agent(0));  // its matches are still on their way
+  for (int i = 0; i < 40; ++i) {
+    const ParticipantId fake = participant(static_cast<std::uint8_t>(0x80 + i));
+    w.session.on_status(0, fake, status(0, AgentState::Ready, {}, 1000u + static_cast<std::uint32_t>(i)));
+  }
+  w.match(0, agent(0));
+  w.claim(0, agent(0));  // the agent's next Ready
+  EXPECT_EQ(w.session.agent_of("R0"), agent(0)) << "a repeated claim, matched both ways, was not pinned";
+}
+
 }  // namespace
 }  // namespace mitl::protocol
