@@ -13,7 +13,7 @@ option(MITL_WERROR "Treat warnings as errors" OFF)
 option(MITL_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(MITL_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(MITL_WITH_DDS "Build the DDS transport and the per-process executables" ON)
-option(MITL_WITH_CYCLONE "Build the optional Cyclone DDS backend" OFF)
+option(MITL_WITH_CYCLONE "Build the Cyclone DDS backend (transport/cyclone; needs cyclonedds-dev and cyclonedds-tools)" ON)
 option(MITL_BUILD_BENCH "Build benchmarks" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)

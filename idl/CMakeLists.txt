@@ -27,3 +27,32 @@ target_compile_options(mitl_idl_fastdds PRIVATE -w)
 target_include_directories(mitl_idl_fastdds SYSTEM PUBLIC ${MITL_GEN_DIR})
 target_link_libraries(mitl_idl_fastdds PUBLIC fastrtps fastcdr)
 set_target_properties(mitl_idl_fastdds PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The same IDL -> C for the Cyclone DDS backend (MITL_WITH_CYCLONE), into its own directory
+# ${CMAKE_BINARY_DIR}/gen/cyclone: idlc also writes mitl.h, and the two must not meet on one
+# include path. Not CycloneDDS's idlc_generate(): it writes into the current binary directory
+# and makes an INTERFACE library whose C sources every consumer compiles again, with our warnings.
+# -t: no type information in the topic descriptors, as on the Fast DDS side (no -typeobject):
+# endpoints match by type name ("mitl_wire::Observation", the same for both generators) and
+# discovery carries no TYPE_INFORMATION.
+if(MITL_WITH_CYCLONE)
+  # idlc generates C; the rest of the project is C++ only.
+  enable_language(C)
+  find_package(CycloneDDS REQUIRED)
+  find_program(CYCLONE_IDLC_EXECUTABLE idlc REQUIRED)  # Debian: cyclonedds-tools
+  set(MITL_CYCLONE_GEN_DIR ${CMAKE_BINARY_DIR}/gen/cyclone)
+  add_custom_command(
+    OUTPUT ${MITL_CYCLONE_GEN_DIR}/mitl.c ${MITL_CYCLONE_GEN_DIR}/mitl.h
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${MITL_CYCLONE_GEN_DIR}
+    COMMAND ${CYCLONE_IDLC_EXECUTABLE} -t -o ${MITL_CYCLONE_GEN_DIR} ${MITL_IDL_FILE}
+    DEPENDS ${MITL_IDL_FILE}
+    COMMENT "idlc mitl.idl"
+    VERBATIM)
+  add_library(mitl_idl_cyclone STATIC ${MITL_CYCLONE_GEN_DIR}/mitl.c ${MITL_CYCLONE_GEN_DIR}/mitl.h)
+  add_library(mitl::idl_cyclone ALIAS mitl_idl_cyclone)
+  # Generated, like the Fast DDS code above: no warnings, SYSTEM include.
+  target_compile_options(mitl_idl_cyclone PRIVATE -w)
+  target_include_directories(mitl_idl_cyclone SYSTEM PUBLIC ${MITL_CYCLONE_GEN_DIR})
+  target_link_libraries(mitl_idl_cyclone PUBLIC CycloneDDS::ddsc)
+  set_target_properties(mitl_idl_cyclone PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()

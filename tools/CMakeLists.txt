@@ -14,3 +14,6 @@ add_executable(mitl
   sweep_report.cpp
   trace_reader.cpp)
 target_link_libraries(mitl PRIVATE mitl::agents mitl::world mitl::protocol CLI11::CLI11 nlohmann_json::nlohmann_json)
+if(MITL_WITH_CYCLONE)
+  target_compile_definitions(mitl PRIVATE MITL_HAVE_CYCLONE=1)
+endif()

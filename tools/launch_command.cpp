@@ -141,7 +141,10 @@ int run_launch(const LaunchOptions& o) {
   const Scenario sc = load_or_fail(o.scenario);
   for (const RobotSpec& r : sc.robots)
     if (!r.mission.empty()) (void)mission_or_fail(sc, r.name, r.mission, true);
-  if (o.transport != "fastdds") fail("--transport " + o.transport + ": this build has the fastdds transport only");
+#ifndef MITL_HAVE_CYCLONE
+  if (o.transport != "fastdds")
+    fail("--transport " + o.transport + ": this build has no Cyclone DDS transport (configure with -DMITL_WITH_CYCLONE=ON)");
+#endif
   std::vector<Fault> faults;
   for (const auto& spec : o.faults) faults.push_back(parse_fault(spec, sc));
   std::error_code ec;

@@ -165,7 +165,11 @@ class DdsRogue : public ::testing::Test {
   }
 };
 
-TEST_F(DdsRogue, GarbageOnEveryTopicChangesNothingAndCrashesNothing) {
+/// The rogue (a Fast DDS participant) against a run on each vendor: over Cyclone every one of its
+/// samples also crosses vendors, and Cyclone's own deserializer meets the malformed payloads.
+class DdsRogueOver : public DdsRogue, public ::testing::WithParamInterface<std::string> {};
+
+TEST_P(DdsRogueOver, GarbageOnEveryTopicChangesNothingAndCrashesNothing) {
   ASSERT_TRUE(simulate()) << slurp(dir_ / "sim.out");
 
   const std::string domain = std::to_string(domain_);
@@ -180,7 +184,8 @@ TEST_F(DdsRogue, GarbageOnEveryTopicChangesNothingAndCrashesNothing) {
   const fs::path out = dir_ / "run";
   std::optional<int> launch_code;
   {
-    Child launch({kCli, "launch", kScenario, "--out", out.string(), "--domain", domain}, dir_ / "launch.out");
+    Child launch({kCli, "launch", kScenario, "--out", out.string(), "--domain", domain, "--transport", GetParam()},
+                 dir_ / "launch.out");
     ProcessWatch watch(launch.pid());
     launch_code = launch.wait(kLaunchBudget);
     if (!launch_code) launch.kill_group();
@@ -248,6 +253,9 @@ TEST_F(DdsRogue, GarbageOnEveryTopicChangesNothingAndCrashesNothing) {
     EXPECT_GT(counts.count(category) ? counts.at(category) : 0, 0) << category << " never written: " << rogue_out;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Vendors, DdsRogueOver, ::testing::Values("fastdds", "cyclone"),
+                         [](const auto& info) { return info.param; });
 
 /// The largest VmHWM (peak resident set, MB) of `pid` seen while sampling it every 100 ms until
 /// `done()` holds or the process is gone.

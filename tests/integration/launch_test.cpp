@@ -80,16 +80,33 @@ class Launch : public ::testing::Test {
   std::vector<int> domains_;
 };
 
-TEST_F(Launch, SixProcessesGiveTheSingleProcessTrace) {
+/// The same launches over each DDS implementation: Fast DDS, Cyclone DDS, and mixed (the world and
+/// R1, R3 on Fast DDS, R0, R2, R4 on Cyclone), which must all behave alike.
+class LaunchOver : public Launch, public ::testing::WithParamInterface<std::string> {
+ protected:
+  std::string launch_over(const std::string& name, const std::string& extra, Result& r) {
+    return launch(name, extra + " --transport " + GetParam(), r);
+  }
+  /// The vendor each process must report in run.vendors.
+  [[nodiscard]] std::string vendor_of(const std::string& process) const {
+    if (GetParam() != "mixed") return GetParam();
+    if (process == "world") return "fastdds";
+    const int index = std::stoi(process.substr(1));
+    return index % 2 == 0 ? "cyclone" : "fastdds";
+  }
+};
+
+TEST_P(LaunchOver, SixProcessesGiveTheSingleProcessTrace) {
   Result sim = run(kCli + " sim " + kScenario + " --out " + (dir_ / "sim").string());
   ASSERT_EQ(sim.code, 0) << sim.output;
   Result r;
-  const std::string out = launch("dds", "", r);
+  const std::string out = launch_over("dds", "", r);
   ASSERT_EQ(r.code, 0) << r.output;
   auto a = load(dir_ / "sim" / "trace.json");
   auto b = load(fs::path(out) / "trace.json");
   const auto procs = b["run"]["processes"];
-  EXPECT_EQ(b["run"]["transport"], "fastdds");
+  EXPECT_EQ(b["run"]["transport"], vendor_of("world"));
+  for (const char* p : {"world", "R0", "R1", "R2", "R3", "R4"}) EXPECT_EQ(b["run"]["vendors"][p], vendor_of(p)) << p;
   // The run's secret (the HMAC key of the proofs) is written nowhere, only its public tag.
   EXPECT_FALSE(b["run"].contains("run_id")) << b["run"].dump();
   EXPECT_TRUE(b["run"].contains("run_tag")) << b["run"].dump();
@@ -101,9 +118,9 @@ TEST_F(Launch, SixProcessesGiveTheSingleProcessTrace) {
   for (const auto& [robot, v] : b["verdict"].items()) EXPECT_TRUE(v["satisfied"].get<bool>()) << robot;
 }
 
-TEST_F(Launch, KilledHeavyRobotIsDroppedAndTheOthersStillSucceed) {
+TEST_P(LaunchOver, KilledHeavyRobotIsDroppedAndTheOthersStillSucceed) {
   Result r;
-  const std::string out = launch("kill", "--fault kill:R3@20", r);
+  const std::string out = launch_over("kill", "--fault kill:R3@20", r);
   EXPECT_EQ(r.code, 1) << r.output;  // R3's mission cannot hold
   const auto t = load(fs::path(out) / "trace.json");
   EXPECT_FALSE(t["verdict"]["R3"]["satisfied"].get<bool>());
@@ -137,11 +154,15 @@ TEST_F(Launch, KilledAgileRobotLeavesEveryOwnTermSatisfied) {
     }
 }
 
-TEST_F(Launch, LossyRadioStillCompletesAndNothingIsAppliedTwice) {
+TEST_P(LaunchOver, LossyRadioGivesTheSingleProcessTraceAndNothingIsAppliedTwice) {
+  Result sim = run(kCli + " sim " + kScenario + " --loss 0.3 --seed 3 --out " + (dir_ / "sim").string());
+  ASSERT_EQ(sim.code, 0) << sim.output;
   Result r;
-  const std::string out = launch("loss", "--fault loss:0.3 --seed 3", r);
+  const std::string out = launch_over("loss", "--fault loss:0.3 --seed 3", r);
   EXPECT_EQ(r.code, 0) << r.output;
   const auto t = load(fs::path(out) / "trace.json");
+  // The world draws the losses from its seed, so the lossy run is as deterministic as any.
+  mitl::testing::expect_trace_equal_apart_from_run(load(dir_ / "sim" / "trace.json"), t);
   std::map<std::string, int> replans;
   for (const auto& e : t["events"])
     if (e["type"] == "replan") ++replans[e["robot"].get<std::string>()];
@@ -149,9 +170,9 @@ TEST_F(Launch, LossyRadioStillCompletesAndNothingIsAppliedTwice) {
   EXPECT_EQ(replans.size(), 3u);
 }
 
-TEST_F(Launch, StalledRobotIsDroppedAndExitsByItselfWhenItWakes) {
+TEST_P(LaunchOver, StalledRobotIsDroppedAndExitsByItselfWhenItWakes) {
   Result r;
-  const std::string out = launch("stall", "--fault stall:R1@10:3", r);
+  const std::string out = launch_over("stall", "--fault stall:R1@10:3", r);
   EXPECT_EQ(r.code, 1) << r.output;  // R1 is gone, so its mission and R2's collab fail
   EXPECT_NE(r.output.find("R1 dropped by the world"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("fault: resumed R1"), std::string::npos) << r.output;
@@ -161,6 +182,9 @@ TEST_F(Launch, StalledRobotIsDroppedAndExitsByItselfWhenItWakes) {
   const std::string text((std::istreambuf_iterator<char>(log)), {});
   EXPECT_NE(text.find("exiting"), std::string::npos) << "R1 must notice it was dropped and exit: " << text;
 }
+
+INSTANTIATE_TEST_SUITE_P(Vendors, LaunchOver, ::testing::Values("fastdds", "cyclone", "mixed"),
+                         [](const auto& info) { return info.param; });
 
 TEST_F(Launch, BadFaultSpecIsBadInput) {
   Result r;

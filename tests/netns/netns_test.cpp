@@ -46,6 +46,20 @@ const std::string kHeavy = MITL_HEAVY_EXE;
 const std::string kAgile = MITL_AGILE_EXE;
 const std::string kScenario = std::string(MITL_SOURCE_DIR) + "/deploy/scenarios/paper_case_study.yaml";
 const std::string kProfile = std::string(MITL_SOURCE_DIR) + "/deploy/dds/udp_only.xml";
+const std::string kCycloneConfig = std::string(MITL_SOURCE_DIR) + "/deploy/dds/cyclone_hosts.xml";
+
+/// A mixed-vendor deployment: the world and R1, R3 on Fast DDS (udp_only.xml), R0, R2, R4 on
+/// Cyclone DDS (cyclone_hosts.xml), as `mitl launch --transport mixed` splits them.
+std::string vendor_of(const std::string& process) {
+  if (process == "world") return "fastdds";
+  return std::stoi(process.substr(1)) % 2 == 0 ? "cyclone" : "fastdds";
+}
+
+/// The DDS flags of `process` in the mixed deployment.
+std::vector<std::string> dds_flags(const std::string& process) {
+  if (vendor_of(process) == "cyclone") return {"--transport", "cyclone", "--cyclone-config", kCycloneConfig};
+  return {"--transport", "fastdds", "--profile", kProfile};
+}
 
 /// Which namespace ("host") each process runs in: the world alone, the agile robot with one
 /// heavy robot, the other heavy robots together. Processes that share a host still talk over
@@ -418,16 +432,14 @@ TEST_F(Netns, WorldAndRobotsOnThreeHostsGiveTheSingleProcessTrace) {
   const fs::path out = dir_ / "dds";
   const std::string domain = std::to_string(domain_);
   fs::create_directories(out / "logs");
-  ASSERT_EQ(procs_.spawn("world", net_.ns(kHostOf.at("world")),
-                         {kWorld, "--scenario", kScenario, "--out", out.string(), "--domain", domain, "--profile", kProfile},
-                         out / "logs" / "world.log"),
-            "");
+  std::vector<std::string> world_argv = {kWorld, "--scenario", kScenario, "--out", out.string(), "--domain", domain};
+  for (const auto& f : dds_flags("world")) world_argv.push_back(f);
+  ASSERT_EQ(procs_.spawn("world", net_.ns(kHostOf.at("world")), world_argv, out / "logs" / "world.log"), "");
   for (const auto& r : robots) {
     const std::string exe = expected["robots"][r]["kind"] == "agile" ? kAgile : kHeavy;
-    ASSERT_EQ(procs_.spawn(r, net_.ns(kHostOf.at(r)),
-                           {exe, "--scenario", kScenario, "--robot", r, "--domain", domain, "--profile", kProfile},
-                           out / "logs" / (r + ".log")),
-              "");
+    std::vector<std::string> argv = {exe, "--scenario", kScenario, "--robot", r, "--domain", domain};
+    for (const auto& f : dds_flags(r)) argv.push_back(f);
+    ASSERT_EQ(procs_.spawn(r, net_.ns(kHostOf.at(r)), argv, out / "logs" / (r + ".log")), "");
   }
   // Well inside ctest's 60 s: the world gives up on absent agents after 30 s, agents after 20 s.
   const auto deadline = start + std::chrono::seconds(45);
@@ -455,6 +467,7 @@ TEST_F(Netns, WorldAndRobotsOnThreeHostsGiveTheSingleProcessTrace) {
   // The world served exactly these processes (agents report their pid; the pid namespace is shared).
   for (const auto& p : procs_.all())
     EXPECT_EQ(trace["run"]["processes"].value(p.name, -1), p.pid) << p.name << ": " << trace["run"].dump();
+  for (const auto& p : procs_.all()) EXPECT_EQ(trace["run"]["vendors"].value(p.name, ""), vendor_of(p.name)) << p.name;
   mitl::testing::expect_trace_equal_apart_from_run(expected, trace);
   EXPECT_FALSE(trace["verdict"].empty());
   for (const auto& [robot, v] : trace["verdict"].items()) EXPECT_TRUE(v["satisfied"].get<bool>()) << robot;
