@@ -124,6 +124,7 @@ int main(int argc, char** argv) {
     using mitl::transport::LinkEnd;
     switch (link.end_reason()) {
       case LinkEnd::Ended:
+        std::cerr << "mitl-" << kind << " " << robot << ": the run ended after " << ticks << " ticks; exiting\n";
         return 0;
       case LinkEnd::Dropped:
         std::cerr << "mitl-" << kind << " " << robot << ": the world dropped this robot after " << ticks

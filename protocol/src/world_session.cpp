@@ -416,10 +416,20 @@ void WorldSession::on_observation_reader(std::uint16_t robot, const EndpointId& 
   State& m = *state_;
   RobotSlot* s = m.slot(robot);
   if (!s) return;
-  std::lock_guard lock(m.mutex);
-  s->obs_readers.matched(remote, change);
-  s->try_pin();
-  m.cv.notify_all();
+  bool tell_dropped = false;
+  Tick tick = 0;
+  {
+    std::lock_guard lock(m.mutex);
+    s->obs_readers.matched(remote, change);
+    s->try_pin();
+    // A dropped agent that comes back (woken from a stall, or a healed partition: the lease
+    // had expired and its reader was unmatched, so the Dropped sample never reached it) is
+    // told again, so that it learns it is out and exits instead of waiting for the end.
+    tell_dropped = change > 0 && s->dropped && s->agent && remote.participant() == *s->agent;
+    tick = m.current_tick;
+    m.cv.notify_all();
+  }
+  if (tell_dropped) m.send_status(s->id, tick, ObservationStatus::Dropped);
 }
 
 // ---- driver ----

@@ -180,7 +180,13 @@ TEST_P(LaunchOver, StalledRobotIsDroppedAndExitsByItselfWhenItWakes) {
   for (const char* ok : {"R3", "R4"}) EXPECT_TRUE(t["verdict"][ok]["satisfied"].get<bool>()) << ok;
   std::ifstream log(fs::path(out) / "logs" / "R1.log");
   const std::string text((std::istreambuf_iterator<char>(log)), {});
-  EXPECT_NE(text.find("exiting"), std::string::npos) << "R1 must notice it was dropped and exit: " << text;
+  // Woken, R1 learns that it is out and exits by itself, by whichever news reaches it first: the
+  // Dropped status (sent again when its reader comes back), the world's End, or the world gone.
+  const bool told = text.find("dropped this robot") != std::string::npos ||
+                    text.find("the run ended") != std::string::npos ||
+                    text.find("the world disappeared") != std::string::npos;
+  EXPECT_TRUE(told) << "R1 must notice it is out of the run: " << text;
+  EXPECT_NE(text.find("exiting"), std::string::npos) << "R1 must exit by itself: " << text;
 }
 
 INSTANTIATE_TEST_SUITE_P(Vendors, LaunchOver, ::testing::Values("fastdds", "cyclone", "mixed"),
