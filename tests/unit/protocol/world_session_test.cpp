@@ -714,6 +714,28 @@ TEST(WorldSessionRound, CompletesAsSoonAsEveryPinnedRobotDecided) {
 // Rule: a robot without a valid decision by tick_deadline is dropped: the round returns without
 // it at the deadline, it is told (observation status Dropped, with the run tag and the world's
 // proof), later rounds neither observe it nor wait for it, and its later decisions are ignored.
+// Rule: a dropped agent whose observation reader comes back (its process was stopped past its
+// lease, so the world unmatched it and the Dropped sample never reached it) is told Dropped
+// again; a reader of anyone else coming back is not.
+TEST(WorldSessionRound, ADroppedAgentWhoseReaderReturnsIsToldAgain) {
+  World w(options(50ms));
+  w.join_all();
+  w.answer_synchronously({0, 2});
+  (void)w.session.round(0, observations(0));
+  ASSERT_EQ(w.session.dropped(), std::vector<std::string>{"R1"});
+  ASSERT_EQ(w.wire.sent_to(1).size(), 2u);  // tick 0, Dropped
+  w.session.on_observation_reader(1, endpoint(agent(1), kObservationReader), -1);
+  w.session.on_observation_reader(1, endpoint(participant(0x77), kObservationReader), +1);
+  EXPECT_EQ(w.wire.sent_to(1).size(), 2u) << "a stranger's reader was told R1 is dropped";
+  w.session.on_observation_reader(1, endpoint(agent(1), kObservationReader), +1);
+  const auto to_r1 = w.wire.sent_to(1);
+  ASSERT_EQ(to_r1.size(), 3u);
+  EXPECT_EQ(to_r1[2].status, static_cast<std::uint8_t>(ObservationStatus::Dropped));
+  EXPECT_TRUE(world_proof_holds(to_r1[2], 1));
+  w.session.on_observation_reader(0, endpoint(agent(0), kObservationReader), +1);
+  EXPECT_EQ(w.wire.sent_to(0).size(), 1u) << "a robot still in the run was told it is dropped";
+}
+
 TEST(WorldSessionRound, RobotWithoutDecisionByTheDeadlineIsDropped) {
   constexpr Ms kDeadline = 200ms;
   World w(options(kDeadline));
