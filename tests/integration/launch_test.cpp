@@ -232,4 +232,25 @@ TEST_F(Launch, MixedRequestOutcomesCrossTheWireUnchanged) {
   EXPECT_EQ(launched, 2) << "the family should hold scenarios with every kind of outcome";
 }
 
+// DDS Security over Cyclone: the PKI of deploy/dds/security/make_pki.sh (the same files Fast DDS
+// uses) authenticates every process, its signed permissions grant the relay pattern, and the run
+// is the undisturbed one. (A secure run that mixes vendors does not come up with Debian's Fast DDS
+// 2.9.1: when the Fast DDS participant starts the handshake it offers DH key agreement in an
+// encoding Cyclone refuses; README, Known limits.)
+TEST_F(Launch, SecureCycloneRunGivesTheSingleProcessTrace) {
+  if (std::system("command -v openssl >/dev/null 2>&1") != 0) GTEST_SKIP() << "openssl not installed";
+  const fs::path pki = dir_ / "pki";
+  const std::string make = std::string(MITL_SOURCE_DIR) + "/deploy/dds/security/make_pki.sh " + pki.string() + " " +
+                           kScenario + " >" + (dir_ / "pki.out").string() + " 2>&1";
+  ASSERT_EQ(std::system(make.c_str()), 0);
+  Result sim = run(kCli + " sim " + kScenario + " --out " + (dir_ / "sim").string());
+  ASSERT_EQ(sim.code, 0) << sim.output;
+  Result r;
+  const std::string out = launch("secure", "--transport cyclone --security " + pki.string(), r);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto b = load(fs::path(out) / "trace.json");
+  for (const char* p : {"world", "R0", "R1", "R2", "R3", "R4"}) EXPECT_EQ(b["run"]["vendors"][p], "cyclone") << p;
+  mitl::testing::expect_trace_equal_apart_from_run(load(dir_ / "sim" / "trace.json"), b);
+}
+
 }  // namespace

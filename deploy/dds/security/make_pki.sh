@@ -38,13 +38,15 @@ openssl req -new -x509 -key ca.key -out ca.pem -days 3650 -subj "/C=SE/O=mitl/CN
 now=$(date -u +%Y-%m-%dT%H:%M:%S)
 later=$(date -u -d '+10 years' +%Y-%m-%dT%H:%M:%S)
 
+# Domains 0..230, not 0..232: Cyclone DDS 0.10 refuses a governance or permissions document with a
+# larger domain id ("Can not parse governance file"), so secure runs use domains up to 230.
 cat > governance.xml <<GOV
 <?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
   <domain_access_rules>
     <domain_rule>
-      <domains><id_range><min>0</min><max>232</max></id_range></domains>
+      <domains><id_range><min>0</min><max>230</max></id_range></domains>
       <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
@@ -87,7 +89,7 @@ for n in "${names[@]}"; do
       <subject_name>$(subject "$n")</subject_name>
       <validity><not_before>$now</not_before><not_after>$later</not_after></validity>
       <allow_rule>
-        <domains><id_range><min>0</min><max>232</max></id_range></domains>
+        <domains><id_range><min>0</min><max>230</max></id_range></domains>
         <publish>
           <topics>
 $(topics "${pub[@]}")
