@@ -222,7 +222,7 @@ class CycloneAgentAdapter final : public AgentAdapter {
 
   void observation_liveliness(dds_instance_handle_t remote, int alive_change, int not_alive_change) {
     const auto guid = guids_.writer(obs_.entity, remote);
-    if (!guid) return unknown(obs_, "writer");
+    if (!guid) return cyclone::log_unknown(obs_, "writer");
     if (auto* session = session_.load()) session->on_observation_writer_liveliness(*guid, alive_change, not_alive_change);
   }
 
@@ -236,7 +236,7 @@ class CycloneAgentAdapter final : public AgentAdapter {
     CSample<mitl_wire_Observation> sample;
     dds_instance_handle_t writer = 0;
     for (Take t; (t = cyclone::take_next(obs_.entity, sample, writer)) != Take::Empty;) {
-      const auto from = sender(obs_, writer, t);
+      const auto from = cyclone::sender(guids_, obs_, writer, t);
       auto* session = session_.load();
       if (from && session) session->on_observation(*from, cyclone::to_neutral(sample.get()));
     }
@@ -246,33 +246,10 @@ class CycloneAgentAdapter final : public AgentAdapter {
     CSample<mitl_wire_Control> sample;
     dds_instance_handle_t writer = 0;
     for (Take t; (t = cyclone::take_next(control_.entity, sample, writer)) != Take::Empty;) {
-      const auto from = sender(control_, writer, t);
+      const auto from = cyclone::sender(guids_, control_, writer, t);
       auto* session = session_.load();
       if (from && session) session->on_control(*from, cyclone::to_neutral(sample.get()));
     }
-  }
-
-  /// As in the world adapter: the writer's participant of a sample to hand on, else nullopt.
-  std::optional<protocol::ParticipantId> sender(const Endpoint& e, dds_instance_handle_t writer, Take t) {
-    if (t == Take::NoData) return std::nullopt;
-    const auto guid = guids_.writer(e.entity, writer);
-    if (t == Take::Rejected) {
-      protocol::log_limited("cyclone-rejected-" + e.topic,
-                            "rejected a sample on " + e.topic + " from participant " +
-                                (guid ? guid->participant().hex() : std::string("?")) +
-                                ": a string in it has a NUL inside, or its payload is cut short");
-      return std::nullopt;
-    }
-    if (!guid) {
-      unknown(e, "writer");
-      return std::nullopt;
-    }
-    return guid->participant();
-  }
-
-  static void unknown(const Endpoint& e, const char* what) {
-    protocol::log_limited("cyclone-unknown-" + e.topic, "ignored an event of a " + std::string(what) + " on " +
-                                                            e.topic + " that Cyclone no longer knows");
   }
 
   std::string robot_;

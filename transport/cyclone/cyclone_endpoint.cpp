@@ -52,4 +52,27 @@ void require_scannable(const dds_topic_descriptor_t& type) {
   }
 }
 
+std::optional<protocol::ParticipantId> sender(MatchedEndpoints& guids, const CycloneEndpoint& e,
+                                              dds_instance_handle_t writer, Take t) {
+  if (t == Take::NoData) return std::nullopt;
+  const auto guid = guids.writer(e.entity, writer);
+  if (t == Take::Rejected) {
+    protocol::log_limited("cyclone-rejected-" + e.topic,
+                          "rejected a sample on " + e.topic + " from participant " +
+                              (guid ? guid->participant().hex() : std::string("?")) +
+                              ": a string in it has a NUL inside, or its payload is cut short");
+    return std::nullopt;
+  }
+  if (!guid) {
+    log_unknown(e, "writer");
+    return std::nullopt;
+  }
+  return guid->participant();
+}
+
+void log_unknown(const CycloneEndpoint& e, const char* what) {
+  protocol::log_limited("cyclone-unknown-" + e.topic, "ignored an event of a " + std::string(what) + " on " + e.topic +
+                                                          " that Cyclone no longer knows");
+}
+
 }  // namespace mitl::transport::cyclone

@@ -10,7 +10,12 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
+#include "cyclone_matched_endpoints.hpp"
+#include "cyclone_reader.hpp"
 #include "mitl/protocol/log.hpp"
+#include "mitl/protocol/participant_id.hpp"
 
 namespace mitl::transport::cyclone {
 
@@ -56,6 +61,15 @@ void detach_listener(dds_entity_t entity);
 /// construct of `type`: an IDL change it does not know must fail at start-up, not drop every
 /// sample of a run.
 void require_scannable(const dds_topic_descriptor_t& type);
+
+/// The participant that wrote what take_next() returned as `t` on `e`, known to `guids`;
+/// nullopt (logged, rate-limited) unless it is a sample to hand on to the session.
+[[nodiscard]] std::optional<protocol::ParticipantId> sender(MatchedEndpoints& guids, const CycloneEndpoint& e,
+                                                          dds_instance_handle_t writer, Take t);
+
+/// Logs an event of a remote endpoint (`what`: "writer", "reader") that vanished before its
+/// GUID could be read.
+void log_unknown(const CycloneEndpoint& e, const char* what);
 
 /// Runs the body `f` of a Cyclone listener callback. An exception must not unwind through
 /// Cyclone's C frames (that ends the process); it is logged instead, naming `what`.

@@ -204,7 +204,7 @@ class CycloneWorldAdapter final : public WorldAdapter {
 
   void decision_liveliness(const Endpoint& e, dds_instance_handle_t remote, int alive_change, int not_alive_change) {
     const auto guid = guids_.writer(e.entity, remote);
-    if (!guid) return unknown(e, "writer");
+    if (!guid) return cyclone::log_unknown(e, "writer");
     if (auto* session = session_.load()) session->on_decision_writer_liveliness(e.robot, *guid, alive_change, not_alive_change);
   }
 
@@ -218,7 +218,7 @@ class CycloneWorldAdapter final : public WorldAdapter {
     CSample<mitl_wire_Decision> sample;
     dds_instance_handle_t writer = 0;
     for (Take t; (t = cyclone::take_next(e.entity, sample, writer)) != Take::Empty;) {
-      const auto from = sender(e, writer, t);
+      const auto from = cyclone::sender(guids_, e, writer, t);
       auto* session = session_.load();
       if (from && session) session->on_decision(e.robot, *from, cyclone::to_neutral(sample.get()));
     }
@@ -228,35 +228,10 @@ class CycloneWorldAdapter final : public WorldAdapter {
     CSample<mitl_wire_Status> sample;
     dds_instance_handle_t writer = 0;
     for (Take t; (t = cyclone::take_next(e.entity, sample, writer)) != Take::Empty;) {
-      const auto from = sender(e, writer, t);
+      const auto from = cyclone::sender(guids_, e, writer, t);
       auto* session = session_.load();
       if (from && session) session->on_status(e.robot, *from, cyclone::to_neutral(sample.get()));
     }
-  }
-
-  /// The participant that wrote what take_next() returned as `t`; nullopt (logged) unless it
-  /// is a sample to hand on.
-  std::optional<protocol::ParticipantId> sender(const Endpoint& e, dds_instance_handle_t writer, Take t) {
-    if (t == Take::NoData) return std::nullopt;
-    const auto guid = guids_.writer(e.entity, writer);
-    if (t == Take::Rejected) {
-      protocol::log_limited("cyclone-rejected-" + e.topic,
-                            "rejected a sample on " + e.topic + " from participant " +
-                                (guid ? guid->participant().hex() : std::string("?")) +
-                                ": a string in it has a NUL inside, or its payload is cut short");
-      return std::nullopt;
-    }
-    if (!guid) {
-      unknown(e, "writer");
-      return std::nullopt;
-    }
-    return guid->participant();
-  }
-
-  /// An event of a remote endpoint that vanished before its GUID could be read.
-  static void unknown(const Endpoint& e, const char* what) {
-    protocol::log_limited("cyclone-unknown-" + e.topic, "ignored an event of a " + std::string(what) + " on " +
-                                                            e.topic + " that Cyclone no longer knows");
   }
 
   std::vector<std::string> roster_;
