@@ -24,7 +24,8 @@ using Json = nlohmann::ordered_json;  // keeps the robots in file order
 /// The events the pictures use: collect/deliver for the agile rounds, plan/replan for goals.
 struct TraceEventView {
   Tick tick = 0;
-  std::string type, to, robot, mission;
+  EventKind type = EventKind::Drop;
+  std::string to, robot, mission;
   bool accepted = false;
 };
 
@@ -179,9 +180,12 @@ class TraceReader {
     const std::string key = "events[" + std::to_string(i) + "]";
     TraceEventView ev;
     ev.tick = int_at(e, key, "tick", 0, 1LL << 40);
-    ev.type = str_at(e, key, "type");
-    if (ev.type == "collect") ev.to = str_at(e, key, "to");
-    if (ev.type == "plan" || ev.type == "replan") {
+    const std::string type = str_at(e, key, "type");
+    const auto kind = parse_event_kind(type);
+    if (!kind) bad(key + ".type", "unknown event type '" + type + "'");
+    ev.type = *kind;
+    if (ev.type == EventKind::Collect) ev.to = str_at(e, key, "to");
+    if (ev.type == EventKind::Plan || ev.type == EventKind::Replan) {
       ev.robot = str_at(e, key, "robot");
       ev.mission = str_at(e, key, "mission");
       const Json& acc = at(e, key, "accepted");
@@ -253,7 +257,7 @@ std::string robot_picture(const TraceModel& m, std::size_t i) {
   if (r.kind == RobotKind::Agile) {
     Tick last_collect = -1;
     for (const TraceEventView& e : m.events)
-      if (e.type == "collect" && e.to == r.name) last_collect = std::max(last_collect, e.tick);
+      if (e.type == EventKind::Collect && e.to == r.name) last_collect = std::max(last_collect, e.tick);
     const auto moved = static_cast<Tick>(arrivals(m.paths[i], 0, end).back());
     if (last_collect > 0 && last_collect < moved) rounds = {{0, last_collect}, {last_collect, moved}};
   } else {
@@ -261,7 +265,7 @@ std::string robot_picture(const TraceModel& m, std::size_t i) {
     std::string text = r.mission, key = "robots." + r.name + ".mission";
     for (std::size_t k = 0; k < m.events.size(); ++k) {
       const TraceEventView& e = m.events[k];
-      if ((e.type == "plan" || e.type == "replan") && e.robot == r.name && e.accepted) {
+      if ((e.type == EventKind::Plan || e.type == EventKind::Replan) && e.robot == r.name && e.accepted) {
         text = e.mission;
         key = "events[" + std::to_string(k) + "].mission";
       }

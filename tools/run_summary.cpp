@@ -21,12 +21,12 @@ int print_run_summary(std::ostream& out, const Scenario& sc, const Recording& re
   Tick last_exchange = -1;
   std::set<std::tuple<std::string, std::string, std::uint32_t>> shown;  // retries repeat a message
   for (const TraceEvent& e : rec.events) {
-    if ((e.type == "collect" || e.type == "deliver") && !shown.insert({e.type, e.from, e.seq}).second) continue;
-    if (e.type == "collect" && !e.requests.empty()) {
+    if ((e.type == EventKind::Collect || e.type == EventKind::Deliver) && !shown.insert({to_string(e.type), e.from, e.seq}).second) continue;
+    if (e.type == EventKind::Collect && !e.requests.empty()) {
       out << "collected " << e.requests.size() << " request(s) from " << e.from << " at " << when(e.tick) << "\n";
-    } else if (e.type == "deliver" && !e.requests.empty()) {
+    } else if (e.type == EventKind::Deliver && !e.requests.empty()) {
       out << "delivered " << e.requests.size() << " request(s) to " << e.to << " at " << when(e.tick) << "\n";
-    } else if (e.type == "replan") {
+    } else if (e.type == EventKind::Replan) {
       if (e.outcomes.size() == e.requests.size()) {
         // One line per delivered request: which were taken, and why the others were not.
         for (std::size_t i = 0; i < e.requests.size(); ++i) {
@@ -45,9 +45,9 @@ int print_run_summary(std::ostream& out, const Scenario& sc, const Recording& re
         out << "\n";
       }
       last_exchange = std::max(last_exchange, e.tick);
-    } else if (e.type == "drop") {
+    } else if (e.type == EventKind::Drop) {
       out << e.robot << " dropped at " << when(e.tick) << ": " << e.reason << "\n";
-    } else if (e.type == "no_solution") {
+    } else if (e.type == EventKind::NoSolution) {
       // An undecided task (the planner's budget) is reported as "unknown: why", not as a conflict.
       if (e.mission.rfind("unknown:", 0) == 0) out << e.robot << ": no solution found (" << e.mission << ")\n";
       else out << e.robot << ": no solution (conflict: " << e.mission << ")\n";
@@ -57,7 +57,7 @@ int print_run_summary(std::ostream& out, const Scenario& sc, const Recording& re
     // The exchange ends with its last event of any kind (an ack can follow the last replan).
     Tick last_event = last_exchange;
     for (const TraceEvent& e : rec.events)
-      if (e.type == "collect" || e.type == "deliver" || e.type == "ack" || e.type == "replan")
+      if (e.type == EventKind::Collect || e.type == EventKind::Deliver || e.type == EventKind::Ack || e.type == EventKind::Replan)
         last_event = std::max(last_event, e.tick);
     // The bounds only (the exact evasion checks are `mitl check`'s business); the fastest heavy
     // robot decides Eq. 8.

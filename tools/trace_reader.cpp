@@ -47,7 +47,11 @@ Recording read_recording(const std::string& path) {
     for (const auto& e : j.at("events")) {
       TraceEvent ev;
       ev.tick = e.at("tick").get<Tick>();
-      ev.type = e.at("type").get<std::string>();
+      const std::string type = e.at("type").get<std::string>();
+      const auto kind = parse_event_kind(type);
+      if (!kind)
+        fail(path + ": key 'events[" + std::to_string(rec.events.size()) + "].type': unknown event type '" + type + "'");
+      ev.type = *kind;
       ev.from = e.value("from", "");
       ev.to = e.value("to", "");
       ev.robot = e.value("robot", "");

@@ -173,12 +173,12 @@ int main(int argc, char** argv) {
       const auto& ev = w.recording().events;
       for (; seen_events < ev.size(); ++seen_events) {
         const auto& e = ev[seen_events];
-        const bool first = counted.insert({e.type + e.from, e.seq}).second;
-        if (e.type == "collect" && first) collected += static_cast<int>(e.requests.size());
-        if (e.type == "deliver" && first) delivered += static_cast<int>(e.requests.size());
-        if (e.type == "replan")
+        const bool first = counted.insert({std::string(mitl::to_string(e.type)) + e.from, e.seq}).second;
+        if (e.type == mitl::EventKind::Collect && first) collected += static_cast<int>(e.requests.size());
+        if (e.type == mitl::EventKind::Deliver && first) delivered += static_cast<int>(e.requests.size());
+        if (e.type == mitl::EventKind::Replan)
           for (const auto& o : e.outcomes) accepted += o.accepted ? 1 : 0;
-        if (e.type == "drop" && reported_drops.insert(e.robot).second)
+        if (e.type == mitl::EventKind::Drop && reported_drops.insert(e.robot).second)
           std::cout << "drop robot=" << e.robot << " tick=" << e.tick << " reason=" << e.reason << std::endl;
       }
       // Throttled: a line per tick is a write and a wake-up of `mitl launch` per tick, which on a

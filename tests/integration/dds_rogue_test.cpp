@@ -50,6 +50,8 @@ using namespace std::chrono_literals;
 const std::string kCli = MITL_CLI;
 const std::string kRogue = MITL_DDS_ROGUE;
 const std::string kScenario = std::string(MITL_SOURCE_DIR) + "/deploy/scenarios/paper_case_study.yaml";
+/// The run's processes under DDS Security (see SecureRunShutsTheRogueOut).
+const std::string kSecureProfile = std::string(MITL_DDS_PROFILE_DIR) + "/security/secure_local.xml";
 const std::vector<std::string> kRobots = {"R0", "R1", "R2", "R3", "R4"};
 
 /// Longest a rogue-ridden launch may take (an undisturbed one takes 1-3 s on 2 cores).
@@ -102,14 +104,15 @@ class DdsRogue : public ::testing::Test {
   void SetUp() override {
     char tmpl[] = "/tmp/mitl-rogue-XXXXXX";
     dir_ = ::mkdtemp(tmpl);
-    // 220..232: above the domains of dds_bus_test (10..139) and launch_test (100..219). Two
-    // rogue tests on one domain would wreck each other's run: take the first from pid % 13 on
-    // that no process has shared-memory ports on yet.
+    // 220..230: above the domains of dds_bus_test (10..139) and launch_test (100..219), and no
+    // higher than the domains deploy/dds/security/make_pki.sh grants (0..230, for Cyclone), which
+    // SecureRunShutsTheRogueOut needs. Two rogue tests on one domain would wreck each other's
+    // run: take the first from pid % 11 on that no process has shared-memory ports on yet.
     shm_before_ = shm_segments();
-    const int first = static_cast<int>(::getpid() % 13);
+    const int first = static_cast<int>(::getpid() % 11);
     domain_ = 220 + first;
-    for (int i = 0; i < 13; ++i) {
-      const int d = 220 + (first + i) % 13;
+    for (int i = 0; i < 11; ++i) {
+      const int d = 220 + (first + i) % 11;
       if (new_port_segments({}, d).empty()) {
         domain_ = d;
         break;
@@ -391,12 +394,19 @@ TEST_F(DdsRogue, AStalledUnrelatedReaderNeitherDelaysTheEndNorIsBlamedOnARobot) 
 // the run's CA is not even matched, so nothing it writes reaches a reader, which is stronger
 // than every sample being read and rejected.
 //
-// DISABLED in CI: secure launches stall now and then (1 of 8 runs of this test; 5 of 12
-// back-to-back launches on one domain, 0 of 8 on fresh domains): one agent's discovery with the
-// world never completes and the world drops it after 30 s ("agents not ready"). Cause not found
-// (Fast DDS 2.9.1's security handshake is the suspect). When it runs, it passes:
-//   build/tests/dds_rogue_test --gtest_also_run_disabled_tests --gtest_filter='*Secure*'
-TEST_F(DdsRogue, DISABLED_SecureRunShutsTheRogueOut) {
+// The run's processes use deploy/dds/security/secure_local.xml (UDP on 127.0.0.1, discovery by
+// unicast only). With the built-in transports secure launches stall now and then: one robot's
+// handshake with the world never completes and the world drops it after 30 s ("agents not
+// ready"). The cause is a data race in Fast DDS 2.9.1, fixed in 2.9.2 (eProsima/Fast-DDS PR
+// #3362): SecurityManager::match_builtin_endpoints fills one shared temporary proxy without a
+// lock; SPDP arrives on several receive threads (UDP multicast, UDP unicast, shared memory), and
+// when two discoveries overlap, one remote's stateless (handshake) reader or writer is never
+// matched, so every message of that pair's handshake, resent each second, is dropped. The
+// profile leaves one receive thread for all discovery and handshake traffic.
+// Measured 2026-12-16 (2 cores, load 3-12), stalled launches: built-in transports 14 of 162
+// back-to-back on one domain and 2 of 40 on fresh domains, this test 3 of 32 runs; udp_only.xml
+// 1 of 30; with the profile 0 of 82 back-to-back, 0 of 40 on fresh domains, this test 0 of 60.
+TEST_F(DdsRogue, SecureRunShutsTheRogueOut) {
   if (std::system("command -v openssl >/dev/null 2>&1") != 0) GTEST_SKIP() << "openssl not installed";
   const fs::path pki = dir_ / "pki";
   ASSERT_TRUE(make_pki(pki, kScenario)) << slurp(dir_ / "pki.out");
@@ -408,7 +418,8 @@ TEST_F(DdsRogue, DISABLED_SecureRunShutsTheRogueOut) {
   const fs::path out = dir_ / "run";
   std::optional<int> launch_code;
   {
-    Child launch({kCli, "launch", kScenario, "--out", out.string(), "--domain", domain, "--security", pki.string()},
+    Child launch({kCli, "launch", kScenario, "--out", out.string(), "--domain", domain, "--security", pki.string(),
+                  "--profile", kSecureProfile},
                  dir_ / "launch.out");
     ProcessWatch watch(launch.pid());
     // Past the world's 30 s wait for its agents: when a discovery stalls (see the test's

@@ -22,9 +22,16 @@
 namespace mitl::testing {
 
 /// The whole content of a file ("" when unreadable).
+/// The whole file at `p`; empty when it cannot be read. Never throws: files under /proc vanish
+/// between open and read when their process exits (the read then fails with ESRCH, which a
+/// streambuf iterator reports by throwing), and ProcessWatch reads them on a thread of its own.
 inline std::string slurp(const std::filesystem::path& p) {
-  std::ifstream f(p);
-  return {std::istreambuf_iterator<char>(f), {}};
+  try {
+    std::ifstream f(p);
+    return {std::istreambuf_iterator<char>(f), {}};
+  } catch (const std::exception&) {
+    return {};
+  }
 }
 
 /// A child process in a process group of its own, stdout and stderr to `output` (none: the

@@ -45,10 +45,10 @@ inline int check_replan_never_later(const Scenario& sc, const Recording& rec, in
     bool planned = false;
     for (const TraceEvent& e : rec.events) {
       if (e.robot != r.name) continue;
-      if (e.type == "plan") {
+      if (e.type == mitl::EventKind::Plan) {
         planned = true;
         held_text = e.mission;
-      } else if (e.type == "replan" && e.ok) {
+      } else if (e.type == mitl::EventKind::Replan && e.ok) {
         held_text = e.mission;
         from = e.tick;
       }

@@ -17,13 +17,13 @@ namespace {
 /// and a trace must not depend on the standard library it was produced with.
 double unit_draw(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
-const char* report_type(AgentReport::Kind k) {
+EventKind report_type(AgentReport::Kind k) {
   switch (k) {
-    case AgentReport::Kind::Plan: return "plan";
-    case AgentReport::Kind::Replan: return "replan";
-    case AgentReport::Kind::NoSolution: return "no_solution";
+    case AgentReport::Kind::Plan: return EventKind::Plan;
+    case AgentReport::Kind::Replan: return EventKind::Replan;
+    case AgentReport::Kind::NoSolution: return EventKind::NoSolution;
   }
-  return "report";
+  return EventKind::NoSolution;  // unreachable: the wire admits only the three kinds
 }
 
 /// Why a move from `from` to `to` between tick t and t + 1 is refused; empty when it is legal.
@@ -101,7 +101,7 @@ void World::drop(const std::string& robot, const std::string& reason) {
   if (alive_.erase(robot) == 0) return;
   TraceEvent e;
   e.tick = tick_;
-  e.type = "drop";
+  e.type = EventKind::Drop;
   e.robot = robot;
   e.reason = reason;
   rec_.events.push_back(std::move(e));
@@ -128,7 +128,7 @@ void World::advance(const std::map<std::string, Decision>& decisions) {
       // A stale or early answer: acting on it would apply a move meant for another tick.
       TraceEvent e;
       e.tick = t;
-      e.type = "invalid_move";
+      e.type = EventKind::InvalidMove;
       e.robot = r.name;
       e.reason = "decision for tick " + std::to_string(d.tick) + " received at tick " + std::to_string(t);
       rec_.events.push_back(std::move(e));
@@ -150,7 +150,7 @@ void World::advance(const std::map<std::string, Decision>& decisions) {
     if (std::string why = move_problem(sc_, r, pos_.at(r.name), d.next, t); !why.empty()) {
       TraceEvent e;
       e.tick = t;
-      e.type = "invalid_move";
+      e.type = EventKind::InvalidMove;
       e.robot = r.name;
       e.reason = std::move(why);
       rec_.events.push_back(std::move(e));
@@ -174,7 +174,7 @@ void World::advance(const std::map<std::string, Decision>& decisions) {
       e.seq = m.seq;
       const RobotSpec* to = sc_.robot(m.recipient);
       if (m.sender != spec->name || to == nullptr || to == spec) {
-        e.type = "invalid_message";
+        e.type = EventKind::InvalidMessage;
         e.reason = m.sender != spec->name ? "sender field '" + m.sender + "' is not " + spec->name
                    : to == nullptr        ? "unknown recipient '" + m.recipient + "'"
                                           : "sent to itself";
@@ -193,18 +193,18 @@ void World::advance(const std::map<std::string, Decision>& decisions) {
         why = "loss fault";
       }
       if (why != nullptr) {
-        e.type = "lost";
+        e.type = EventKind::Lost;
         e.reason = why;
         rec_.events.push_back(std::move(e));
         continue;
       }
       if (m.kind == MessageKind::Ack) {
-        e.type = "ack";
+        e.type = EventKind::Ack;
         e.ack_seq = m.ack_seq;
         e.accepted = m.accepted;
       } else {
         // Requests to the messenger are collected; requests to a heavy robot are delivered.
-        e.type = to->kind == RobotKind::Agile ? "collect" : "deliver";
+        e.type = to->kind == RobotKind::Agile ? EventKind::Collect : EventKind::Deliver;
         e.requests = request_texts(m);
       }
       rec_.events.push_back(std::move(e));

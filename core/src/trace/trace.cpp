@@ -6,6 +6,29 @@
 #include <nlohmann/json.hpp>
 
 namespace mitl {
+
+namespace {
+constexpr std::pair<EventKind, const char*> kEventNames[] = {
+    {EventKind::Collect, "collect"},     {EventKind::Deliver, "deliver"},
+    {EventKind::Ack, "ack"},             {EventKind::Lost, "lost"},
+    {EventKind::InvalidMessage, "invalid_message"},
+    {EventKind::Plan, "plan"},           {EventKind::Replan, "replan"},
+    {EventKind::NoSolution, "no_solution"},
+    {EventKind::Drop, "drop"},           {EventKind::InvalidMove, "invalid_move"},
+};
+}  // namespace
+
+const char* to_string(EventKind kind) {
+  for (const auto& [k, name] : kEventNames)
+    if (k == kind) return name;
+  return "unknown";
+}
+
+std::optional<EventKind> parse_event_kind(std::string_view name) {
+  for (const auto& [k, n] : kEventNames)
+    if (name == n) return k;
+  return std::nullopt;
+}
 namespace {
 
 using Json = nlohmann::ordered_json;
@@ -40,44 +63,33 @@ Json outcomes_json(const TraceEvent& e) {
 Json event_json(const TraceEvent& e) {
   Json j;
   j["tick"] = e.tick;
-  j["type"] = e.type;
-  const std::string& t = e.type;
-  if (t == "collect" || t == "deliver") {
+  j["type"] = to_string(e.type);
+  const EventKind t = e.type;
+  if (t == EventKind::Collect || t == EventKind::Deliver) {
     j["from"] = e.from;
     j["to"] = e.to;
     j["seq"] = e.seq;
     j["requests"] = e.requests;
-  } else if (t == "ack") {
+  } else if (t == EventKind::Ack) {
     j["from"] = e.from;
     j["to"] = e.to;
     j["seq"] = e.seq;
     j["ack_seq"] = e.ack_seq;
     j["accepted"] = e.accepted;
-  } else if (t == "lost" || t == "invalid_message") {
+  } else if (t == EventKind::Lost || t == EventKind::InvalidMessage) {
     j["from"] = e.from;
     j["to"] = e.to;
     j["seq"] = e.seq;
     j["reason"] = e.reason;
-  } else if (t == "plan" || t == "replan" || t == "no_solution") {
+  } else if (t == EventKind::Plan || t == EventKind::Replan || t == EventKind::NoSolution) {
     j["robot"] = e.robot;
     j["accepted"] = e.ok;
     j["mission"] = e.mission;
     j["requests"] = e.requests;
-    if (t == "replan") j["outcomes"] = outcomes_json(e);
-  } else if (t == "drop" || t == "invalid_move") {
+    if (t == EventKind::Replan) j["outcomes"] = outcomes_json(e);
+  } else if (t == EventKind::Drop || t == EventKind::InvalidMove) {
     j["robot"] = e.robot;
     j["reason"] = e.reason;
-  } else {
-    // A type this writer does not know: keep whatever was filled in rather than lose it.
-    if (!e.from.empty()) j["from"] = e.from;
-    if (!e.to.empty()) j["to"] = e.to;
-    if (!e.robot.empty()) j["robot"] = e.robot;
-    if (e.seq != 0) j["seq"] = e.seq;
-    if (!e.requests.empty()) j["requests"] = e.requests;
-    if (!e.outcomes.empty()) j["outcomes"] = outcomes_json(e);
-    if (!e.accepted.empty()) j["accepted"] = e.accepted;
-    if (!e.mission.empty()) j["mission"] = e.mission;
-    if (!e.reason.empty()) j["reason"] = e.reason;
   }
   return j;
 }

@@ -331,11 +331,12 @@ class Checker {
     return r.ok && grid_ok_ && t >= 0 && t < static_cast<Tick>(r.path.size());
   }
 
-  void check_message(const Json& e, Tick t, const std::string& type) {
+  void check_message(const Json& e, Tick t, EventKind kind) {
+    const std::string type = to_string(kind);
     const RobotTrace* from = event_robot(e, "from", t, type);
     const RobotTrace* to = event_robot(e, "to", t, type);
     if (!member(e, "seq") || !as_int(*member(e, "seq"))) problem("tick " + std::to_string(t) + ": " + type + " event without a seq");
-    if (type == "ack") {
+    if (kind == EventKind::Ack) {
       const Json* acc = member(e, "accepted");
       bool ok = acc && acc->is_array();
       if (ok)
@@ -351,9 +352,9 @@ class Checker {
     if (!from || !to) return;
     const std::string& fn = from->spec.name;
     if (from == to) problem_at(t, fn, type + " event to itself");
-    if (type == "collect" && to->spec.kind != RobotKind::Agile)
+    if (kind == EventKind::Collect && to->spec.kind != RobotKind::Agile)
       problem_at(t, fn, "collect event to " + to->spec.name + ", which is not the agile robot");
-    if (type == "deliver" && to->spec.kind != RobotKind::Heavy)
+    if (kind == EventKind::Deliver && to->spec.kind != RobotKind::Heavy)
       problem_at(t, fn, "deliver event to " + to->spec.name + ", which is not a heavy robot");
     for (const RobotTrace* r : {from, to}) {
       auto d = dropped_.find(r->spec.name);
@@ -373,9 +374,6 @@ class Checker {
       problem("events: missing or not an array");
       return;
     }
-    static const std::set<std::string> messages = {"collect", "deliver", "ack"};
-    static const std::set<std::string> others = {"lost", "invalid_message", "plan", "replan",
-                                                 "no_solution", "drop", "invalid_move"};
     Tick last = 0;
     for (std::size_t i = 0; i < events->size(); ++i) {
       const Json& e = (*events)[i];
@@ -392,15 +390,16 @@ class Checker {
       if (t < 0 || (len_ >= 0 && t >= len_)) problem(where + ": tick " + std::to_string(t) + " is outside the run");
       if (t < last) problem(where + ": tick " + std::to_string(t) + " comes after tick " + std::to_string(last));
       last = std::max(last, t);
-      if (messages.count(ty)) {
-        check_message(e, t, ty);
-        remember_message(e, t, ty, i);
-      } else if (!others.count(ty)) {
+      const std::optional<EventKind> kind = parse_event_kind(ty);
+      if (!kind) {
         problem(where + ": unknown event type '" + ty + "'");
-      } else if (ty == "lost" || ty == "invalid_message") {
+      } else if (*kind == EventKind::Collect || *kind == EventKind::Deliver || *kind == EventKind::Ack) {
+        check_message(e, t, *kind);
+        remember_message(e, t, *kind, i);
+      } else if (*kind == EventKind::Lost || *kind == EventKind::InvalidMessage) {
         event_robot(e, "from", t, ty);
       } else if (const RobotTrace* r = event_robot(e, "robot", t, ty)) {
-        check_robot_event(*r, e, t, ty, i);
+        check_robot_event(*r, e, t, *kind, i);
       }
     }
     check_replans_against_acks();
@@ -408,18 +407,18 @@ class Checker {
 
   /// The deliver and ack events check_replans_against_acks() pairs replans with; events whose
   /// fields cannot be read were reported by check_message() and are left out.
-  void remember_message(const Json& e, Tick t, const std::string& ty, std::size_t index) {
+  void remember_message(const Json& e, Tick t, EventKind kind, std::size_t index) {
     const Json* from = member(e, "from");
     const Json* to = member(e, "to");
     if (!from || !from->is_string() || !to || !to->is_string()) return;
-    if (ty == "deliver") {
+    if (kind == EventKind::Deliver) {
       const Json* seq = member(e, "seq");
       auto requests = string_list(member(e, "requests"));
       auto sv = seq ? as_int(*seq) : std::nullopt;
       if (!sv || !requests) return;
       // Retries repeat (sender, seq) with the same requests; the first one stands for all.
       deliveries_.try_emplace({from->get<std::string>(), to->get<std::string>(), *sv}, Delivery{t, std::move(*requests)});
-    } else if (ty == "ack") {
+    } else if (kind == EventKind::Ack) {
       const Json* ack_seq = member(e, "ack_seq");
       const Json* acc = member(e, "accepted");
       auto av = ack_seq ? as_int(*ack_seq) : std::nullopt;
@@ -573,9 +572,10 @@ class Checker {
     replans_.push_back(std::move(seen));
   }
 
-  void check_robot_event(const RobotTrace& r, const Json& e, Tick t, const std::string& ty, std::size_t index) {
+  void check_robot_event(const RobotTrace& r, const Json& e, Tick t, EventKind kind, std::size_t index) {
+    const std::string ty = to_string(kind);
     const std::string& name = r.spec.name;
-    if (ty == "drop") {
+    if (kind == EventKind::Drop) {
       if (dropped_.count(name)) {
         problem_at(t, name, "dropped twice");
         return;
@@ -588,13 +588,13 @@ class Checker {
           break;
         }
       }
-    } else if (ty == "invalid_move") {
+    } else if (kind == EventKind::InvalidMove) {
       if (positions_known(r, t + 1) && r.path[static_cast<std::size_t>(t) + 1] != r.path[static_cast<std::size_t>(t)])
         problem_at(t + 1, name, "moves although its move at tick " + std::to_string(t) + " was refused");
-    } else if (ty == "plan" || ty == "replan" || ty == "no_solution") {
+    } else if (kind == EventKind::Plan || kind == EventKind::Replan || kind == EventKind::NoSolution) {
       const Json* acc = member(e, "accepted");
       if (!acc || !acc->is_boolean()) problem_at(t, name, ty + " event without a boolean 'accepted'");
-      if (ty == "replan") {
+      if (kind == EventKind::Replan) {
         check_outcomes(r, e, t, index);
       } else if (member(e, "outcomes")) {
         problem_at(t, name, ty + " event with 'outcomes' (only a replan has them)");

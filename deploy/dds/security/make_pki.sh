@@ -7,7 +7,9 @@
 # Writes OUT_DIR/ca.pem, governance.p7s and, for the world and every robot N:
 # N.cert.pem, N.key.pem (mode 600), N.permissions.p7s. Give the same OUT_DIR to every process
 # (`--security OUT_DIR`; copy it to every host). The CA key (ca.key) signs the documents and
-# can be deleted afterwards. What the documents say:
+# can be deleted afterwards. On one host also give `--profile deploy/dds/security/secure_local.xml`:
+# with the built-in transports Fast DDS 2.9.1 stalls about one secure launch in twelve (see there).
+# What the documents say:
 #   - only participants with a certificate of this CA join (unauthenticated ones are refused);
 #   - every mitl topic is access controlled and its data encrypted;
 #   - the world may write mitl/obs/* and mitl/control and read mitl/dec/* and mitl/status/*;

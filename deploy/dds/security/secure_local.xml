@@ -10,16 +10,21 @@
      concurrently, and then one remote's stateless handshake reader or writer is never matched
      (the other's is added twice: "Attempting to add existing reader"). That pair's
      authentication handshake never completes, however often it is resent: the world drops the
-     robot after 30 s ("agents not ready"). Measured 2026-12-16: 12 of 140 secure launches with
-     the built-in transports, 1 of 30 with udp_only.xml (UDP multicast + unicast: two receive
-     threads), 0 with this profile (see tests/integration/dds_rogue_test.cpp).
+     robot after 30 s ("agents not ready"). Measured 2026-12-16 (2 cores, load 3-12), stalled
+     secure launches: built-in transports 16 of 202, udp_only.xml (UDP multicast and unicast: still
+     two receive threads) 1 of 30, this profile 0 of 122, and 0 of 60 runs of
+     tests/integration/dds_rogue_test.cpp's SecureRunShutsTheRogueOut, which uses it.
 
-     What: UDPv4 only, no multicast. Every participant's discovery and handshake traffic arrives
-     on its one metatraffic unicast socket (127.0.0.1, the well-known port of its participant
-     id), hence on one thread, so the discoveries of one participant never run concurrently.
-     Peers are found by announcing to the well-known ports of participant ids 0..31 on
-     127.0.0.1 (maxInitialPeersRange): enough for the world, a robot per id and a few others on
-     the same domain. One host only; lease 2 s as in ../default.xml. -->
+     What: UDPv4 only, no shared memory, no multicast. Every participant's discovery and
+     handshake traffic arrives on its one metatraffic unicast socket (the well-known port of its
+     participant id, announced as 127.0.0.1), hence on one thread, so the discoveries of one
+     participant never run concurrently. Peers are found by announcing to the well-known ports of
+     participant ids 0..31 on 127.0.0.1 (maxInitialPeersRange): enough for the world, a robot per
+     id and a few others on the same domain. A participant with the built-in transports (such as
+     mitl-rogue) still discovers the run's participants and is still refused by authentication.
+     One host only: on several hosts the same idea needs each host's address in
+     metatrafficUnicastLocatorList and defaultUnicastLocatorList and every host's in
+     initialPeersList (not measured). Lease 2 s as in ../default.xml. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>

@@ -50,7 +50,7 @@ RunResult simulate(const Scenario& sc, Tick at_least_until) {
     if (out.agile_done < 0 && agile != nullptr && agile->finished()) out.agile_done = w.tick() - 1;
   });
   for (const TraceEvent& e : world.recording().events)
-    if (e.type == "collect" || e.type == "deliver" || e.type == "ack" || e.type == "replan")
+    if (e.type == mitl::EventKind::Collect || e.type == mitl::EventKind::Deliver || e.type == mitl::EventKind::Ack || e.type == mitl::EventKind::Replan)
       out.last_exchange = std::max(out.last_exchange, e.tick);
   out.end = world.tick();
   return out;

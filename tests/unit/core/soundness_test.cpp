@@ -86,8 +86,8 @@ TEST(Soundness, EveryRequestAcceptedImpliesEveryMissionHolds) {
     std::set<std::pair<std::string, std::string>> accepted;
     bool refused = false;
     for (const TraceEvent& e : rec.events) {
-      if (e.type == "no_solution") every_plan = false;
-      if (e.type != "replan") continue;
+      if (e.type == mitl::EventKind::NoSolution) every_plan = false;
+      if (e.type != mitl::EventKind::Replan) continue;
       ASSERT_EQ(e.outcomes.size(), e.requests.size()) << "seed " << seed;
       for (std::size_t i = 0; i < e.requests.size(); ++i) {
         ++tally.reasons[to_string(e.outcomes[i].reason)];

@@ -258,7 +258,7 @@ TEST(TraceOutcomes, EveryReasonIsWrittenByName) {
   mitl::Recording rec = scripted_run(s).recording();
   mitl::TraceEvent e;
   e.tick = 3;
-  e.type = "replan";
+  e.type = mitl::EventKind::Replan;
   e.robot = "R1";
   using mitl::RejectReason;
   for (RejectReason r : {RejectReason::None, RejectReason::Past, RejectReason::Conflict, RejectReason::Budget,

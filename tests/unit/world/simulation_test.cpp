@@ -95,7 +95,7 @@ TEST(Simulation, PaperCaseStudyAllMissionsHold) {
     // Every request of Table I was delivered and accepted.
     int accepted = 0;
     for (const auto& e : run.rec.events)
-      if (e.type == "replan" && e.ok) accepted += static_cast<int>(e.requests.size());
+      if (e.type == mitl::EventKind::Replan && e.ok) accepted += static_cast<int>(e.requests.size());
     EXPECT_EQ(accepted, 3);
   }
 }
@@ -114,7 +114,7 @@ TEST(Simulation, LossyRadioStillCompletesWithoutDoubleApplication) {
     EXPECT_TRUE(all_hold(run.rec)) << "seed " << seed;
     std::map<std::string, int> replans;
     for (const auto& e : run.rec.events)
-      if (e.type == "replan") ++replans[e.robot];
+      if (e.type == mitl::EventKind::Replan) ++replans[e.robot];
     for (const auto& [r, n] : replans) EXPECT_EQ(n, 1) << r << " applied a delivery twice (seed " << seed << ")";
   }
 }
@@ -141,7 +141,7 @@ int requests_accepted(const Recording& rec) {
   std::set<std::pair<std::string, std::uint32_t>> seen;
   int n = 0;
   for (const auto& e : rec.events)
-    if (e.type == "ack" && e.to == "R0" && seen.insert({e.from, e.seq}).second)
+    if (e.type == mitl::EventKind::Ack && e.to == "R0" && seen.insert({e.from, e.seq}).second)
       for (bool a : e.accepted) n += a ? 1 : 0;
   return n;
 }

@@ -88,7 +88,7 @@ RadioMessage requests(const std::string& from, const std::string& to, std::uint3
 std::vector<TraceEvent> events_of(const World& w, const std::string& type) {
   std::vector<TraceEvent> out;
   for (const auto& e : w.recording().events)
-    if (e.type == type) out.push_back(e);
+    if (mitl::to_string(e.type) == type) out.push_back(e);
   return out;
 }
 
@@ -217,9 +217,9 @@ TEST(World, DeliverAckAndInboxOrder) {
   ASSERT_EQ(obs.at("R1").inbox.size(), 1U);
   const auto& ev = w.recording().events;
   ASSERT_EQ(ev.size(), 3U);
-  EXPECT_EQ(ev[0].type, "deliver");
-  EXPECT_EQ(ev[1].type, "collect");
-  EXPECT_EQ(ev[2].type, "ack");
+  EXPECT_EQ(ev[0].type, mitl::EventKind::Deliver);
+  EXPECT_EQ(ev[1].type, mitl::EventKind::Collect);
+  EXPECT_EQ(ev[2].type, mitl::EventKind::Ack);
   EXPECT_EQ(ev[2].ack_seq, 9U);
   EXPECT_EQ(ev[2].accepted, (std::vector<bool>{true, false}));
 }
@@ -312,7 +312,7 @@ TEST(World, SeededLossIsReproducibleAndLosesTheRequestedFraction) {
   EXPECT_EQ(a, b);
   EXPECT_NE(r1.events, r3.events);
   const auto lost = std::count_if(r1.events.begin(), r1.events.end(), [](const TraceEvent& e) {
-    return e.type == "lost" && e.reason == "loss fault";
+    return e.type == mitl::EventKind::Lost && e.reason == "loss fault";
   });
   EXPECT_EQ(lost + a, 2000);
   // 2000 draws at p = 0.3: the standard deviation is about 20.

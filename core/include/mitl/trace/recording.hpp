@@ -3,7 +3,9 @@
 /// What a run produced, as the world records it and the trace format carries it.
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "mitl/formula/verdict.hpp"
@@ -12,7 +14,26 @@
 
 namespace mitl {
 
-/// One recorded event. Which fields are used depends on `type`:
+/// What a recorded event is (docs/trace.md, "events"); spelled in traces as to_string() says.
+enum class EventKind {
+  Collect,         ///< "collect": the agile robot took a heavy robot's requests
+  Deliver,         ///< "deliver": the agile robot handed requests to their recipient
+  Ack,             ///< "ack": an acknowledgement of a bundle
+  Lost,            ///< "lost": a message the world did not deliver (no link, loss fault, dropped)
+  InvalidMessage,  ///< "invalid_message": a message refused (wrong sender, unknown recipient)
+  Plan,            ///< "plan": an agent's first plan
+  Replan,          ///< "replan": an agent replanned on delivered requests
+  NoSolution,      ///< "no_solution": an agent found no plan
+  Drop,            ///< "drop": the world dropped a robot
+  InvalidMove,     ///< "invalid_move": a move the world refused
+};
+
+/// The kind's name in traces ("collect", "invalid_message", ...).
+[[nodiscard]] const char* to_string(EventKind kind);
+/// The kind named `name`; nullopt for any other text.
+[[nodiscard]] std::optional<EventKind> parse_event_kind(std::string_view name);
+
+/// One recorded event. Which fields are used depends on its kind (`type`):
 ///  collect / deliver: from, to, seq, requests (formula texts);
 ///  ack: from, to, seq, ack_seq, accepted;
 ///  lost: from, to, seq, reason ("not linked", "loss fault", "recipient dropped");
@@ -22,7 +43,7 @@ namespace mitl {
 ///  drop: robot, reason; invalid_move: robot, reason.
 struct TraceEvent {
   Tick tick = 0;
-  std::string type;
+  EventKind type = EventKind::Drop;
   std::string from, to, robot;
   std::uint32_t seq = 0;
   std::vector<std::string> requests;
