@@ -35,6 +35,11 @@ nlohmann::json load(const fs::path& p) {
   return nlohmann::json::parse(f);
 }
 
+std::string slurp_file(const fs::path& p) {
+  std::ifstream f(p);
+  return {std::istreambuf_iterator<char>(f), {}};
+}
+
 using mitl::testing::new_port_segments;
 using mitl::testing::shm_segments;
 
@@ -232,11 +237,11 @@ TEST_F(Launch, MixedRequestOutcomesCrossTheWireUnchanged) {
   EXPECT_EQ(launched, 2) << "the family should hold scenarios with every kind of outcome";
 }
 
-// DDS Security over Cyclone: the PKI of deploy/dds/security/make_pki.sh (the same files Fast DDS
-// uses) authenticates every process, its signed permissions grant the relay pattern, and the run
-// is the undisturbed one. (A secure run that mixes vendors does not come up with Debian's Fast DDS
-// 2.9.1: when the Fast DDS participant starts the handshake it offers DH key agreement in an
-// encoding Cyclone refuses; README, Known limits.)
+// DDS Security over Cyclone, and mixed: the PKI of deploy/dds/security/make_pki.sh (the same files
+// for both vendors) authenticates every process, its signed permissions grant the relay pattern,
+// and the run is the undisturbed one. Mixed works because make_pki.sh gives the world the highest
+// GUID prefix, so every agent starts its handshake with the world: Fast DDS 2.9.1's own handshake
+// request (DH) is one Cyclone refuses (README, Known limits).
 TEST_F(Launch, SecureCycloneRunGivesTheSingleProcessTrace) {
   if (std::system("command -v openssl >/dev/null 2>&1") != 0) GTEST_SKIP() << "openssl not installed";
   const fs::path pki = dir_ / "pki";
@@ -250,6 +255,35 @@ TEST_F(Launch, SecureCycloneRunGivesTheSingleProcessTrace) {
   ASSERT_EQ(r.code, 0) << r.output;
   const auto b = load(fs::path(out) / "trace.json");
   for (const char* p : {"world", "R0", "R1", "R2", "R3", "R4"}) EXPECT_EQ(b["run"]["vendors"][p], "cyclone") << p;
+  mitl::testing::expect_trace_equal_apart_from_run(load(dir_ / "sim" / "trace.json"), b);
+}
+
+TEST_F(Launch, SecureMixedRunGivesTheSingleProcessTrace) {
+  if (std::system("command -v openssl >/dev/null 2>&1") != 0) GTEST_SKIP() << "openssl not installed";
+  if (std::system("command -v python3 >/dev/null 2>&1") != 0) GTEST_SKIP() << "python3 not installed (make_pki.sh)";
+  const fs::path pki = dir_ / "pki";
+  const std::string make = std::string(MITL_SOURCE_DIR) + "/deploy/dds/security/make_pki.sh " + pki.string() + " " +
+                           kScenario + " >" + (dir_ / "pki.out").string() + " 2>&1";
+  ASSERT_EQ(std::system(make.c_str()), 0);
+  Result sim = run(kCli + " sim " + kScenario + " --out " + (dir_ / "sim").string());
+  ASSERT_EQ(sim.code, 0) << sim.output;
+  // The Fast DDS processes run on the built-in transports (Cyclone finds them by multicast), where
+  // Fast DDS 2.9.1's security-manager race (fixed in 2.9.2) leaves about one launch in twelve
+  // with a robot that never joins (deploy/dds/security/secure_local.xml avoids it, but only
+  // among Fast DDS processes). That upstream race, and only it, gets one more launch.
+  Result r;
+  std::string out;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    out = launch("secure-mixed" + std::to_string(attempt), "--transport mixed --security " + pki.string(), r);
+    const std::string world_log = slurp_file(fs::path(out) / "logs" / "world.log");
+    if (r.code == 0 || world_log.find("agents not ready") == std::string::npos) break;
+    std::cout << "secure mixed launch " << attempt << ": a robot never joined (Fast DDS 2.9.1 race): " << world_log;
+  }
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto b = load(fs::path(out) / "trace.json");
+  const std::map<std::string, std::string> vendors = {{"world", "fastdds"}, {"R0", "cyclone"}, {"R1", "fastdds"},
+                                                      {"R2", "cyclone"},    {"R3", "fastdds"}, {"R4", "cyclone"}};
+  for (const auto& [p, v] : vendors) EXPECT_EQ(b["run"]["vendors"][p], v) << p;
   mitl::testing::expect_trace_equal_apart_from_run(load(dir_ / "sim" / "trace.json"), b);
 }
 

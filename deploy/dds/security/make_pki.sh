@@ -34,7 +34,38 @@ done
 mkdir -p "$out"
 cd "$out"
 umask 077
-subject() { echo "CN=$1,O=mitl,C=SE"; }  # RFC 2253 order, CN first (shared/notes/dds.md)
+# RFC 2253 order, CN first (shared/notes/dds.md); the world's subject also carries an OU (below).
+subject() { if [[ "$1" == world ]]; then echo "CN=world,OU=$world_ou,O=mitl,C=SE"; else echo "CN=$1,O=mitl,C=SE"; fi; }
+
+# The first 47 bits of a participant's GUID prefix under DDS Security are those of SHA-256 over
+# its certificate's subject (DER), and of two participants the one with the lower prefix starts
+# the authentication handshake. Fast DDS 2.9.1 then offers DH key agreement in an encoding
+# Cyclone 0.10 refuses (Fast-DDS#3802); Cyclone's own handshake request (ECDH) works both ways.
+# So the world gets the highest prefix of the run: every agent starts its handshake with the
+# world, and a Fast DDS world accepts Cyclone agents (mitl launch --transport mixed --security).
+# Prints the 12 hex digits that order the prefix of certificate $1.
+subject_hash() {
+  python3 - "$1" <<'PY'
+import hashlib, subprocess, sys
+der = subprocess.check_output(["openssl", "x509", "-in", sys.argv[1], "-outform", "DER"])
+def items(off, end):
+    out = []
+    while off < end:
+        n, hl = der[off + 1], 2
+        if n & 0x80:
+            k = n & 0x7F
+            n, hl = int.from_bytes(der[off + 2:off + 2 + k], "big"), 2 + k
+        out.append((der[off], off, off + hl, off + hl + n))
+        off += hl + n
+    return out
+cert = items(0, len(der))[0]
+tbs = items(cert[2], cert[3])[0]
+fields = items(tbs[2], tbs[3])
+first = 1 if fields[0][0] == 0xA0 else 0  # [0] version
+subject = fields[first + 4]  # serial, signature, issuer, validity, subject
+print(hashlib.sha256(der[subject[1]:subject[3]]).hexdigest()[:12])
+PY
+}
 openssl ecparam -name prime256v1 -genkey -noout -out ca.key 2>/dev/null
 openssl req -new -x509 -key ca.key -out ca.pem -days 3650 -subj "/C=SE/O=mitl/CN=mitl run CA" 2>/dev/null
 now=$(date -u +%Y-%m-%dT%H:%M:%S)
@@ -72,11 +103,35 @@ GOV
 openssl smime -sign -in governance.xml -text -out governance.p7s -signer ca.pem -inkey ca.key
 
 topics() { for t in "$@"; do echo "            <topic>$t</topic>"; done; }
+certify() {  # certify NAME SUBJECT: key and certificate of one identity
+  [[ -f "$1.key.pem" ]] || openssl ecparam -name prime256v1 -genkey -noout -out "$1.key.pem" 2>/dev/null
+  openssl req -new -key "$1.key.pem" -out "$1.csr" -subj "$2" 2>/dev/null
+  openssl x509 -req -in "$1.csr" -CA ca.pem -CAkey ca.key -CAcreateserial -out "$1.cert.pem" -days 3650 2>/dev/null
+  rm -f "$1.csr"
+}
+highest=000000000000
 for n in "${names[@]}"; do
-  openssl ecparam -name prime256v1 -genkey -noout -out "$n.key.pem" 2>/dev/null
-  openssl req -new -key "$n.key.pem" -out "$n.csr" -subj "/C=SE/O=mitl/CN=$n" 2>/dev/null
-  openssl x509 -req -in "$n.csr" -CA ca.pem -CAkey ca.key -CAcreateserial -out "$n.cert.pem" -days 3650 2>/dev/null
-  rm -f "$n.csr"
+  [[ "$n" == world ]] && continue
+  certify "$n" "/C=SE/O=mitl/CN=$n"
+  if command -v python3 >/dev/null; then
+    h=$(subject_hash "$n.cert.pem")
+    [[ "$h" > "$highest" ]] && highest=$h
+  fi
+done
+world_ou=run
+if [[ " ${names[*]} " == *" world "* ]]; then
+  if command -v python3 >/dev/null; then
+    for ((k = 0; ; ++k)); do
+      world_ou="w$k"
+      certify world "/C=SE/O=mitl/OU=$world_ou/CN=world"
+      [[ "$(subject_hash world.cert.pem)" > "$highest" ]] && break
+    done
+  else
+    echo "make_pki: python3 not found: the world's GUID prefix is not ordered last, so secure runs mixing Fast DDS and Cyclone may not come up" >&2
+    certify world "/C=SE/O=mitl/OU=$world_ou/CN=world"
+  fi
+fi
+for n in "${names[@]}"; do
   if [[ "$n" == world ]]; then
     pub=('mitl/obs/*' mitl/control); sub=('mitl/dec/*' 'mitl/status/*')
   else
