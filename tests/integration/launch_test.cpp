@@ -242,31 +242,34 @@ TEST_F(Launch, MixedRequestOutcomesCrossTheWireUnchanged) {
 // and the run is the undisturbed one. Mixed works because make_pki.sh gives the world the highest
 // GUID prefix, so every agent starts its handshake with the world: Fast DDS 2.9.1's own handshake
 // request (DH) is one Cyclone refuses (README, Known limits).
-TEST_F(Launch, SecureCycloneRunGivesTheSingleProcessTrace) {
-  if (std::system("command -v openssl >/dev/null 2>&1") != 0) GTEST_SKIP() << "openssl not installed";
-  const fs::path pki = dir_ / "pki";
-  const std::string make = std::string(MITL_SOURCE_DIR) + "/deploy/dds/security/make_pki.sh " + pki.string() + " " +
-                           kScenario + " >" + (dir_ / "pki.out").string() + " 2>&1";
-  ASSERT_EQ(std::system(make.c_str()), 0);
-  Result sim = run(kCli + " sim " + kScenario + " --out " + (dir_ / "sim").string());
-  ASSERT_EQ(sim.code, 0) << sim.output;
+/// Secure launches: the run's PKI (deploy/dds/security/make_pki.sh; python3 orders the world's
+/// GUID prefix) in dir_/pki and the single-process trace in dir_/sim. Skips without the tools.
+class SecureLaunch : public Launch {
+ protected:
+  void SetUp() override {
+    Launch::SetUp();
+    for (const char* tool : {"openssl", "python3"})
+      if (std::system((std::string("command -v ") + tool + " >/dev/null 2>&1").c_str()) != 0)
+        GTEST_SKIP() << tool << " not installed (make_pki.sh)";
+    const std::string make = std::string(MITL_SOURCE_DIR) + "/deploy/dds/security/make_pki.sh " + pki().string() +
+                             " " + kScenario + " >" + (dir_ / "pki.out").string() + " 2>&1";
+    ASSERT_EQ(std::system(make.c_str()), 0) << slurp_file(dir_ / "pki.out");
+    const Result sim = run(kCli + " sim " + kScenario + " --out " + (dir_ / "sim").string());
+    ASSERT_EQ(sim.code, 0) << sim.output;
+  }
+  [[nodiscard]] fs::path pki() const { return dir_ / "pki"; }
+};
+
+TEST_F(SecureLaunch, CycloneRunGivesTheSingleProcessTrace) {
   Result r;
-  const std::string out = launch("secure", "--transport cyclone --security " + pki.string(), r);
+  const std::string out = launch("secure", "--transport cyclone --security " + pki().string(), r);
   ASSERT_EQ(r.code, 0) << r.output;
   const auto b = load(fs::path(out) / "trace.json");
   for (const char* p : {"world", "R0", "R1", "R2", "R3", "R4"}) EXPECT_EQ(b["run"]["vendors"][p], "cyclone") << p;
   mitl::testing::expect_trace_equal_apart_from_run(load(dir_ / "sim" / "trace.json"), b);
 }
 
-TEST_F(Launch, SecureMixedRunGivesTheSingleProcessTrace) {
-  if (std::system("command -v openssl >/dev/null 2>&1") != 0) GTEST_SKIP() << "openssl not installed";
-  if (std::system("command -v python3 >/dev/null 2>&1") != 0) GTEST_SKIP() << "python3 not installed (make_pki.sh)";
-  const fs::path pki = dir_ / "pki";
-  const std::string make = std::string(MITL_SOURCE_DIR) + "/deploy/dds/security/make_pki.sh " + pki.string() + " " +
-                           kScenario + " >" + (dir_ / "pki.out").string() + " 2>&1";
-  ASSERT_EQ(std::system(make.c_str()), 0);
-  Result sim = run(kCli + " sim " + kScenario + " --out " + (dir_ / "sim").string());
-  ASSERT_EQ(sim.code, 0) << sim.output;
+TEST_F(SecureLaunch, MixedRunGivesTheSingleProcessTrace) {
   // The Fast DDS processes run on the built-in transports (Cyclone finds them by multicast), where
   // Fast DDS 2.9.1's security-manager race (fixed in 2.9.2) leaves about one launch in twelve
   // with a robot that never joins (deploy/dds/security/secure_local.xml avoids it, but only
@@ -274,7 +277,7 @@ TEST_F(Launch, SecureMixedRunGivesTheSingleProcessTrace) {
   Result r;
   std::string out;
   for (int attempt = 0; attempt < 2; ++attempt) {
-    out = launch("secure-mixed" + std::to_string(attempt), "--transport mixed --security " + pki.string(), r);
+    out = launch("secure-mixed" + std::to_string(attempt), "--transport mixed --security " + pki().string(), r);
     const std::string world_log = slurp_file(fs::path(out) / "logs" / "world.log");
     if (r.code == 0 || world_log.find("agents not ready") == std::string::npos) break;
     std::cout << "secure mixed launch " << attempt << ": a robot never joined (Fast DDS 2.9.1 race): " << world_log;
