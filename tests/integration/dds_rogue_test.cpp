@@ -299,7 +299,8 @@ TEST_F(DdsRogue, TenMegabyteFormulasDoNotPileUpInTheWorld) {
   const double peak = sample_peak_mb(world.pid(), [&] { return rogue.wait(0ms).has_value(); });
   const std::optional<int> rogue_code = rogue.wait(10s);
   const std::optional<int> world_code = world.wait(20s);  // it then gives up on its agents
-  const std::string world_out = slurp(dir_ / "world.out");
+  std::string world_out = slurp(dir_ / "world.out");
+  if (!world_code) world_out += "\nits threads:\n" + mitl::testing::thread_backtraces(world.pid());
   const std::string rogue_out = slurp(dir_ / "rogue.out");
 
   EXPECT_EQ(rogue_code, std::optional<int>(0)) << rogue_out;

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -21,7 +22,6 @@
 
 namespace mitl::testing {
 
-/// The whole content of a file ("" when unreadable).
 /// The whole file at `p`; empty when it cannot be read. Never throws: files under /proc vanish
 /// between open and read when their process exits (the read then fails with ESRCH, which a
 /// streambuf iterator reports by throwing), and ProcessWatch reads them on a thread of its own.
@@ -32,6 +32,23 @@ inline std::string slurp(const std::filesystem::path& p) {
   } catch (const std::exception&) {
     return {};
   }
+}
+
+/// Every thread's stack of the running process `pid`, from gdb in batch mode ("" when gdb is
+/// missing or cannot attach). For the message of a test that found a process hung: a hang seen
+/// once in CI is then diagnosed from the log instead of waiting for it to come back.
+inline std::string thread_backtraces(int pid) {
+  if (!std::filesystem::exists("/usr/bin/gdb")) return {};
+  char tmpl[] = "/tmp/mitl-gdb-XXXXXX";
+  const int fd = ::mkstemp(tmpl);
+  if (fd < 0) return {};
+  ::close(fd);
+  const std::string cmd = "timeout 60 /usr/bin/gdb -batch -nx -p " + std::to_string(pid) +
+                          " -ex 'thread apply all bt 30' >" + tmpl + " 2>&1 </dev/null";
+  (void)std::system(cmd.c_str());
+  std::string out = slurp(tmpl);
+  std::filesystem::remove(tmpl);
+  return out;
 }
 
 /// A child process in a process group of its own, stdout and stderr to `output` (none: the
