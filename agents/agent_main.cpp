@@ -52,6 +52,15 @@ int main(int argc, char** argv) {
   app.add_option("--cyclone-config", cyclone_config, "Cyclone DDS XML configuration (default: $CYCLONEDDS_URI or built-in)")
       ->check(CLI::ExistingFile);
   app.add_option("--security", security, "DDS Security: directory made by deploy/dds/security/make_pki.sh (default: none)")->check(CLI::ExistingDirectory);
+  std::string discovery = "simple", discovery_address;
+  app.add_option("--discovery", discovery,
+                 "How participants find each other: simple (multicast), server (Fast DDS Discovery Server: the world "
+                 "serves, agents are clients) or peers (Cyclone static peers: agents announce themselves to the world's "
+                 "host); the same for every process of a run")
+      ->check(CLI::IsMember({"simple", "server", "peers"}));
+  app.add_option("--discovery-address", discovery_address,
+                 "server: the world's discovery server A.B.C.D:PORT (default 127.0.0.1:11811); peers: the world's host "
+                 "(default 127.0.0.1)");
   // Not envname("MITL_RUN_ID"): a malformed secret must be reported as coming from where it
   // came from, which read_run_secret() knows and CLI11 does not say.
   app.add_option("--run-id", run_id,
@@ -70,6 +79,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);
     std::cerr << "mitl-" << kind << ": " << e.what() << "\n";
+    return 2;
+  }
+  if (const std::string e = mitl::transport::discovery_error(*mitl::transport::parse_vendor(transport),
+                                                              *mitl::transport::parse_discovery(discovery),
+                                                              discovery_address, !security.empty());
+      !e.empty()) {
+    std::cerr << "mitl-" << kind << ": " << e << "\n";
     return 2;
   }
   // Before anything else: without a secret any participant on the domain could pass for the
@@ -111,6 +127,8 @@ int main(int argc, char** argv) {
     opt.dds.domain_id = domain;
     opt.dds.profile_file = profile;
     opt.dds.cyclone_config = cyclone_config;
+    opt.dds.discovery = *mitl::transport::parse_discovery(discovery);
+    opt.dds.discovery_address = discovery_address;
     opt.dds.security_dir = security;
     opt.dds.security_identity = robot;
     for (const auto& r : sc->robots) opt.roster.push_back(r.name);

@@ -1,11 +1,12 @@
 # libmitl-core: pure C++20, no middleware, no I/O threads (docs/design.md §3). One folder per
 # module under src/, mirrored by include/mitl/<module>/:
 #   base      errors, results, diagnostics
-#   model     cells, grid, regions, scenario (YAML), weighted transition system, messages, links
+#   model     cells, grid, regions, scenario (YAML), weighted transition system, messages, links,
+#             timed paths
 #   formula   MITL formulas, parser, missions, monitor, verdicts
 #   planning  synthesis (exact DP, brute-force oracle), replanning, centralized baseline
 #   exchange  decomposition into tasks and requests, sweeps and the exchange bound
-#   trace     the recording and its JSON trace format
+#   trace     the recording and its JSON trace format: writer, reader, checker
 #   runtime   the ports between world and agents (AgentBus, WorldLink, Agent), InMemoryBus
 add_library(mitl_core STATIC
   src/base/diagnostic.cpp
@@ -13,6 +14,8 @@ add_library(mitl_core STATIC
   src/model/link.cpp
   src/model/region.cpp
   src/model/scenario.cpp
+  src/model/scenario_generator.cpp
+  src/model/timed_path.cpp
   src/model/wts.cpp
   src/model/yaml_reader.cpp
   src/formula/formula.cpp
@@ -28,9 +31,14 @@ add_library(mitl_core STATIC
   src/planning/synth_brute_force.cpp
   src/exchange/decompose.cpp
   src/exchange/sweep.cpp
+  src/trace/json_fields.cpp
+  src/trace/replan_checker.cpp
   src/trace/trace.cpp
   src/trace/trace_check.cpp
-  src/runtime/in_memory_bus.cpp)
+  src/trace/trace_event_reader.cpp
+  src/trace/trace_reader.cpp
+  src/runtime/in_memory_bus.cpp
+  src/runtime/promising_agent.cpp)
 add_library(mitl::core ALIAS mitl_core)
 target_include_directories(mitl_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

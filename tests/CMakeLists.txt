@@ -28,11 +28,11 @@ endfunction()
 
 # ---- unit: core ----
 foreach(t central decompose exchange_bound formula_parser formula_printer link mission monitor replan scenario
-          soundness sweep synth trace)
+          scenario_generator soundness sweep synth timed_path trace trace_reader)
   mitl_add_test(${t}_test unit/core/${t}_test.cpp unit LIBS mitl::core mitl::world mitl::agents)
 endforeach()
 # ---- unit: world (with the agents over InMemoryBus) ----
-foreach(t world simulation)
+foreach(t world simulation lookahead link_index)
   mitl_add_test(${t}_test unit/world/${t}_test.cpp unit LIBS mitl::world mitl::agents)
 endforeach()
 # ---- unit: protocol (the sessions and the wire rules, no DDS) ----
@@ -63,6 +63,15 @@ if(MITL_WITH_DDS)
       MITL_DDS_PROFILE_DIR="${PROJECT_SOURCE_DIR}/deploy/dds")
     add_dependencies(${t}_test mitl_dds_echo_agent mitl-rogue mitl-world mitl-heavy mitl-agile)
   endforeach()
+  # ---- integration: discovery without multicast (--discovery server | peers, deploy/dds files) ----
+  mitl_add_test(discovery_test integration/discovery_test.cpp integration DDS LIBS mitl_transport_fastdds)
+  target_compile_definitions(discovery_test PRIVATE MITL_WORLD_EXE="$<TARGET_FILE:mitl-world>"
+                                                    MITL_HEAVY_EXE="$<TARGET_FILE:mitl-heavy>"
+                                                    MITL_AGILE_EXE="$<TARGET_FILE:mitl-agile>")
+  if(MITL_WITH_CYCLONE)
+    target_compile_definitions(discovery_test PRIVATE MITL_HAVE_CYCLONE=1)
+  endif()
+  add_dependencies(discovery_test mitl-world mitl-heavy mitl-agile)
   # The case study across network namespaces (label "netns"; needs root, else skipped).
   add_subdirectory(netns)
 endif()

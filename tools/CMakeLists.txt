@@ -3,6 +3,7 @@ add_executable(mitl
   check_command.cpp
   cli_support.cpp
   decompose_command.cpp
+  generate_command.cpp
   launch_command.cpp
   main.cpp
   plan_command.cpp

@@ -32,5 +32,6 @@ Runner add_decompose(CLI::App& app);
 Runner add_sim(CLI::App& app);
 Runner add_launch(CLI::App& app);
 Runner add_render(CLI::App& app);
+Runner add_generate(CLI::App& app);
 
 }  // namespace mitl::cli

@@ -1,7 +1,10 @@
 // `mitl launch`: the world and one OS process per robot over DDS, live progress, fault
 // injection (kill, stall, loss, delay), cleanup, and the same summary and exit codes as `mitl sim`.
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -27,6 +30,7 @@ using Clock = std::chrono::steady_clock;
 
 struct LaunchOptions {
   std::string scenario, out, transport = "fastdds", exchange, profile, cyclone_config, security, bin_dir;
+  std::string discovery = "simple", discovery_address;
   std::vector<std::string> faults;
   int domain = 0;
   std::uint64_t seed = 1;
@@ -137,6 +141,61 @@ void remove_stale_shm(int domain) {
   }
 }
 
+// A UDP port on 127.0.0.1 that nobody has bound right now, from the kernel: where the world's
+// discovery server listens under --discovery server. A fixed port (11811, Fast DDS's default)
+// would make two launches on one host collide even on different domains.
+int free_loopback_udp_port() {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t len = sizeof a;
+  const bool ok = fd >= 0 && ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
+                  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0;
+  if (fd >= 0) ::close(fd);
+  if (!ok) throw Exit{70, "mitl launch: cannot find a free UDP port for the discovery server"};
+  return ntohs(a.sin_port);
+}
+
+// The discovery flags against --transport and --security; the address as every process gets it.
+// The processes check the address again (mitl/transport/discovery.hpp), but a bad one is better
+// reported here than as the world's exit code.
+std::string discovery_address(const LaunchOptions& o) {
+  const std::string& d = o.discovery;
+  if (d == "simple") {
+    if (!o.discovery_address.empty()) fail("--discovery-address: simple discovery is multicast and takes no address");
+    return {};
+  }
+  if (o.transport == "mixed") {
+    fail("--discovery " + d + " with --transport mixed: " +
+         (d == "server" ? std::string("the Fast DDS discovery server cannot serve Cyclone participants")
+                        : std::string("Cyclone's static peers cannot reach Fast DDS participants")) +
+         "; use --discovery simple for mixed runs");
+  }
+  if (d == "server" && o.transport != "fastdds")
+    fail("--discovery server is the Fast DDS Discovery Server; for --transport cyclone use --discovery peers");
+  if (d == "peers" && o.transport != "cyclone")
+    fail("--discovery peers is Cyclone's static peer list; for --transport fastdds use --discovery server");
+  if (d == "server" && !o.security.empty())
+    fail("--discovery server with --security: DDS Security is not supported with the discovery server (tried: no "
+         "agent ever joined the world); use simple discovery, or --transport cyclone --discovery peers");
+  if (d == "peers") {
+    if (o.discovery_address.find(':') != std::string::npos)
+      fail("--discovery-address " + o.discovery_address + ": peers discovery takes the world's host alone (its port "
+           "follows from the domain)");
+    return o.discovery_address.empty() ? "127.0.0.1" : o.discovery_address;
+  }
+  if (o.discovery_address.empty()) return "127.0.0.1:" + std::to_string(free_loopback_udp_port());
+  const auto colon = o.discovery_address.rfind(':');
+  in_addr ip{};
+  const std::string port = colon == std::string::npos ? "" : o.discovery_address.substr(colon + 1);
+  if (colon == std::string::npos || ::inet_pton(AF_INET, o.discovery_address.substr(0, colon).c_str(), &ip) != 1 ||
+      port.empty() || port.size() > 5 || port.find_first_not_of("0123456789") != std::string::npos ||
+      std::stoi(port) < 1 || std::stoi(port) > 65535)
+    fail("--discovery-address " + o.discovery_address + ": expected A.B.C.D:PORT for the discovery server");
+  return o.discovery_address;
+}
+
 int run_launch(const LaunchOptions& o) {
   const Scenario sc = load_or_fail(o.scenario);
   for (const RobotSpec& r : sc.robots)
@@ -147,6 +206,7 @@ int run_launch(const LaunchOptions& o) {
 #endif
   std::vector<Fault> faults;
   for (const auto& spec : o.faults) faults.push_back(parse_fault(spec, sc));
+  const std::string discovery_at = discovery_address(o);
   std::error_code ec;
   fs::create_directories(fs::path(o.out) / "logs", ec);
   if (ec) fail("--out: cannot create " + o.out + ": " + ec.message());
@@ -178,12 +238,19 @@ int run_launch(const LaunchOptions& o) {
     if (!o.profile.empty()) argv.insert(argv.end(), {"--profile", o.profile});
     if (!o.cyclone_config.empty()) argv.insert(argv.end(), {"--cyclone-config", o.cyclone_config});
     if (!o.security.empty()) argv.insert(argv.end(), {"--security", o.security});
+    argv.insert(argv.end(), {"--discovery", o.discovery});
+    if (!discovery_at.empty()) argv.insert(argv.end(), {"--discovery-address", discovery_at});
   };
   add_dds(world, world_vendor);
   for (const Fault& f : faults) {
     // The world throttles its progress lines; the tick a kill or stall fires at must have one.
-    if (f.kind == Fault::Kill || f.kind == Fault::Stall)
-      world.insert(world.end(), {"--progress-at-tick", std::to_string(static_cast<long>(std::ceil(f.at * sc.ticks_per_unit - 1e-9)))});
+    if (f.kind == Fault::Kill || f.kind == Fault::Stall) {
+      const std::string tick = std::to_string(static_cast<long>(std::ceil(f.at * sc.ticks_per_unit - 1e-9)));
+      world.insert(world.end(), {"--progress-at-tick", tick});
+      // From the fault on, the robot is asked every tick, as in the plain lockstep: a dead
+      // process's promises must not keep its robot moving until the death is noticed.
+      world.insert(world.end(), {"--lockstep-from", f.robot + "@" + tick});
+    }
     if (f.kind == Fault::Loss) world.insert(world.end(), {"--loss", std::to_string(f.loss)});
     if (f.kind == Fault::Delay) world.insert(world.end(), {"--delay", f.robot + ":" + std::to_string(f.ticks)});
   }
@@ -199,6 +266,8 @@ int run_launch(const LaunchOptions& o) {
   }
   std::cout << "launched world (pid " << w.pid << ") and " << sc.robots.size() << " robot processes; logs in " << logs
             << "\n";
+  if (o.discovery == "server") std::cout << "discovery: server on " << discovery_at << " (the world's participant)\n";
+  if (o.discovery == "peers") std::cout << "discovery: peers, the world on " << discovery_at << " (participant index 0)\n";
 
   const bool tty = ::isatty(STDOUT_FILENO) != 0;
   std::string buffer, last_line;
@@ -309,6 +378,14 @@ Runner add_launch(CLI::App& app) {
       ->check(CLI::ExistingFile);
   sub->add_option("--security", o->security, "DDS Security for every process: a directory made by deploy/dds/security/make_pki.sh")
       ->check(CLI::ExistingDirectory);
+  sub->add_option("--discovery", o->discovery,
+                  "How the processes find each other: simple (multicast, default), server (Fast DDS: the world's "
+                  "participant is a Discovery Server on a free port of 127.0.0.1, the agents its clients) or peers "
+                  "(Cyclone: no multicast, the agents announce themselves to the world's host)")
+      ->check(CLI::IsMember({"simple", "server", "peers"}));
+  sub->add_option("--discovery-address", o->discovery_address,
+                  "server: A.B.C.D:PORT for the world's discovery server (default 127.0.0.1 and a free port); peers: "
+                  "the world's host (default 127.0.0.1)");
   sub->add_option("--bin-dir", o->bin_dir, "Directory with mitl-world, mitl-heavy, mitl-agile");
   return [o] { return run_launch(*o); };
 }

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   add(&mitl::cli::add_sim);
   add(&mitl::cli::add_launch);
   add(&mitl::cli::add_render);
+  add(&mitl::cli::add_generate);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,202 +1,81 @@
 // `mitl render`: SVG pictures of a trace (docs/design.md §4): the map, an overview of all paths, one
 // trajectory per robot (the paper's "Trajectory of heavy-duty robot Ri" figures) and, with
 // --tick, a snapshot of positions, sensing ranges and links. The trace is self-contained, so the
-// scenario file is not needed; the reader rebuilds the parts of a Scenario the pictures use.
+// scenario file is not needed: read_trace() rebuilds the scenario from the trace.
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "command.hpp"
 #include "mitl/formula/mission.hpp"
+#include "mitl/trace/trace_reader.hpp"
 #include "mitl/world/world.hpp"
 #include "svg_writer.hpp"
 
 namespace mitl::cli {
 namespace {
 
-using Json = nlohmann::ordered_json;  // keeps the robots in file order
-
-/// The events the pictures use: collect/deliver for the agile rounds, plan/replan for goals.
-struct TraceEventView {
-  Tick tick = 0;
-  EventKind type = EventKind::Drop;
-  std::string to, robot, mission;
-  bool accepted = false;
-};
-
-/// What a picture needs from a trace. `sc.robots[i]` moves along `paths[i]`.
+/// What a picture needs from a trace. `sc.robots[i]` moves along `paths[i]`, one cell per tick
+/// (the drawing helpers walk ticks).
 struct TraceModel {
   std::string file;
   Scenario sc;
   std::vector<std::vector<Cell>> paths;
-  std::vector<TraceEventView> events;
+  std::vector<TraceEvent> events;
 };
 
-/// Reads a trace and ends with exit 2, naming the file and the key, at the first thing it cannot
-/// use. Checks only what rendering relies on; `mitl check`-style rules are check_trace()'s job.
-class TraceReader {
- public:
-  explicit TraceReader(std::string file) { m_.file = std::move(file); }
+[[noreturn]] void bad(const std::string& file, const std::string& key, const std::string& message) {
+  fail(Diagnostic{file, 0, 0, key, message, "", 0, 0});
+}
 
-  TraceModel read() {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(m_.file, ec))
-      fail(m_.file + ": cannot read the trace: " + (std::filesystem::exists(m_.file, ec) ? "not a regular file" : "no such file"));
-    std::ifstream in(m_.file, std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
-    if (!in) fail(m_.file + ": cannot read the trace");
-    Json j;
-    try {
-      j = Json::parse(text.str());
-    } catch (const Json::exception& e) {
-      fail(m_.file + ": not valid JSON: " + e.what());
-    }
-    if (!j.is_object()) bad("", "the trace is not a JSON object");
-    if (const std::string f = str_at(j, "", "format"); f != "mitl-trace/1") bad("format", "'" + f + "' is not \"mitl-trace/1\"");
-    m_.sc.name = str_at(j, "", "scenario");
-    m_.sc.ticks_per_unit = static_cast<int>(int_at(j, "", "ticks_per_unit", 1));
-    m_.sc.ticks_per_unit_given = true;
-    read_map(at(j, "", "map"));
-    for (const auto& [name, v] : obj_at(j, "", "regions").items()) {
-      const std::string key = "regions." + name;
-      const Cell rows = range(at(object(v, key), key, "rows"), key + ".rows", m_.sc.grid.rows());
-      const Cell cols = range(at(v, key, "cols"), key + ".cols", m_.sc.grid.cols());
-      m_.sc.regions.push_back(Region{name, rows.row, rows.col, cols.row, cols.col});
-    }
-    for (const auto& [name, v] : obj_at(j, "", "cells").items()) m_.sc.cells[name] = cell(v, "cells." + name);
-    const std::string metric = str_at(obj_at(j, "", "sensing"), "sensing", "metric");
-    if (metric != "euclidean" && metric != "chebyshev") bad("sensing.metric", "expected \"euclidean\" or \"chebyshev\"");
-    m_.sc.metric = metric == "euclidean" ? SensingMetric::Euclidean : SensingMetric::Chebyshev;
-    const Json& robots = obj_at(j, "", "robots");
-    if (robots.empty()) bad("robots", "no robots");
-    for (const auto& [name, v] : robots.items()) read_robot(name, object(v, "robots." + name));
-    const Json& events = at(j, "", "events");
-    if (!events.is_array()) bad("events", "expected an array");
-    for (std::size_t i = 0; i < events.size(); ++i) read_event(object(events[i], "events[" + std::to_string(i) + "]"), i);
-    return std::move(m_);
-  }
+/// "(r,c) is outside the RxC map".
+std::string off_map(const Grid& g, Cell c) {
+  return to_string(c) + " is outside the " + std::to_string(g.rows()) + "x" + std::to_string(g.cols()) + " map";
+}
 
- private:
-  [[noreturn]] void bad(const std::string& key, const std::string& message) const {
-    fail(Diagnostic{m_.file, 0, 0, key, message, "", 0, 0});
+/// Reads the trace with read_trace() and ends with exit 2, naming the file and the key, at its
+/// first problem; then checks what drawing relies on beyond the format: robot names usable in
+/// file names, every cell on the map, radii a picture can hold. The rules of `check_trace()`
+/// (moves, links, verdict) are not needed to draw and are not checked.
+TraceModel read_model(const std::string& file) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec))
+    fail(file + ": cannot read the trace: " + (std::filesystem::exists(file, ec) ? "not a regular file" : "no such file"));
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in) fail(file + ": cannot read the trace");
+  auto read = read_trace(text.str());
+  if (!read) {
+    Diagnostic d = read.error().diagnostics.front();
+    d.file = file;
+    fail(d);
   }
-  // Accessors take the key of the enclosing object and a member name; errors name "prefix.name".
-  static std::string join(const std::string& prefix, const char* name) { return prefix.empty() ? name : prefix + "." + name; }
-  const Json& at(const Json& obj, const std::string& prefix, const char* name) const {
-    auto it = obj.find(name);
-    if (it == obj.end()) bad(join(prefix, name), "missing");
-    return *it;
-  }
-  const Json& object(const Json& v, const std::string& key) const {
-    if (!v.is_object()) bad(key, "expected an object");
-    return v;
-  }
-  const Json& obj_at(const Json& obj, const std::string& prefix, const char* name) const {
-    return object(at(obj, prefix, name), join(prefix, name));
-  }
-  std::string str_at(const Json& obj, const std::string& prefix, const char* name) const {
-    const Json& v = at(obj, prefix, name);
-    if (!v.is_string()) bad(join(prefix, name), "expected a string");
-    return v.get<std::string>();
-  }
-  long long integer(const Json& v, const std::string& key, long long lo, long long hi = 1 << 30) const {
-    if (!v.is_number_integer() || (v.is_number_unsigned() && v.get<unsigned long long>() > 1ULL << 62))
-      bad(key, "expected an integer");
-    const auto x = v.get<long long>();
-    if (x < lo || x > hi) bad(key, std::to_string(x) + " is outside " + std::to_string(lo) + ".." + std::to_string(hi));
-    return x;
-  }
-  long long int_at(const Json& obj, const std::string& prefix, const char* name, long long lo, long long hi = 1 << 30) const {
-    return integer(at(obj, prefix, name), join(prefix, name), lo, hi);
-  }
-  Cell cell(const Json& v, const std::string& key) const {
-    if (!v.is_array() || v.size() != 2) bad(key, "expected [row, col]");
-    const Cell c{static_cast<int>(integer(v[0], key + "[0]", 0)), static_cast<int>(integer(v[1], key + "[1]", 0))};
-    if (!m_.sc.grid.in_bounds(c))
-      bad(key, to_string(c) + " is outside the " + std::to_string(m_.sc.grid.rows()) + "x" +
-                   std::to_string(m_.sc.grid.cols()) + " map");
-    return c;
-  }
-  /// [lo, hi] with 0 <= lo <= hi < limit, returned as {lo, hi}.
-  Cell range(const Json& v, const std::string& key, int limit) const {
-    if (!v.is_array() || v.size() != 2) bad(key, "expected [lo, hi]");
-    const auto lo = integer(v[0], key + "[0]", 0, limit - 1);
-    return Cell{static_cast<int>(lo), static_cast<int>(integer(v[1], key + "[1]", lo, limit - 1))};
-  }
-
-  void read_map(const Json& v) {
-    if (!v.is_array() || v.empty()) bad("map", "expected a non-empty array of strings");
-    std::string ascii;
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      if (!v[i].is_string()) bad("map[" + std::to_string(i) + "]", "expected a string");
-      ascii += v[i].get<std::string>() + "\n";
-    }
-    auto g = Grid::from_ascii(ascii);
-    if (!g) bad("map", g.error().message);
-    m_.sc.grid = g.value();
-  }
-
-  void read_robot(const std::string& name, const Json& v) {
-    const std::string key = "robots." + name;
+  TraceFile& t = read.value();
+  TraceModel m{file, std::move(t.scenario), {}, std::move(t.recording.events)};
+  const Grid& g = m.sc.grid;
+  for (const auto& [name, c] : m.sc.cells)
+    if (!g.in_bounds(c)) bad(file, "cells." + name, off_map(g, c));
+  for (const RobotSpec& r : m.sc.robots) {
+    const std::string key = "robots." + r.name;
     // The name becomes part of a file name (robot_<NAME>.svg): no separators, no "..".
-    const bool safe = !name.empty() && name.front() != '.' && std::all_of(name.begin(), name.end(), [](char ch) {
+    const bool safe = !r.name.empty() && r.name.front() != '.' && std::all_of(r.name.begin(), r.name.end(), [](char ch) {
       return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.';
     });
-    if (!safe) bad(key, "robot name '" + name + "' cannot be used in a file name (letters, digits, _ - . only)");
-    RobotSpec r;
-    r.name = name;
-    const std::string kind = str_at(v, key, "kind");
-    if (kind != "heavy" && kind != "agile") bad(key + ".kind", "expected \"heavy\" or \"agile\"");
-    r.kind = kind == "heavy" ? RobotKind::Heavy : RobotKind::Agile;
-    const Json& radius = at(v, key, "sensing_radius");
-    if (!radius.is_number() || !(radius.get<double>() >= 0 && radius.get<double>() <= 1e6))
-      bad(key + ".sensing_radius", "expected a number in 0..1e6");
-    r.sensing_radius = radius.get<double>();
-    r.step_ticks = static_cast<int>(int_at(v, key, "step_ticks", 1));
-    if (r.kind == RobotKind::Heavy) {
-      r.region = str_at(v, key, "region");
-      r.mission = str_at(v, key, "mission");
-    }
-    const Json& path = at(v, key, "path");
-    if (!path.is_array() || path.empty()) bad(key + ".path", "expected a non-empty array of [row, col]");
-    std::vector<Cell> cells;
-    cells.reserve(path.size());
-    for (std::size_t k = 0; k < path.size(); ++k) cells.push_back(cell(path[k], key + ".path[" + std::to_string(k) + "]"));
-    if (!m_.paths.empty() && cells.size() != m_.paths.front().size())
-      bad(key + ".path", "has " + std::to_string(cells.size()) + " entries, robots." + m_.sc.robots.front().name +
-                             ".path has " + std::to_string(m_.paths.front().size()) + " (paths are dense, one per tick)");
-    r.start = cells.front();
-    m_.sc.robots.push_back(std::move(r));
-    m_.paths.push_back(std::move(cells));
+    if (!safe) bad(file, key, "robot name '" + r.name + "' cannot be used in a file name (letters, digits, _ - . only)");
+    if (r.sensing_radius > 1e6) bad(file, key + ".sensing_radius", "expected a number in 0..1e6");
+    if (!g.in_bounds(r.start)) bad(file, key + ".start", off_map(g, r.start));
+    const TimedPath& path = t.recording.paths.at(r.name);
+    for (const TimedPath::Change& ch : path.changes())
+      if (!g.in_bounds(ch.cell)) bad(file, key + ".path", "at tick " + std::to_string(ch.tick) + ": " + off_map(g, ch.cell));
+    m.paths.push_back(path.to_dense());
   }
-
-  void read_event(const Json& e, std::size_t i) {
-    const std::string key = "events[" + std::to_string(i) + "]";
-    TraceEventView ev;
-    ev.tick = int_at(e, key, "tick", 0, 1LL << 40);
-    const std::string type = str_at(e, key, "type");
-    const auto kind = parse_event_kind(type);
-    if (!kind) bad(key + ".type", "unknown event type '" + type + "'");
-    ev.type = *kind;
-    if (ev.type == EventKind::Collect) ev.to = str_at(e, key, "to");
-    if (ev.type == EventKind::Plan || ev.type == EventKind::Replan) {
-      ev.robot = str_at(e, key, "robot");
-      ev.mission = str_at(e, key, "mission");
-      const Json& acc = at(e, key, "accepted");
-      if (!acc.is_boolean()) bad(key + ".accepted", "expected a boolean");
-      ev.accepted = acc.get<bool>();
-    }
-    m_.events.push_back(std::move(ev));
-  }
-
-  TraceModel m_;
-};
+  return m;
+}
 
 /// A cell some robot must visit by a mission term, e.g. R1 at (1,3) for "G[7,10]".
 struct Mark {
@@ -256,7 +135,7 @@ std::string robot_picture(const TraceModel& m, std::size_t i) {
   std::vector<Mark> marks;
   if (r.kind == RobotKind::Agile) {
     Tick last_collect = -1;
-    for (const TraceEventView& e : m.events)
+    for (const TraceEvent& e : m.events)
       if (e.type == EventKind::Collect && e.to == r.name) last_collect = std::max(last_collect, e.tick);
     const auto moved = static_cast<Tick>(arrivals(m.paths[i], 0, end).back());
     if (last_collect > 0 && last_collect < moved) rounds = {{0, last_collect}, {last_collect, moved}};
@@ -264,8 +143,8 @@ std::string robot_picture(const TraceModel& m, std::size_t i) {
     // The goals it actually planned for: its last accepted plan, else the mission as written.
     std::string text = r.mission, key = "robots." + r.name + ".mission";
     for (std::size_t k = 0; k < m.events.size(); ++k) {
-      const TraceEventView& e = m.events[k];
-      if ((e.type == EventKind::Plan || e.type == EventKind::Replan) && e.robot == r.name && e.accepted) {
+      const TraceEvent& e = m.events[k];
+      if ((e.type == EventKind::Plan || e.type == EventKind::Replan) && e.robot == r.name && e.ok) {
         text = e.mission;
         key = "events[" + std::to_string(k) + "].mission";
       }
@@ -358,7 +237,7 @@ struct RenderOptions {
 };
 
 int run_render(const RenderOptions& o) {
-  const TraceModel m = TraceReader(o.trace).read();
+  const TraceModel m = read_model(o.trace);
   const Tick ticks = static_cast<Tick>(m.paths.front().size());
   if (o.tick_option->count() > 0 && (o.tick < 0 || o.tick >= ticks))
     fail("--tick: " + std::to_string(o.tick) + " is outside the run of " + o.trace + " (ticks 0.." +

@@ -20,6 +20,7 @@ struct SimOptions {
   std::string exchange;
   double loss = 0;
   std::uint64_t seed = 1;
+  std::string lookahead = "on";
 };
 
 int run_sim(const SimOptions& o) {
@@ -37,10 +38,11 @@ int run_sim(const SimOptions& o) {
   faults.seed = o.seed;
   World world(sc, faults);
   InMemoryBus bus = in_memory_bus_for(sc);
-  run_world(world, bus);
+  const LoopStats stats = run_world(world, bus, {}, o.lookahead == "off" ? Lookahead::Off : Lookahead::On);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  nlohmann::ordered_json run = {{"transport", "in-memory"}, {"processes", 1}, {"wall_s", wall}};
+  nlohmann::ordered_json run = {{"transport", "in-memory"}, {"processes", 1}, {"wall_s", wall},
+                                {"lookahead", o.lookahead}, {"rounds", stats.rounds}, {"agent_steps", stats.agent_steps}};
   const std::string path = (std::filesystem::path(o.out) / "trace.json").string();
   std::ofstream f(path);
   f << write_trace(sc, world.recording(), RunInfo{run.dump()});
@@ -59,6 +61,10 @@ Runner add_sim(CLI::App& app) {
       ->check(CLI::IsMember({"paper", "eager"}));
   sub->add_option("--loss", o->loss, "Fraction of radio messages the world drops")->check(CLI::Range(0.0, 1.0));
   sub->add_option("--seed", o->seed, "Seed of the loss fault");
+  sub->add_option("--lookahead", o->lookahead,
+                  "on: a round only where some robot's observation leaves its promise (the default); off: a round "
+                  "every tick. The trace is the same apart from \"run\"")
+      ->check(CLI::IsMember({"on", "off"}));
   return [o] { return run_sim(*o); };
 }
 

@@ -5,6 +5,12 @@
 # tinyxml2 (a Fast DDS dependency) reads which participant profile an XML file marks default.
 find_package(tinyxml2 REQUIRED)
 
+# The discovery modes (mitl/transport/discovery.hpp): no DDS, used by both vendors' participant
+# creation and by the executables' flag checks, so a library of its own below all of them.
+add_library(mitl_transport_discovery STATIC src/discovery.cpp)
+target_include_directories(mitl_transport_discovery PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+set_target_properties(mitl_transport_discovery PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 add_library(mitl_transport_fastdds STATIC
   fastdds/fastdds_agent_adapter.cpp
   fastdds/fastdds_wire.cpp
@@ -15,7 +21,8 @@ add_library(mitl_transport_fastdds STATIC
 target_include_directories(mitl_transport_fastdds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                                          ${CMAKE_CURRENT_SOURCE_DIR}/fastdds
                                                   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(mitl_transport_fastdds PUBLIC mitl::protocol mitl_idl_fastdds PRIVATE tinyxml2::tinyxml2)
+target_link_libraries(mitl_transport_fastdds PUBLIC mitl::protocol mitl_idl_fastdds mitl_transport_discovery
+                                             PRIVATE tinyxml2::tinyxml2)
 set_target_properties(mitl_transport_fastdds PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 set(MITL_TRANSPORT_SOURCES src/dds_bus.cpp src/dds_world_link.cpp src/vendor.cpp)
@@ -28,7 +35,7 @@ add_library(mitl_transport STATIC ${MITL_TRANSPORT_SOURCES})
 add_library(mitl::transport ALIAS mitl_transport)
 target_include_directories(mitl_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(mitl_transport PUBLIC mitl::protocol PRIVATE mitl_transport_fastdds)
+target_link_libraries(mitl_transport PUBLIC mitl::protocol mitl_transport_discovery PRIVATE mitl_transport_fastdds)
 if(MITL_WITH_CYCLONE)
   target_link_libraries(mitl_transport PRIVATE mitl_transport_cyclone)
   target_compile_definitions(mitl_transport PRIVATE MITL_HAVE_CYCLONE=1)

@@ -1,6 +1,7 @@
 # The world arbiter's rules (moves, links, radio gating, faults, the recorder) and the lockstep
 # loop, over mitl::core; it sees agents only through mitl::AgentBus, never through agents/.
 add_library(mitl_world STATIC
+  src/link_index.cpp
   src/lockstep.cpp
   src/world.cpp)
 add_library(mitl::world ALIAS mitl_world)

@@ -62,6 +62,15 @@ int main(int argc, char** argv) {
   app.add_option("--cyclone-config", cyclone_config, "Cyclone DDS XML configuration (default: $CYCLONEDDS_URI or built-in)")
       ->check(CLI::ExistingFile);
   app.add_option("--security", security, "DDS Security: directory made by deploy/dds/security/make_pki.sh (default: none)")->check(CLI::ExistingDirectory);
+  std::string discovery = "simple", discovery_address;
+  app.add_option("--discovery", discovery,
+                 "How participants find each other: simple (multicast), server (Fast DDS Discovery Server: the world "
+                 "serves, agents are clients) or peers (Cyclone static peers: agents announce themselves to the world's "
+                 "host); the same for every process of a run")
+      ->check(CLI::IsMember({"simple", "server", "peers"}));
+  app.add_option("--discovery-address", discovery_address,
+                 "server: the world's discovery server A.B.C.D:PORT (default 127.0.0.1:11811); peers: the world's host "
+                 "(default 127.0.0.1)");
   // Not envname("MITL_RUN_ID"): a malformed secret must be reported as coming from where it
   // came from, which read_run_secret() knows and CLI11 does not say.
   app.add_option("--run-id", run_id,
@@ -70,6 +79,14 @@ int main(int argc, char** argv) {
   app.add_flag("--insecure", insecure,
                "Also accept agents that prove no secret (anyone on the domain can then pass for a robot); "
                "with no secret given, run with a fresh one that no agent knows");
+  std::string lookahead = "on";
+  std::vector<std::string> lockstep_from;
+  app.add_option("--lockstep-from", lockstep_from,
+                 "ROBOT@TICK: from this tick on, ask the robot every tick (set by mitl launch for a kill or stall "
+                 "fault; repeatable)");
+  app.add_option("--lookahead", lookahead,
+                 "on: a round only where some robot leaves its promise (default); off: a round every tick")
+      ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--deadline-ms", deadline_ms, "Per-tick deadline for decisions")->check(CLI::Range(10, 600000));
   app.add_option("--wait-agents-ms", wait_ms, "How long to wait for every agent to be ready")
       ->check(CLI::Range(100, 3600000));
@@ -83,6 +100,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);
     std::cerr << "mitl-world: " << e.what() << "\n";
+    return 2;
+  }
+  if (const std::string e = mitl::transport::discovery_error(*mitl::transport::parse_vendor(transport),
+                                                              *mitl::transport::parse_discovery(discovery),
+                                                              discovery_address, !security.empty());
+      !e.empty()) {
+    std::cerr << "mitl-world: " << e << "\n";
     return 2;
   }
   // Before anything else: without a secret any participant on the domain could pass for an
@@ -111,6 +135,21 @@ int main(int argc, char** argv) {
         return 2;
       }
   if (!exchange.empty()) sc = mitl::with_exchange(sc, exchange == "eager" ? mitl::ExchangeMode::Eager : mitl::ExchangeMode::Paper);
+  std::map<std::string, mitl::Tick> lockstep_ticks;
+  for (const std::string& spec : lockstep_from) {
+    const auto at = spec.find('@');
+    const std::string robot = spec.substr(0, at);
+    long long tick = -1;
+    try {
+      if (at != std::string::npos) tick = std::stoll(spec.substr(at + 1));
+    } catch (const std::exception&) {
+    }
+    if (at == std::string::npos || tick < 0 || !sc.robot(robot)) {
+      std::cerr << "mitl-world: --lockstep-from " << spec << ": expected ROBOT@TICK with a robot of the scenario\n";
+      return 2;
+    }
+    lockstep_ticks[robot] = tick;
+  }
   mitl::WorldFaults faults;
   faults.loss = loss;
   faults.seed = seed;
@@ -136,6 +175,8 @@ int main(int argc, char** argv) {
     opt.dds.domain_id = domain;
     opt.dds.profile_file = profile;
     opt.dds.cyclone_config = cyclone_config;
+    opt.dds.discovery = *mitl::transport::parse_discovery(discovery);
+    opt.dds.discovery_address = discovery_address;
     opt.dds.security_dir = security;
     opt.dds.security_identity = "world";
     for (const auto& r : sc.robots) opt.roster.push_back(r.name);
@@ -194,7 +235,10 @@ int main(int argc, char** argv) {
                   << " delivered=" << delivered << " accepted=" << accepted << std::endl;
       }
     };
-    mitl::run_world(world, bus, on_tick);
+    mitl::LoopOptions loop;
+    loop.lookahead = lookahead == "off" ? mitl::Lookahead::Off : mitl::Lookahead::On;
+    loop.lockstep_from = lockstep_ticks;
+    const mitl::LoopStats stats = mitl::run_world(world, bus, on_tick, loop);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double discovery = std::chrono::duration<double>(t0 - t_discovery).count();
 
@@ -215,6 +259,9 @@ int main(int argc, char** argv) {
                                   {"dropped", bus.dropped()},
                                   {"discovery_s", discovery},
                                   {"wall_s", wall},
+                                  {"lookahead", lookahead},
+                                  {"rounds", stats.rounds},
+                                  {"agent_steps", stats.agent_steps},
                                   {"round_us_median", pct(0.5)},
                                   {"round_us_p99", pct(0.99)},
                                   {"faults", {{"loss", loss}, {"seed", seed}, {"delay", faults.delay}}}};

@@ -13,17 +13,27 @@ bool contains(const std::vector<std::string>& v, const std::string& x) {
 
 }  // namespace
 
-AgileAgent::AgileAgent(const Scenario& scenario, const std::string& robot) : sc_(scenario), name_(robot) {
-  me_ = sc_.robot(robot);
-  if (!me_ || me_->kind != RobotKind::Agile) throw InvalidArgument("AgileAgent: " + robot + " is not the agile robot");
+std::shared_ptr<const AgileAgent::Context> AgileAgent::make_context(const Scenario& scenario, const std::string& robot) {
+  auto ctx = std::make_shared<AgileAgent::Context>();
+  ctx->sc = scenario;
+  ctx->me = ctx->sc.robot(robot);
+  if (!ctx->me || ctx->me->kind != RobotKind::Agile) throw InvalidArgument("AgileAgent: " + robot + " is not the agile robot");
+  // Once, not per region per step: next_region() asks for every region's owner.
+  for (const Region& reg : ctx->sc.regions) {
+    std::string owner;
+    for (const RobotSpec& r : ctx->sc.robots)
+      if (r.kind == RobotKind::Heavy && r.region == reg.name) owner = r.name;
+    ctx->owners.push_back(owner);
+  }
+  return ctx;
+}
+
+AgileAgent::AgileAgent(const Scenario& scenario, const std::string& robot)
+    : ctx_(make_context(scenario, robot)), sc_(ctx_->sc), me_(ctx_->me), name_(robot) {
   visited_.assign(sc_.regions.size(), false);
 }
 
-std::string AgileAgent::owner(int region) const {
-  for (const RobotSpec& r : sc_.robots)
-    if (r.kind == RobotKind::Heavy && r.region == sc_.regions.at(static_cast<std::size_t>(region)).name) return r.name;
-  return {};
-}
+std::string AgileAgent::owner(int region) const { return ctx_->owners.at(static_cast<std::size_t>(region)); }
 
 bool AgileAgent::needs(const std::string& heavy) const {
   if (heavy.empty()) return false;
@@ -103,7 +113,32 @@ void AgileAgent::send_deliveries(const Observation& obs, Decision& out) {
   }
 }
 
-Decision AgileAgent::step(const Observation& obs) {
+void AgileAgent::promise(const Observation& obs, Decision& d) const {
+  // The agent is deterministic: a copy fed the quiet observations decides what this one will.
+  // Bounded, so that a decision stays small and a step cheap; the world asks again after it.
+  constexpr Tick kHorizon = 2048;
+  constexpr std::size_t kMaxMoves = 256;
+  AgileAgent ahead(*this);
+  Cell cell = d.next;
+  Tick t = obs.tick + 1;
+  for (; t <= obs.tick + kHorizon; ++t) {
+    const Decision q = ahead.act(Observation{t, cell, obs.linked, {}});
+    if (!q.outbox.empty() || !q.reports.empty()) break;
+    if (q.next != cell) {
+      if (d.moves.size() == kMaxMoves) break;
+      d.moves.push_back({t, q.next});
+    }
+    cell = q.next;
+    // Done and silent on these links: nothing of what a quiet tick reads will change again.
+    if (ahead.mode_ == Mode::Done) {
+      d.quiet_until = kPromiseForever;
+      return;
+    }
+  }
+  d.quiet_until = t - 1;
+}
+
+Decision AgileAgent::act(const Observation& obs) {
   Decision out;
   out.tick = obs.tick;
   out.next = obs.cell;

@@ -23,7 +23,15 @@ HeavyAgent::HeavyAgent(const Scenario& scenario, const std::string& robot, ScanM
   if (!me || me->kind != RobotKind::Heavy) throw InvalidArgument("HeavyAgent: " + robot + " is not a heavy robot");
   world_ = Wts::from_grid(sc_.grid, me->step_ticks);
   if (const RobotSpec* a = sc_.agile()) agile_ = a->name;
-  plan_ = {me->start};
+  set_plan({me->start}, 0);
+}
+
+void HeavyAgent::set_plan(std::vector<Cell> plan, Tick start) {
+  plan_ = std::move(plan);
+  plan_start_ = start;
+  plan_changes_.clear();
+  for (std::size_t k = 1; k < plan_.size(); ++k)
+    if (plan_[k] != plan_[k - 1]) plan_changes_.push_back(k);
 }
 
 Cell HeavyAgent::planned(Tick t) const {
@@ -57,8 +65,7 @@ void HeavyAgent::start(const Observation& obs, Decision& out) {
   }
   solved_ = true;
   obligations_ = dec->independent;
-  plan_ = dec->path;
-  plan_start_ = obs.tick;
+  set_plan(dec->path, obs.tick);
   for (const auto& [target, terms] : dec->requests)
     outgoing_.push_back({name_, target, to_string(terms_formula(terms))});
   AgentReport rep;
@@ -111,10 +118,7 @@ void HeavyAgent::on_delivery(const RadioMessage& msg, const Observation& obs, De
     any = any || res.outcomes[i].accepted;
   }
   if (solved_) obligations_ = res.obligations;
-  if (res.plan) {
-    plan_ = res.plan->path;
-    plan_start_ = obs.tick;
-  }
+  if (res.plan) set_plan(res.plan->path, obs.tick);
   AgentReport rep;
   rep.kind = AgentReport::Kind::Replan;
   rep.accepted = any;
@@ -126,7 +130,27 @@ void HeavyAgent::on_delivery(const RadioMessage& msg, const Observation& obs, De
   out.outbox.push_back(std::move(ack));
 }
 
-Decision HeavyAgent::step(const Observation& obs) {
+void HeavyAgent::promise(const Observation& obs, Decision& d) const {
+  // A quiet tick has an empty inbox, so only the bundle for an agile robot in range would be sent.
+  const bool agile_linked = !agile_.empty() && std::find(obs.linked.begin(), obs.linked.end(), agile_) != obs.linked.end();
+  if (!started_ || (agile_linked && !bundle_acked_)) return;
+  d.quiet_until = kPromiseForever;
+  if (!solved_) return;  // it stays where it is
+  // The decision at tick t is planned(t + 1): it changes at t = plan_start_ + k - 1 for each
+  // change k of the plan. A long plan is promised in pieces, so a decision stays small.
+  constexpr std::size_t kMaxMoves = 256;
+  auto k = std::upper_bound(plan_changes_.begin(), plan_changes_.end(), static_cast<std::size_t>(std::max<Tick>(0, d.tick + 1 - plan_start_)));
+  for (; k != plan_changes_.end(); ++k) {
+    const Tick t = plan_start_ + static_cast<Tick>(*k) - 1;
+    if (d.moves.size() == kMaxMoves) {
+      d.quiet_until = t - 1;
+      break;
+    }
+    d.moves.push_back({t, plan_[*k]});
+  }
+}
+
+Decision HeavyAgent::act(const Observation& obs) {
   Decision out;
   out.tick = obs.tick;
   if (history_.size() <= static_cast<std::size_t>(obs.tick)) history_.resize(static_cast<std::size_t>(obs.tick) + 1, obs.cell);

@@ -1,5 +1,6 @@
 #include "mitl/protocol/convert.hpp"
 
+#include <algorithm>
 #include <string>
 #include <unordered_set>
 
@@ -398,6 +399,12 @@ wire::Decision convert(const Decision& decision, const Outbound& out) {
   outbound_count(decision.reports.size(), kMaxReports, "decision reports");
   w.reports.reserve(decision.reports.size());
   for (const AgentReport& r : decision.reports) w.reports.push_back(convert(r));
+  if (decision.quiet_until > decision.tick) {
+    outbound_count(decision.moves.size(), kMaxMoves, "decision moves");
+    w.quiet_until = static_cast<std::uint32_t>(std::min<Tick>(decision.quiet_until, kPromiseForever));
+    w.moves.reserve(decision.moves.size());
+    for (const PromisedMove& m : decision.moves) w.moves.push_back({outbound_tick(m.tick), convert(m.next)});
+  }
   return w;
 }
 
@@ -430,6 +437,30 @@ Result<Decision> convert(const wire::Decision& wire, const Inbound& in) {
     auto r = convert(wire.reports[i]);
     if (!r) return nest<Decision>(indexed("reports", i), r);
     d.reports.push_back(std::move(r.value()));
+  }
+  // A promise: every move inside (tick, quiet_until], ascending, on the grid. A robot that
+  // promises nothing sends quiet_until <= tick and no moves.
+  if (wire.quiet_until > wire.tick) {
+    if (wire.moves.size() > kMaxMoves) {
+      return reject<Decision>("moves", std::to_string(wire.moves.size()) + " moves, at most " +
+                                           std::to_string(kMaxMoves) + " allowed");
+    }
+    d.quiet_until = wire.quiet_until;
+    Tick after = d.tick;
+    for (std::size_t i = 0; i < wire.moves.size(); ++i) {
+      const Tick t = wire.moves[i].tick;
+      if (t <= after || t > d.quiet_until) {
+        return reject<Decision>(indexed("moves", i) + ".tick", "tick " + std::to_string(t) + " is not after " +
+                                                                   std::to_string(after) + " and at most quiet_until " +
+                                                                   std::to_string(d.quiet_until));
+      }
+      auto c = convert(wire.moves[i].next, in.grid);
+      if (!c) return nest<Decision>(indexed("moves", i) + ".next", c);
+      d.moves.push_back({t, c.value()});
+      after = t;
+    }
+  } else if (!wire.moves.empty()) {
+    return reject<Decision>("moves", "moves without a promise (quiet_until is not after tick)");
   }
   return d;
 }

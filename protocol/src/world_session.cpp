@@ -50,6 +50,8 @@ struct RobotSlot {
   std::optional<Decision> decision;  ///< the valid decision of the open round, if any
   std::vector<std::uint8_t> world_proof;  ///< in every observation to it (run_proof.hpp)
   bool dropped = false;
+  /// When its last observation was published (lookahead: a quiet robot may not get one for long).
+  std::chrono::steady_clock::time_point last_sent = std::chrono::steady_clock::now();
   /// Its agent said it is exiting (a status from the pinned participant): it has seen the end.
   bool exited = false;
 
@@ -122,6 +124,7 @@ struct WorldSession::State {
         if (slots[id].dropped) continue;
         out.emplace_back(id, convert(obs, Outbound{roster, id, tag}));
         out.back().second.proof = slots[id].world_proof;
+        slots[id].last_sent = Clock::now();
       }
       current_tick = tick;
       round_open = true;
@@ -533,6 +536,16 @@ void WorldSession::finish(Tick final_tick) {
   m.cv.wait_until(lock, deadline, [&] { return std::all_of(live.begin(), live.end(), seen_end); });
   for (std::uint16_t id : live)
     if (!seen_end(id)) log_line("end of run not acknowledged by " + m.slots[id].name + " (no exit status within 1 s)");
+}
+
+std::vector<std::string> WorldSession::due(std::chrono::milliseconds quiet) const {
+  std::lock_guard lock(state_->mutex);
+  const auto now = Clock::now();
+  std::vector<std::string> names;
+  for (const RobotSlot& s : state_->slots) {
+    if (!s.dropped && (s.lost() || now - s.last_sent >= quiet)) names.push_back(s.name);
+  }
+  return names;
 }
 
 std::vector<std::string> WorldSession::dropped() const {

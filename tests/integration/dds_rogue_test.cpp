@@ -308,11 +308,15 @@ TEST_F(DdsRogue, TenMegabyteFormulasDoNotPileUpInTheWorld) {
   const long huge = counts.count("huge-formula") ? counts.at("huge-formula") : 0;
   // The world's peak is bounded by what is in flight at once (the rogue's writers keep 8
   // samples in flight, each reassembled and decoded before it is rejected) plus its ~25 MB
-  // base, not by the volume sent: on a 2-core VM 130-160 MB while 1.1-1.3 GB arrive. A world
-  // that kept what it rejected would pass 1 GB. The volume must be at least twice the bound,
-  // however loaded the machine (about 900 MB arrive while ctest runs other tests beside it).
+  // base, not by the volume sent: on a 2-core VM 130-160 MB while 0.3-1.3 GB arrive (the rogue
+  // is paced by the world's reader, so a loaded machine sends less). A world that kept what it
+  // rejected would peak above its base plus everything that arrived; so the volume must exceed
+  // the peak's growth over the base by a margin, and be large enough to mean something.
   constexpr double kFloodPeakRssMb = 256;
-  EXPECT_GT(huge * 10, 2 * kFloodPeakRssMb) << rogue_out;
+  constexpr double kBaseRssMb = 25;
+  EXPECT_GE(huge, 20) << rogue_out;
+  EXPECT_GT(static_cast<double>(huge) * 10, (peak - kBaseRssMb) + 64)
+      << "the world grew by " << peak - kBaseRssMb << " MB while " << huge * 10 << " MB arrived:\n" << rogue_out;
   ASSERT_TRUE(world_code) << "the world did not end:\n" << world_out;
   EXPECT_EQ(*world_code, 1) << "no agent ever joined, so every mission fails; anything else is a crash:\n"
                             << world_out;

@@ -13,6 +13,8 @@
 #include <sstream>
 #include <string>
 
+#include "mitl/trace/trace_reader.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -120,6 +122,31 @@ TEST_F(RenderTest, RendersTheCaseStudy) {
   for (const std::string& name : names) EXPECT_EQ(slurp(out / name), slurp(dir_ / "again" / name)) << name;
 }
 
+TEST_F(RenderTest, TheOldDensePathFormRendersTheSame) {
+  // A trace written before paths were stored as their changes: one [row, col] per tick.
+  const fs::path tr = trace();
+  const std::string text = slurp(tr);
+  auto read = mitl::read_trace(text);
+  ASSERT_TRUE(read.ok());
+  Json j = Json::parse(text);
+  for (auto& [name, robot] : j["robots"].items()) {
+    Json path = Json::array();
+    for (mitl::Cell c : read->recording.paths.at(name).to_dense()) path.push_back(Json::array({c.row, c.col}));
+    robot["path"] = std::move(path);
+  }
+  const fs::path dense = dir_ / "dense.json";
+  spit(dense, j.dump(2));
+  ASSERT_EQ(mitl("render " + q(tr) + " --out " + q(dir_ / "compact") + " --tick 40").code, 0);
+  const Outcome r = mitl("render " + q(dense) + " --out " + q(dir_ / "dense") + " --tick 40");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::size_t files = 0;
+  for (const auto& entry : fs::directory_iterator(dir_ / "compact")) {
+    EXPECT_EQ(slurp(entry.path()), slurp(dir_ / "dense" / entry.path().filename())) << entry.path().filename();
+    ++files;
+  }
+  EXPECT_GE(files, 8U);
+}
+
 TEST_F(RenderTest, WithoutTickThereIsNoSnapshot) {
   const Outcome r = mitl("render " + q(trace()) + " --out " + q(dir_ / "pictures"));
   ASSERT_EQ(r.code, 0) << r.err;
@@ -156,12 +183,18 @@ TEST_F(RenderTest, BadInputIsExitTwoNamingTheFileAndKey) {
   };
   const fs::path wrong_tag = damaged("tag.json", [](Json& j) { j["format"] = "mitl-trace/2"; });
   expect_bad(mitl("render " + q(wrong_tag) + " --out " + q(dir_ / "o")), wrong_tag, "format");
-  const fs::path bad_cell = damaged("cell.json", [](Json& j) { j["robots"]["R1"]["path"][3] = "north"; });
-  expect_bad(mitl("render " + q(bad_cell) + " --out " + q(dir_ / "o")), bad_cell, "robots.R1.path[3]");
+  const fs::path bad_cell =
+      damaged("cell.json", [](Json& j) { j["robots"]["R1"]["path"]["changes"][3] = "north"; });
+  expect_bad(mitl("render " + q(bad_cell) + " --out " + q(dir_ / "o")), bad_cell, "robots.R1.path.changes[3]");
+  const fs::path bad_dense =
+      damaged("dense.json", [](Json& j) { j["robots"]["R1"]["path"] = Json::array({{0, 0}, "north"}); });
+  expect_bad(mitl("render " + q(bad_dense) + " --out " + q(dir_ / "o")), bad_dense, "robots.R1.path[1]");
   const fs::path no_map = damaged("map.json", [](Json& j) { j.erase("map"); });
   expect_bad(mitl("render " + q(no_map) + " --out " + q(dir_ / "o")), no_map, "map");
-  const fs::path off_map = damaged("off.json", [](Json& j) { j["robots"]["R2"]["path"][0] = Json::array({99, 0}); });
-  expect_bad(mitl("render " + q(off_map) + " --out " + q(dir_ / "o")), off_map, "robots.R2.path[0]");
+  const fs::path off_map =
+      damaged("off.json", [](Json& j) { j["robots"]["R2"]["path"]["changes"][1] = Json::array({11, 99, 0}); });
+  expect_bad(mitl("render " + q(off_map) + " --out " + q(dir_ / "o")), off_map,
+             "robots.R2.path': at tick 11: (99,0) is outside");
   const fs::path bad_kind = damaged("kind.json", [](Json& j) { j["robots"]["R0"]["kind"] = 7; });
   expect_bad(mitl("render " + q(bad_kind) + " --out " + q(dir_ / "o")), bad_kind, "robots.R0.kind");
   const fs::path bad_mission = damaged("mission.json", [](Json& j) { j["robots"]["R3"]["mission"] = "F[1,2] R3@"; });

@@ -485,7 +485,8 @@ TEST_F(Netns, WorldAndRobotsOnThreeHostsGiveTheSingleProcessTrace) {
   const auto routes = lines(sh("ip -n " + world_ns + " -4 -o route show").output);
   ASSERT_EQ(routes.size(), 1u) << sh("ip -n " + world_ns + " route show").output;
   EXPECT_EQ(routes[0].rfind(net_.subnet() + " dev eth0 ", 0), 0u) << routes[0];
-  const long ticks = static_cast<long>(expected["robots"]["R1"]["path"].size()) - 1;
+  // The path is written as its changes (docs/trace.md): "ticks" is the run's length.
+  const long ticks = expected["robots"]["R1"]["path"]["ticks"].get<long>() - 1;
   ASSERT_GT(ticks, 0);
   for (const auto& h : kHosts) {
     long on_host = 0;

@@ -58,7 +58,7 @@ inline int check_replan_never_later(const Scenario& sc, const Recording& rec, in
     EXPECT_TRUE(m.ok()) << (m.ok() ? "" : m.error().format());
     if (!m.ok()) return checked;
     const std::vector<MissionTerm>& held = m->terms;
-    const std::vector<Cell>& path = rec.paths.at(r.name);
+    const std::vector<Cell> path = rec.paths.at(r.name).to_dense();
     const Wts wts = Wts::from_grid(sc.grid, effective_step_ticks(sc, r));
     const Tick step = wts.step_ticks();
     EXPECT_TRUE(run_satisfies(sc, r.name, path, held)) << r.name << " does not meet what it follows";

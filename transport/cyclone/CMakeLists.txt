@@ -17,7 +17,7 @@ add_library(mitl_transport_cyclone STATIC
 target_include_directories(mitl_transport_cyclone PRIVATE ${PROJECT_SOURCE_DIR}/transport/src
                                                           ${PROJECT_SOURCE_DIR}/transport/include
                                                           ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mitl_transport_cyclone PUBLIC mitl::protocol PRIVATE mitl_idl_cyclone CycloneDDS::ddsc)
+target_link_libraries(mitl_transport_cyclone PUBLIC mitl::protocol mitl_transport_discovery PRIVATE mitl_idl_cyclone CycloneDDS::ddsc)
 set_target_properties(mitl_transport_cyclone PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The DDS Security plugins are dlopen()ed by Cyclone; Debian keeps them in a directory on no

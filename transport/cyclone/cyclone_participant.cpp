@@ -175,7 +175,31 @@ std::string CycloneParticipant::built_in_config() {
          "</Domain></CycloneDDS>";
 }
 
-CycloneParticipant::CycloneParticipant(const DdsConfig& config, const std::string& name) {
+std::string CycloneParticipant::peers_config(const DdsConfig& config, DiscoveryRole role) {
+  std::string error;
+  const auto address = parse_discovery_address(Discovery::Peers, config.discovery_address, error);
+  if (!address) throw InvalidArgument("Cyclone DDS: " + error);
+  // AllowMulticast false: SPDP, SEDP and data all unicast; a participant then announces itself
+  // only to its peers and to the participants it has heard from (Cyclone adds those to its
+  // discovery set when they cannot be reached by multicast), which is what lets the world
+  // answer agents it was never told about.
+  std::string discovery;
+  if (role == DiscoveryRole::Hub) {
+    // Index 0: the one port every agent is told (peers_hub_port). No agent takes an index, so
+    // it is free unless another run uses this domain.
+    discovery = "<ParticipantIndex>0</ParticipantIndex>";
+  } else {
+    // "none": ports from the kernel, so that agents never compete with each other or with the
+    // world for indices, and no MaxAutoParticipantIndex bounds how many there are per host.
+    // Nobody needs to know them in advance: the world learns them from the agent's SPDP.
+    discovery = "<ParticipantIndex>none</ParticipantIndex><Peers><Peer Address=\"" + address->host + ":" +
+                std::to_string(peers_hub_port(config.domain_id)) + "\"/></Peers>";
+  }
+  return "<CycloneDDS><Domain Id=\"any\"><General><AllowMulticast>false</AllowMulticast></General><Discovery>" +
+         discovery + "</Discovery></Domain></CycloneDDS>";
+}
+
+CycloneParticipant::CycloneParticipant(const DdsConfig& config, const std::string& name, DiscoveryRole role) {
   if (config.lease.count() <= 0 || config.announcement.count() <= 0 || config.announcement >= config.lease) {
     throw InvalidArgument("DDS liveliness: need 0 < announcement < lease");
   }
@@ -183,8 +207,28 @@ CycloneParticipant::CycloneParticipant(const DdsConfig& config, const std::strin
     throw InvalidArgument("DDS domain id " + std::to_string(config.domain_id) + " outside 0..232");
   }
   if (!config.security_dir.empty()) check_security_files(config);
+  if (const std::string e = discovery_error(Vendor::Cyclone, config.discovery, config.discovery_address,
+                                            !config.security_dir.empty());
+      !e.empty()) {
+    throw InvalidArgument("Cyclone DDS: " + e);
+  }
+  std::string domain_configuration = domain_config(config);
+  // Cyclone reads a comma-separated list of files and fragments in order, later settings
+  // overriding earlier ones, so the peers settings win over whatever the file says.
+  if (config.discovery == Discovery::Peers) domain_configuration += "," + peers_config(config, role);
   const auto domain_id = static_cast<dds_domainid_t>(config.domain_id);
-  domain_ = std::make_unique<DomainLease>(domain_id, domain_config(config));
+  try {
+    domain_ = std::make_unique<DomainLease>(domain_id, std::move(domain_configuration));
+  } catch (const TransportError& e) {
+    if (config.discovery != Discovery::Peers || role != DiscoveryRole::Hub) throw;
+    // The usual cause: another participant on this host and domain holds index 0's port (a Fast
+    // DDS participant takes it by default).
+    throw TransportError(std::string(e.what()) + "; under peers discovery the world needs participant index 0, UDP " +
+                         std::to_string(peers_hub_port(config.domain_id)) + "-" +
+                         std::to_string(peers_hub_port(config.domain_id) + 1) +
+                         ", free on this host (another participant on domain " + std::to_string(config.domain_id) +
+                         "?)");
+  }
 
   QosPtr qos(dds_create_qos());
   // Cyclone takes the participant lease (DDSI's participant lease duration, what every other

@@ -12,6 +12,7 @@
 
 #include "mitl/protocol/participant_id.hpp"
 #include "mitl/transport/dds_config.hpp"
+#include "mitl/transport/discovery.hpp"
 
 namespace mitl::transport::cyclone {
 
@@ -21,12 +22,14 @@ class CycloneParticipant {
  public:
   /// Creates participant `name` on config.domain_id, creating the domain first unless this
   /// process already runs it. Configuration: config.cyclone_config, else $CYCLONEDDS_URI, else
-  /// built_in_config(). QoS: liveliness lease config.lease (Cyclone's participant lease) and,
-  /// with config.security_dir, the DDS Security plugins with the PKI of
-  /// deploy/dds/security/make_pki.sh. Throws mitl::InvalidArgument for a bad config (lease,
-  /// domain id, missing file, the domain already running with another configuration),
-  /// TransportError when Cyclone refuses (its reason is on stderr).
-  CycloneParticipant(const DdsConfig& config, const std::string& name);
+  /// built_in_config(); under Discovery::Peers followed by peers_config(config, role), which
+  /// overrides the file's multicast, participant index and peers. QoS: liveliness lease
+  /// config.lease (Cyclone's participant lease) and, with config.security_dir, the DDS Security
+  /// plugins with the PKI of deploy/dds/security/make_pki.sh. Throws mitl::InvalidArgument for
+  /// a bad config (lease, domain id, missing file, discovery Server or a bad peers address, the
+  /// domain already running with another configuration), TransportError when Cyclone refuses
+  /// (its reason is on stderr; a Hub whose participant index 0 is taken, say).
+  CycloneParticipant(const DdsConfig& config, const std::string& name, DiscoveryRole role = DiscoveryRole::Member);
   /// close().
   ~CycloneParticipant();
   CycloneParticipant(const CycloneParticipant&) = delete;
@@ -45,6 +48,11 @@ class CycloneParticipant {
   /// The configuration used when neither DdsConfig::cyclone_config nor $CYCLONEDDS_URI is
   /// set: default interfaces and transports, SPDP every 100 ms, no shared memory.
   [[nodiscard]] static std::string built_in_config();
+  /// The configuration fragment of Discovery::Peers (discovery.hpp) for `role`, applied after the
+  /// base configuration: no multicast; Hub: participant index 0; Member: ephemeral ports and
+  /// the one peer config.discovery_address at the hub's port. Throws InvalidArgument for a bad
+  /// address.
+  [[nodiscard]] static std::string peers_config(const DdsConfig& config, DiscoveryRole role);
 
  private:
   std::unique_ptr<DomainLease> domain_;

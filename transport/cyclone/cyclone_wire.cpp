@@ -143,6 +143,8 @@ wire::Decision to_neutral(const mitl_wire_Decision& s) {
   out.run_id = s.run_id;
   out.reports.reserve(s.reports._length);
   for (const mitl_wire_WireReport& r : elements(s.reports)) out.reports.push_back(to_neutral(r));
+  out.quiet_until = s.quiet_until;
+  for (const mitl_wire_WireMove& m : elements(s.moves)) out.moves.push_back({m.tick, to_neutral(m.next)});
   return out;
 }
 
@@ -180,6 +182,9 @@ void to_cyclone(const wire::Decision& s, CSample<mitl_wire_Decision>& out) {
   d.run_id = s.run_id;
   auto* r = allocate(d.reports, s.reports.size());
   for (std::size_t i = 0; i < s.reports.size(); ++i) to_cyclone(s.reports[i], r[i]);
+  d.quiet_until = s.quiet_until;
+  auto* m = allocate(d.moves, s.moves.size());
+  for (std::size_t i = 0; i < s.moves.size(); ++i) m[i] = {s.moves[i].tick, to_cyclone(s.moves[i].next)};
 }
 
 void to_cyclone(const wire::Status& s, CSample<mitl_wire_Status>& out) {

@@ -31,7 +31,7 @@ using cyclone::TopicKind;
 class CycloneWorldAdapter final : public WorldAdapter {
  public:
   CycloneWorldAdapter(const DdsConfig& config, const std::vector<std::string>& roster)
-      : roster_(roster), lease_(config.lease), participant_(config, "mitl-world") {}
+      : roster_(roster), lease_(config.lease), participant_(config, "mitl-world", DiscoveryRole::Hub) {}
 
   ~CycloneWorldAdapter() override { close(); }
   CycloneWorldAdapter(const CycloneWorldAdapter&) = delete;

@@ -100,6 +100,9 @@ wire::Decision to_neutral(const mitl_wire::Decision& s) {
   out.run_id = s.run_id();
   out.reports.reserve(s.reports().size());
   for (const mitl_wire::WireReport& r : s.reports()) out.reports.push_back(to_neutral(r));
+  out.quiet_until = s.quiet_until();
+  out.moves.reserve(s.moves().size());
+  for (const mitl_wire::WireMove& m : s.moves()) out.moves.push_back({m.tick(), to_neutral(m.next())});
   return out;
 }
 
@@ -133,6 +136,14 @@ mitl_wire::Decision to_fastdds(const wire::Decision& s) {
   out.run_id(s.run_id);
   out.reports().reserve(s.reports.size());
   for (const wire::Report& r : s.reports) out.reports().push_back(to_fastdds(r));
+  out.quiet_until(s.quiet_until);
+  out.moves().reserve(s.moves.size());
+  for (const wire::Move& m : s.moves) {
+    mitl_wire::WireMove w;
+    w.tick(m.tick);
+    w.next(to_fastdds(m.next));
+    out.moves().push_back(w);
+  }
   return out;
 }
 

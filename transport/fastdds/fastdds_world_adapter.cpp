@@ -70,7 +70,7 @@ class FastDdsWorldAdapter final : public WorldAdapter {
 
   FastDdsWorldAdapter(const DdsConfig& config, const std::vector<std::string>& roster)
       : roster_(roster), factory_(config) {
-    participant_ = factory_.create("mitl-world");
+    participant_ = factory_.create("mitl-world", DiscoveryRole::Hub);
   }
 
   ~FastDdsWorldAdapter() override { close(); }

@@ -6,6 +6,9 @@
 #include <mutex>
 #include <fastdds/dds/core/policy/QosPolicies.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/common/Locator.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <fastrtps/types/TypesBase.h>
 #include <string_view>
 #include <tinyxml2.h>
@@ -23,6 +26,7 @@ namespace {
 
 constexpr std::int32_t kStreamDepth = 32;
 constexpr std::uint32_t kHeartbeatPeriodNs = 100'000'000;
+constexpr std::uint32_t kSyncPeriodNs = 100'000'000;
 
 template <class Qos>
 void apply_common(Qos& q, TopicKind kind) {
@@ -113,6 +117,13 @@ ParticipantFactory::ParticipantFactory(DdsConfig config) : config_(std::move(con
     throw InvalidArgument("DDS domain id " + std::to_string(config_.domain_id) + " outside 0..232");
   }
   if (!config_.security_dir.empty()) check_security_files();
+  if (const std::string e = discovery_error(Vendor::FastDds, config_.discovery, config_.discovery_address,
+                                            !config_.security_dir.empty());
+      !e.empty()) {
+    throw InvalidArgument("Fast DDS: " + e);
+  }
+  std::string error;
+  discovery_address_ = *parse_discovery_address(config_.discovery, config_.discovery_address, error);
   profile_file_ = config_.profile_file;
   if (profile_file_.empty()) {
     if (const char* env = std::getenv(kProfileEnvVar); env && *env) profile_file_ = env;
@@ -125,7 +136,7 @@ ParticipantFactory::ParticipantFactory(DdsConfig config) : config_(std::move(con
   }
 }
 
-ParticipantPtr ParticipantFactory::create(const std::string& name) const {
+ParticipantPtr ParticipantFactory::create(const std::string& name, DiscoveryRole role) const {
   auto* factory = dds::DomainParticipantFactory::get_instance();
   // get_default_participant_qos(), not PARTICIPANT_QOS_DEFAULT: only the former carries an XML
   // default profile loaded at start-up ($FASTRTPS_DEFAULT_PROFILES_FILE). But Fast DDS 2.9.1
@@ -140,6 +151,7 @@ ParticipantPtr ParticipantFactory::create(const std::string& name) const {
   }
   qos.name(name);
   if (!config_.security_dir.empty()) enable_security(qos);
+  if (config_.discovery == Discovery::Server) enable_discovery_server(qos, role);
   if (profile_file_.empty()) {
     auto& discovery = qos.wire_protocol().builtin.discovery_config;
     discovery.leaseDuration = detail::to_dds(config_.lease);
@@ -147,7 +159,11 @@ ParticipantPtr ParticipantFactory::create(const std::string& name) const {
   }
   dds::DomainParticipant* p = factory->create_participant(static_cast<dds::DomainId_t>(config_.domain_id), qos);
   if (!p) {
-    throw TransportError("cannot create DDS participant '" + name + "' on domain " + std::to_string(config_.domain_id));
+    throw TransportError("cannot create DDS participant '" + name + "' on domain " + std::to_string(config_.domain_id) +
+                         (config_.discovery == Discovery::Server && role == DiscoveryRole::Hub
+                              ? " as the discovery server on " + discovery_address_.host + ":" +
+                                    std::to_string(discovery_address_.port) + " (is the port taken?)"
+                              : ""));
   }
   return ParticipantPtr(p);
 }
@@ -184,6 +200,46 @@ void ParticipantFactory::enable_security(dds::DomainParticipantQos& qos) const {
   p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file("governance.p7s"));
   p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file(id + ".permissions.p7s"));
   p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+void ParticipantFactory::enable_discovery_server(dds::DomainParticipantQos& qos, DiscoveryRole role) const {
+  namespace rtps = eprosima::fastrtps::rtps;
+  rtps::Locator_t locator;  // UDPv4
+  rtps::IPLocator::setIPv4(locator, discovery_address_.host);
+  rtps::IPLocator::setPhysicalPort(locator, static_cast<std::uint16_t>(discovery_address_.port));
+  // Fast DDS 2.9 clients must know their server's GUID prefix. The one of server id 0 is what
+  // `fastdds discovery -i 0` and ROS_DISCOVERY_SERVER use, so a stand-alone server started that
+  // way can serve our agents as well as the world can (deploy/dds/README.md). It is the same in
+  // every run: a GUID prefix needs to be unique only within a domain, and the world proves itself
+  // by an HMAC over it keyed with the run's secret (mitl/protocol/run_proof.hpp), not by the
+  // prefix itself.
+  rtps::GuidPrefix_t server_prefix;
+  if (!rtps::get_server_client_default_guidPrefix(0, server_prefix)) {
+    throw TransportError("Fast DDS: no default discovery server GUID prefix");
+  }
+  auto& builtin = qos.wire_protocol().builtin;
+  auto& discovery = builtin.discovery_config;
+  if (role == DiscoveryRole::Hub) {
+    discovery.discoveryProtocol = rtps::DiscoveryProtocol_t::SERVER;
+    qos.wire_protocol().prefix = server_prefix;
+    // Discovery traffic only here; user data keeps the default locators (shared memory and
+    // UDP on one host).
+    builtin.metatrafficUnicastLocatorList.clear();
+    builtin.metatrafficUnicastLocatorList.push_back(locator);
+    discovery.m_DiscoveryServers.clear();  // a server of its own, connected to no other
+  } else {
+    discovery.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
+    rtps::RemoteServerAttributes server;
+    server.guidPrefix = server_prefix;
+    server.metatrafficUnicastLocatorList.push_back(locator);
+    discovery.m_DiscoveryServers.clear();
+    discovery.m_DiscoveryServers.push_back(server);
+  }
+  // How often a client that has not heard from its server yet announces itself again, and the
+  // server's own period: 450 ms by default. Agents start together with the world, so an agent's
+  // first announcement may come before the server listens, and the default would add up to
+  // 450 ms to that agent's discovery; 100 ms is Cyclone's SPDP interval here (cyclone.xml).
+  discovery.discoveryServer_client_syncperiod = Duration_t(0, kSyncPeriodNs);
 }
 
 dds::DataWriterQos ParticipantFactory::writer_qos(const dds::Publisher& publisher, TopicKind kind) const {

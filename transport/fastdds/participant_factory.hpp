@@ -14,6 +14,7 @@
 
 #include "mitl/protocol/log.hpp"
 #include "mitl/transport/dds_config.hpp"
+#include "mitl/transport/discovery.hpp"
 #include "mitl/transport/transport_error.hpp"
 
 namespace mitl::transport {
@@ -49,8 +50,9 @@ class ParticipantFactory {
  public:
   /// Resolves the profile (config.profile_file, else $MITL_DDS_PROFILE, else none) and loads it.
   /// Throws mitl::InvalidArgument when a named profile file does not load, when
-  /// lease/announcement are not positive with announcement < lease, or when a security
-  /// directory is given without an identity or lacks one of its files.
+  /// lease/announcement are not positive with announcement < lease, when a security
+  /// directory is given without an identity or lacks one of its files, or when
+  /// config.discovery is Peers (Cyclone's) or its address does not parse.
   explicit ParticipantFactory(DdsConfig config);
 
   /// The XML file in use; empty when the built-in QoS is used.
@@ -60,9 +62,11 @@ class ParticipantFactory {
   /// A participant named `name` on config().domain_id. Built-in QoS: default transports
   /// (SHM + UDPv4), participant lease = config().lease, announcements every
   /// config().announcement. With a profile: the <participant> marked is_default_profile in it
-  /// (none marked: Fast DDS defaults).
-  /// Throws TransportError when Fast DDS refuses.
-  [[nodiscard]] ParticipantPtr create(const std::string& name) const;
+  /// (none marked: Fast DDS defaults). Under Discovery::Server, on top of either: `role` Hub
+  /// makes it the Discovery Server listening on config().discovery_address, Member a client of
+  /// that server (see discovery.hpp); the profile's own discovery protocol and servers are
+  /// replaced. Throws TransportError when Fast DDS refuses (a Hub whose port is taken, say).
+  [[nodiscard]] ParticipantPtr create(const std::string& name, DiscoveryRole role = DiscoveryRole::Member) const;
 
   /// Writer QoS for `kind`, starting from the publisher's defaults (the XML default data_writer
   /// profile, if any). Always: data sharing off and DYNAMIC_RESERVE history memory, because
@@ -78,8 +82,10 @@ class ParticipantFactory {
  private:
   void check_security_files() const;
   void enable_security(eprosima::fastdds::dds::DomainParticipantQos& qos) const;
+  void enable_discovery_server(eprosima::fastdds::dds::DomainParticipantQos& qos, DiscoveryRole role) const;
 
   DdsConfig config_;
+  DiscoveryAddress discovery_address_;  ///< config_.discovery_address parsed (Server only)
   std::string profile_file_;
   std::string participant_profile_;  ///< the file's default <participant> profile, may be empty
 };

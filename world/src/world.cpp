@@ -54,38 +54,50 @@ std::vector<std::string> request_texts(const RadioMessage& m) {
 
 
 World::World(const Scenario& scenario, WorldFaults faults, std::optional<Tick> end_tick)
-    : sc_(scenario), faults_(std::move(faults)), rng_(faults_.seed) {
+    : sc_(scenario), faults_(std::move(faults)), rng_(faults_.seed), links_(sc_.grid, sc_.metric, sc_.robots) {
   if (!(faults_.loss >= 0 && faults_.loss <= 1)) throw InvalidArgument("World: loss must be in [0, 1]");
   for (const auto& [name, d] : faults_.delay) {
     if (!sc_.robot(name)) throw InvalidArgument("World: delay for unknown robot " + name);
     if (d < 0) throw InvalidArgument("World: negative delay for " + name);
   }
   for (const RobotSpec& r : sc_.robots) {
-    if (pos_.count(r.name)) throw InvalidArgument("World: robot " + r.name + " appears twice");
+    if (!roster_.emplace(r.name, pos_.size()).second) throw InvalidArgument("World: robot " + r.name + " appears twice");
     const bool grounded = r.kind == RobotKind::Heavy || !r.flies;
     if (!sc_.grid.in_bounds(r.start) || (grounded && !sc_.grid.is_free(r.start)))
       throw InvalidArgument("World: robot " + r.name + " starts on " + to_string(r.start) +
                             ", which is not a cell it may occupy");
-    pos_[r.name] = r.start;
+    pos_.push_back(r.start);
+    live_.push_back(1);
     alive_.insert(r.name);
     rec_.paths[r.name].push_back(r.start);
   }
+  for (std::size_t i = 0; i < pos_.size(); ++i) {
+    by_name_.push_back(i);
+    links_.place(i, pos_[i]);
+  }
+  std::sort(by_name_.begin(), by_name_.end(),
+            [&](std::size_t a, std::size_t b) { return sc_.robots[a].name < sc_.robots[b].name; });
+  name_rank_.resize(by_name_.size());
+  for (std::size_t k = 0; k < by_name_.size(); ++k) name_rank_[by_name_[k]] = k;
+  links_.refresh();
   if (end_tick && *end_tick < 0) throw InvalidArgument("World: negative end tick");
   end_tick_ = end_tick ? *end_tick : default_end_tick(sc_);
 }
 
 std::map<std::string, Observation> World::observations() const {
   std::map<std::string, Observation> out;
-  for (const RobotSpec& r : sc_.robots) {
-    if (!alive(r.name)) continue;
-    Observation& o = out[r.name];
+  std::vector<std::size_t> near;
+  // In name order, so that every insertion goes to the end of the map.
+  for (const std::size_t i : by_name_) {
+    if (!live_[i]) continue;
+    Observation& o = out.emplace_hint(out.end(), sc_.robots[i].name, Observation{})->second;
     o.tick = tick_;
-    o.cell = pos_.at(r.name);
-    for (const RobotSpec& other : sc_.robots) {
-      if (other.name == r.name || !alive(other.name)) continue;
-      if (linked(sc_.grid, r, o.cell, other, pos_.at(other.name), sc_.metric)) o.linked.push_back(other.name);
-    }
-    std::sort(o.linked.begin(), o.linked.end());
+    o.cell = pos_[i];
+    // links_ holds live robots only and lists them by roster position; observations list names.
+    near = links_.linked(i);
+    std::sort(near.begin(), near.end(), [&](std::size_t a, std::size_t b) { return name_rank_[a] < name_rank_[b]; });
+    o.linked.reserve(near.size());
+    for (const std::size_t j : near) o.linked.push_back(sc_.robots[j].name);
   }
   // pending_ is in send order (send tick, sender roster order, outbox order), so is each inbox.
   for (const Pending& p : pending_) {
@@ -97,8 +109,18 @@ std::map<std::string, Observation> World::observations() const {
 }
 
 void World::drop(const std::string& robot, const std::string& reason) {
-  if (!sc_.robot(robot)) throw InvalidArgument("World::drop: unknown robot " + robot);
-  if (alive_.erase(robot) == 0) return;
+  auto it = roster_.find(robot);
+  if (it == roster_.end()) throw InvalidArgument("World::drop: unknown robot " + robot);
+  drop_robot(it->second, reason);
+}
+
+void World::drop_robot(std::size_t i, const std::string& reason) {
+  if (!live_[i]) return;
+  const std::string& robot = sc_.robots[i].name;
+  live_[i] = 0;
+  alive_.erase(robot);
+  links_.remove(i);
+  links_.refresh();
   TraceEvent e;
   e.tick = tick_;
   e.type = EventKind::Drop;
@@ -114,16 +136,24 @@ void World::advance(const std::map<std::string, Decision>& decisions) {
   std::erase_if(pending_, [&](const Pending& p) { return p.deliver_at <= t; });
 
   // Tick t: drops, the agents' reports, refused moves; robots in roster order.
-  std::vector<std::pair<const RobotSpec*, const Decision*>> acting;
-  std::map<std::string, Cell> next = pos_;
-  for (const RobotSpec& r : sc_.robots) {
-    if (!alive(r.name)) continue;
-    auto it = decisions.find(r.name);
-    if (it == decisions.end()) {
-      drop(r.name, "missed deadline");
+  // Each robot's decision, found in one merge of two name-ordered sequences.
+  std::vector<const Decision*> decision_of(sc_.robots.size(), nullptr);
+  auto next_decision = decisions.begin();
+  for (const std::size_t i : by_name_) {
+    const std::string& name = sc_.robots[i].name;
+    while (next_decision != decisions.end() && next_decision->first < name) ++next_decision;
+    if (next_decision != decisions.end() && next_decision->first == name) decision_of[i] = &next_decision->second;
+  }
+  std::vector<std::pair<std::size_t, const Decision*>> acting;
+  std::vector<Cell> next = pos_;
+  for (std::size_t i = 0; i < sc_.robots.size(); ++i) {
+    const RobotSpec& r = sc_.robots[i];
+    if (!live_[i]) continue;
+    if (decision_of[i] == nullptr) {
+      drop_robot(i, "missed deadline");
       continue;
     }
-    const Decision& d = it->second;
+    const Decision& d = *decision_of[i];
     if (d.tick != t) {
       // A stale or early answer: acting on it would apply a move meant for another tick.
       TraceEvent e;
@@ -147,7 +177,7 @@ void World::advance(const std::map<std::string, Decision>& decisions) {
       e.outcomes = rep.outcomes;
       rec_.events.push_back(std::move(e));
     }
-    if (std::string why = move_problem(sc_, r, pos_.at(r.name), d.next, t); !why.empty()) {
+    if (std::string why = move_problem(sc_, r, pos_[i], d.next, t); !why.empty()) {
       TraceEvent e;
       e.tick = t;
       e.type = EventKind::InvalidMove;
@@ -155,24 +185,31 @@ void World::advance(const std::map<std::string, Decision>& decisions) {
       e.reason = std::move(why);
       rec_.events.push_back(std::move(e));
     } else {
-      next[r.name] = d.next;
+      next[i] = d.next;
     }
-    acting.emplace_back(&r, &d);
+    acting.emplace_back(i, &d);
   }
 
   // Tick t + 1: positions, then the messages sent now over the links of t + 1.
   pos_ = std::move(next);
   tick_ = t + 1;
-  for (const RobotSpec& r : sc_.robots) rec_.paths[r.name].push_back(pos_.at(r.name));
+  for (std::size_t i = 0; i < sc_.robots.size(); ++i) rec_.paths[sc_.robots[i].name].push_back(pos_[i]);
+  // The links of t + 1, which gate the messages below and the next observations; only robots
+  // that moved are re-evaluated. Dropped robots left the index when they were dropped.
+  for (std::size_t i = 0; i < sc_.robots.size(); ++i)
+    if (live_[i]) links_.place(i, pos_[i]);
+  links_.refresh();
 
-  for (const auto& [spec, d] : acting) {
+  for (const auto& [from, d] : acting) {
+    const RobotSpec* spec = &sc_.robots[from];
     for (const RadioMessage& m : d->outbox) {
       TraceEvent e;
       e.tick = tick_;
       e.from = spec->name;
       e.to = m.recipient;
       e.seq = m.seq;
-      const RobotSpec* to = sc_.robot(m.recipient);
+      const auto recipient = roster_.find(m.recipient);
+      const RobotSpec* to = recipient == roster_.end() ? nullptr : &sc_.robots[recipient->second];
       if (m.sender != spec->name || to == nullptr || to == spec) {
         e.type = EventKind::InvalidMessage;
         e.reason = m.sender != spec->name ? "sender field '" + m.sender + "' is not " + spec->name
@@ -185,9 +222,9 @@ void World::advance(const std::map<std::string, Decision>& decisions) {
       // on the seed and the message sequence.
       const bool lost = unit_draw(rng_) < faults_.loss;
       const char* why = nullptr;
-      if (!alive(to->name)) {
+      if (!live_[recipient->second]) {
         why = "recipient dropped";
-      } else if (!linked(sc_.grid, *spec, pos_.at(spec->name), *to, pos_.at(to->name), sc_.metric)) {
+      } else if (!links_.linked(from, recipient->second)) {
         why = "not linked";
       } else if (lost) {
         why = "loss fault";

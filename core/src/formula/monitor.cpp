@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <map>
+#include <string>
 #include <utility>
 
 #include "mitl/base/error.hpp"
@@ -17,8 +19,8 @@ using Signal = std::vector<std::uint8_t>;
 /// signal, so a window reaching past H is answered by its part inside [0, H] plus s[H].
 class Evaluator {
  public:
-  Evaluator(const JointRun& run, int ticks_per_unit, Tick horizon)
-      : run_(run), ticks_per_unit_(ticks_per_unit), h_(horizon), n_(static_cast<std::size_t>(horizon) + 1) {}
+  Evaluator(const std::map<std::string, TimedPath>& paths, int ticks_per_unit, Tick horizon)
+      : paths_(paths), ticks_per_unit_(ticks_per_unit), h_(horizon), n_(static_cast<std::size_t>(horizon) + 1) {}
 
   Signal eval(const Formula& f) const {
     if (!f) throw InvalidArgument("Monitor: null formula");
@@ -77,11 +79,17 @@ class Evaluator {
     if (!cell)
       throw InvalidArgument("Monitor: atom " + text +
                             " has an unresolved cell; resolve REGION.INDEX and named cells to (row,col) first");
-    const auto it = run_.paths.find(n.robot);
-    if (it == run_.paths.end()) throw InvalidArgument("Monitor: unknown robot '" + n.robot + "' in atom " + text);
-    const std::vector<Cell>& path = it->second;
-    Signal s(n_);
-    for (std::size_t t = 0; t < n_; ++t) s[t] = path[std::min(t, path.size() - 1)] == *cell;
+    const auto it = paths_.find(n.robot);
+    if (it == paths_.end()) throw InvalidArgument("Monitor: unknown robot '" + n.robot + "' in atom " + text);
+    const TimedPath& path = it->second;
+    // Stretch by stretch; the last cell persists up to the horizon (and beyond).
+    Signal s(n_, 0);
+    const auto& changes = path.changes();
+    for (std::size_t i = 0; i < changes.size(); ++i) {
+      if (changes[i].cell != *cell) continue;
+      const Tick last = i + 1 < changes.size() ? path.last_tick_of(i) : h_;
+      std::fill(s.begin() + changes[i].tick, s.begin() + last + 1, std::uint8_t{1});
+    }
     return s;
   }
 
@@ -168,19 +176,28 @@ class Evaluator {
     return out;
   }
 
-  const JointRun& run_;
+  const std::map<std::string, TimedPath>& paths_;
   int ticks_per_unit_;
   Tick h_;
   std::size_t n_;
 };
 
+std::map<std::string, TimedPath> timed(const JointRun& run) {
+  std::map<std::string, TimedPath> out;
+  for (const auto& [robot, path] : run.paths) out.emplace(robot, TimedPath(path));
+  return out;
+}
+
 }  // namespace
 
-Monitor::Monitor(JointRun run, int ticks_per_unit) : run_(std::move(run)), ticks_per_unit_(ticks_per_unit) {
+Monitor::Monitor(const JointRun& run, int ticks_per_unit) : Monitor(timed(run), ticks_per_unit) {}
+
+Monitor::Monitor(std::map<std::string, TimedPath> paths, int ticks_per_unit)
+    : paths_(std::move(paths)), ticks_per_unit_(ticks_per_unit) {
   if (ticks_per_unit < 1)
     throw InvalidArgument("Monitor: ticks_per_unit must be >= 1, got " + std::to_string(ticks_per_unit));
   std::size_t longest = 1;
-  for (const auto& [robot, path] : run_.paths) {
+  for (const auto& [robot, path] : paths_) {
     if (path.empty()) throw InvalidArgument("Monitor: the path of robot '" + robot + "' is empty");
     longest = std::max(longest, path.size());
   }
@@ -189,12 +206,12 @@ Monitor::Monitor(JointRun run, int ticks_per_unit) : run_(std::move(run)), ticks
 
 bool Monitor::holds(const Formula& f, Tick t) const {
   if (t < 0) throw InvalidArgument("Monitor::holds: negative tick " + std::to_string(t));
-  const Signal s = Evaluator(run_, ticks_per_unit_, horizon_).eval(f);
+  const Signal s = Evaluator(paths_, ticks_per_unit_, horizon_).eval(f);
   return s[static_cast<std::size_t>(std::min(t, horizon_))] != 0;
 }
 
 std::vector<bool> Monitor::signal(const Formula& f) const {
-  const Signal s = Evaluator(run_, ticks_per_unit_, horizon_).eval(f);
+  const Signal s = Evaluator(paths_, ticks_per_unit_, horizon_).eval(f);
   return {s.begin(), s.end()};
 }
 

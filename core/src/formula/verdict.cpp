@@ -26,11 +26,11 @@ Tick default_end_tick(const Scenario& scenario) {
 }
 
 std::map<std::string, RobotVerdict> evaluate_missions(const Scenario& scenario,
-                                                      const std::map<std::string, std::vector<Cell>>& paths) {
+                                                      const std::map<std::string, TimedPath>& paths) {
   std::map<std::string, RobotVerdict> out;
   for (const RobotSpec& r : scenario.robots)
     if (!paths.count(r.name)) throw InvalidArgument("evaluate_missions: no path for robot " + r.name);
-  const Monitor monitor(JointRun{paths}, scenario.ticks_per_unit);
+  const Monitor monitor(paths, scenario.ticks_per_unit);
   for (const RobotSpec& r : scenario.robots) {
     if (r.kind != RobotKind::Heavy || r.mission.empty()) continue;
     auto m = analyze_mission(scenario, r.name, r.mission);

@@ -1,4 +1,5 @@
-// Writing the mitl-trace/1 JSON format (docs/design.md §4). The checker is in trace_check.cpp.
+// Writing the mitl-trace/1 JSON format (docs/design.md §4). The reader is trace_reader.cpp, the
+// checker trace_check.cpp.
 #include "mitl/trace/trace.hpp"
 
 #include <algorithm>
@@ -60,6 +61,17 @@ Json outcomes_json(const TraceEvent& e) {
   return out;
 }
 
+/// The compact path form {"ticks": N, "changes": [[tick, row, col], ...]}: one entry per change
+/// of cell, so the trace grows with what the robots do, not with robots x ticks.
+Json path_json(const TimedPath& p) {
+  Json changes = Json::array();
+  for (const TimedPath::Change& ch : p.changes()) changes.push_back(Json::array({ch.tick, ch.cell.row, ch.cell.col}));
+  Json j;
+  j["ticks"] = p.ticks();
+  j["changes"] = std::move(changes);
+  return j;
+}
+
 Json event_json(const TraceEvent& e) {
   Json j;
   j["tick"] = e.tick;
@@ -108,10 +120,8 @@ Json robot_json(const Scenario& sc, const RobotSpec& r, const Recording& rec) {
     j["flies"] = r.flies;
   }
   if (heavy) j["mission"] = r.mission;
-  Json path = Json::array();
-  if (auto it = rec.paths.find(r.name); it != rec.paths.end())
-    for (Cell c : it->second) path.push_back(cell_json(c));
-  j["path"] = std::move(path);
+  const auto it = rec.paths.find(r.name);
+  j["path"] = path_json(it != rec.paths.end() ? it->second : TimedPath{});
   return j;
 }
 
@@ -126,7 +136,7 @@ Json run_json(const RunInfo& run) {
 }
 
 /// Pretty printer with a 2-space indent that keeps arrays of numbers and booleans on one line:
-/// a path then reads one cell per line ("[3, 4]") instead of four lines per cell.
+/// a path then reads one change per line ("[12, 3, 4]") instead of five lines per change.
 void pretty(const Json& j, int indent, std::string& out) {
   const auto scalar = [](const Json& v) { return v.is_number() || v.is_boolean() || v.is_null(); };
   const auto atom = [](const Json& v) { return v.dump(-1, ' ', false, Json::error_handler_t::replace); };

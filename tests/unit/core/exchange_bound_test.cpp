@@ -45,10 +45,15 @@ RunResult simulate(const Scenario& sc, Tick at_least_until) {
   InMemoryBus bus(std::move(agents));
   World world(sc, {}, std::max(default_end_tick(sc), at_least_until));
   RunResult out;
-  run_world(world, bus, [&](const World& w) {
-    // Called after the world applied the decisions of tick w.tick() - 1.
-    if (out.agile_done < 0 && agile != nullptr && agile->finished()) out.agile_done = w.tick() - 1;
-  });
+  // Every tick a round: R0's state is read after each tick, and with promises an agent catches
+  // up on the quiet ticks only when it is next asked (the recording is the same either way).
+  run_world(
+      world, bus,
+      [&](const World& w) {
+        // Called after the world applied the decisions of tick w.tick() - 1.
+        if (out.agile_done < 0 && agile != nullptr && agile->finished()) out.agile_done = w.tick() - 1;
+      },
+      Lookahead::Off);
   for (const TraceEvent& e : world.recording().events)
     if (e.type == mitl::EventKind::Collect || e.type == mitl::EventKind::Deliver || e.type == mitl::EventKind::Ack || e.type == mitl::EventKind::Replan)
       out.last_exchange = std::max(out.last_exchange, e.tick);

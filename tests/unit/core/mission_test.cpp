@@ -113,7 +113,7 @@ TEST(MissionUnbounded, VerdictJudgesTheParkedTail) {
   Scenario sc = scenario();
   sc.robots[0].mission = "G[1,inf) R1@W.0 & F[3,inf) R1@(0,0)";
   sc.robots[1].mission = "G[0,inf) R2@V.0";
-  std::map<std::string, std::vector<Cell>> paths{{"R1", {{0, 0}, {0, 0}}}, {"R2", {{0, 3}}}};
+  std::map<std::string, TimedPath> paths{{"R1", {{0, 0}, {0, 0}}}, {"R2", {{0, 3}}}};
   auto v = evaluate_missions(sc, paths);
   EXPECT_TRUE(v.at("R1").satisfied);
   EXPECT_TRUE(v.at("R2").satisfied);

@@ -1,5 +1,6 @@
-// Tests of the mitl-trace/1 writer and checker (core/src/trace.cpp, trace_check.cpp): a valid
-// run checks clean, each kind of tampering is reported, and the output is deterministic.
+// Tests of the mitl-trace/1 writer and checker (core/src/trace/trace.cpp, trace_check.cpp): a
+// valid run checks clean, in the compact path form and in the old dense one, each kind of
+// tampering is reported, and the output is deterministic.
 #include "mitl/trace/trace.hpp"
 
 #include <gtest/gtest.h>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "mitl/agents/make_agent.hpp"
+#include "mitl/trace/trace_reader.hpp"
 #include "mitl/world/lockstep.hpp"
 
 namespace {
@@ -69,7 +71,12 @@ World scripted_run(const Scenario& s) {
   while (!w.finished()) {
     std::map<std::string, Decision> d;
     const auto obs = w.observations();
-    for (const auto& [name, o] : obs) d[name] = Decision{w.tick(), o.cell, {}, {}};
+    for (const auto& [name, o] : obs) {
+      Decision stay;  // by field: Decision grows members (lookahead) this test leaves at their defaults
+      stay.tick = w.tick();
+      stay.next = o.cell;
+      d[name] = stay;
+    }
     const auto t = static_cast<std::size_t>(w.tick());
     if (t + 1 < r1.size()) d["R1"].next = r1[t + 1];
     if (t == 0) {
@@ -107,6 +114,28 @@ std::string tampered(const std::function<void(Json&)>& edit) {
   return j.dump(2);
 }
 
+/// The trace with every path in the old dense form ([[row, col], ...], one per tick), decoded
+/// with read_trace().
+Json dense_form(const std::string& text) {
+  auto read = mitl::read_trace(text);
+  EXPECT_TRUE(read.ok());
+  Json j = Json::parse(text);
+  if (!read.ok()) return j;
+  for (auto& [name, robot] : j["robots"].items()) {
+    Json path = Json::array();
+    for (Cell c : read->recording.paths.at(name).to_dense()) path.push_back(Json::array({c.row, c.col}));
+    robot["path"] = std::move(path);
+  }
+  return j;
+}
+
+/// As tampered(), on the dense form: edits of single ticks of a path.
+std::string tampered_dense(const std::function<void(Json&)>& edit) {
+  Json j = dense_form(valid_trace());
+  edit(j);
+  return j.dump(2);
+}
+
 bool mentions(const mitl::TraceProblems& p, const std::vector<std::string>& words) {
   for (const auto& line : p.problems) {
     bool all = true;
@@ -140,9 +169,11 @@ TEST(Trace, ScriptedRunChecksClean) {
   EXPECT_TRUE(j["robots"]["R0"]["flies"].get<bool>());
   EXPECT_EQ(j["robots"]["R1"]["region"], "W");
   EXPECT_EQ(j["robots"]["R1"]["mission"], "F[1,3] R1@DOCK & G[0,0.5] R1@W.0");
-  // Default end: F[1,3] ends at tick 6, plus the 2-tick step.
-  EXPECT_EQ(j["robots"]["R1"]["path"].size(), 9U);
-  EXPECT_EQ(j["robots"]["R1"]["path"][4], Json::array({0, 2}));
+  // Default end: F[1,3] ends at tick 6, plus the 2-tick step. The path is written as its
+  // changes: (0,0) from tick 0, (0,1) from tick 2, (0,2) from tick 4 to the end.
+  EXPECT_EQ(j["robots"]["R1"]["path"]["ticks"], 9);
+  EXPECT_EQ(j["robots"]["R1"]["path"]["changes"], Json::parse("[[0, 0, 0], [2, 0, 1], [4, 0, 2]]"));
+  EXPECT_NE(text.find("\n          [2, 0, 1],\n"), std::string::npos);  // one change per line
   EXPECT_EQ(j["verdict"]["R1"]["satisfied"], true);
   EXPECT_EQ(j["verdict"]["R1"]["terms"][0]["term"], "F[1,3] R1@DOCK");
   EXPECT_EQ(j["verdict"]["R2"]["satisfied"], false);
@@ -179,19 +210,37 @@ TEST(Trace, RunMetadataThatIsNotAnObjectIsKeptRaw) {
   EXPECT_EQ(k["run"]["raw"], "[1, 2]");
 }
 
+TEST(Trace, DenseFormChecksClean) {
+  // Traces written before paths were stored as changes: the same trace, one cell per tick.
+  const Json j = dense_form(valid_trace());
+  ASSERT_TRUE(j["robots"]["R1"]["path"].is_array());
+  EXPECT_EQ(j["robots"]["R1"]["path"].size(), 9U);
+  EXPECT_EQ(j["robots"]["R1"]["path"][4], Json::array({0, 2}));
+  const auto p = mitl::check_trace(j.dump(2));
+  EXPECT_TRUE(p.problems.empty()) << dump(p);
+  // And it reads back to the same recording.
+  auto dense = mitl::read_trace(j.dump());
+  auto compact = mitl::read_trace(valid_trace());
+  ASSERT_TRUE(dense.ok() && compact.ok());
+  EXPECT_TRUE(dense->recording == compact->recording);
+}
+
 TEST(Trace, TeleportIsReported) {
-  const auto p = mitl::check_trace(tampered([](Json& j) { j["robots"]["R1"]["path"][6] = Json::array({2, 0}); }));
+  const auto p = mitl::check_trace(tampered_dense([](Json& j) { j["robots"]["R1"]["path"][6] = Json::array({2, 0}); }));
   EXPECT_TRUE(mentions(p, {"tick 6", "R1", "4-adjacent"})) << dump(p);
 }
 
 TEST(Trace, MoveOffTheStepBoundaryIsReported) {
   // R1 (step 2) changes cell at tick 1 instead of 2.
-  const auto p = mitl::check_trace(tampered([](Json& j) { j["robots"]["R1"]["path"][1] = Json::array({0, 1}); }));
+  const auto p = mitl::check_trace(tampered_dense([](Json& j) { j["robots"]["R1"]["path"][1] = Json::array({0, 1}); }));
   EXPECT_TRUE(mentions(p, {"tick 1", "R1", "step boundary"})) << dump(p);
+  // The same in the compact form: R1's change to (0,1) moved from tick 2 to tick 1.
+  const auto q = mitl::check_trace(tampered([](Json& j) { j["robots"]["R1"]["path"]["changes"][1][0] = 1; }));
+  EXPECT_TRUE(mentions(q, {"tick 1", "R1", "moves (0,0) -> (0,1) off its step boundary"})) << dump(q);
 }
 
 TEST(Trace, ObstacleAndOffGridCellsAreReported) {
-  const auto p = mitl::check_trace(tampered([](Json& j) {
+  const auto p = mitl::check_trace(tampered_dense([](Json& j) {
     j["robots"]["R2"]["path"][0] = Json::array({1, 1});
     j["robots"]["R2"]["start"] = Json::array({1, 1});
     j["robots"]["R0"]["path"][8] = Json::array({3, 0});
@@ -235,14 +284,21 @@ TEST(Trace, GarbageIsReported) {
     const auto p = mitl::check_trace(text);
     EXPECT_FALSE(p.problems.empty()) << text;
   }
-  const auto p = mitl::check_trace(tampered([](Json& j) {
+  const auto p = mitl::check_trace(tampered_dense([](Json& j) {
     j["robots"]["R1"]["path"][2] = "here";
     j["events"][0]["type"] = "teleport";
     j["robots"]["R2"]["path"].erase(0);
   }));
-  EXPECT_TRUE(mentions(p, {"R1", "path[2]"})) << dump(p);
-  EXPECT_TRUE(mentions(p, {"unknown event type 'teleport'"})) << dump(p);
-  EXPECT_TRUE(mentions(p, {"R2", "path has 8 entries"})) << dump(p);
+  EXPECT_TRUE(mentions(p, {"robots.R1.path[2]: expected [row, col]"})) << dump(p);
+  EXPECT_TRUE(mentions(p, {"events[0].type: unknown event type 'teleport'"})) << dump(p);
+  EXPECT_TRUE(mentions(p, {"robots.R2.path: covers 8 ticks, robots.R0.path 9"})) << dump(p);
+  // The semantic rules still run on the parts that read: R0's path is checked.
+  const auto q = mitl::check_trace(tampered_dense([](Json& j) {
+    j["robots"]["R1"]["path"][2] = "here";
+    j["robots"]["R0"]["path"][8] = Json::array({3, 0});
+  }));
+  EXPECT_TRUE(mentions(q, {"tick 8", "R0", "outside the grid"})) << dump(q);
+  EXPECT_TRUE(mentions(q, {"verdict: not re-evaluated"})) << dump(q);
 }
 
 /// Index of the scripted run's replan and ack events.
@@ -313,37 +369,38 @@ TEST(TraceOutcomes, AlternativeSpellingsAndOldTracesCheckClean) {
 TEST(TraceOutcomes, ShapeProblemsAreReported) {
   auto p = check_replan([](Json& e) { e["outcomes"].erase(1); });
   EXPECT_TRUE(mentions(p, {"tick 3", "robot R1", "replan (events[4]) has 1 outcome(s) for 2 request(s)"})) << dump(p);
+  // The reader's problems name the key, after the event's tick and robot.
   p = check_replan([](Json& e) { e["outcomes"] = "all good"; });
-  EXPECT_TRUE(mentions(p, {"R1", "'outcomes' is not an array"})) << dump(p);
+  EXPECT_TRUE(mentions(p, {"tick 3: robot R1: events[4].outcomes: expected an array, not a string"})) << dump(p);
   p = check_replan([](Json& e) { e["outcomes"][0] = true; });
-  EXPECT_TRUE(mentions(p, {"R1", "outcomes[0]: expected an object"})) << dump(p);
+  EXPECT_TRUE(mentions(p, {"tick 3: robot R1: events[4].outcomes[0]: expected an object"})) << dump(p);
   p = check_replan([](Json& e) { e["outcomes"][0]["why"] = "x"; });
   EXPECT_TRUE(mentions(p, {"R1", "outcomes[0]: unknown key 'why'"})) << dump(p);
   p = check_replan([](Json& e) { e["outcomes"][1]["detail"] = 7; });
-  EXPECT_TRUE(mentions(p, {"R1", "outcomes[1]: 'detail' is not a string"})) << dump(p);
+  EXPECT_TRUE(mentions(p, {"R1", "outcomes[1].detail: expected a string, not the number 7"})) << dump(p);
   p = check_replan([](Json& e) { e["outcomes"][1].erase("accepted"); });
-  EXPECT_TRUE(mentions(p, {"R1", "outcomes[1]: no boolean 'accepted'"})) << dump(p);
+  EXPECT_TRUE(mentions(p, {"R1", "outcomes[1].accepted: missing"})) << dump(p);
   p = check_replan([](Json& e) { e["outcomes"][0].erase("request"); });
-  EXPECT_TRUE(mentions(p, {"R1", "outcomes[0]: no string 'request'"})) << dump(p);
+  EXPECT_TRUE(mentions(p, {"R1", "outcomes[0].request: missing"})) << dump(p);
   p = check_replan([](Json& e) { e["requests"] = Json::array({1, 2}); });
-  EXPECT_TRUE(mentions(p, {"R1", "without a 'requests' list of strings"})) << dump(p);
+  EXPECT_TRUE(mentions(p, {"R1", "events[4].requests[0]: expected a string"})) << dump(p);
   // Only a replan has outcomes.
   const auto q = mitl::check_trace(tampered([](Json& j) { j["events"][0]["outcomes"] = Json::array(); }));
-  EXPECT_TRUE(mentions(q, {"tick 0", "R1", "plan event with 'outcomes' (only a replan has them)"})) << dump(q);
+  EXPECT_TRUE(mentions(q, {"tick 0", "R1", "events[0]: unknown key 'outcomes' in a plan event"})) << dump(q);
 }
 
 TEST(TraceOutcomes, ContentProblemsAreReported) {
   auto p = check_replan([](Json& e) { e["outcomes"][1]["request"] = "G[0,1] R1@(2,2)"; });
-  EXPECT_TRUE(mentions(p, {"R1", "outcomes[1]: request 'G[0,1] R1@(2,2)' is not requests[1] 'G[0,1] R1@(2,3)'"}))
+  EXPECT_TRUE(mentions(p, {"R1", "outcomes[1].request: 'G[0,1] R1@(2,2)' is not requests[1] 'G[0,1] R1@(2,3)'"}))
       << dump(p);
   p = check_replan([](Json& e) { e["outcomes"][1]["reason"] = "tired"; });
-  EXPECT_TRUE(mentions(p, {"R1", "outcomes[1]: reason \"tired\" is not one of accepted, past, conflict"})) << dump(p);
+  EXPECT_TRUE(mentions(p, {"R1", "outcomes[1].reason: 'tired' is not one of accepted, past, conflict"})) << dump(p);
   p = check_replan([](Json& e) { e["outcomes"][1]["reason"] = 2; });  // the wire byte is not a name
-  EXPECT_TRUE(mentions(p, {"R1", "outcomes[1]: reason 2 is not one of"})) << dump(p);
+  EXPECT_TRUE(mentions(p, {"R1", "outcomes[1].reason: the number 2 is not one of"})) << dump(p);
   p = check_replan([](Json& e) { e["outcomes"][0]["reason"] = "budget"; });
   EXPECT_TRUE(mentions(p, {"R1", "outcomes[0]: accepted, but with reason 'budget'"})) << dump(p);
   p = check_replan([](Json& e) { e["outcomes"][1].erase("reason"); });
-  EXPECT_TRUE(mentions(p, {"R1", "outcomes[1]: rejected without a reason"})) << dump(p);
+  EXPECT_TRUE(mentions(p, {"R1", "outcomes[1].reason: missing: a rejected outcome says why"})) << dump(p);
   p = check_replan([](Json& e) { e["outcomes"][1]["reason"] = "accepted"; });
   EXPECT_TRUE(mentions(p, {"R1", "outcomes[1]: rejected, but with reason 'accepted'"})) << dump(p);
 }

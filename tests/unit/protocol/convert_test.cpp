@@ -129,6 +129,54 @@ TEST(TransportConvert, DecisionRoundTrip) {
   EXPECT_EQ(back.value(), d);
 }
 
+TEST(TransportConvert, PromiseRoundTrip) {
+  Decision d = sample_decision();
+  d.quiet_until = 90;
+  d.moves = {{43, {1, 2}}, {60, {1, 3}}, {90, {2, 3}}};
+  auto back = convert(convert(d, Outbound{kRoster, 1, kRun}), inbound(1, TickRange::exactly(42)));
+  ASSERT_TRUE(back.ok()) << back.error().key << ": " << back.error().message;
+  EXPECT_EQ(back.value(), d);
+  EXPECT_EQ(back.value().promised_next(42), d.next);
+  EXPECT_EQ(back.value().promised_next(59), (Cell{1, 2}));
+  EXPECT_EQ(back.value().promised_next(75), (Cell{1, 3}));
+  d.quiet_until = kPromiseForever;  // as long as the run lasts: the largest wire tick
+  back = convert(convert(d, Outbound{kRoster, 1, kRun}), inbound(1, TickRange::exactly(42)));
+  ASSERT_TRUE(back.ok());
+  EXPECT_EQ(back.value().quiet_until, kPromiseForever);
+}
+
+TEST(TransportConvert, MalformedPromisesRejected) {
+  Decision d = sample_decision();
+  d.quiet_until = 90;
+  d.moves = {{43, {1, 2}}, {60, {1, 3}}};
+  const wire::Decision good = convert(d, Outbound{kRoster, 1, kRun});
+  auto in = inbound(1, TickRange::exactly(42));
+  wire::Decision w = good;
+  w.moves[1].tick = 43;  // not ascending
+  expect_rejected(convert(w, in), "moves[1].tick");
+  w = good;
+  w.moves[0].tick = 42;  // not after the decision's tick
+  expect_rejected(convert(w, in), "moves[0].tick");
+  w = good;
+  w.moves[1].tick = 91;  // beyond the promise
+  expect_rejected(convert(w, in), "moves[1].tick");
+  w = good;
+  w.moves[1].next = {10, 0};  // off the grid
+  expect_rejected(convert(w, in), "moves[1].next");
+  w = good;
+  w.quiet_until = 42;  // moves without a promise
+  expect_rejected(convert(w, in), "moves");
+  w = good;
+  w.moves.assign(kMaxMoves + 1, {43, {0, 0}});
+  expect_rejected(convert(w, in), "moves");
+  w = good;
+  w.moves.clear();
+  w.quiet_until = 10;  // a promise that ends before the decision is no promise
+  auto none = convert(w, in);
+  ASSERT_TRUE(none.ok());
+  EXPECT_LE(none.value().quiet_until, none.value().tick);
+}
+
 TEST(TransportConvert, ReportRoundTripEveryKind) {
   for (auto kind : {AgentReport::Kind::Plan, AgentReport::Kind::Replan, AgentReport::Kind::NoSolution}) {
     AgentReport r = sample_report();

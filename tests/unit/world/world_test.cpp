@@ -121,7 +121,7 @@ TEST(World, IllegalMovesAreRefused) {
   d["R1"].next = {0, 3};
   w.advance(d);
   EXPECT_EQ(w.observations().at("R1").cell, (Cell{0, 3}));
-  EXPECT_EQ(w.recording().paths.at("R1"), (std::vector<Cell>{{0, 2}, {0, 2}, {0, 3}}));
+  EXPECT_EQ(w.recording().paths.at("R1").to_dense(), (std::vector<Cell>{{0, 2}, {0, 2}, {0, 3}}));
 }
 
 TEST(World, MovesOnlyAtStepBoundaries) {
@@ -134,7 +134,7 @@ TEST(World, MovesOnlyAtStepBoundaries) {
   }
   // Ticks 0->1 and 1->2 are refused; 2->3 lands on the boundary 3.
   EXPECT_EQ(events_of(w, "invalid_move").size(), 2U);
-  EXPECT_EQ(w.recording().paths.at("R1"), (std::vector<Cell>{{0, 0}, {0, 0}, {0, 0}, {0, 1}}));
+  EXPECT_EQ(w.recording().paths.at("R1").to_dense(), (std::vector<Cell>{{0, 0}, {0, 0}, {0, 0}, {0, 1}}));
 }
 
 TEST(World, AgileFliesOverObstaclesButStaysOnTheGrid) {
@@ -346,11 +346,11 @@ TEST(World, DropFreezesPositionAndRemovesLinks) {
   w.drop("R1", "process died");
   EXPECT_EQ(events_of(w, "drop").size(), 2U);
   d = idle(w);
-  d["R1"] = Decision{w.tick(), {1, 0}, {}, {}};
+  d["R1"] = Decision{w.tick(), {1, 0}, {}, {}, 0, {}};
   w.advance(d);
   while (!w.finished()) w.advance(idle(w));
-  EXPECT_EQ(w.recording().paths.at("R2"), std::vector<Cell>(7, Cell{0, 2}));
-  EXPECT_EQ(w.recording().paths.at("R1"), std::vector<Cell>(7, Cell{0, 0}));
+  EXPECT_EQ(w.recording().paths.at("R2").to_dense(), std::vector<Cell>(7, Cell{0, 2}));
+  EXPECT_EQ(w.recording().paths.at("R1").to_dense(), std::vector<Cell>(7, Cell{0, 0}));
   EXPECT_THROW(w.drop("R7", "no such robot"), mitl::InvalidArgument);
   EXPECT_THROW(w.advance(idle(w)), mitl::InvalidState);
 }

@@ -6,17 +6,18 @@
 #include <cstdint>
 #include <deque>
 #include <map>
+#include <memory>
 #include <set>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "mitl/exchange/sweep.hpp"
-#include "mitl/runtime/agent.hpp"
+#include "mitl/runtime/promising_agent.hpp"
 
 namespace mitl {
 
-class AgileAgent : public Agent {
+class AgileAgent : public PromisingAgent {
  public:
   /// See mitl::kExchangeTimeout and mitl::kMaxSweeps (exchange/sweep.hpp): the bounds the
   /// sweep analysis assumes are the ones this agent keeps.
@@ -26,7 +27,6 @@ class AgileAgent : public Agent {
   /// Throws InvalidArgument when `robot` is not the agile robot of `scenario`.
   AgileAgent(const Scenario& scenario, const std::string& robot);
 
-  Decision step(const Observation& obs) override;
   [[nodiscard]] const std::string& name() const override { return name_; }
 
   [[nodiscard]] int round() const { return round_; }
@@ -39,6 +39,10 @@ class AgileAgent : public Agent {
     std::vector<Request> requests;
   };
 
+  Decision act(const Observation& obs) override;
+  /// The moves its sweep makes while nothing is heard and no message is due, found by running a
+  /// copy of itself on the quiet observations (at most 2,048 ticks and 256 moves ahead).
+  void promise(const Observation& obs, Decision& d) const override;
   void receive(const Observation& obs, Decision& out);
   void send_deliveries(const Observation& obs, Decision& out);
   [[nodiscard]] bool needs(const std::string& heavy) const;  ///< exchange still due this round
@@ -46,9 +50,17 @@ class AgileAgent : public Agent {
   void start_sweep(Cell from);
   [[nodiscard]] std::string owner(int region) const;
 
-  Scenario sc_;
+  /// What never changes, shared by the copies promise() runs ahead.
+  struct Context {
+    Scenario sc;
+    const RobotSpec* me = nullptr;     ///< into sc
+    std::vector<std::string> owners;   ///< heavy robot of each region, "" if none
+  };
+  static std::shared_ptr<const Context> make_context(const Scenario& scenario, const std::string& robot);
+  std::shared_ptr<const Context> ctx_;
+  const Scenario& sc_;                 ///< ctx_->sc
+  const RobotSpec* me_ = nullptr;      ///< ctx_->me
   std::string name_;
-  const RobotSpec* me_ = nullptr;
   int round_ = 1;
   Mode mode_ = Mode::Sweep;
   bool started_ = false;

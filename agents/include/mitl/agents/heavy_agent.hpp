@@ -12,21 +12,20 @@
 #include <utility>
 #include <vector>
 
-#include "mitl/runtime/agent.hpp"
+#include "mitl/runtime/promising_agent.hpp"
 #include "mitl/exchange/decompose.hpp"
 #include "mitl/formula/mission.hpp"
 #include "mitl/model/wts.hpp"
 
 namespace mitl {
 
-class HeavyAgent : public Agent {
+class HeavyAgent : public PromisingAgent {
  public:
   /// `scenario` should already be restricted to this robot (see restrict_to_robot); the agent
   /// keeps its own copy. Throws InvalidArgument when `robot` is not a heavy robot or its
   /// mission does not analyze (callers validate missions first, e.g. with `mitl check`).
   HeavyAgent(const Scenario& scenario, const std::string& robot, ScanMethod scan = ScanMethod::Binary);
 
-  Decision step(const Observation& obs) override;
   [[nodiscard]] const std::string& name() const override { return name_; }
 
   /// The obligations the current run satisfies (ϕi plus accepted requests), absolute time.
@@ -35,6 +34,13 @@ class HeavyAgent : public Agent {
   [[nodiscard]] const std::vector<Request>& outgoing() const { return outgoing_; }
 
  private:
+  /// Alg. 2 for one observation.
+  Decision act(const Observation& obs) override;
+  /// To follow its plan while nothing is heard (in pieces of at most 256 moves), unless it still
+  /// has to hand its bundle to the agile robot in range.
+  void promise(const Observation& obs, Decision& d) const override;
+  /// Sets the plan followed from tick `start`, and where its cell changes.
+  void set_plan(std::vector<Cell> plan, Tick start);
   void start(const Observation& obs, Decision& out);
   void on_delivery(const RadioMessage& msg, const Observation& obs, Decision& out);
   [[nodiscard]] Cell planned(Tick t) const;
@@ -49,6 +55,7 @@ class HeavyAgent : public Agent {
   std::vector<MissionTerm> obligations_;
   std::vector<Cell> plan_;                ///< plan_[k] is the cell at tick plan_start_ + k
   Tick plan_start_ = 0;
+  std::vector<std::size_t> plan_changes_; ///< k with plan_[k] != plan_[k - 1], ascending
   std::vector<Cell> history_;             ///< own cell at every tick observed so far
   std::vector<Request> outgoing_;
   std::uint32_t next_seq_ = 1;

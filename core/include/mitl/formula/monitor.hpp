@@ -6,8 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "mitl/model/cell.hpp"
 #include "mitl/formula/formula.hpp"
+#include "mitl/model/cell.hpp"
+#include "mitl/model/timed_path.hpp"
 
 namespace mitl {
 
@@ -21,7 +22,10 @@ struct JointRun {
 class Monitor {
  public:
   /// Throws InvalidArgument when ticks_per_unit < 1 or a path is empty.
-  Monitor(JointRun run, int ticks_per_unit);
+  Monitor(const JointRun& run, int ticks_per_unit);
+  /// The same run given as changes (a recording's paths): paths.at(R).at(k) is R's cell at tick
+  /// k, the last one persisting after the path ends. Throws as above.
+  Monitor(std::map<std::string, TimedPath> paths, int ticks_per_unit);
 
   /// Whether f holds at tick t. Preconditions (InvalidArgument otherwise): every atom's cell
   /// is a Coord (resolved), every atom's robot is in the run, every finite bound lands on a
@@ -36,7 +40,9 @@ class Monitor {
   [[nodiscard]] Tick horizon() const { return horizon_; }
 
  private:
-  JointRun run_;
+  /// Held as changes: an atom's signal is then filled stretch by stretch, in time linear in the
+  /// ticks, and the monitor keeps no dense copy of the run.
+  std::map<std::string, TimedPath> paths_;
   int ticks_per_unit_;
   Tick horizon_ = 0;
 };

@@ -9,6 +9,7 @@
 #include "mitl/model/cell.hpp"
 #include "mitl/model/message.hpp"
 #include "mitl/model/scenario.hpp"
+#include "mitl/model/timed_path.hpp"
 
 namespace mitl {
 
@@ -16,10 +17,12 @@ namespace mitl {
 struct TermVerdict {
   std::string term;  ///< the term's text, cells as written in the mission
   bool satisfied = false;
+  friend bool operator==(const TermVerdict&, const TermVerdict&) = default;
 };
 struct RobotVerdict {
   bool satisfied = false;
   std::vector<TermVerdict> terms;
+  friend bool operator==(const RobotVerdict&, const RobotVerdict&) = default;
 };
 
 /// The default last tick of a run: the largest window end (in ticks) over the missions of all
@@ -28,8 +31,10 @@ struct RobotVerdict {
 Tick default_end_tick(const Scenario& scenario);
 /// Monitors every heavy robot's mission (robots without one are skipped) on `paths`. Terms are
 /// the top-level conjuncts as written; a robot is satisfied when all its terms are. Throws
-/// InvalidArgument when a mission does not pass analyze_mission() or a robot has no path.
+/// InvalidArgument when a mission does not pass analyze_mission() or a robot has no path (or an
+/// empty one). Time and memory are linear in the ticks and the paths' changes, never in
+/// robots x ticks.
 std::map<std::string, RobotVerdict> evaluate_missions(const Scenario& scenario,
-                                                      const std::map<std::string, std::vector<Cell>>& paths);
+                                                      const std::map<std::string, TimedPath>& paths);
 
 }  // namespace mitl

@@ -2,7 +2,9 @@
 /// \file message.hpp
 /// What agents and the world exchange each tick (docs/design.md §3). These are the core types;
 /// transport/ converts them to and from the IDL wire types.
+#include <algorithm>
 #include <cstdint>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -107,13 +109,41 @@ struct AgentReport {
   friend bool operator==(const AgentReport&, const AgentReport&) = default;
 };
 
+/// One promised move: from tick `tick` on, the robot decides `next` (docs/design.md §3.6).
+struct PromisedMove {
+  Tick tick = 0;
+  Cell next;
+  friend bool operator==(const PromisedMove&, const PromisedMove&) = default;
+};
+
+/// The largest tick a promise can reach: "as long as the run lasts".
+inline constexpr Tick kPromiseForever = 0xFFFFFFFFLL;
+
 /// A robot's answer for tick `tick`: where it is at tick + 1 and what it sends now.
+///
+/// Lookahead (docs/design.md §3.6): an agent may also promise what it will decide at the ticks
+/// tick + 1 .. quiet_until as long as its observations stay *quiet*, i.e. the observation of
+/// tick τ has an empty inbox, the same `linked` list as the observation this decision answers,
+/// and the robot on the cell it chose for τ. Each promised decision moves to promised_next(τ),
+/// sends nothing and reports nothing. The world then holds no round for the robot at those
+/// ticks; the robot's next observation may skip them, and the robot must act as if it had
+/// stepped through them. Agents are deterministic, so a promise is exactly what the agent would
+/// have decided: a run with promises gives the trace of a run without.
 struct Decision {
   Tick tick = 0;
   Cell next;                          ///< cell at tick + 1 (equal to the current cell to idle)
   std::vector<RadioMessage> outbox;   ///< sent at tick + 1, delivered over the links of tick + 1
   std::vector<AgentReport> reports;   ///< recorded by the world as events at `tick`
+  Tick quiet_until = 0;               ///< last promised tick; <= tick: no promise
+  std::vector<PromisedMove> moves;    ///< where the promised `next` changes: ticks ascending in (tick, quiet_until]
   friend bool operator==(const Decision&, const Decision&) = default;
+
+  /// The `next` promised for tick τ in (tick, quiet_until]: that of the last move at or before
+  /// τ, else `next`.
+  [[nodiscard]] Cell promised_next(Tick tau) const {
+    auto it = std::upper_bound(moves.begin(), moves.end(), tau, [](Tick t, const PromisedMove& m) { return t < m.tick; });
+    return it == moves.begin() ? next : std::prev(it)->next;
+  }
 };
 
 }  // namespace mitl

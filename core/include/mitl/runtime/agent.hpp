@@ -14,7 +14,9 @@ namespace mitl {
 class Agent {
  public:
   virtual ~Agent() = default;
-  /// The decision for obs.tick. Observations arrive for ticks 0, 1, 2, ... in order.
+  /// The decision for obs.tick. Observations arrive in tick order, from tick 0; a tick is
+  /// skipped only while the previous decision's promise covers it (Decision::quiet_until), and
+  /// the agent must then act as if it had received the quiet observations of the skipped ticks.
   virtual Decision step(const Observation& obs) = 0;
   [[nodiscard]] virtual const std::string& name() const = 0;
 };

@@ -41,6 +41,11 @@ class AgentBus {
   }
   /// Tells every robot that the run is over (final tick). Called once.
   virtual void finish(Tick final_tick) = 0;
+  /// Robots that must be asked at the next round even though they are quiet (e.g. a remote
+  /// agent that has heard nothing for a while and would otherwise conclude the world is gone).
+  /// Asking a quiet robot changes nothing in the recording: it decides what it promised.
+  /// Called by the loop between rounds, on the thread that advances the world.
+  [[nodiscard]] virtual std::vector<std::string> due() { return {}; }
 };
 
 /// Agent side: the stream of observations for one robot.

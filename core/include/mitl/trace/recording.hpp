@@ -11,6 +11,7 @@
 #include "mitl/formula/verdict.hpp"
 #include "mitl/model/cell.hpp"
 #include "mitl/model/message.hpp"
+#include "mitl/model/timed_path.hpp"
 
 namespace mitl {
 
@@ -60,9 +61,12 @@ struct TraceEvent {
 
 /// Everything a run produced, the deterministic part of a trace.
 struct Recording {
-  std::map<std::string, std::vector<Cell>> paths;  ///< dense, tick 0 .. end
-  std::vector<TraceEvent> events;                  ///< in tick order, then in order of occurrence
-  std::map<std::string, RobotVerdict> verdict;     ///< heavy robots with a mission
+  /// Every robot's cell at ticks 0 .. end, the same number of ticks for all; stored as changes
+  /// (timed_path.hpp), so a long run of few moves stays small.
+  std::map<std::string, TimedPath> paths;
+  std::vector<TraceEvent> events;               ///< in tick order, then in order of occurrence
+  std::map<std::string, RobotVerdict> verdict;  ///< heavy robots with a mission
+  friend bool operator==(const Recording&, const Recording&) = default;
 };
 
 }  // namespace mitl

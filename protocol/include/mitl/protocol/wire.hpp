@@ -66,6 +66,12 @@ struct Report {
   friend bool operator==(const Report&, const Report&) = default;
 };
 
+struct Move {
+  std::uint32_t tick = 0;
+  Cell next;
+  friend bool operator==(const Move&, const Move&) = default;
+};
+
 /// One robot -> world, topic "mitl/dec/<name>".
 struct Decision {
   std::uint16_t robot = 0;
@@ -74,6 +80,8 @@ struct Decision {
   std::vector<Radio> outbox;
   std::uint64_t run_id = 0;
   std::vector<Report> reports;
+  std::uint32_t quiet_until = 0;
+  std::vector<Move> moves;
   friend bool operator==(const Decision&, const Decision&) = default;
 };
 

@@ -12,6 +12,7 @@ inline constexpr std::size_t kMaxRequests = 64;        ///< WireRadio::requests
 inline constexpr std::size_t kMaxAccepted = 64;        ///< WireRadio::accepted
 inline constexpr std::size_t kMaxMessages = 64;        ///< Observation::inbox, Decision::outbox
 inline constexpr std::size_t kMaxReports = 8;          ///< Decision::reports
+inline constexpr std::size_t kMaxMoves = 256;          ///< Decision::moves (a promise's moves)
 inline constexpr std::size_t kMaxMissionBytes = 16384; ///< WireReport::mission
 inline constexpr std::size_t kMaxOutcomes = 64;        ///< WireReport::outcomes (one per request)
 /// WireOutcome::detail. A conflict lists terms of the mission followed, so it gets the

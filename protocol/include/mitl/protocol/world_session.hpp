@@ -103,6 +103,10 @@ class WorldSession final : public AgentBus {
   void finish(Tick final_tick) override;
 
   [[nodiscard]] std::vector<std::string> dropped() const;
+  /// Live robots to ask at the next round although their promises cover it (AgentBus::due):
+  /// those whose agent is lost, so that it is dropped without delay, and those not sent an
+  /// observation for `quiet`, so that an agent never waits long enough to think the world gone.
+  [[nodiscard]] std::vector<std::string> due(std::chrono::milliseconds quiet) const;
   /// The run's tag (what samples carry): derived from the secret, never the secret.
   [[nodiscard]] std::uint64_t run_tag() const;
   /// The pid `robot`'s agent reported; nullopt before a claim was pinned.

@@ -5,6 +5,8 @@
 #include <chrono>
 #include <string>
 
+#include "mitl/transport/discovery.hpp"
+
 namespace mitl::transport {
 
 /// Environment variable naming an XML profile file, used when DdsConfig::profile_file is empty.
@@ -35,6 +37,15 @@ struct DdsConfig {
   /// 100 ms). Whatever the file says, participant lease and writer lease are `lease` (set as
   /// QoS, which overrides Discovery/LeaseDuration) and security comes from `security_dir`.
   std::string cyclone_config;
+  /// How the participants of the run find each other (discovery.hpp); every process of a run
+  /// must use the same. Under Server and Peers the world is the hub (DiscoveryRole): the world
+  /// adapters create their participant as Hub, the agent adapters as Member. Applied on top of
+  /// the profile or configuration file, whose own discovery settings it replaces.
+  Discovery discovery = Discovery::Simple;
+  /// Server: the world's discovery server, "A.B.C.D:PORT" (it listens there; agents announce
+  /// themselves there). Peers: the world's host. Empty: default_discovery_address(discovery).
+  /// Simple: must be empty.
+  std::string discovery_address{};
 };
 
 }  // namespace mitl::transport

@@ -9,12 +9,14 @@
 #include <random>
 #include <set>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "mitl/model/link.hpp"
 #include "mitl/model/message.hpp"
 #include "mitl/model/scenario.hpp"
 #include "mitl/trace/recording.hpp"
+#include "mitl/world/link_index.hpp"
 
 namespace mitl {
 
@@ -71,13 +73,22 @@ class World {
     Tick deliver_at;
     RadioMessage msg;
   };
+  void drop_robot(std::size_t i, const std::string& reason);
+
   Scenario sc_;  // a copy: callers often pass a temporary (e.g. with_exchange())
   WorldFaults faults_;
   std::mt19937_64 rng_;
   Tick tick_ = 0;
   Tick end_tick_ = 0;
-  std::map<std::string, Cell> pos_;
-  std::set<std::string> alive_;
+  // Per-tick state is indexed by roster position: lookups by name in the loops over robots
+  // would make a tick cost O(robots log robots) string comparisons.
+  std::unordered_map<std::string, std::size_t> roster_;  // name -> roster position
+  std::vector<std::size_t> by_name_;    // roster positions in name order (std::map's order)
+  std::vector<std::size_t> name_rank_;  // roster position -> its place in by_name_
+  std::vector<Cell> pos_;
+  std::vector<char> live_;
+  std::set<std::string> alive_;  // live_ by name, for alive()
+  LinkIndex links_;              // the link graph of the live robots at tick_
   std::vector<Pending> pending_;
   Recording rec_;
 };

@@ -1,0 +1,383 @@
+// The scale-study scenario family of scenario_generator.hpp: layout, obstacles that keep every
+// region connected, and missions whose collaborative windows follow the exchange bound.
+#include "mitl/model/scenario_generator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <vector>
+
+#include "mitl/base/error.hpp"
+#include "mitl/exchange/sweep.hpp"
+
+namespace mitl {
+namespace {
+
+constexpr int kMaxGridSide = 4096;  // the scenario loader's limit (docs/scenario.md)
+constexpr double kAgileRadius = 2;  // the case study's R0
+constexpr int kHatch = 2;
+constexpr double kHeavyRadius = 1;
+constexpr int kSlotWidth = 4;       // time units of a collaborative window
+
+/// A draw in [0, n) from the raw generator: std::uniform_int_distribution is
+/// implementation-defined, and the same seed must give the same file everywhere.
+int draw_below(std::mt19937_64& rng, int n) {
+  const std::uint64_t range = static_cast<std::uint64_t>(n);
+  const std::uint64_t limit = UINT64_MAX - UINT64_MAX % range;  // reject the biased tail
+  std::uint64_t x = rng();
+  while (x >= limit) x = rng();
+  return static_cast<int>(x % range);
+}
+
+template <class T>
+void shuffle(std::vector<T>& v, std::mt19937_64& rng) {
+  for (std::size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[static_cast<std::size_t>(draw_below(rng, static_cast<int>(i)))]);
+}
+
+std::string number_text(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
+Diagnostic option_error(std::string key, std::string message) {
+  Diagnostic d;
+  d.key = std::move(key);
+  d.message = std::move(message);
+  return d;
+}
+
+/// The block grid of the file comment: br x bc blocks for n robots.
+std::pair<int, int> block_layout(int n) {
+  int br = static_cast<int>(std::sqrt(static_cast<double>(n)));
+  while (br > 1 && static_cast<long long>(br) * br > n) --br;
+  while (static_cast<long long>(br + 1) * (br + 1) <= n) ++br;
+  for (int r = br; r >= 1; --r) {
+    if (n % r != 0) continue;
+    if (n / r <= 2 * r) return {r, n / r};
+    break;  // smaller factors are only more elongated
+  }
+  const int bc = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+  return {(n + bc - 1) / bc, bc};
+}
+
+/// Mutable occupancy while obstacles are placed.
+struct Canvas {
+  int rows = 0, cols = 0;
+  std::vector<char> blocked;  // row-major
+  [[nodiscard]] bool free(Cell c) const { return !blocked[static_cast<std::size_t>(c.row * cols + c.col)]; }
+  void set(Cell c, bool b) { blocked[static_cast<std::size_t>(c.row * cols + c.col)] = b ? 1 : 0; }
+};
+
+/// Breadth-first distances (in moves) from `from` over the free cells for which `inside` holds;
+/// -1 where unreachable. Indexed row-major over the whole canvas.
+template <class Inside>
+std::vector<int> distances(const Canvas& cv, Cell from, Inside inside) {
+  std::vector<int> d(cv.blocked.size(), -1);
+  std::deque<Cell> q{from};
+  d[static_cast<std::size_t>(from.row * cv.cols + from.col)] = 0;
+  while (!q.empty()) {
+    const Cell c = q.front();
+    q.pop_front();
+    const int dc = d[static_cast<std::size_t>(c.row * cv.cols + c.col)];
+    for (const Cell n : {Cell{c.row - 1, c.col}, Cell{c.row + 1, c.col}, Cell{c.row, c.col - 1}, Cell{c.row, c.col + 1}}) {
+      if (n.row < 0 || n.col < 0 || n.row >= cv.rows || n.col >= cv.cols || !inside(n) || !cv.free(n)) continue;
+      int& dn = d[static_cast<std::size_t>(n.row * cv.cols + n.col)];
+      if (dn >= 0) continue;
+      dn = dc + 1;
+      q.push_back(n);
+    }
+  }
+  return d;
+}
+
+int distance(const std::vector<int>& d, const Canvas& cv, Cell to) {
+  return d[static_cast<std::size_t>(to.row * cv.cols + to.col)];
+}
+
+/// Blocks `count` random cells of `reg` (never one of `keep`) such that its free cells stay
+/// 4-connected; returns how many it could block.
+int place_obstacles(Canvas& cv, const Region& reg, const std::vector<Cell>& keep, int count, std::mt19937_64& rng) {
+  std::vector<Cell> candidates;
+  for (int r = reg.row_lo; r <= reg.row_hi; ++r)
+    for (int c = reg.col_lo; c <= reg.col_hi; ++c)
+      if (std::find(keep.begin(), keep.end(), Cell{r, c}) == keep.end()) candidates.push_back({r, c});
+  shuffle(candidates, rng);
+  int free_cells = reg.height() * reg.width();
+  int placed = 0;
+  for (const Cell& c : candidates) {
+    if (placed == count) break;
+    cv.set(c, true);
+    // `keep` is never empty (the start), so it anchors the connectivity check.
+    const auto d = distances(cv, keep.front(), [&](Cell x) { return reg.contains(x); });
+    const auto reached = std::count_if(d.begin(), d.end(), [](int v) { return v >= 0; });
+    if (reached == free_cells - 1) {
+      ++placed;
+      --free_cells;
+    } else {
+      cv.set(c, false);
+    }
+  }
+  return placed;
+}
+
+/// `NAME.k` of cell c: its position among the region's free cells in row-major order.
+long long free_index(const Canvas& cv, const Region& reg, Cell c) {
+  long long k = 0;
+  for (int r = reg.row_lo; r <= reg.row_hi; ++r)
+    for (int col = reg.col_lo; col <= reg.col_hi; ++col) {
+      if (Cell{r, col} == c) return k;
+      if (cv.free({r, col})) ++k;
+    }
+  throw InvalidState("free_index: cell outside its region");  // a bug in this file
+}
+
+Cell random_free_cell(const Canvas& cv, const Region& reg, std::mt19937_64& rng) {
+  std::vector<Cell> cells;
+  for (int r = reg.row_lo; r <= reg.row_hi; ++r)
+    for (int c = reg.col_lo; c <= reg.col_hi; ++c)
+      if (cv.free({r, c})) cells.push_back({r, c});
+  return cells[static_cast<std::size_t>(draw_below(rng, static_cast<int>(cells.size())))];
+}
+
+struct Window {
+  long long lo = 0, hi = 0;
+};
+
+std::string window_text(Window w) { return "[" + std::to_string(w.lo) + "," + std::to_string(w.hi) + "]"; }
+
+/// One heavy robot's part of the scenario.
+struct HeavyPlan {
+  Cell start;
+  Cell g_cell, f_cell;
+  Window g, f;
+  std::optional<Cell> host_door;   // its door towards the next region (meet: the meeting cell)
+  std::optional<Cell> guest_door;  // the previous region's door towards it (where it visits)
+  Cell task_cell;                  // task variant: the cell the previous robot asks it to visit
+};
+
+/// A double-quoted YAML scalar (a plain one could read as a number, a boolean or null).
+std::string yaml_quoted(const std::string& s) {
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') q += '\\';
+    q += c;
+  }
+  return q + "\"";
+}
+
+std::string region_name(int k) { return "W" + std::to_string(k + 1); }
+std::string robot_name(int k) { return "R" + std::to_string(k + 1); }
+
+/// The YAML text, missions given per heavy robot (empty: none).
+std::string render(const GeneratorOptions& o, const std::string& name, const Canvas& cv,
+                   const std::vector<Region>& regions, const std::vector<HeavyPlan>& heavy,
+                   const std::vector<std::string>& missions, const std::string& comment) {
+  std::ostringstream y;
+  y << comment;
+  y << "name: " << yaml_quoted(name) << "\n";
+  y << "exchange: " << (o.exchange == ExchangeMode::Eager ? "eager" : "paper") << "\n";
+  y << "map: |\n";
+  for (int r = 0; r < cv.rows; ++r) {
+    y << "  ";
+    for (int c = 0; c < cv.cols; ++c) y << (cv.free({r, c}) ? '.' : '#');
+    y << "\n";
+  }
+  y << "regions:\n";
+  for (const Region& reg : regions)
+    y << "  " << reg.name << ": {rows: [" << reg.row_lo << ", " << reg.row_hi << "], cols: [" << reg.col_lo << ", "
+      << reg.col_hi << "]}\n";
+  y << "sensing: {metric: " << (o.metric == SensingMetric::Chebyshev ? "chebyshev" : "euclidean") << "}\n";
+  y << "robots:\n";
+  y << "  R0: {kind: agile, start: [0, 0], sensing_radius: " << kAgileRadius << ", hatch: " << kHatch << "}\n";
+  for (std::size_t i = 0; i < heavy.size(); ++i) {
+    y << "  " << robot_name(static_cast<int>(i)) << ": {kind: heavy, start: [" << heavy[i].start.row << ", "
+      << heavy[i].start.col << "], region: " << regions[i].name << ", sensing_radius: " << kHeavyRadius;
+    if (!missions[i].empty()) y << ",\n      mission: \"" << missions[i] << "\"";
+    y << "}\n";
+  }
+  return y.str();
+}
+
+}  // namespace
+
+Result<GeneratedScenario> generate_scenario(const GeneratorOptions& o) {
+  if (o.robots < 1 || o.robots > 65535) throw InvalidArgument("generate_scenario: robots must be in 1..65535");
+  if (o.region_rows < 2 || o.region_cols < 2 || o.region_rows > 1024 || o.region_cols > 1024)
+    throw InvalidArgument("generate_scenario: region sides must be in 2..1024");
+  if (!(o.obstacles >= 0 && o.obstacles < 1)) throw InvalidArgument("generate_scenario: obstacle density must be in [0, 1)");
+
+  if (std::any_of(o.name.begin(), o.name.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
+    return Result<GeneratedScenario>::failure(option_error("name", "the name must be one line without control characters"));
+  const auto [br, bc] = block_layout(o.robots);
+  const long long rows = static_cast<long long>(br) * o.region_rows, cols = static_cast<long long>(bc) * o.region_cols;
+  if (rows > kMaxGridSide || cols > kMaxGridSide)
+    return Result<GeneratedScenario>::failure(option_error(
+        "robots", std::to_string(o.robots) + " regions of " + std::to_string(o.region_rows) + "x" +
+                      std::to_string(o.region_cols) + " need a " + std::to_string(rows) + "x" + std::to_string(cols) +
+                      " grid, more than " + std::to_string(kMaxGridSide) + " cells on a side"));
+
+  // Regions in snake order: block row by block row, alternating direction.
+  std::vector<Region> regions;
+  std::vector<std::pair<int, int>> block;  // (block row, block col) of each region
+  for (int i = 0; i < br; ++i)
+    for (int j = 0; j < bc; ++j) {
+      const int col = i % 2 == 0 ? j : bc - 1 - j;
+      Region reg;
+      reg.name = region_name(static_cast<int>(regions.size()));
+      reg.row_lo = i * o.region_rows;
+      reg.row_hi = reg.row_lo + o.region_rows - 1;
+      reg.col_lo = col * o.region_cols;
+      reg.col_hi = reg.col_lo + o.region_cols - 1;
+      regions.push_back(reg);
+      block.emplace_back(i, col);
+    }
+
+  std::mt19937_64 rng(o.seed);
+  Canvas cv{static_cast<int>(rows), static_cast<int>(cols), std::vector<char>(static_cast<std::size_t>(rows * cols), 0)};
+  const int n = o.robots;
+  std::vector<HeavyPlan> heavy(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const Region& reg = regions[static_cast<std::size_t>(i)];
+    heavy[static_cast<std::size_t>(i)].start = {reg.row_lo + draw_below(rng, o.region_rows),
+                                                reg.col_lo + draw_below(rng, o.region_cols)};
+  }
+  // Doors between consecutive robots' regions: the two cells facing each other across the
+  // middle of the shared border (consecutive blocks of the snake always share one).
+  std::vector<std::pair<Cell, Cell>> doors;  // doors[i]: (the cell in regions[i], the one in regions[i + 1])
+  for (int i = 0; i + 1 < n; ++i) {
+    const Region& a = regions[static_cast<std::size_t>(i)];
+    const Region& b = regions[static_cast<std::size_t>(i + 1)];
+    if (block[static_cast<std::size_t>(i)].first == block[static_cast<std::size_t>(i + 1)].first) {
+      const int row = a.row_lo + o.region_rows / 2;
+      const bool b_right = b.col_lo > a.col_lo;
+      doors.emplace_back(Cell{row, b_right ? a.col_hi : a.col_lo}, Cell{row, b_right ? b.col_lo : b.col_hi});
+    } else {
+      const int col = a.col_lo + o.region_cols / 2;
+      doors.emplace_back(Cell{a.row_hi, col}, Cell{b.row_lo, col});
+    }
+    heavy[static_cast<std::size_t>(i)].host_door = doors.back().first;
+    heavy[static_cast<std::size_t>(i + 1)].guest_door = doors.back().first;
+  }
+  const int per_region = static_cast<int>(std::floor(o.obstacles * o.region_rows * o.region_cols + 0.5));
+  for (std::size_t k = 0; k < regions.size(); ++k) {
+    std::vector<Cell> keep;
+    if (k < heavy.size()) keep.push_back(heavy[k].start);
+    if (k == 0) keep.push_back({0, 0});  // R0's start: free, should it ever be made a ground robot
+    if (k >= 1 && k - 1 < doors.size()) keep.push_back(doors[k - 1].second);
+    if (k < doors.size()) keep.push_back(doors[k].first);
+    if (keep.empty()) keep.push_back({regions[k].row_lo, regions[k].col_lo});
+    const int placed = place_obstacles(cv, regions[k], keep, per_region, rng);
+    if (placed < per_region)
+      return Result<GeneratedScenario>::failure(option_error(
+          "obstacles", "density " + number_text(o.obstacles) + " asks for " + std::to_string(per_region) +
+                           " obstacles per region, but " + regions[k].name + " stays connected with only " +
+                           std::to_string(placed)));
+  }
+
+  // Own terms, early: G on a random cell once the robot can be there, then F on another.
+  long long own_end = 0;
+  for (int i = 0; i < n; ++i) {
+    HeavyPlan& h = heavy[static_cast<std::size_t>(i)];
+    const Region& reg = regions[static_cast<std::size_t>(i)];
+    auto in_reg = [&](Cell x) { return reg.contains(x); };
+    h.g_cell = random_free_cell(cv, reg, rng);
+    h.f_cell = random_free_cell(cv, reg, rng);
+    const int to_g = distance(distances(cv, h.start, in_reg), cv, h.g_cell);
+    const int g_to_f = distance(distances(cv, h.g_cell, in_reg), cv, h.f_cell);
+    h.g.lo = to_g + 1 + draw_below(rng, 3);
+    h.g.hi = h.g.lo + 2 + draw_below(rng, 3);
+    h.f.lo = h.g.hi + 1 + draw_below(rng, 3);
+    h.f.hi = h.f.lo + g_to_f + 2 + draw_below(rng, 3);
+    own_end = std::max(own_end, h.f.hi);
+  }
+
+  // The trip margin: the longest walk a robot may need between its F cell and its two meeting
+  // cells, inside the two regions involved (no shorter than over the whole grid).
+  long long trip = 0;
+  for (int i = 0; i < n; ++i) {
+    HeavyPlan& h = heavy[static_cast<std::size_t>(i)];
+    const Region& own = regions[static_cast<std::size_t>(i)];
+    if (o.collab == GeneratedCollab::Task) {
+      if (i > 0) h.task_cell = random_free_cell(cv, own, rng);
+      const auto d = distances(cv, h.f_cell, [&](Cell x) { return own.contains(x); });
+      if (i > 0) trip = std::max<long long>(trip, distance(d, cv, h.task_cell));
+      continue;
+    }
+    const Region* prev = i > 0 ? &regions[static_cast<std::size_t>(i - 1)] : nullptr;
+    auto inside = [&](Cell x) { return own.contains(x) || (prev != nullptr && prev->contains(x)); };
+    const auto from_f = distances(cv, h.f_cell, inside);
+    for (const auto& door : {h.host_door, h.guest_door})
+      if (door) trip = std::max<long long>(trip, distance(from_f, cv, *door));
+    if (h.host_door && h.guest_door)
+      trip = std::max<long long>(trip, distance(distances(cv, *h.guest_door, inside), cv, *h.host_door));
+  }
+
+  const std::string name = o.name.empty() ? "generated-" + std::to_string(n) + "-s" + std::to_string(o.seed) : o.name;
+  std::vector<std::string> none(heavy.size());
+  const std::string bare = render(o, name, cv, regions, heavy, none, "");
+  auto loaded = load_scenario(bare, "generated");
+  if (!loaded) throw InvalidState("generate_scenario: the loader refuses the layout: " + loaded.error().format());
+  const std::optional<ScenarioSweep> sweep = scenario_sweep(*loaded, false);
+  if (!sweep) throw InvalidState("generate_scenario: no agile robot");  // render() always writes R0
+  const Tick bound = o.bound == GeneratedBound::PaperTotal ? sweep->bounds.t_total : sweep->t_worst;
+  const long long k = loaded->ticks_per_unit;
+
+  // Slot A opens once the bound has passed and every own term is over with a trip to spare;
+  // slot B one trip after slot A closes.
+  const long long a_lo = std::max<long long>((bound + k - 1) / k + 1, own_end + trip + 1);
+  const Window slot_a{a_lo, a_lo + kSlotWidth};
+  const Window slot_b{slot_a.hi + trip + 1, slot_a.hi + trip + 1 + kSlotWidth};
+  long long last = own_end;
+  std::vector<std::string> missions(heavy.size());
+  for (int i = 0; i < n; ++i) {
+    const HeavyPlan& h = heavy[static_cast<std::size_t>(i)];
+    const Region& reg = regions[static_cast<std::size_t>(i)];
+    const std::string me = robot_name(i);
+    std::string m = "G" + window_text(h.g) + " " + me + "@" + reg.name + "." + std::to_string(free_index(cv, reg, h.g_cell)) +
+                    " & F" + window_text(h.f) + " " + me + "@" + reg.name + "." +
+                    std::to_string(free_index(cv, reg, h.f_cell));
+    if (i + 1 < n) {
+      const std::string next = robot_name(i + 1);
+      if (o.collab == GeneratedCollab::Meet) {
+        // Hosts alternate between the slots, so that nobody hosts and visits at once.
+        const Window w = i % 2 == 0 ? slot_a : slot_b;
+        const std::string cell = reg.name + "." + std::to_string(free_index(cv, reg, *h.host_door));
+        m += " & F" + window_text(w) + " (" + me + "@" + cell + " & " + next + "@" + cell + ")";
+        last = std::max(last, w.hi);
+      } else {
+        const Region& nreg = regions[static_cast<std::size_t>(i + 1)];
+        const Cell c = heavy[static_cast<std::size_t>(i + 1)].task_cell;
+        m += " & F" + window_text(slot_a) + " " + next + "@" + nreg.name + "." + std::to_string(free_index(cv, nreg, c));
+        last = std::max(last, slot_a.hi);
+      }
+    }
+    missions[static_cast<std::size_t>(i)] = m;
+  }
+
+  std::ostringstream comment;
+  comment << "# Generated by `mitl generate --robots " << n << " --region-size " << o.region_rows << "x" << o.region_cols
+          << " --obstacles " << o.obstacles << " --seed " << o.seed << " --metric "
+          << (o.metric == SensingMetric::Chebyshev ? "chebyshev" : "euclidean") << " --exchange "
+          << (o.exchange == ExchangeMode::Eager ? "eager" : "paper") << " --collab "
+          << (o.collab == GeneratedCollab::Task ? "task" : "meet") << " --after "
+          << (o.bound == GeneratedBound::WorstCase ? "worst" : "total") << "`.\n"
+          << "# " << br << "x" << bc << " regions in snake order, ticks_per_unit " << k << " (Eq. 8); exchange bound "
+          << bound << " ticks (" << (o.bound == GeneratedBound::WorstCase ? "worst case" : "t_total")
+          << "); collaborative windows from time " << slot_a.lo << ".\n";
+
+  GeneratedScenario out;
+  out.yaml = render(o, name, cv, regions, heavy, missions, comment.str());
+  out.grid_rows = cv.rows;
+  out.grid_cols = cv.cols;
+  out.regions = static_cast<int>(regions.size());
+  out.ticks_per_unit = static_cast<int>(k);
+  out.exchange_bound = bound;
+  out.end_tick = last * k + k;  // default_end_tick(): the last window end plus one heavy step
+  return out;
+}
+
+}  // namespace mitl

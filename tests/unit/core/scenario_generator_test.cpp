@@ -1,0 +1,243 @@
+// Tests of the scale-study generator (core/src/model/scenario_generator.cpp): what it writes
+// loads, passes what `mitl check` checks, decomposes into requests for the next robot, is a
+// function of its seed, honours the obstacle density with connected regions, and small ones
+// run with every request accepted and every mission held.
+#include <gtest/gtest.h>
+
+#include <deque>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "mitl/agents/make_agent.hpp"
+#include "mitl/base/error.hpp"
+#include "mitl/exchange/decompose.hpp"
+#include "mitl/exchange/sweep.hpp"
+#include "mitl/formula/mission.hpp"
+#include "mitl/formula/verdict.hpp"
+#include "mitl/model/scenario_generator.hpp"
+#include "mitl/world/lockstep.hpp"
+
+namespace mitl {
+namespace {
+
+GeneratedScenario generate(const GeneratorOptions& o) {
+  Result<GeneratedScenario> g = generate_scenario(o);
+  EXPECT_TRUE(g.ok()) << (g.ok() ? "" : g.error().format());
+  return g.value();
+}
+
+Scenario load(const GeneratedScenario& g) {
+  Result<Scenario> sc = load_scenario(g.yaml, "generated.yaml");
+  EXPECT_TRUE(sc.ok()) << (sc.ok() ? "" : sc.error().format()) << "\n" << g.yaml;
+  return sc.value();
+}
+
+GeneratorOptions options(int robots, double obstacles, std::uint64_t seed) {
+  GeneratorOptions o;
+  o.robots = robots;
+  o.obstacles = obstacles;
+  o.seed = seed;
+  return o;
+}
+
+/// The free cells of `reg` reachable from its first free cell, moving inside the region.
+std::size_t reachable_in(const Scenario& sc, const Region& reg) {
+  const std::vector<Cell> cells = reg.free_cells(sc.grid);
+  if (cells.empty()) return 0;
+  std::set<Cell> seen{cells.front()};
+  std::deque<Cell> q{cells.front()};
+  while (!q.empty()) {
+    const Cell c = q.front();
+    q.pop_front();
+    for (const Cell& n : sc.grid.free_neighbors(c))
+      if (reg.contains(n) && seen.insert(n).second) q.push_back(n);
+  }
+  return seen.size();
+}
+
+/// What `mitl check` checks (tools/check_command.cpp, sweep_report.cpp): every mission is in
+/// the fragment, Eq. 8 holds and the exact check proves detection in every region.
+void expect_valid(const Scenario& sc) {
+  for (const RobotSpec& r : sc.robots) {
+    if (r.mission.empty()) continue;
+    const Result<Mission> m = analyze_mission(sc, r.name, r.mission);
+    EXPECT_TRUE(m.ok()) << r.name << ": " << (m.ok() ? "" : m.error().format());
+  }
+  const std::optional<ScenarioSweep> sw = scenario_sweep(sc, true);
+  ASSERT_TRUE(sw.has_value());
+  EXPECT_TRUE(sw->bounds.eq8_holds);
+  EXPECT_TRUE(sw->exact_holds);
+}
+
+TEST(ScenarioGenerator, LayoutIsNearSquareInSnakeOrder) {
+  struct Case {
+    int robots, rows, cols, regions;
+  };
+  for (const Case c : {Case{1, 8, 8, 1}, Case{4, 16, 16, 4}, Case{7, 24, 24, 9}, Case{32, 32, 64, 32},
+                       Case{128, 64, 128, 128}}) {
+    const GeneratedScenario g = generate(options(c.robots, 0, 1));
+    EXPECT_EQ(g.grid_rows, c.rows) << c.robots;
+    EXPECT_EQ(g.grid_cols, c.cols) << c.robots;
+    EXPECT_EQ(g.regions, c.regions) << c.robots;
+    const Scenario sc = load(g);
+    ASSERT_EQ(static_cast<int>(sc.regions.size()), c.regions);
+    EXPECT_EQ(static_cast<int>(sc.robots.size()), c.robots + 1);  // and the agile robot
+    // Consecutive regions of the snake share a border, so the agile robot's nearest-first
+    // order and the collaborative pairs follow it.
+    for (std::size_t k = 0; k + 1 < sc.regions.size(); ++k) {
+      const Region& a = sc.regions[k];
+      const Region& b = sc.regions[k + 1];
+      const bool side_by_side = a.row_lo == b.row_lo && (a.col_hi + 1 == b.col_lo || b.col_hi + 1 == a.col_lo);
+      const bool stacked = a.col_lo == b.col_lo && a.row_hi + 1 == b.row_lo;
+      EXPECT_TRUE(side_by_side || stacked) << a.name << " and " << b.name;
+    }
+  }
+}
+
+TEST(ScenarioGenerator, EveryScenarioLoadsAndIsValid) {
+  std::vector<GeneratorOptions> all;
+  for (int robots : {1, 2, 4, 7, 9, 16})
+    for (double density : {0.0, 0.15, 0.3}) all.push_back(options(robots, density, 100 + static_cast<std::uint64_t>(robots)));
+  GeneratorOptions cheb = options(6, 0.2, 3);
+  cheb.metric = SensingMetric::Chebyshev;
+  GeneratorOptions task = options(5, 0.1, 4);
+  task.collab = GeneratedCollab::Task;
+  task.exchange = ExchangeMode::Eager;
+  GeneratorOptions odd = options(3, 0.1, 5);
+  odd.region_rows = 5;
+  odd.region_cols = 9;
+  odd.bound = GeneratedBound::WorstCase;
+  all.insert(all.end(), {cheb, task, odd});
+  for (const GeneratorOptions& o : all) {
+    SCOPED_TRACE("robots " + std::to_string(o.robots) + " density " + std::to_string(o.obstacles) + " seed " +
+                 std::to_string(o.seed));
+    const GeneratedScenario g = generate(o);
+    const Scenario sc = load(g);
+    expect_valid(sc);
+    EXPECT_EQ(sc.metric, o.metric);
+    EXPECT_EQ(sc.exchange, o.exchange);
+    EXPECT_EQ(g.ticks_per_unit, sc.ticks_per_unit);
+    EXPECT_EQ(g.end_tick, default_end_tick(sc));
+    const std::optional<ScenarioSweep> sw = scenario_sweep(sc, false);
+    ASSERT_TRUE(sw.has_value());
+    EXPECT_EQ(g.exchange_bound, o.bound == GeneratedBound::PaperTotal ? sw->bounds.t_total : sw->t_worst);
+  }
+}
+
+TEST(ScenarioGenerator, MissionsAskTheNextRobotAfterTheExchangeBound) {
+  for (const GeneratedCollab collab : {GeneratedCollab::Meet, GeneratedCollab::Task}) {
+    GeneratorOptions o = options(9, 0.2, 42);
+    o.collab = collab;
+    const GeneratedScenario g = generate(o);
+    const Scenario sc = load(g);
+    for (int i = 1; i <= o.robots; ++i) {
+      const std::string me = "R" + std::to_string(i), next = "R" + std::to_string(i + 1);
+      SCOPED_TRACE(me);
+      const RobotSpec* r = sc.robot(me);
+      ASSERT_NE(r, nullptr);
+      EXPECT_EQ(r->region, "W" + std::to_string(i));
+      const Result<Mission> m = analyze_mission(sc, me, r->mission);
+      ASSERT_TRUE(m.ok()) << m.error().format();
+      // An own G, an own F, and (all but the last robot) one term with the next robot.
+      ASSERT_EQ(m->terms.size(), i < o.robots ? 3u : 2u);
+      EXPECT_EQ(m->terms[0].kind, TermKind::Always);
+      EXPECT_EQ(m->terms[0].cls, TermClass::Own);
+      EXPECT_EQ(m->terms[1].kind, TermKind::Eventually);
+      EXPECT_EQ(m->terms[1].cls, TermClass::Own);
+      const Result<Decomposition, NoSolution> d = decompose(sc, *m);
+      ASSERT_TRUE(d.ok()) << d.error().reason;
+      if (i == o.robots) {
+        EXPECT_TRUE(d->requests.empty());
+        continue;
+      }
+      const MissionTerm& c = m->terms[2];
+      EXPECT_EQ(c.kind, TermKind::Eventually);
+      EXPECT_EQ(c.cls, collab == GeneratedCollab::Meet ? TermClass::Meet : TermClass::Collab);
+      EXPECT_GT(c.lo, g.exchange_bound) << "the request would be due before the agile robot delivers it";
+      // The meeting cell lies in the host's region (the promise must be plannable there), the
+      // task cell in the next robot's.
+      const Region* where = sc.region(collab == GeneratedCollab::Meet ? r->region : sc.robot(next)->region);
+      EXPECT_TRUE(where->contains(c.atoms.back().cell));
+      ASSERT_EQ(d->requests.size(), 1u);
+      EXPECT_EQ(d->requests.begin()->first, next);
+    }
+  }
+}
+
+TEST(ScenarioGenerator, SameSeedSameBytesOtherSeedOtherScenario) {
+  const GeneratorOptions o = options(16, 0.2, 7);
+  const std::string a = generate(o).yaml;
+  EXPECT_EQ(a, generate(o).yaml);
+  EXPECT_NE(a, generate(options(16, 0.2, 8)).yaml);
+}
+
+TEST(ScenarioGenerator, ObstacleDensityIsHonouredAndRegionsStayConnected) {
+  for (const double density : {0.0, 0.1, 0.25, 0.4}) {
+    GeneratorOptions o = options(9, density, 11);
+    o.region_rows = 10;
+    o.region_cols = 7;
+    const Scenario sc = load(generate(o));
+    const int expected = static_cast<int>(density * 70 + 0.5);
+    for (const Region& reg : sc.regions) {
+      SCOPED_TRACE(reg.name + " at density " + std::to_string(density));
+      const std::vector<Cell> free = reg.free_cells(sc.grid);
+      EXPECT_EQ(static_cast<int>(free.size()), 70 - expected);
+      EXPECT_EQ(reachable_in(sc, reg), free.size());
+    }
+    for (const RobotSpec& r : sc.robots) EXPECT_TRUE(sc.grid.is_free(r.start)) << r.name;
+  }
+}
+
+TEST(ScenarioGenerator, ImpossibleRequestsAreValuesAndMisuseThrows) {
+  // Nine of ten cells of a 2x5 region cannot be blocked with its start and door kept free.
+  GeneratorOptions dense = options(4, 0.9, 1);
+  dense.region_rows = 2;
+  dense.region_cols = 5;
+  const Result<GeneratedScenario> d = generate_scenario(dense);
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(d.error().key, "obstacles");
+  // 32x32 regions of 200x200 cells do not fit a 4096x4096 grid.
+  GeneratorOptions huge = options(1024, 0, 1);
+  huge.region_rows = huge.region_cols = 200;
+  const Result<GeneratedScenario> big = generate_scenario(huge);
+  ASSERT_FALSE(big.ok());
+  EXPECT_EQ(big.error().key, "robots");
+  GeneratorOptions named = options(2, 0, 1);
+  named.name = "two\nlines";
+  ASSERT_FALSE(generate_scenario(named).ok());
+  EXPECT_EQ(generate_scenario(named).error().key, "name");
+  named.name = "quote \" and: colon";
+  EXPECT_EQ(load(generate(named)).name, "quote \" and: colon");
+
+  EXPECT_THROW((void)generate_scenario(options(0, 0, 1)), InvalidArgument);
+  EXPECT_THROW((void)generate_scenario(options(4, 1.0, 1)), InvalidArgument);
+  EXPECT_THROW((void)generate_scenario(options(4, -0.1, 1)), InvalidArgument);
+  GeneratorOptions tiny = options(4, 0, 1);
+  tiny.region_cols = 1;
+  EXPECT_THROW((void)generate_scenario(tiny), InvalidArgument);
+}
+
+TEST(ScenarioGenerator, SmallScenariosRunWithEveryRequestAccepted) {
+  for (const GeneratorOptions& o : {options(4, 0, 1), options(6, 0.2, 2), options(9, 0.3, 3)}) {
+    SCOPED_TRACE("robots " + std::to_string(o.robots) + " seed " + std::to_string(o.seed));
+    const Scenario sc = load(generate(o));
+    World world(sc);
+    InMemoryBus bus = in_memory_bus_for(sc);
+    run_world(world, bus);
+    int requests = 0;
+    for (const TraceEvent& e : world.recording().events) {
+      if (e.type != EventKind::Replan) continue;
+      for (const RequestOutcome& out : e.outcomes) {
+        ++requests;
+        EXPECT_TRUE(out.accepted) << e.robot << ": " << out.detail;
+      }
+    }
+    EXPECT_EQ(requests, o.robots - 1);  // one request per robot but the last
+    ASSERT_EQ(static_cast<int>(world.recording().verdict.size()), o.robots);
+    for (const auto& [robot, v] : world.recording().verdict) EXPECT_TRUE(v.satisfied) << robot;
+  }
+}
+
+}  // namespace
+}  // namespace mitl

@@ -1,0 +1,96 @@
+// `mitl generate`: write a seeded scale-study scenario (scenario_generator.hpp) as YAML.
+#include <fstream>
+#include <iostream>
+#include <regex>
+#include <string>
+
+#include "command.hpp"
+#include "mitl/model/scenario_generator.hpp"
+
+namespace mitl::cli {
+namespace {
+
+struct GenerateOptions {
+  GeneratorOptions gen;
+  std::string region_size = "8x8";
+  std::string metric = "euclidean";
+  std::string exchange = "paper";
+  std::string collab = "meet";
+  std::string after = "total";
+  std::string out = "-";
+};
+
+/// "RxC" or "N" (square) into the generator's region sides, or exit 2.
+void parse_region_size(const std::string& text, GeneratorOptions& g) {
+  static const std::regex form(R"(([0-9]{1,4})(?:x([0-9]{1,4}))?)");
+  std::smatch m;
+  if (!std::regex_match(text, m, form))
+    fail("--region-size: '" + text + "' is not ROWSxCOLS or SIDE (e.g. 8x8 or 8)");
+  g.region_rows = std::stoi(m[1].str());
+  g.region_cols = m[2].matched ? std::stoi(m[2].str()) : g.region_rows;
+  if (g.region_rows < 2 || g.region_cols < 2 || g.region_rows > 1024 || g.region_cols > 1024)
+    fail("--region-size: each side must be in 2..1024, got " + text);
+}
+
+int run_generate(GenerateOptions o) {
+  parse_region_size(o.region_size, o.gen);
+  o.gen.metric = o.metric == "chebyshev" ? SensingMetric::Chebyshev : SensingMetric::Euclidean;
+  o.gen.exchange = o.exchange == "eager" ? ExchangeMode::Eager : ExchangeMode::Paper;
+  o.gen.collab = o.collab == "task" ? GeneratedCollab::Task : GeneratedCollab::Meet;
+  o.gen.bound = o.after == "worst" ? GeneratedBound::WorstCase : GeneratedBound::PaperTotal;
+  const Result<GeneratedScenario> g = generate_scenario(o.gen);
+  if (!g) {
+    Diagnostic d = g.error();
+    d.key = "--" + d.key;  // the generator names the option without its dashes
+    fail(d);
+  }
+  if (o.out == "-") {
+    std::cout << g->yaml;
+  } else {
+    std::ofstream f(o.out, std::ios::binary);
+    f << g->yaml;
+    if (!f) fail("--out: cannot write " + o.out);
+  }
+  // The figures go to stderr, so that `mitl generate > s.yaml` leaves a clean file.
+  std::cerr << "generated " << o.gen.robots << " heavy robots on a " << g->grid_rows << "x" << g->grid_cols << " grid ("
+            << g->regions << " regions), ticks_per_unit " << g->ticks_per_unit << ", exchange bound "
+            << g->exchange_bound << " ticks, run of " << g->end_tick << " ticks"
+            << (o.out == "-" ? "" : ": " + o.out) << "\n";
+  return 0;
+}
+
+}  // namespace
+
+Runner add_generate(CLI::App& app) {
+  auto o = std::make_shared<GenerateOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "generate", "Write a seeded scale-study scenario: regions in snake order, one heavy robot each, one agile robot");
+  sub->add_option("--robots", o->gen.robots, "Heavy robots (one per region, regions near-square)")
+      ->check(CLI::Range(1, 65535))
+      ->capture_default_str();
+  sub->add_option("--region-size", o->region_size, "Cells per region, ROWSxCOLS or SIDE")->capture_default_str();
+  sub->add_option("--obstacles", o->gen.obstacles, "Fraction of each region's cells blocked, every region kept connected")
+      ->check(CLI::Range(0.0, 0.99))
+      ->capture_default_str();
+  sub->add_option("--seed", o->gen.seed, "Seed: the same options and seed give the same file")->capture_default_str();
+  sub->add_option("--metric", o->metric, "Sensing metric")
+      ->check(CLI::IsMember({"euclidean", "chebyshev"}))
+      ->capture_default_str();
+  sub->add_option("--exchange", o->exchange, "Request exchange: paper (two rounds) or eager")
+      ->check(CLI::IsMember({"paper", "eager"}))
+      ->capture_default_str();
+  sub->add_option("--collab", o->collab,
+                  "Collaborative term with the next robot: meet (it comes to a cell of this robot's region) or task "
+                  "(it visits a cell of its own region)")
+      ->check(CLI::IsMember({"meet", "task"}))
+      ->capture_default_str();
+  sub->add_option("--after", o->after,
+                  "Collaborative windows after: total (the paper's t_total) or worst (the implementation's worst case)")
+      ->check(CLI::IsMember({"total", "worst"}))
+      ->capture_default_str();
+  sub->add_option("--name", o->gen.name, "Scenario name (default generated-<robots>-s<seed>)");
+  sub->add_option("--out", o->out, "Output YAML file, - for stdout")->capture_default_str();
+  return [o] { return run_generate(*o); };
+}
+
+}  // namespace mitl::cli
