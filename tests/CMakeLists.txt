@@ -41,7 +41,7 @@ foreach(t convert run_secret world_session agent_session)
 endforeach()
 
 # ---- integration: the command line ----
-foreach(t cli render)
+foreach(t cli generate render)
   mitl_add_test(${t}_test integration/${t}_test.cpp integration LIBS mitl::world mitl::agents mitl::protocol)
 endforeach()
 

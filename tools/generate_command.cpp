@@ -39,11 +39,8 @@ int run_generate(GenerateOptions o) {
   o.gen.collab = o.collab == "task" ? GeneratedCollab::Task : GeneratedCollab::Meet;
   o.gen.bound = o.after == "worst" ? GeneratedBound::WorstCase : GeneratedBound::PaperTotal;
   const Result<GeneratedScenario> g = generate_scenario(o.gen);
-  if (!g) {
-    Diagnostic d = g.error();
-    d.key = "--" + d.key;  // the generator names the option without its dashes
-    fail(d);
-  }
+  // The generator names the option at fault (without its dashes).
+  if (!g) fail("--" + g.error().key + ": " + g.error().message);
   if (o.out == "-") {
     std::cout << g->yaml;
   } else {

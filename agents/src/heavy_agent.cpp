@@ -27,11 +27,9 @@ HeavyAgent::HeavyAgent(const Scenario& scenario, const std::string& robot, ScanM
 }
 
 void HeavyAgent::set_plan(std::vector<Cell> plan, Tick start) {
-  plan_ = std::move(plan);
+  // Held as its changes: a plan spans the run's horizon but moves once per step at most.
+  plan_ = TimedPath(plan);
   plan_start_ = start;
-  plan_changes_.clear();
-  for (std::size_t k = 1; k < plan_.size(); ++k)
-    if (plan_[k] != plan_[k - 1]) plan_changes_.push_back(k);
 }
 
 Cell HeavyAgent::planned(Tick t) const {
@@ -139,22 +137,26 @@ void HeavyAgent::promise(const Observation& obs, Decision& d) const {
   // The decision at tick t is planned(t + 1): it changes at t = plan_start_ + k - 1 for each
   // change k of the plan. A long plan is promised in pieces, so a decision stays small.
   constexpr std::size_t kMaxMoves = 256;
-  auto k = std::upper_bound(plan_changes_.begin(), plan_changes_.end(), static_cast<std::size_t>(std::max<Tick>(0, d.tick + 1 - plan_start_)));
-  for (; k != plan_changes_.end(); ++k) {
-    const Tick t = plan_start_ + static_cast<Tick>(*k) - 1;
+  const auto& changes = plan_.changes();
+  const Tick after = std::max<Tick>(0, d.tick + 1 - plan_start_);
+  auto k = std::upper_bound(changes.begin(), changes.end(), after,
+                            [](Tick t, const TimedPath::Change& c) { return t < c.tick; });
+  for (; k != changes.end(); ++k) {
+    const Tick t = plan_start_ + k->tick - 1;
     if (d.moves.size() == kMaxMoves) {
       d.quiet_until = t - 1;
       break;
     }
-    d.moves.push_back({t, plan_[*k]});
+    d.moves.push_back({t, k->cell});
   }
 }
 
 Decision HeavyAgent::act(const Observation& obs) {
   Decision out;
   out.tick = obs.tick;
-  if (history_.size() <= static_cast<std::size_t>(obs.tick)) history_.resize(static_cast<std::size_t>(obs.tick) + 1, obs.cell);
-  history_[static_cast<std::size_t>(obs.tick)] = obs.cell;
+  // Ticks arrive in order, skipped ones stepped through (PromisingAgent), so the history grows
+  // by one tick per call.
+  if (obs.tick >= history_.ticks()) history_.append(obs.tick, obs.cell);
   if (!started_) start(obs, out);
 
   for (const RadioMessage& msg : obs.inbox) {

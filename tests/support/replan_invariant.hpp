@@ -64,7 +64,7 @@ inline int check_replan_never_later(const Scenario& sc, const Recording& rec, in
     EXPECT_TRUE(run_satisfies(sc, r.name, path, held)) << r.name << " does not meet what it follows";
     const Tick old_settle = settle_tick(path, held);
     for (Tick now = from; now < static_cast<Tick>(path.size()); now += stride) {
-      const std::vector<Cell> history(path.begin(), path.begin() + now + 1);
+      const TimedPath history(std::vector<Cell>(path.begin(), path.begin() + now + 1));
       auto p = plan_from_history(sc, r.name, wts, history, now, held);
       EXPECT_TRUE(p.ok()) << r.name << " at tick " << now << ": " << (p.ok() ? "" : p.error().detail);
       if (!p.ok()) return checked;

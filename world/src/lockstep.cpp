@@ -36,7 +36,12 @@ struct Promise {
 class Loop {
  public:
   Loop(World& world, AgentBus& bus, const TickCallback& on_tick, const LoopOptions& options)
-      : world_(world), bus_(bus), on_tick_(on_tick), mode_(options.lookahead), lockstep_from_(options.lockstep_from) {}
+      : world_(world),
+        bus_(bus),
+        on_tick_(on_tick),
+        mode_(options.lookahead),
+        lockstep_from_(options.lockstep_from),
+        alive_count_(world.alive().size()) {}
 
   /// The next round to hold, advancing the world without one over every tick at which all
   /// robots are covered by their promises; nullopt when the run is over.
@@ -93,8 +98,12 @@ class Loop {
     promised_.clear();
     world_.advance(decisions);
     ++stats_.ticks;
-    // A dropped robot's promise is void (it is never observed again).
-    std::erase_if(promises_, [&](const auto& e) { return !world_.alive(e.first); });
+    // A dropped robot's promise is void (it is never observed again). Drops are rare: look
+    // only when the number of live robots changed.
+    if (world_.alive().size() != alive_count_) {
+      alive_count_ = world_.alive().size();
+      std::erase_if(promises_, [&](const auto& e) { return !world_.alive(e.first); });
+    }
     if (on_tick_) on_tick_(world_);
   }
 
@@ -107,6 +116,7 @@ class Loop {
   std::map<std::string, Decision> promised_;            ///< the open round's tick, robots not asked
   std::map<std::string, std::vector<std::string>> linked_;  ///< links of the observation last sent
   LoopStats stats_;
+  std::size_t alive_count_ = 0;
 };
 
 }  // namespace

@@ -72,30 +72,45 @@ struct Canvas {
   void set(Cell c, bool b) { blocked[static_cast<std::size_t>(c.row * cols + c.col)] = b ? 1 : 0; }
 };
 
-/// Breadth-first distances (in moves) from `from` over the free cells for which `inside` holds;
-/// -1 where unreachable. Indexed row-major over the whole canvas.
-template <class Inside>
-std::vector<int> distances(const Canvas& cv, Cell from, Inside inside) {
-  std::vector<int> d(cv.blocked.size(), -1);
+/// Breadth-first distances (in moves) from `from` over the free cells of the rectangle `area`
+/// (a region, or two neighbouring ones); indexed like the rectangle's cells, -1 where unreachable.
+/// Local to the rectangle so that the many searches of a large grid stay small.
+struct Distances {
+  Region area;
+  std::vector<int> d;
+  [[nodiscard]] int to(Cell c) const {
+    return d[static_cast<std::size_t>((c.row - area.row_lo) * area.width() + (c.col - area.col_lo))];
+  }
+};
+
+Distances distances(const Canvas& cv, Cell from, const Region& area) {
+  Distances out{area, std::vector<int>(static_cast<std::size_t>(area.height() * area.width()), -1)};
+  auto at = [&](Cell c) -> int& {
+    return out.d[static_cast<std::size_t>((c.row - area.row_lo) * area.width() + (c.col - area.col_lo))];
+  };
   std::deque<Cell> q{from};
-  d[static_cast<std::size_t>(from.row * cv.cols + from.col)] = 0;
+  at(from) = 0;
   while (!q.empty()) {
     const Cell c = q.front();
     q.pop_front();
-    const int dc = d[static_cast<std::size_t>(c.row * cv.cols + c.col)];
+    const int dc = at(c);
     for (const Cell n : {Cell{c.row - 1, c.col}, Cell{c.row + 1, c.col}, Cell{c.row, c.col - 1}, Cell{c.row, c.col + 1}}) {
-      if (n.row < 0 || n.col < 0 || n.row >= cv.rows || n.col >= cv.cols || !inside(n) || !cv.free(n)) continue;
-      int& dn = d[static_cast<std::size_t>(n.row * cv.cols + n.col)];
-      if (dn >= 0) continue;
-      dn = dc + 1;
+      if (!area.contains(n) || !cv.free(n) || at(n) >= 0) continue;
+      at(n) = dc + 1;
       q.push_back(n);
     }
   }
-  return d;
+  return out;
 }
 
-int distance(const std::vector<int>& d, const Canvas& cv, Cell to) {
-  return d[static_cast<std::size_t>(to.row * cv.cols + to.col)];
+/// The rectangle covering two regions that share a whole side (consecutive blocks of the snake).
+Region united(const Region& a, const Region& b) {
+  Region u;
+  u.row_lo = std::min(a.row_lo, b.row_lo);
+  u.row_hi = std::max(a.row_hi, b.row_hi);
+  u.col_lo = std::min(a.col_lo, b.col_lo);
+  u.col_hi = std::max(a.col_hi, b.col_hi);
+  return u;
 }
 
 /// Blocks `count` random cells of `reg` (never one of `keep`) such that its free cells stay
@@ -112,8 +127,8 @@ int place_obstacles(Canvas& cv, const Region& reg, const std::vector<Cell>& keep
     if (placed == count) break;
     cv.set(c, true);
     // `keep` is never empty (the start), so it anchors the connectivity check.
-    const auto d = distances(cv, keep.front(), [&](Cell x) { return reg.contains(x); });
-    const auto reached = std::count_if(d.begin(), d.end(), [](int v) { return v >= 0; });
+    const Distances d = distances(cv, keep.front(), reg);
+    const auto reached = std::count_if(d.d.begin(), d.d.end(), [](int v) { return v >= 0; });
     if (reached == free_cells - 1) {
       ++placed;
       --free_cells;
@@ -283,11 +298,10 @@ Result<GeneratedScenario> generate_scenario(const GeneratorOptions& o) {
   for (int i = 0; i < n; ++i) {
     HeavyPlan& h = heavy[static_cast<std::size_t>(i)];
     const Region& reg = regions[static_cast<std::size_t>(i)];
-    auto in_reg = [&](Cell x) { return reg.contains(x); };
     h.g_cell = random_free_cell(cv, reg, rng);
     h.f_cell = random_free_cell(cv, reg, rng);
-    const int to_g = distance(distances(cv, h.start, in_reg), cv, h.g_cell);
-    const int g_to_f = distance(distances(cv, h.g_cell, in_reg), cv, h.f_cell);
+    const int to_g = distances(cv, h.start, reg).to(h.g_cell);
+    const int g_to_f = distances(cv, h.g_cell, reg).to(h.f_cell);
     h.g.lo = to_g + 1 + draw_below(rng, 3);
     h.g.hi = h.g.lo + 2 + draw_below(rng, 3);
     h.f.lo = h.g.hi + 1 + draw_below(rng, 3);
@@ -303,17 +317,14 @@ Result<GeneratedScenario> generate_scenario(const GeneratorOptions& o) {
     const Region& own = regions[static_cast<std::size_t>(i)];
     if (o.collab == GeneratedCollab::Task) {
       if (i > 0) h.task_cell = random_free_cell(cv, own, rng);
-      const auto d = distances(cv, h.f_cell, [&](Cell x) { return own.contains(x); });
-      if (i > 0) trip = std::max<long long>(trip, distance(d, cv, h.task_cell));
+      if (i > 0) trip = std::max<long long>(trip, distances(cv, h.f_cell, own).to(h.task_cell));
       continue;
     }
-    const Region* prev = i > 0 ? &regions[static_cast<std::size_t>(i - 1)] : nullptr;
-    auto inside = [&](Cell x) { return own.contains(x) || (prev != nullptr && prev->contains(x)); };
-    const auto from_f = distances(cv, h.f_cell, inside);
+    const Region area = i > 0 ? united(own, regions[static_cast<std::size_t>(i - 1)]) : own;
+    const Distances from_f = distances(cv, h.f_cell, area);
     for (const auto& door : {h.host_door, h.guest_door})
-      if (door) trip = std::max<long long>(trip, distance(from_f, cv, *door));
-    if (h.host_door && h.guest_door)
-      trip = std::max<long long>(trip, distance(distances(cv, *h.guest_door, inside), cv, *h.host_door));
+      if (door) trip = std::max<long long>(trip, from_f.to(*door));
+    if (h.host_door && h.guest_door) trip = std::max<long long>(trip, distances(cv, *h.guest_door, area).to(*h.host_door));
   }
 
   const std::string name = o.name.empty() ? "generated-" + std::to_string(n) + "-s" + std::to_string(o.seed) : o.name;

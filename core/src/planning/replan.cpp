@@ -23,7 +23,7 @@ Result<PlanFromNow, PlanRefusal> refuse(RejectReason reason, std::vector<int> te
 
 }  // namespace
 
-PastStatus judge_past(const MissionTerm& term, const std::vector<Cell>& history, Tick now) {
+PastStatus judge_past(const MissionTerm& term, const TimedPath& history, Tick now) {
   if (now < 0 || static_cast<Tick>(history.size()) < now)
     throw InvalidArgument("judge_past: history covers " + std::to_string(history.size()) + " ticks, not " +
                           std::to_string(now));
@@ -49,7 +49,7 @@ bool run_satisfies(const Scenario& scenario, const std::string& robot, const std
 }
 
 Result<PlanFromNow, PlanRefusal> plan_from_history(const Scenario& scenario, const std::string& robot,
-                                                   const Wts& wts, const std::vector<Cell>& history, Tick now,
+                                                   const Wts& wts, const TimedPath& history, Tick now,
                                                    const std::vector<MissionTerm>& terms,
                                                    const SynthesisLimits& limits) {
   if (now < 0 || static_cast<Tick>(history.size()) <= now)
@@ -96,7 +96,8 @@ Result<PlanFromNow, PlanRefusal> plan_from_history(const Scenario& scenario, con
   for (StateId s : plan->path) out.path.push_back(wts.label(s));
 
   // The Monitor, not the planner, has the last word: the recorded past, then the plan.
-  std::vector<Cell> run(history.begin(), history.begin() + now);
+  std::vector<Cell> run = history.to_dense();
+  run.resize(static_cast<std::size_t>(now));
   run.insert(run.end(), out.path.begin(), out.path.end());
   if (!run_satisfies(scenario, robot, run, terms))
     return refuse(RejectReason::Budget, {}, "the planned run failed the monitor check (a planner bug: please report it)");
@@ -106,7 +107,7 @@ Result<PlanFromNow, PlanRefusal> plan_from_history(const Scenario& scenario, con
 UpdateResult update_plan(const UpdateInput& in) {
   if (!in.scenario || !in.wts || !in.history) throw InvalidArgument("update_plan: null scenario, wts or history");
   if (in.refused.size() != in.offered.size()) throw InvalidArgument("update_plan: refused and offered differ in size");
-  const std::vector<Cell>& history = *in.history;
+  const TimedPath& history = *in.history;
   UpdateResult res;
   res.outcomes.resize(in.offered.size());
 

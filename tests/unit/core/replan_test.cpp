@@ -55,7 +55,8 @@ UpdateResult offer(const Scenario& sc, const Wts& wts, const std::vector<Cell>& 
   in.robot = "R1";
   in.wts = &wts;
   in.now = now;
-  in.history = &history;
+  const TimedPath past(history);
+  in.history = &past;
   in.held = held;
   for (const auto& r : requests) in.offered.push_back(terms_of(sc, r));
   in.refused.resize(in.offered.size());
@@ -66,14 +67,14 @@ TEST(JudgePast, AlwaysNeedsEveryRecordedTickAndEventuallyOneVisit) {
   const Scenario sc = corridor(1);
   // At ticks 0..4 the robot was on (0,0),(0,1),(0,2),(0,2),(0,2).
   const std::vector<Cell> h = row0({0, 1, 2, 2, 2});
-  EXPECT_EQ(judge_past(terms_of(sc, "G[2,9] R1@(0,2)")[0], h, 5), PastStatus::Open);
-  EXPECT_EQ(judge_past(terms_of(sc, "G[1,9] R1@(0,2)")[0], h, 5), PastStatus::Lost);
-  EXPECT_EQ(judge_past(terms_of(sc, "G[2,4] R1@(0,2)")[0], h, 5), PastStatus::Met);
-  EXPECT_EQ(judge_past(terms_of(sc, "F[0,9] R1@(0,1)")[0], h, 5), PastStatus::Met);
-  EXPECT_EQ(judge_past(terms_of(sc, "F[2,9] R1@(0,1)")[0], h, 5), PastStatus::Open);
-  EXPECT_EQ(judge_past(terms_of(sc, "F[2,4] R1@(0,1)")[0], h, 5), PastStatus::Lost);
+  EXPECT_EQ(judge_past(terms_of(sc, "G[2,9] R1@(0,2)")[0], TimedPath(h), 5), PastStatus::Open);
+  EXPECT_EQ(judge_past(terms_of(sc, "G[1,9] R1@(0,2)")[0], TimedPath(h), 5), PastStatus::Lost);
+  EXPECT_EQ(judge_past(terms_of(sc, "G[2,4] R1@(0,2)")[0], TimedPath(h), 5), PastStatus::Met);
+  EXPECT_EQ(judge_past(terms_of(sc, "F[0,9] R1@(0,1)")[0], TimedPath(h), 5), PastStatus::Met);
+  EXPECT_EQ(judge_past(terms_of(sc, "F[2,9] R1@(0,1)")[0], TimedPath(h), 5), PastStatus::Open);
+  EXPECT_EQ(judge_past(terms_of(sc, "F[2,4] R1@(0,1)")[0], TimedPath(h), 5), PastStatus::Lost);
   // Tick `now` itself is not the past: the plan starts there.
-  EXPECT_EQ(judge_past(terms_of(sc, "G[5,9] R1@(0,7)")[0], h, 5), PastStatus::Open);
+  EXPECT_EQ(judge_past(terms_of(sc, "G[5,9] R1@(0,7)")[0], TimedPath(h), 5), PastStatus::Open);
 }
 
 TEST(Replan, AlwaysRequestWhoseWindowOpenedOffTheCellIsRefusedAsPast) {
@@ -125,7 +126,7 @@ TEST(Replan, MidStepDeliveryMayMoveAtTheNextBoundaryLikeTheRunningRun) {
   ASSERT_TRUE(r.plan);
   EXPECT_EQ(r.plan->path.at(6), (Cell{0, 1}));  // tick 11
   // And with no request the held term alone replans from the middle of the step.
-  auto again = plan_from_history(sc, "R1", wts, h, 5, held);
+  auto again = plan_from_history(sc, "R1", wts, TimedPath(h), 5, held);
   ASSERT_TRUE(again.ok()) << again.error().detail;
   EXPECT_EQ(again->path.at(6), (Cell{0, 1}));
 }
@@ -139,7 +140,8 @@ TEST(Replan, EachRefusalNamesItsReason) {
   in.robot = "R1";
   in.wts = &wts;
   in.now = 2;
-  in.history = &h;
+  const TimedPath past(h);
+  in.history = &past;
   in.held = terms_of(sc, "G[3,9] R1@(0,0)");
   in.offered = {terms_of(sc, "F[3,12] R1@(0,7)"), {}, terms_of(sc, "F[3,60] R1@(1,7)")};
   in.refused = {std::nullopt, RequestOutcome{false, RejectReason::NotForMe, "addressed to R2"}, std::nullopt};

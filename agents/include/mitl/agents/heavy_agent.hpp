@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "mitl/model/timed_path.hpp"
 #include "mitl/runtime/promising_agent.hpp"
 #include "mitl/exchange/decompose.hpp"
 #include "mitl/formula/mission.hpp"
@@ -53,10 +54,9 @@ class HeavyAgent : public PromisingAgent {
   bool started_ = false;
   bool solved_ = false;                   ///< false after "no solution": the robot stays put
   std::vector<MissionTerm> obligations_;
-  std::vector<Cell> plan_;                ///< plan_[k] is the cell at tick plan_start_ + k
+  TimedPath plan_;                        ///< plan_[k] is the cell at tick plan_start_ + k
   Tick plan_start_ = 0;
-  std::vector<std::size_t> plan_changes_; ///< k with plan_[k] != plan_[k - 1], ascending
-  std::vector<Cell> history_;             ///< own cell at every tick observed so far
+  TimedPath history_;                     ///< own cell at every tick observed so far
   std::vector<Request> outgoing_;
   std::uint32_t next_seq_ = 1;
   std::uint32_t bundle_seq_ = 0;          ///< seq of the request bundle for the agile robot

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "mitl/model/timed_path.hpp"
 #include "mitl/model/cell.hpp"
 #include "mitl/model/message.hpp"
 #include "mitl/formula/mission.hpp"
@@ -38,7 +39,7 @@ enum class PastStatus {
 /// Judges an own term (one atom) at tick `now`; history[k] is the robot's cell at tick k, for
 /// k < now at least (later entries are ignored). Throws InvalidArgument when history is
 /// shorter than `now`.
-PastStatus judge_past(const MissionTerm& term, const std::vector<Cell>& history, Tick now);
+PastStatus judge_past(const MissionTerm& term, const TimedPath& history, Tick now);
 
 /// Why a set of terms cannot be planned from `now`.
 struct PlanRefusal {
@@ -60,7 +61,7 @@ struct PlanFromNow {
 /// well-formed input; throws InvalidArgument when history does not reach `now` or its last
 /// cell is not a state of `wts`.
 Result<PlanFromNow, PlanRefusal> plan_from_history(const Scenario& scenario, const std::string& robot,
-                                                   const Wts& wts, const std::vector<Cell>& history, Tick now,
+                                                   const Wts& wts, const TimedPath& history, Tick now,
                                                    const std::vector<MissionTerm>& terms,
                                                    const SynthesisLimits& limits = {});
 
@@ -75,7 +76,7 @@ struct UpdateInput {
   std::string robot;
   const Wts* wts = nullptr;             ///< where the new run may go (the whole free grid)
   Tick now = 0;
-  const std::vector<Cell>* history = nullptr;  ///< ticks 0..now
+  const TimedPath* history = nullptr;  ///< ticks 0..now
   std::vector<MissionTerm> held;        ///< the obligations the running run satisfies
   /// The delivered requests in delivery order, each parsed into own terms of `robot`; an
   /// entry with a value in `refused` instead is not planned at all.
