@@ -23,6 +23,7 @@ struct Promise {
     return o.tick <= decision.quiet_until && o.inbox.empty() && o.cell == next && o.linked == linked;
   }
   /// The promised decision for tick t (ticks are asked in increasing order).
+  /// Also advances `next` to it.
   Decision at(Tick t) {
     while (cursor < decision.moves.size() && decision.moves[cursor].tick <= t) next = decision.moves[cursor++].next;
     Decision d;
@@ -59,8 +60,8 @@ class Loop {
                            (from != lockstep_from_.end() && o.tick >= from->second) ||
                            std::find(due.begin(), due.end(), name) != due.end();
         if (!asked) {
-          promised_.emplace(name, p->second.at(o.tick));
-          p->second.next = promised_[name].next;
+          // Observations come in name order, so each promised decision goes at the end.
+          promised_.emplace_hint(promised_.end(), name, p->second.at(o.tick));
           continue;
         }
         if (p != promises_.end()) promises_.erase(p);
