@@ -30,6 +30,7 @@ using Clock = std::chrono::steady_clock;
 
 struct LaunchOptions {
   std::string scenario, out, transport = "fastdds", exchange, profile, cyclone_config, security, bin_dir;
+  std::string lookahead = "on";
   std::string discovery = "simple", discovery_address;
   std::vector<std::string> faults;
   int domain = 0;
@@ -226,6 +227,7 @@ int run_launch(const LaunchOptions& o) {
                                     "--domain", std::to_string(o.domain), "--deadline-ms", std::to_string(o.deadline_ms),
                                     "--seed", std::to_string(o.seed), "--progress"};
   if (!o.exchange.empty()) world.insert(world.end(), {"--exchange", o.exchange});
+  world.insert(world.end(), {"--lookahead", o.lookahead});
   // mixed: the world and every second robot (R1, R3, ...) on Fast DDS, the others (R0, R2, ...)
   // on Cyclone, so that half of the world's links cross vendors and both vendors' agents run.
   auto vendor_of = [&](std::size_t robot_index) -> std::string {
@@ -368,6 +370,9 @@ Runner add_launch(CLI::App& app) {
                   "Fast DDS, R0, R2, ... on Cyclone)")
       ->check(CLI::IsMember({"fastdds", "cyclone", "mixed"}));
   sub->add_option("--exchange", o->exchange, "paper | eager")->check(CLI::IsMember({"paper", "eager"}));
+  sub->add_option("--lookahead", o->lookahead,
+                  "on: rounds only where some robot leaves its promise (default); off: every robot every tick")
+      ->check(CLI::IsMember({"on", "off"}));
   sub->add_option("--fault", o->faults, "kill:R3@20 | stall:R1@10:5 | loss:0.3 | delay:R2:3 (repeatable)");
   sub->add_option("--domain", o->domain, "DDS domain id")->check(CLI::Range(0, 232));
   sub->add_option("--seed", o->seed, "Seed of the loss fault");

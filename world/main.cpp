@@ -262,6 +262,7 @@ int main(int argc, char** argv) {
                                   {"lookahead", lookahead},
                                   {"rounds", stats.rounds},
                                   {"agent_steps", stats.agent_steps},
+                                  {"asked", stats.asked},
                                   {"round_us_median", pct(0.5)},
                                   {"round_us_p99", pct(0.99)},
                                   {"faults", {{"loss", loss}, {"seed", seed}, {"delay", faults.delay}}}};

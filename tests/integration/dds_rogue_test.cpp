@@ -187,7 +187,11 @@ TEST_P(DdsRogueOver, GarbageOnEveryTopicChangesNothingAndCrashesNothing) {
   const fs::path out = dir_ / "run";
   std::optional<int> launch_code;
   {
-    Child launch({kCli, "launch", kScenario, "--out", out.string(), "--domain", domain, "--transport", GetParam()},
+    // Every robot every tick (--lookahead off): the run then lasts long enough (781 rounds)
+    // for the rogue to go through every kind of garbage while it is on; with lookahead the
+    // case study needs 39 rounds, over in milliseconds.
+    Child launch({kCli, "launch", kScenario, "--out", out.string(), "--domain", domain, "--transport", GetParam(),
+                  "--lookahead", "off"},
                  dir_ / "launch.out");
     ProcessWatch watch(launch.pid());
     launch_code = launch.wait(kLaunchBudget);
@@ -364,7 +368,9 @@ TEST_F(DdsRogue, AStalledUnrelatedReaderNeitherDelaysTheEndNorIsBlamedOnARobot) 
   std::optional<int> launch_code;
   bool stalled = false;
   {
-    Child launch({kCli, "launch", kScenario, "--out", out.string(), "--domain", domain}, dir_ / "launch.out");
+    // --lookahead off: the run must go on while the reader is stalled (781 rounds, not 39).
+    Child launch({kCli, "launch", kScenario, "--out", out.string(), "--domain", domain, "--lookahead", "off"},
+                 dir_ / "launch.out");
     ProcessWatch watch(launch.pid());
     // Stall the reader as soon as it has heard the world (it then is a matched reader of R1's
     // observation topic), while the run goes on.

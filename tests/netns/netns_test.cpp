@@ -473,8 +473,9 @@ TEST_F(Netns, WorldAndRobotsOnThreeHostsGiveTheSingleProcessTrace) {
   for (const auto& [robot, v] : trace["verdict"].items()) EXPECT_TRUE(v["satisfied"].get<bool>()) << robot;
 
   // The traffic crossed the bridge. The world's host has only lo and eth0 and a route to the
-  // bridge subnet only; per tick each robot receives an observation and sends a decision, so
-  // each host's eth0 carried at least (robots on it) x ticks packets each way.
+  // bridge subnet only; per round each robot asked receives an observation and sends a
+  // decision (run.asked counts them per robot; lookahead skips the quiet ones), so each host's
+  // eth0 carried at least that many packets each way for the robots on it.
   const std::string world_ns = net_.ns(kHostOf.at("world"));
   std::vector<std::string> links;
   for (const auto& l : lines(sh("ip -n " + world_ns + " -o link show").output)) {
@@ -485,13 +486,15 @@ TEST_F(Netns, WorldAndRobotsOnThreeHostsGiveTheSingleProcessTrace) {
   const auto routes = lines(sh("ip -n " + world_ns + " -4 -o route show").output);
   ASSERT_EQ(routes.size(), 1u) << sh("ip -n " + world_ns + " route show").output;
   EXPECT_EQ(routes[0].rfind(net_.subnet() + " dev eth0 ", 0), 0u) << routes[0];
-  // The path is written as its changes (docs/trace.md): "ticks" is the run's length.
-  const long ticks = expected["robots"]["R1"]["path"]["ticks"].get<long>() - 1;
-  ASSERT_GT(ticks, 0);
+  const auto& asked = trace["run"]["asked"];
+  ASSERT_EQ(asked.size(), robots.size()) << trace["run"].dump();
   for (const auto& h : kHosts) {
-    long on_host = 0;
-    for (const auto& [name, host] : kHostOf) on_host += host == h && name != "world" ? 1 : 0;
-    const long needed = (h == kHostOf.at("world") ? static_cast<long>(robots.size()) : on_host) * ticks;
+    long needed = 0;
+    for (const auto& [name, host] : kHostOf) {
+      if (name == "world" || !asked.contains(name)) continue;
+      if (h == kHostOf.at("world") || host == h) needed += asked[name].get<long>();
+    }
+    ASSERT_GT(needed, 0) << "host " << h;
     const auto [rx, tx] = eth0_packets(net_.ns(h));
     EXPECT_GE(rx, needed) << "host " << h << " eth0 received";
     EXPECT_GE(tx, needed) << "host " << h << " eth0 sent";

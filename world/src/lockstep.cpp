@@ -66,6 +66,7 @@ class Loop {
         }
         if (p != promises_.end()) promises_.erase(p);
         linked_[name] = o.linked;
+        ++stats_.asked[name];
         round.observations.emplace(name, std::move(o));
       }
       if (!round.observations.empty()) {

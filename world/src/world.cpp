@@ -145,6 +145,7 @@ void World::advance(const std::map<std::string, Decision>& decisions) {
     if (next_decision != decisions.end() && next_decision->first == name) decision_of[i] = &next_decision->second;
   }
   std::vector<std::pair<std::size_t, const Decision*>> acting;
+  acting.reserve(sc_.robots.size());
   std::vector<Cell> next = pos_;
   for (std::size_t i = 0; i < sc_.robots.size(); ++i) {
     const RobotSpec& r = sc_.robots[i];

@@ -37,6 +37,7 @@ struct LoopStats {
   std::int64_t rounds = 0;         ///< rounds held (ticks at which some agent was asked)
   std::int64_t agent_steps = 0;    ///< observations sent, over all rounds
   std::int64_t ticks = 0;          ///< ticks advanced
+  std::map<std::string, std::int64_t> asked;  ///< observations sent, per robot
 };
 
 /// Runs the loop until world.finished(), then tells the bus and evaluates the verdict. With
