@@ -74,7 +74,18 @@ class Launch : public ::testing::Test {
                      const std::string& scenario = kScenario) {
     const fs::path out = dir_ / name;
     dirs_.push_back(out);
-    const int domain = 100 + static_cast<int>((::getpid() + dirs_.size() * 7) % 120);
+    // Two launch_test processes run side by side under ctest -j2 and their pids are close, so
+    // the hashed domain can be one the other is using: take the first from it on whose port
+    // range holds no shared-memory segment yet (the other's leftovers would be counted as ours).
+    const int first = static_cast<int>((::getpid() + dirs_.size() * 7) % 120);
+    int domain = 100 + first;
+    for (int i = 0; i < 120; ++i) {
+      const int d = 100 + (first + i) % 120;
+      if (new_port_segments({}, d).empty()) {
+        domain = d;
+        break;
+      }
+    }
     domains_.push_back(domain);
     r = run(kCli + " launch " + scenario + " --out " + out.string() + " --domain " + std::to_string(domain) + " " + extra);
     return out.string();
