@@ -3,7 +3,8 @@
 add_library(mitl_agents STATIC
   src/agile_agent.cpp
   src/heavy_agent.cpp
-  src/make_agent.cpp)
+  src/make_agent.cpp
+  src/shared_knowledge.cpp)
 add_library(mitl::agents ALIAS mitl_agents)
 target_include_directories(mitl_agents PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mitl_agents PUBLIC mitl::core)

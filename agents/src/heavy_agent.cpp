@@ -17,18 +17,31 @@ AgentReport no_solution(std::string why) {
 
 }  // namespace
 
-HeavyAgent::HeavyAgent(const Scenario& scenario, const std::string& robot, ScanMethod scan)
-    : sc_(scenario), name_(robot), scan_(scan), world_(Wts::from_grid(scenario.grid, 1)) {
-  const RobotSpec* me = sc_.robot(robot);
-  if (!me || me->kind != RobotKind::Heavy) throw InvalidArgument("HeavyAgent: " + robot + " is not a heavy robot");
-  world_ = Wts::from_grid(sc_.grid, me->step_ticks);
-  if (const RobotSpec* a = sc_.agile()) agile_ = a->name;
-  set_plan({me->start}, 0);
+namespace {
+
+const std::string& mission_of(const Scenario& sc, const std::string& robot) {
+  const RobotSpec* me = sc.robot(robot);
+  if (!me) throw InvalidArgument("HeavyAgent: " + robot + " is not a heavy robot");
+  return me->mission;
 }
 
-void HeavyAgent::set_plan(std::vector<Cell> plan, Tick start) {
+}  // namespace
+
+HeavyAgent::HeavyAgent(std::shared_ptr<const SharedKnowledge> shared, const std::string& robot, std::string mission,
+                       ScanMethod scan)
+    : shared_(std::move(shared)), sc_(shared_->scenario()), name_(robot), mission_(std::move(mission)), scan_(scan) {
+  const RobotSpec* me = sc_.robot(robot);
+  if (!me || me->kind != RobotKind::Heavy) throw InvalidArgument("HeavyAgent: " + robot + " is not a heavy robot");
+  if (const RobotSpec* a = sc_.agile()) agile_ = a->name;
+  set_plan(TimedPath{me->start}, 0);
+}
+
+HeavyAgent::HeavyAgent(const Scenario& scenario, const std::string& robot, ScanMethod scan)
+    : HeavyAgent(std::make_shared<const SharedKnowledge>(scenario), robot, mission_of(scenario, robot), scan) {}
+
+void HeavyAgent::set_plan(TimedPath plan, Tick start) {
   // Held as its changes: a plan spans the run's horizon but moves once per step at most.
-  plan_ = TimedPath(plan);
+  plan_ = std::move(plan);
   plan_start_ = start;
 }
 
@@ -41,12 +54,11 @@ Cell HeavyAgent::planned(Tick t) const {
 
 void HeavyAgent::start(const Observation& obs, Decision& out) {
   started_ = true;
-  const RobotSpec& me = *sc_.robot(name_);
-  if (me.mission.empty()) {
+  if (mission_.empty()) {
     solved_ = true;
     return;
   }
-  auto mission = analyze_mission(sc_, name_, me.mission, true);
+  auto mission = analyze_mission(sc_, name_, mission_, true);
   if (!mission) throw InvalidArgument("HeavyAgent: mission of " + name_ + " is invalid: " + mission.error().format());
   auto dec = decompose(sc_, mission.value(), scan_);
   if (!dec) {
@@ -63,7 +75,7 @@ void HeavyAgent::start(const Observation& obs, Decision& out) {
   }
   solved_ = true;
   obligations_ = dec->independent;
-  set_plan(dec->path, obs.tick);
+  set_plan(TimedPath(dec->path), obs.tick);
   for (const auto& [target, terms] : dec->requests)
     outgoing_.push_back({name_, target, to_string(terms_formula(terms))});
   AgentReport rep;
@@ -81,7 +93,8 @@ void HeavyAgent::on_delivery(const RadioMessage& msg, const Observation& obs, De
   UpdateInput in;
   in.scenario = &sc_;
   in.robot = name_;
-  in.wts = &world_;
+  // The whole free grid, not the region: a replan may have to leave it.
+  in.wts = &shared_->grid_wts(sc_.robot(name_)->step_ticks);
   in.now = obs.tick;
   in.history = &history_;
   in.held = obligations_;

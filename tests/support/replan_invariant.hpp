@@ -69,7 +69,8 @@ inline int check_replan_never_later(const Scenario& sc, const Recording& rec, in
       EXPECT_TRUE(p.ok()) << r.name << " at tick " << now << ": " << (p.ok() ? "" : p.error().detail);
       if (!p.ok()) return checked;
       std::vector<Cell> run(path.begin(), path.begin() + now);
-      run.insert(run.end(), p->path.begin(), p->path.end());
+      const std::vector<Cell> plan = p->path.to_dense();
+      run.insert(run.end(), plan.begin(), plan.end());
       EXPECT_TRUE(run_satisfies(sc, r.name, run, held)) << r.name << " at tick " << now;
       if (p->earliest) {  // beyond the exact limits only validity is claimed
         EXPECT_LE(settle_tick(run, held) / step, old_settle / step) << r.name << " at tick " << now;

@@ -94,10 +94,21 @@ void LinkIndex::remove(std::size_t i) {
 }
 
 void LinkIndex::refresh() {
+  for (std::size_t i : touched_) in_touched_[i] = 0;
+  touched_.clear();
+  in_touched_.resize(robots_.size(), 0);
+  auto touch = [&](std::size_t i) {
+    if (in_touched_[i]) return;
+    in_touched_[i] = 1;
+    touched_.push_back(i);
+  };
   // Forget every pair of a changed robot; pairs of two unchanged robots stay as they are.
   for (std::size_t i : dirty_) {
-    for (std::size_t j : robots_[i].links)
+    touch(i);
+    for (std::size_t j : robots_[i].links) {
+      touch(j);
       if (robots_[j].state == kClean) erase_sorted(robots_[j].links, i);
+    }
     robots_[i].links.clear();
   }
   for (std::size_t i : dirty_) {
@@ -115,6 +126,7 @@ void LinkIndex::refresh() {
           if (!mitl::linked(grid_, a.spec, a.cell, b.spec, b.cell, metric_)) continue;
           insert_sorted(a.links, j);
           insert_sorted(robots_[j].links, i);
+          touch(j);
         }
       }
     }

@@ -71,6 +71,8 @@ World::World(const Scenario& scenario, WorldFaults faults, std::optional<Tick> e
     alive_.insert(r.name);
     rec_.paths[r.name].push_back(r.start);
   }
+  for (const RobotSpec& r : sc_.robots) path_of_.push_back(&rec_.paths[r.name]);
+  link_changed_.assign(pos_.size(), 0);
   for (std::size_t i = 0; i < pos_.size(); ++i) {
     by_name_.push_back(i);
     links_.place(i, pos_[i]);
@@ -79,33 +81,62 @@ World::World(const Scenario& scenario, WorldFaults faults, std::optional<Tick> e
             [&](std::size_t a, std::size_t b) { return sc_.robots[a].name < sc_.robots[b].name; });
   name_rank_.resize(by_name_.size());
   for (std::size_t k = 0; k < by_name_.size(); ++k) name_rank_[by_name_[k]] = k;
-  links_.refresh();
+  refresh_links();
   if (end_tick && *end_tick < 0) throw InvalidArgument("World: negative end tick");
   end_tick_ = end_tick ? *end_tick : default_end_tick(sc_);
 }
 
 std::map<std::string, Observation> World::observations() const {
   std::map<std::string, Observation> out;
-  std::vector<std::size_t> near;
   // In name order, so that every insertion goes to the end of the map.
-  for (const std::size_t i : by_name_) {
-    if (!live_[i]) continue;
-    Observation& o = out.emplace_hint(out.end(), sc_.robots[i].name, Observation{})->second;
-    o.tick = tick_;
-    o.cell = pos_[i];
-    // links_ holds live robots only and lists them by roster position; observations list names.
-    near = links_.linked(i);
-    std::sort(near.begin(), near.end(), [&](std::size_t a, std::size_t b) { return name_rank_[a] < name_rank_[b]; });
-    o.linked.reserve(near.size());
-    for (const std::size_t j : near) o.linked.push_back(sc_.robots[j].name);
-  }
-  // pending_ is in send order (send tick, sender roster order, outbox order), so is each inbox.
-  for (const Pending& p : pending_) {
-    if (p.deliver_at != tick_) continue;
-    auto it = out.find(p.msg.recipient);
-    if (it != out.end()) it->second.inbox.push_back(p.msg);
-  }
+  for (const std::size_t i : by_name_)
+    if (live_[i]) out.emplace_hint(out.end(), sc_.robots[i].name, observation(i));
   return out;
+}
+
+std::size_t World::index_of(const std::string& robot) const {
+  auto it = roster_.find(robot);
+  if (it == roster_.end()) throw InvalidArgument("World: unknown robot " + robot);
+  return it->second;
+}
+
+Observation World::observation(std::size_t i) const {
+  if (i >= pos_.size() || !live_[i]) throw InvalidArgument("World::observation: robot " + std::to_string(i) + " is not live");
+  Observation o;
+  o.tick = tick_;
+  o.cell = pos_[i];
+  // links_ holds live robots only and lists them by roster position; observations list names.
+  std::vector<std::size_t> near = links_.linked(i);
+  std::sort(near.begin(), near.end(), [&](std::size_t a, std::size_t b) { return name_rank_[a] < name_rank_[b]; });
+  o.linked.reserve(near.size());
+  for (const std::size_t j : near) o.linked.push_back(sc_.robots[j].name);
+  // pending_ is in send order (send tick, sender roster order, outbox order), so is each inbox.
+  if (std::binary_search(mail_.begin(), mail_.end(), i))
+    for (const Pending& p : pending_)
+      if (p.deliver_at == tick_ && p.msg.recipient == sc_.robots[i].name) o.inbox.push_back(p.msg);
+  return o;
+}
+
+std::vector<std::size_t> World::take_link_changes() {
+  for (const std::size_t i : link_changes_) link_changed_[i] = 0;
+  return std::exchange(link_changes_, {});
+}
+
+void World::refresh_links() {
+  links_.refresh();
+  for (const std::size_t i : links_.touched()) {
+    if (link_changed_[i]) continue;
+    link_changed_[i] = 1;
+    link_changes_.push_back(i);
+  }
+}
+
+const Recording& World::recording() const {
+  if (synced_ != tick_) {
+    for (TimedPath* p : path_of_) p->extend(tick_ + 1);
+    synced_ = tick_;
+  }
+  return rec_;
 }
 
 void World::drop(const std::string& robot, const std::string& reason) {
@@ -120,7 +151,8 @@ void World::drop_robot(std::size_t i, const std::string& reason) {
   live_[i] = 0;
   alive_.erase(robot);
   links_.remove(i);
-  links_.refresh();
+  refresh_links();
+  mail_.erase(std::remove(mail_.begin(), mail_.end(), i), mail_.end());
   TraceEvent e;
   e.tick = tick_;
   e.type = EventKind::Drop;
@@ -130,13 +162,8 @@ void World::drop_robot(std::size_t i, const std::string& reason) {
 }
 
 void World::advance(const std::map<std::string, Decision>& decisions) {
-  if (finished()) throw InvalidState("World::advance: the run ended at tick " + std::to_string(end_tick_));
-  const Tick t = tick_;
-  // Messages delivered at t were handed out by observations(); later ones stay in flight.
-  std::erase_if(pending_, [&](const Pending& p) { return p.deliver_at <= t; });
-
-  // Tick t: drops, the agents' reports, refused moves; robots in roster order.
-  // Each robot's decision, found in one merge of two name-ordered sequences.
+  // Each live robot's decision, found in one merge of two name-ordered sequences; a live robot
+  // without one is dropped.
   std::vector<const Decision*> decision_of(sc_.robots.size(), nullptr);
   auto next_decision = decisions.begin();
   for (const std::size_t i : by_name_) {
@@ -144,62 +171,96 @@ void World::advance(const std::map<std::string, Decision>& decisions) {
     while (next_decision != decisions.end() && next_decision->first < name) ++next_decision;
     if (next_decision != decisions.end() && next_decision->first == name) decision_of[i] = &next_decision->second;
   }
-  std::vector<std::pair<std::size_t, const Decision*>> acting;
-  acting.reserve(sc_.robots.size());
-  std::vector<Cell> next = pos_;
+  std::vector<Act> acts;
+  acts.reserve(sc_.robots.size());
   for (std::size_t i = 0; i < sc_.robots.size(); ++i) {
+    if (!live_[i]) continue;
+    Act a;
+    a.robot = i;
+    a.kind = decision_of[i] ? Act::Kind::Decide : Act::Kind::Drop;
+    a.decision = decision_of[i];
+    acts.push_back(a);
+  }
+  advance(std::span<const Act>(acts));
+}
+
+void World::record_reports(std::size_t i, const Decision& d, Tick t) {
+  for (const AgentReport& rep : d.reports) {
+    TraceEvent e;
+    e.tick = t;
+    e.type = report_type(rep.kind);
+    e.robot = sc_.robots[i].name;
+    e.ok = rep.accepted;
+    e.mission = rep.mission;
+    e.requests = rep.requests;
+    // Recorded as reported, even when inconsistent with `requests` or `accepted`: the
+    // world does not second-guess an agent, check_trace() reports such a trace.
+    e.outcomes = rep.outcomes;
+    rec_.events.push_back(std::move(e));
+  }
+}
+
+void World::record_invalid_move(std::size_t i, Tick t, std::string why) {
+  TraceEvent e;
+  e.tick = t;
+  e.type = EventKind::InvalidMove;
+  e.robot = sc_.robots[i].name;
+  e.reason = std::move(why);
+  rec_.events.push_back(std::move(e));
+}
+
+void World::advance(std::span<const Act> acts) {
+  if (finished()) throw InvalidState("World::advance: the run ended at tick " + std::to_string(end_tick_));
+  for (std::size_t k = 0; k < acts.size(); ++k) {
+    if (acts[k].robot >= pos_.size() || (k > 0 && acts[k].robot <= acts[k - 1].robot))
+      throw InvalidArgument("World::advance: acts must name roster positions in ascending order");
+    if (acts[k].kind == Act::Kind::Decide && acts[k].decision == nullptr)
+      throw InvalidArgument("World::advance: a Decide act without a decision");
+  }
+  const Tick t = tick_;
+  // Messages delivered at t were handed out by observations(); later ones stay in flight.
+  std::erase_if(pending_, [&](const Pending& p) { return p.deliver_at <= t; });
+
+  // Tick t: drops, the agents' reports, refused moves; robots in roster order.
+  std::vector<std::pair<std::size_t, const Decision*>> acting;
+  std::vector<std::pair<std::size_t, Cell>> moves;
+  for (const Act& a : acts) {
+    const std::size_t i = a.robot;
     const RobotSpec& r = sc_.robots[i];
     if (!live_[i]) continue;
-    if (decision_of[i] == nullptr) {
+    if (a.kind == Act::Kind::Drop) {
       drop_robot(i, "missed deadline");
       continue;
     }
-    const Decision& d = *decision_of[i];
-    if (d.tick != t) {
-      // A stale or early answer: acting on it would apply a move meant for another tick.
-      TraceEvent e;
-      e.tick = t;
-      e.type = EventKind::InvalidMove;
-      e.robot = r.name;
-      e.reason = "decision for tick " + std::to_string(d.tick) + " received at tick " + std::to_string(t);
-      rec_.events.push_back(std::move(e));
-      continue;
+    Cell to = a.next;
+    if (a.kind == Act::Kind::Decide) {
+      const Decision& d = *a.decision;
+      if (d.tick != t) {
+        // A stale or early answer: acting on it would apply a move meant for another tick.
+        record_invalid_move(i, t, "decision for tick " + std::to_string(d.tick) + " received at tick " + std::to_string(t));
+        continue;
+      }
+      record_reports(i, d, t);
+      acting.emplace_back(i, &d);
+      to = d.next;
     }
-    for (const AgentReport& rep : d.reports) {
-      TraceEvent e;
-      e.tick = t;
-      e.type = report_type(rep.kind);
-      e.robot = r.name;
-      e.ok = rep.accepted;
-      e.mission = rep.mission;
-      e.requests = rep.requests;
-      // Recorded as reported, even when inconsistent with `requests` or `accepted`: the
-      // world does not second-guess an agent, check_trace() reports such a trace.
-      e.outcomes = rep.outcomes;
-      rec_.events.push_back(std::move(e));
-    }
-    if (std::string why = move_problem(sc_, r, pos_[i], d.next, t); !why.empty()) {
-      TraceEvent e;
-      e.tick = t;
-      e.type = EventKind::InvalidMove;
-      e.robot = r.name;
-      e.reason = std::move(why);
-      rec_.events.push_back(std::move(e));
-    } else {
-      next[i] = d.next;
-    }
-    acting.emplace_back(i, &d);
+    if (std::string why = move_problem(sc_, r, pos_[i], to, t); !why.empty())
+      record_invalid_move(i, t, std::move(why));
+    else if (to != pos_[i])
+      moves.emplace_back(i, to);
   }
 
-  // Tick t + 1: positions, then the messages sent now over the links of t + 1.
-  pos_ = std::move(next);
+  // Tick t + 1: positions, then the messages sent now over the links of t + 1. Only robots that
+  // moved are re-placed (and their pairs re-evaluated); dropped robots left the index when they
+  // were dropped. A path records the ticks where the cell changes; its length is synced when
+  // the recording is read.
   tick_ = t + 1;
-  for (std::size_t i = 0; i < sc_.robots.size(); ++i) rec_.paths[sc_.robots[i].name].push_back(pos_[i]);
-  // The links of t + 1, which gate the messages below and the next observations; only robots
-  // that moved are re-evaluated. Dropped robots left the index when they were dropped.
-  for (std::size_t i = 0; i < sc_.robots.size(); ++i)
-    if (live_[i]) links_.place(i, pos_[i]);
-  links_.refresh();
+  for (const auto& [i, c] : moves) {
+    pos_[i] = c;
+    path_of_[i]->append(tick_, c);
+    links_.place(i, c);
+  }
+  refresh_links();
 
   for (const auto& [from, d] : acting) {
     const RobotSpec* spec = &sc_.robots[from];
@@ -250,8 +311,20 @@ void World::advance(const std::map<std::string, Decision>& decisions) {
       pending_.push_back({tick_ + (delay == faults_.delay.end() ? 0 : delay->second), m});
     }
   }
+  // Who has mail at the new tick (a recipient dropped before delivery gets none).
+  mail_.clear();
+  for (const Pending& p : pending_) {
+    if (p.deliver_at != tick_) continue;
+    const std::size_t j = roster_.at(p.msg.recipient);
+    if (live_[j]) mail_.push_back(j);
+  }
+  std::sort(mail_.begin(), mail_.end());
+  mail_.erase(std::unique(mail_.begin(), mail_.end()), mail_.end());
 }
 
-void World::evaluate() { rec_.verdict = evaluate_missions(sc_, rec_.paths); }
+void World::evaluate() {
+  (void)recording();  // paths synced to tick()
+  rec_.verdict = evaluate_missions(sc_, rec_.paths);
+}
 
 }  // namespace mitl

@@ -44,7 +44,14 @@ bool run_satisfies(const Scenario& scenario, const std::string& robot, const std
                    const std::vector<MissionTerm>& terms) {
   if (terms.empty()) return true;
   if (cells.empty()) return false;
-  const Monitor monitor(JointRun{{{robot, cells}}}, scenario.ticks_per_unit);
+  return run_satisfies(scenario, robot, TimedPath(cells), terms);
+}
+
+bool run_satisfies(const Scenario& scenario, const std::string& robot, const TimedPath& run,
+                   const std::vector<MissionTerm>& terms) {
+  if (terms.empty()) return true;
+  if (run.empty()) return false;
+  const Monitor monitor(std::map<std::string, TimedPath>{{robot, run}}, scenario.ticks_per_unit);
   return std::all_of(terms.begin(), terms.end(), [&](const MissionTerm& t) { return monitor.holds(term_formula(t), 0); });
 }
 
@@ -95,10 +102,15 @@ Result<PlanFromNow, PlanRefusal> plan_from_history(const Scenario& scenario, con
   out.earliest = plan->earliest;
   for (StateId s : plan->path) out.path.push_back(wts.label(s));
 
-  // The Monitor, not the planner, has the last word: the recorded past, then the plan.
-  std::vector<Cell> run = history.to_dense();
-  run.resize(static_cast<std::size_t>(now));
-  run.insert(run.end(), out.path.begin(), out.path.end());
+  // The Monitor, not the planner, has the last word: the recorded past, then the plan. Both
+  // are held as changes, so the check costs time in the moves, not in the run's length.
+  TimedPath run;
+  for (const TimedPath::Change& c : history.changes()) {
+    if (c.tick >= now) break;
+    run.append(c.tick, c.cell);
+  }
+  for (const TimedPath::Change& c : out.path.changes()) run.append(now + c.tick, c.cell);
+  run.extend(now + static_cast<Tick>(out.path.size()));
   if (!run_satisfies(scenario, robot, run, terms))
     return refuse(RejectReason::Budget, {}, "the planned run failed the monitor check (a planner bug: please report it)");
   return out;

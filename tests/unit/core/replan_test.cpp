@@ -92,7 +92,8 @@ TEST(Replan, AlwaysRequestWhoseWindowOpenedOffTheCellIsRefusedAsPast) {
   EXPECT_TRUE(r.outcomes[1].accepted) << r.outcomes[1].detail;
   ASSERT_TRUE(r.plan);
   std::vector<Cell> run(h.begin(), h.begin() + 14);
-  run.insert(run.end(), r.plan->path.begin(), r.plan->path.end());
+  const std::vector<Cell> plan = r.plan->path.to_dense();
+  run.insert(run.end(), plan.begin(), plan.end());
   EXPECT_TRUE(run_satisfies(sc, "R1", run, terms_of(sc, "G[12,40] R1@(0,3)")));
   EXPECT_FALSE(run_satisfies(sc, "R1", run, terms_of(sc, "G[10,40] R1@(0,3)")));
 }
@@ -110,7 +111,8 @@ TEST(Replan, EventuallyRequestMetEarlierInItsWindowIsCreditedAndAddsNoObligation
   EXPECT_EQ(r.outcomes[1].reason, RejectReason::Conflict);
   EXPECT_NE(r.outcomes[1].detail.find("G[12,30] R1@(0,0)"), std::string::npos) << r.outcomes[1].detail;
   ASSERT_TRUE(r.plan);
-  EXPECT_TRUE(std::all_of(r.plan->path.begin(), r.plan->path.end(), [](Cell c) { return c == Cell{0, 0}; }));
+  const std::vector<Cell> plan = r.plan->path.to_dense();
+  EXPECT_TRUE(std::all_of(plan.begin(), plan.end(), [](Cell c) { return c == Cell{0, 0}; }));
 }
 
 TEST(Replan, MidStepDeliveryMayMoveAtTheNextBoundaryLikeTheRunningRun) {

@@ -7,11 +7,13 @@
 /// per request what became of it.
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <set>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "mitl/agents/shared_knowledge.hpp"
 #include "mitl/model/timed_path.hpp"
 #include "mitl/runtime/promising_agent.hpp"
 #include "mitl/exchange/decompose.hpp"
@@ -22,9 +24,14 @@ namespace mitl {
 
 class HeavyAgent : public PromisingAgent {
  public:
-  /// `scenario` should already be restricted to this robot (see restrict_to_robot); the agent
-  /// keeps its own copy. Throws InvalidArgument when `robot` is not a heavy robot or its
-  /// mission does not analyze (callers validate missions first, e.g. with `mitl check`).
+  /// The agent of `robot` with mission `mission`, knowing what `shared` holds (shared with the
+  /// other agents of the process). Throws InvalidArgument when `robot` is not a heavy robot of
+  /// the scenario; its first step throws InvalidArgument when the mission does not analyze
+  /// (callers validate missions first, e.g. with `mitl check`).
+  HeavyAgent(std::shared_ptr<const SharedKnowledge> shared, const std::string& robot, std::string mission,
+             ScanMethod scan = ScanMethod::Binary);
+  /// The same with knowledge of its own: `scenario`'s map and roster, and the mission the
+  /// scenario gives `robot`.
   HeavyAgent(const Scenario& scenario, const std::string& robot, ScanMethod scan = ScanMethod::Binary);
 
   [[nodiscard]] const std::string& name() const override { return name_; }
@@ -41,16 +48,17 @@ class HeavyAgent : public PromisingAgent {
   /// has to hand its bundle to the agile robot in range.
   void promise(const Observation& obs, Decision& d) const override;
   /// Sets the plan followed from tick `start`, and where its cell changes.
-  void set_plan(std::vector<Cell> plan, Tick start);
+  void set_plan(TimedPath plan, Tick start);
   void start(const Observation& obs, Decision& out);
   void on_delivery(const RadioMessage& msg, const Observation& obs, Decision& out);
   [[nodiscard]] Cell planned(Tick t) const;
 
-  Scenario sc_;
+  std::shared_ptr<const SharedKnowledge> shared_;
+  const Scenario& sc_;                    ///< shared_->scenario(): no mission but mission_
   std::string name_;
+  std::string mission_;
   ScanMethod scan_;
   std::string agile_;                     ///< the agile robot's name, empty if none
-  Wts world_;                             ///< the whole free grid: replans may leave the region
   bool started_ = false;
   bool solved_ = false;                   ///< false after "no solution": the robot stays put
   std::vector<MissionTerm> obligations_;

@@ -50,7 +50,7 @@ struct PlanRefusal {
 
 /// A run that continues the recorded past.
 struct PlanFromNow {
-  std::vector<Cell> path;  ///< path[k] is the cell at tick now + k; path[0] is the current cell
+  TimedPath path;          ///< path[k] is the cell at tick now + k; path[0] is the current cell
   bool earliest = true;    ///< Plan::earliest of the synthesis
 };
 
@@ -68,6 +68,10 @@ Result<PlanFromNow, PlanRefusal> plan_from_history(const Scenario& scenario, con
 /// Whether the run `cells` (cells[k] at tick k, parked after its end) satisfies every term,
 /// checked by the Monitor on the terms as formulas (time units, scenario.ticks_per_unit).
 bool run_satisfies(const Scenario& scenario, const std::string& robot, const std::vector<Cell>& cells,
+                   const std::vector<MissionTerm>& terms);
+/// The same for a run held as its changes; costs time in the terms' windows and the changes,
+/// not in the run's length.
+bool run_satisfies(const Scenario& scenario, const std::string& robot, const TimedPath& run,
                    const std::vector<MissionTerm>& terms);
 
 /// Input of one update (a delivery at tick `now`).

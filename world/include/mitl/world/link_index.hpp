@@ -46,6 +46,10 @@ class LinkIndex {
   [[nodiscard]] const std::vector<std::size_t>& linked(std::size_t i) const;
   /// Whether i and j are linked (both present), as linked(i) says.
   [[nodiscard]] bool linked(std::size_t i, std::size_t j) const;
+  /// The robots whose links the last refresh() may have changed: those placed, moved or
+  /// removed since the refresh before, and every partner they lost or gained (unordered, no
+  /// duplicates). A robot not listed has the same links as before the last refresh().
+  [[nodiscard]] const std::vector<std::size_t>& touched() const { return touched_; }
 
  private:
   struct Member {
@@ -68,6 +72,8 @@ class LinkIndex {
   std::vector<Member> robots_;
   std::vector<std::vector<std::size_t>> buckets_;  // robots present in each bucket, unordered
   std::vector<std::size_t> dirty_;                 // robots changed since the last refresh
+  std::vector<std::size_t> touched_;               // see touched()
+  std::vector<char> in_touched_;                   // membership of touched_
 };
 
 }  // namespace mitl

@@ -8,6 +8,7 @@
 #include <optional>
 #include <random>
 #include <set>
+#include <span>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -27,13 +28,19 @@ struct WorldFaults {
   std::map<std::string, int> delay;      ///< recipient -> extra ticks before delivery
 };
 
-
-
-
-
-
-
-
+/// One robot's part in a tick, for World::advance(std::span<const Act>): robots are named by
+/// their roster position (the scenario's robot order).
+struct Act {
+  enum class Kind {
+    Decide,  ///< `decision` (reports, move, outbox), as from the agent
+    Move,    ///< a promised decision: no reports, no messages, move to `next`
+    Drop,    ///< the robot missed its deadline: it is dropped
+  };
+  std::size_t robot = 0;
+  Kind kind = Kind::Move;
+  const Decision* decision = nullptr;  ///< Decide only; must outlive the advance() call
+  Cell next;                           ///< Move only
+};
 /// Lockstep world. Usage: while (!finished()) { obs = observations(); ...; advance(decisions); }
 class World {
  public:
@@ -51,12 +58,36 @@ class World {
   /// messages delivered now (sent earlier, over a link at their send tick, not lost).
   [[nodiscard]] std::map<std::string, Observation> observations() const;
 
+  /// Number of robots in the roster (live or not); roster position i is scenario().robots[i].
+  [[nodiscard]] std::size_t size() const { return pos_.size(); }
+  /// Roster position of `robot`; throws InvalidArgument for an unknown name.
+  [[nodiscard]] std::size_t index_of(const std::string& robot) const;
+  [[nodiscard]] bool live(std::size_t i) const { return live_.at(i) != 0; }
+  [[nodiscard]] Cell cell(std::size_t i) const { return pos_.at(i); }
+  /// The live robots linked with robot i at tick(), by roster position, ascending.
+  [[nodiscard]] const std::vector<std::size_t>& linked(std::size_t i) const { return links_.linked(i); }
+  /// Robot i's observation for tick() (as observations() has it); i must be live.
+  [[nodiscard]] Observation observation(std::size_t i) const;
+  /// Roster positions of the live robots with a message delivered at tick(), ascending.
+  [[nodiscard]] const std::vector<std::size_t>& mail() const { return mail_; }
+  /// Roster positions of the robots whose links may have changed since the last call (a
+  /// superset: every robot placed, moved or removed, and their old and new partners), and
+  /// forgets them. Lets a caller follow the link graph without looking at every robot.
+  [[nodiscard]] std::vector<std::size_t> take_link_changes();
+
   /// Applies the decisions for tick() and advances to tick() + 1. A live robot without a
   /// decision is dropped (event "drop", position frozen, no more messages). A move that is not
   /// to the same or a 4-adjacent cell, onto an obstacle (heavy, or agile that does not fly), or
   /// off a step boundary is refused (event "invalid_move", the robot stays). Outbox messages
   /// are checked against the link graph of tick() + 1 and recorded as events.
   void advance(const std::map<std::string, Decision>& decisions);
+
+  /// advance() for the robots named in `acts` (ascending roster positions, each at most once);
+  /// every other live robot stays where it is and sends nothing, as if it had decided so. This
+  /// costs time in the acts, the moves and their neighbours, not in the roster: the loop's
+  /// quiet ticks (lockstep.hpp) use it. Same events, in the same order, as advance() with the
+  /// equivalent decisions. Throws InvalidArgument for an out-of-order or unknown position.
+  void advance(std::span<const Act> acts);
 
   /// Drops a robot now (e.g. its process died); idempotent.
   void drop(const std::string& robot, const std::string& reason);
@@ -65,7 +96,11 @@ class World {
   /// stores it in recording().verdict. Call after finished().
   void evaluate();
 
-  [[nodiscard]] const Recording& recording() const { return rec_; }
+  /// The recording up to tick(). Paths are extended to tick() + 1 ticks on demand (O(robots)
+  /// when the tick changed since the last call); events() is the cheap view for every tick.
+  [[nodiscard]] const Recording& recording() const;
+  /// The events recorded so far (recording().events without syncing the paths).
+  [[nodiscard]] const std::vector<TraceEvent>& events() const { return rec_.events; }
   [[nodiscard]] const Scenario& scenario() const { return sc_; }
 
  private:
@@ -74,6 +109,9 @@ class World {
     RadioMessage msg;
   };
   void drop_robot(std::size_t i, const std::string& reason);
+  void refresh_links();
+  void record_reports(std::size_t i, const Decision& d, Tick t);
+  void record_invalid_move(std::size_t i, Tick t, std::string why);
 
   Scenario sc_;  // a copy: callers often pass a temporary (e.g. with_exchange())
   WorldFaults faults_;
@@ -90,7 +128,12 @@ class World {
   std::set<std::string> alive_;  // live_ by name, for alive()
   LinkIndex links_;              // the link graph of the live robots at tick_
   std::vector<Pending> pending_;
-  Recording rec_;
+  std::vector<std::size_t> mail_;                // live recipients of deliveries at tick_
+  std::vector<std::size_t> link_changes_;        // see take_link_changes()
+  std::vector<char> link_changed_;               // membership of link_changes_
+  std::vector<TimedPath*> path_of_;              // roster position -> rec_.paths entry
+  mutable Recording rec_;                        // paths hold changes; lengths synced lazily
+  mutable Tick synced_ = -1;                     // tick_ at which the path lengths were synced
 };
 
 }  // namespace mitl
