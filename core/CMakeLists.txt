@@ -6,6 +6,7 @@
 #   formula   MITL formulas, parser, missions, monitor, verdicts
 #   planning  synthesis (exact DP, brute-force oracle), replanning, centralized baseline
 #   exchange  decomposition into tasks and requests, sweeps and the exchange bound
+#   experiment  campaigns (`mitl experiment`): parser, run matrix, run metrics, statistics, results
 #   trace     the recording and its JSON trace format: writer, reader, checker
 #   runtime   the ports between world and agents (AgentBus, WorldLink, Agent), InMemoryBus
 add_library(mitl_core STATIC
@@ -24,6 +25,7 @@ add_library(mitl_core STATIC
   src/formula/mission.cpp
   src/formula/monitor.cpp
   src/formula/verdict.cpp
+  src/formula/term_timeline.cpp
   src/planning/central.cpp
   src/planning/central_scenario.cpp
   src/planning/replan.cpp
@@ -31,6 +33,14 @@ add_library(mitl_core STATIC
   src/planning/synth_brute_force.cpp
   src/exchange/decompose.cpp
   src/exchange/sweep.cpp
+  src/experiment/campaign.cpp
+  src/experiment/experiment_stats.cpp
+  src/experiment/experiment_summary.cpp
+  src/experiment/fault_spec.cpp
+  src/experiment/results_table.cpp
+  src/experiment/run_matrix.cpp
+  src/experiment/run_metrics.cpp
+  src/experiment/run_result.cpp
   src/trace/json_fields.cpp
   src/trace/replan_checker.cpp
   src/trace/trace.cpp

@@ -11,6 +11,7 @@ MITL_PACKAGES=(
   libspdlog-dev libfmt-dev libeigen3-dev
   libfastrtps-dev libfastcdr-dev libtinyxml2-dev fastddsgen fastdds-tools cyclonedds-dev cyclonedds-tools
   iproute2 procps python3 openssl
+  chromium fonts-dejavu-core
 )
 
 mitl_install_deps() {

@@ -7,6 +7,7 @@ mitl_install_deps
 echo "== build ($MITL_BUILD)"
 mitl_build "$MITL_BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMITL_WERROR=ON
 echo "== ctest"
+export MITL_REQUIRE_CHROMIUM=1  # tests/integration/replay_test.cpp: fail, not skip, without a browser
 ctest --test-dir "$MITL_BUILD" --output-on-failure -j "$MITL_JOBS" --timeout 600
 
 echo "== unit tests under AddressSanitizer + UndefinedBehaviorSanitizer"
@@ -17,7 +18,7 @@ MITL_SOUNDNESS_RUNS=400 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIO
 
 echo "== fuzz targets (libFuzzer, short runs)"
 # wire_fuzz decodes DDS payloads as a rogue participant could send them: it needs the transport.
-CC=clang CXX=clang++ MITL_TARGETS="formula_fuzz scenario_fuzz trace_fuzz wire_fuzz" mitl_build "$MITL_ROOT/build-fuzz" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMITL_FUZZ=ON \
+CC=clang CXX=clang++ MITL_TARGETS="campaign_fuzz formula_fuzz scenario_fuzz trace_fuzz wire_fuzz" mitl_build "$MITL_ROOT/build-fuzz" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMITL_FUZZ=ON \
   -DMITL_WITH_DDS=ON -DMITL_BUILD_BENCH=OFF
 ctest --test-dir "$MITL_ROOT/build-fuzz" -R '_smoke$' --output-on-failure --timeout 300
 echo "== all tests passed"

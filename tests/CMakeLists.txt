@@ -27,8 +27,8 @@ function(mitl_add_test name src label)
 endfunction()
 
 # ---- unit: core ----
-foreach(t central decompose exchange_bound formula_parser formula_printer link mission monitor replan scenario
-          scenario_generator soundness sweep synth timed_path trace trace_reader)
+foreach(t campaign central decompose exchange_bound experiment_stats formula_parser formula_printer link mission monitor replan scenario
+          scenario_generator soundness sweep synth term_timeline timed_path trace trace_reader)
   mitl_add_test(${t}_test unit/core/${t}_test.cpp unit LIBS mitl::core mitl::world mitl::agents)
 endforeach()
 # ---- unit: world (with the agents over InMemoryBus) ----
@@ -41,7 +41,7 @@ foreach(t convert run_secret world_session agent_session)
 endforeach()
 
 # ---- integration: the command line ----
-foreach(t cli generate render)
+foreach(t cli experiment generate render replay)
   mitl_add_test(${t}_test integration/${t}_test.cpp integration LIBS mitl::world mitl::agents mitl::protocol)
 endforeach()
 
@@ -53,7 +53,7 @@ if(MITL_WITH_DDS)
     target_compile_definitions(transport_${t}_test PRIVATE MITL_DDS_PROFILE_DIR="${PROJECT_SOURCE_DIR}/deploy/dds")
   endforeach()
   # ---- integration: DDS processes ----
-  foreach(t dds_bus dds_rogue dds_secret launch)
+  foreach(t dds_bus dds_rogue dds_secret experiment_launch launch)
     mitl_add_test(${t}_test integration/${t}_test.cpp integration DDS
                   LIBS mitl::world mitl::agents mitl::transport mitl_transport_fastdds)
     target_compile_definitions(${t}_test PRIVATE

@@ -19,7 +19,9 @@ int main(int argc, char** argv) {
   add(&mitl::cli::add_sim);
   add(&mitl::cli::add_launch);
   add(&mitl::cli::add_render);
+  add(&mitl::cli::add_replay);
   add(&mitl::cli::add_generate);
+  add(&mitl::cli::add_experiment);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

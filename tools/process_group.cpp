@@ -13,7 +13,7 @@
 namespace mitl::cli {
 
 Child& ProcessGroup::spawn(const std::string& name, const std::vector<std::string>& argv, const std::string& log_file,
-                           bool pipe_stdout) {
+                           bool pipe_stdout, bool own_group) {
   int fds[2] = {-1, -1};
   if (pipe_stdout && ::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
   const int log = ::open(log_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
@@ -25,6 +25,7 @@ Child& ProcessGroup::spawn(const std::string& name, const std::vector<std::strin
   if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
   if (pid == 0) {
     // Child: only async-signal-safe calls until exec.
+    if (own_group) ::setpgid(0, 0);
     ::dup2(pipe_stdout ? fds[1] : log, STDOUT_FILENO);
     ::dup2(log, STDERR_FILENO);
     ::execv(args[0], args.data());
@@ -32,9 +33,11 @@ Child& ProcessGroup::spawn(const std::string& name, const std::vector<std::strin
     (void)!::write(STDERR_FILENO, msg, sizeof msg - 1);
     ::_exit(127);
   }
+  if (own_group) ::setpgid(pid, pid);  // also here: the group exists before spawn() returns
   ::close(log);
   if (pipe_stdout) ::close(fds[1]);
   Child c{name, pid, pipe_stdout ? fds[0] : -1, std::nullopt};
+  c.own_group = own_group;
   return children_[name] = c;
 }
 
@@ -57,6 +60,12 @@ void ProcessGroup::signal(const std::string& name, int sig) {
   if (!reap(name)) ::kill(c.pid, sig);
 }
 
+void ProcessGroup::signal_group(const std::string& name, int sig) {
+  Child& c = children_.at(name);
+  if (c.own_group) ::kill(-c.pid, sig);
+  else signal(name, sig);
+}
+
 void ProcessGroup::wait_all(std::chrono::milliseconds timeout) {
   const auto until = std::chrono::steady_clock::now() + timeout;
   for (;;) {
@@ -68,8 +77,9 @@ void ProcessGroup::wait_all(std::chrono::milliseconds timeout) {
   }
   for (auto& [name, c] : children_)
     if (!reap(name)) {
-      ::kill(c.pid, SIGCONT);  // a stopped child must be able to die
-      ::kill(c.pid, SIGKILL);
+      const pid_t target = c.own_group ? -c.pid : c.pid;
+      ::kill(target, SIGCONT);  // a stopped child must be able to die
+      ::kill(target, SIGKILL);
       int status = 0;
       ::waitpid(c.pid, &status, 0);
       c.exit_code = 128 + SIGKILL;
@@ -80,8 +90,9 @@ ProcessGroup::~ProcessGroup() {
   for (auto& [name, c] : children_) {
     if (c.stdout_fd >= 0) ::close(c.stdout_fd);
     if (!c.exit_code) {
-      ::kill(c.pid, SIGCONT);
-      ::kill(c.pid, SIGKILL);
+      const pid_t target = c.own_group ? -c.pid : c.pid;
+      ::kill(target, SIGCONT);
+      ::kill(target, SIGKILL);
       int status = 0;
       ::waitpid(c.pid, &status, 0);
     }

@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "mitl/exchange/sweep.hpp"
+#include "mitl/experiment/run_metrics.hpp"
 #include "sweep_report.hpp"
 
 namespace mitl::cli {
@@ -18,7 +19,6 @@ int print_run_summary(std::ostream& out, const Scenario& sc, const Recording& re
     s << "t=" << std::setprecision(4) << static_cast<double>(t) / k << " (tick " << t << ")";
     return s.str();
   };
-  Tick last_exchange = -1;
   std::set<std::tuple<std::string, std::string, std::uint32_t>> shown;  // retries repeat a message
   for (const TraceEvent& e : rec.events) {
     if ((e.type == EventKind::Collect || e.type == EventKind::Deliver) && !shown.insert({to_string(e.type), e.from, e.seq}).second) continue;
@@ -44,7 +44,6 @@ int print_run_summary(std::ostream& out, const Scenario& sc, const Recording& re
         for (const auto& r : e.requests) out << "  [" << r << "]";
         out << "\n";
       }
-      last_exchange = std::max(last_exchange, e.tick);
     } else if (e.type == EventKind::Drop) {
       out << e.robot << " dropped at " << when(e.tick) << ": " << e.reason << "\n";
     } else if (e.type == EventKind::NoSolution) {
@@ -53,12 +52,10 @@ int print_run_summary(std::ostream& out, const Scenario& sc, const Recording& re
       else out << e.robot << ": no solution (conflict: " << e.mission << ")\n";
     }
   }
-  if (const RobotSpec* agile = sc.agile(); agile && last_exchange >= 0) {
-    // The exchange ends with its last event of any kind (an ack can follow the last replan).
-    Tick last_event = last_exchange;
-    for (const TraceEvent& e : rec.events)
-      if (e.type == EventKind::Collect || e.type == EventKind::Deliver || e.type == EventKind::Ack || e.type == EventKind::Replan)
-        last_event = std::max(last_event, e.tick);
+  // The exchange ends with its last event of any kind (an ack can follow the last replan);
+  // `mitl experiment` reports the same tick as the exchange time.
+  if (const std::optional<Tick> end = exchange_end_tick(sc, rec)) {
+    const Tick last_event = *end;
     // The bounds only (the exact evasion checks are `mitl check`'s business); the fastest heavy
     // robot decides Eq. 8.
     const ScenarioSweep sw = scenario_sweep(sc, false).value();

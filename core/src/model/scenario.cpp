@@ -143,34 +143,7 @@ class Loader {
   }
 
  private:
-  YAML::Node parse() {
-    const detail::NestingScan scan = detail::scan_flow_nesting(src_.text(), kMaxFlowNesting);
-    if (scan.exceeded_at != std::string_view::npos) {
-      const std::string_view before = src_.text().substr(0, scan.exceeded_at);
-      const int line = static_cast<int>(std::count(before.begin(), before.end(), '\n'));
-      const std::size_t nl = before.rfind('\n');
-      const int col = static_cast<int>(nl == std::string_view::npos ? scan.exceeded_at : scan.exceeded_at - nl - 1);
-      throw LoadFailure{src_.diagnostic_at(line + 1, col + 1, "",
-                                           "YAML nesting deeper than " + std::to_string(kMaxFlowNesting) + " levels")};
-    }
-    if (const std::size_t second = detail::find_second_document(src_.text()); second != std::string_view::npos) {
-      const std::string_view before = src_.text().substr(0, second);
-      const int line = static_cast<int>(std::count(before.begin(), before.end(), '\n'));
-      throw LoadFailure{src_.diagnostic_at(line + 1, 1, "", "a scenario file holds exactly one YAML document", 3)};
-    }
-    YAML::Node doc;
-    try {
-      doc = YAML::Load(std::string(src_.text()));
-    } catch (const YAML::Exception& e) {
-      throw LoadFailure{src_.diagnostic(e.mark, "", "YAML syntax error: " + e.msg)};
-    } catch (const std::exception& e) {
-      // yaml-cpp may also throw standard exceptions (bad_alloc, conversions) on hostile input.
-      throw LoadFailure{src_.diagnostic_at(1, 0, "", std::string("cannot read YAML: ") + e.what())};
-    }
-    if ((!doc || doc.IsNull()) && !detail::has_content(src_.text()))
-      throw LoadFailure{src_.diagnostic_at(1, 0, "", "the scenario is empty")};
-    return doc;
-  }
+  YAML::Node parse() { return detail::load_single_document(src_, "scenario", kMaxFlowNesting); }
 
   // Robots, regions and named cells share one namespace because a formula refers to all of
   // them by bare name.

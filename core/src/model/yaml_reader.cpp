@@ -341,4 +341,34 @@ std::pair<int, int> read_int_pair(const YamlSource& src, const Field& f, std::st
   return {v[0], v[1]};
 }
 
+YAML::Node load_single_document(const YamlSource& src, std::string_view what, int max_nesting) {
+  const NestingScan scan = scan_flow_nesting(src.text(), max_nesting);
+  if (scan.exceeded_at != std::string_view::npos) {
+    const std::string_view before = src.text().substr(0, scan.exceeded_at);
+    const int line = static_cast<int>(std::count(before.begin(), before.end(), '\n'));
+    const std::size_t nl = before.rfind('\n');
+    const int col = static_cast<int>(nl == std::string_view::npos ? scan.exceeded_at : scan.exceeded_at - nl - 1);
+    throw LoadFailure{
+        src.diagnostic_at(line + 1, col + 1, "", "YAML nesting deeper than " + std::to_string(max_nesting) + " levels")};
+  }
+  if (const std::size_t second = find_second_document(src.text()); second != std::string_view::npos) {
+    const std::string_view before = src.text().substr(0, second);
+    const int line = static_cast<int>(std::count(before.begin(), before.end(), '\n'));
+    throw LoadFailure{
+        src.diagnostic_at(line + 1, 1, "", "a " + std::string(what) + " file holds exactly one YAML document", 3)};
+  }
+  YAML::Node doc;
+  try {
+    doc = YAML::Load(std::string(src.text()));
+  } catch (const YAML::Exception& e) {
+    throw LoadFailure{src.diagnostic(e.mark, "", "YAML syntax error: " + e.msg)};
+  } catch (const std::exception& e) {
+    // yaml-cpp may also throw standard exceptions (bad_alloc, conversions) on hostile input.
+    throw LoadFailure{src.diagnostic_at(1, 0, "", std::string("cannot read YAML: ") + e.what())};
+  }
+  if ((!doc || doc.IsNull()) && !has_content(src.text()))
+    throw LoadFailure{src.diagnostic_at(1, 0, "", "the " + std::string(what) + " is empty")};
+  return doc;
+}
+
 }  // namespace mitl::detail

@@ -93,6 +93,12 @@ std::size_t find_second_document(std::string_view text);
 /// True when the text holds anything besides blank lines, comments, directives and markers.
 bool has_content(std::string_view text);
 
+/// The one YAML document of `src`, or LoadFailure at the offending place: flow nesting deeper
+/// than `max_nesting` (checked before yaml-cpp sees the text, whose recursion it would
+/// exhaust), a second document, a syntax error, or no content at all. `what` names the file's
+/// kind in the messages ("scenario", "campaign").
+YAML::Node load_single_document(const YamlSource& src, std::string_view what, int max_nesting);
+
 /// Entries of the mapping `f` in file order. Every key must be a scalar, appear once, and
 /// (unless `allowed` is empty, meaning user-chosen names) be one of `allowed`.
 std::vector<Field> read_map(const YamlSource& src, const Field& f, std::initializer_list<std::string_view> allowed);

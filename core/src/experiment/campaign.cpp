@@ -1,0 +1,281 @@
+#include "mitl/experiment/campaign.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "model/yaml_reader.hpp"
+
+namespace mitl {
+namespace {
+
+using detail::Field;
+using detail::LoadFailure;
+using detail::YamlSource;
+
+constexpr int kMaxFlowNesting = 32;
+
+std::string stem_of(const std::string& path) { return std::filesystem::path(path).stem().string(); }
+
+class CampaignParser {
+ public:
+  explicit CampaignParser(const YamlSource& src) : src_(src) {}
+
+  Campaign parse() {
+    const YAML::Node doc = load_document();
+    const Field root{doc, "", "", doc.Mark().line >= 0 ? doc.Mark() : YAML::Mark()};
+    const std::vector<Field> top =
+        detail::read_map(src_, root, {"name", "scenarios", "mode", "transport", "exchange", "lookahead", "faults",
+                                      "seeds", "jobs", "timeout_s", "deadline_ms"});
+    c_.file = src_.file();
+    c_.name = c_.file.empty() ? "campaign" : stem_of(c_.file);
+    // The mode decides what the other keys may say, so it is read first.
+    c_.mode = detail::read_choice(src_, require(top, "mode"), {"sim", "launch"}) == "sim" ? RunMode::Sim : RunMode::Launch;
+    if (const Field* f = detail::find_entry(top, "name")) {
+      c_.name = detail::read_string(src_, *f);
+      if (c_.name.empty() || c_.name.size() > 200) src_.fail(*f, "must be a name of 1 to 200 characters");
+    }
+    read_scenarios(require(top, "scenarios"));
+    read_transports(detail::find_entry(top, "transport"));
+    c_.exchanges = read_choices(detail::find_entry(top, "exchange"), {"paper", "eager"}, "");
+    c_.lookaheads = read_choices(detail::find_entry(top, "lookahead"), {"on", "off"}, "on");
+    if (const Field* f = detail::find_entry(top, "faults")) read_faults(*f);
+    const Field& seeds = require(top, "seeds");
+    read_seeds(seeds);
+    if (const Field* f = detail::find_entry(top, "jobs")) c_.jobs = static_cast<int>(detail::read_int(src_, *f, 1, 256));
+    if (const Field* f = detail::find_entry(top, "timeout_s")) {
+      c_.timeout_s = detail::read_number(src_, *f, 0, 1e6);
+      if (c_.timeout_s <= 0) src_.fail(*f, "must be a positive number of seconds");
+    }
+    if (const Field* f = detail::find_entry(top, "deadline_ms")) {
+      if (c_.mode != RunMode::Launch)
+        src_.fail_key(*f, "deadline_ms is the world's per-tick deadline over DDS: only for mode launch (sim runs have none)");
+      c_.deadline_ms = static_cast<int>(detail::read_int(src_, *f, 10, 600000));
+    }
+    check_size(seeds);
+    return std::move(c_);
+  }
+
+ private:
+  YAML::Node load_document() { return detail::load_single_document(src_, "campaign", kMaxFlowNesting); }
+
+  const Field& require(const std::vector<Field>& top, std::string_view key) {
+    if (const Field* f = detail::find_entry(top, key)) return *f;
+    throw LoadFailure{src_.diagnostic_at(1, 0, std::string(key), "missing required key '" + std::string(key) +
+                                                                    "' in the campaign")};
+  }
+
+  // A scalar, or a non-empty sequence of them, as fields ("key[i]" for list items).
+  std::vector<Field> items(const Field& f) {
+    if (f.is_null()) src_.fail(f, "must be a value or a list of values, got nothing");
+    if (!f.node.IsSequence()) return {f};
+    if (f.node.size() == 0) src_.fail(f, "must not be an empty list");
+    std::vector<Field> out;
+    const YAML::Node& seq = f.node;
+    for (std::size_t i = 0; i < seq.size(); ++i) {
+      const YAML::Node item = seq[i];
+      const YAML::Mark m = item.Mark().line >= 0 ? item.Mark() : f.mark();
+      out.push_back(Field{item, f.path + "[" + std::to_string(i) + "]", f.name, m});
+    }
+    return out;
+  }
+
+  // A repeated value would give two runs the same configuration (and the same run id).
+  void no_duplicate(std::vector<std::pair<std::string, int>>& seen, const Field& item, const std::string& value) {
+    for (const auto& [v, line] : seen)
+      if (v == value) src_.fail(item, "duplicate value " + value + " (first given at line " + std::to_string(line) + ")");
+    seen.emplace_back(value, item.mark().line + 1);
+  }
+
+  void read_scenarios(const Field& f) {
+    std::vector<std::pair<std::string, int>> seen;
+    for (const Field& item : items(f)) {
+      const std::string path = detail::read_string(src_, item);
+      if (path.empty()) src_.fail(item, "must be the path of a scenario file");
+      CampaignScenario s;
+      s.written = path;
+      s.path = path;
+      s.label = stem_of(path);
+      if (s.label.empty()) src_.fail(item, "must be the path of a scenario file, got '" + path + "'");
+      const auto [line, column] = src_.content_start(item.mark());
+      s.line = line;
+      s.column = column;
+      // The label names the scenario in run ids and results, so it must tell them apart.
+      no_duplicate(seen, item, "'" + s.label + "' (scenarios are named by their file's stem)");
+      c_.scenarios.push_back(std::move(s));
+    }
+  }
+
+  void read_transports(const Field* f) {
+    if (c_.mode == RunMode::Sim) {
+      if (f) src_.fail_key(*f, "transport is for mode launch only: sim runs in one process over the in-memory bus");
+      c_.transports = {"in-memory"};
+      return;
+    }
+    c_.transports = read_choices(f, {"fastdds", "cyclone"}, "fastdds");
+  }
+
+  std::vector<std::string> read_choices(const Field* f, std::initializer_list<std::string_view> choices,
+                                        const std::string& absent) {
+    if (!f) return {absent};
+    std::vector<std::string> out;
+    std::vector<std::pair<std::string, int>> seen;
+    for (const Field& item : items(*f)) {
+      out.push_back(detail::read_choice(src_, item, choices));
+      no_duplicate(seen, item, out.back());
+    }
+    return out;
+  }
+
+  FaultSpec read_fault(const Field& item, FaultKind kind) {
+    if (item.is_null() || !item.node.IsScalar())
+      src_.fail(item, "must be a " + std::string(fault_kind_info(kind).name) + " fault " +
+                          std::string(fault_kind_info(kind).grammar));
+    auto f = parse_fault(kind, item.node.Scalar());
+    if (!f) src_.fail(item, f.error());
+    return std::move(f).value();
+  }
+
+  void read_faults(const Field& faults) {
+    // read_map takes an initializer list: the names of fault_kinds(), spelled out.
+    const std::vector<Field> entries = detail::read_map(src_, faults, {"loss", "kill", "stall", "delay"});
+    for (const Field& e : entries) {
+      const FaultKindInfo* kind = find_fault_kind(e.name);
+      if (!kind) src_.fail_key(e, "unknown fault '" + e.name + "'");  // unreachable: read_map checked
+      if (!mode_supports(c_.mode, kind->kind))
+        src_.fail_key(e, "mode " + std::string(to_string(c_.mode)) + " cannot realise a " + e.name +
+                             " fault: `mitl sim` supports only loss (with --seed, --exchange, --lookahead); use "
+                             "mode: launch");
+      FaultAxis axis;
+      axis.kind = kind->kind;
+      axis.line = e.key_mark.line + 1;
+      std::vector<std::pair<std::string, int>> seen;
+      for (const Field& item : items(e)) {
+        FaultValue v;
+        const auto [line, column] = src_.content_start(item.mark());
+        v.line = line;
+        v.column = column;
+        if (!item.is_null() && item.node.IsSequence()) {
+          // Several faults of this kind in one run; a run has one loss probability.
+          if (kind->kind == FaultKind::Loss) src_.fail(item, "a run has one loss probability, got a list");
+          for (const Field& one : items(item)) v.faults.push_back(read_fault(one, kind->kind));
+        } else if (!item.is_null() && item.node.IsScalar() && item.node.Scalar() == "none" &&
+                   kind->kind != FaultKind::Loss) {
+          // No fault of this kind (loss: 0 says the same for loss).
+        } else {
+          v.faults.push_back(read_fault(item, kind->kind));
+        }
+        no_duplicate(seen, item, v.text());
+        axis.values.push_back(std::move(v));
+      }
+      c_.faults.push_back(std::move(axis));
+    }
+  }
+
+  void read_seeds(const Field& f) {
+    if (!f.is_null() && f.node.IsScalar()) {
+      const auto n = detail::read_int(src_, f, 1, static_cast<long long>(kMaxCampaignRuns));
+      for (long long s = 1; s <= n; ++s) c_.seeds.push_back(static_cast<std::uint64_t>(s));
+      return;
+    }
+    if (f.is_null() || !f.node.IsSequence())
+      src_.fail(f, "must be a number of seeds N (seeds 1..N) or a list of seeds");
+    std::vector<std::pair<std::string, int>> seen;
+    for (const Field& item : items(f)) {
+      const auto s = detail::read_int(src_, item, 0, std::numeric_limits<long long>::max());
+      no_duplicate(seen, item, std::to_string(s));
+      c_.seeds.push_back(static_cast<std::uint64_t>(s));
+    }
+  }
+
+  void check_size(const Field& seeds) {
+    double runs = static_cast<double>(c_.scenarios.size() * c_.transports.size() * c_.exchanges.size() *
+                                      c_.lookaheads.size() * c_.seeds.size());
+    for (const FaultAxis& a : c_.faults) runs *= static_cast<double>(a.values.size());
+    if (runs > static_cast<double>(kMaxCampaignRuns))
+      src_.fail_key(seeds, "the campaign expands to " + std::to_string(static_cast<long long>(runs)) +
+                               " runs, more than " + std::to_string(kMaxCampaignRuns));
+  }
+
+  const YamlSource& src_;
+  Campaign c_;
+};
+
+Diagnostic file_problem(const std::string& path, std::string message) {
+  Diagnostic d;
+  d.file = path;
+  d.message = std::move(message);
+  return d;
+}
+
+}  // namespace
+
+std::string FaultValue::text() const {
+  if (faults.empty()) return "none";
+  std::string out;
+  for (const FaultSpec& f : faults) out += (out.empty() ? "" : "+") + f.text;
+  return out;
+}
+
+Result<Campaign> parse_campaign(std::string_view yaml_text, std::string_view file) {
+  const YamlSource src(yaml_text, std::string(file));
+  try {
+    return CampaignParser(src).parse();
+  } catch (const LoadFailure& f) {
+    return Result<Campaign>::failure(f.diagnostic);
+  } catch (const YAML::Exception& e) {
+    return Result<Campaign>::failure(src.diagnostic(e.mark, "", std::string("cannot read YAML: ") + e.what()));
+  }
+}
+
+Result<Campaign> load_campaign_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Result<Campaign>::failure(file_problem(path, std::string("cannot open campaign file: ") + std::strerror(errno)));
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  if (in.bad()) return Result<Campaign>::failure(file_problem(path, "cannot read campaign file"));
+  const std::string text = buf.str();
+  auto parsed = parse_campaign(text, path);
+  if (!parsed) return parsed;
+  Campaign c = std::move(parsed).value();
+  const YamlSource src(text, path);
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  for (std::size_t i = 0; i < c.scenarios.size(); ++i) {
+    CampaignScenario& s = c.scenarios[i];
+    const std::filesystem::path p(s.written);
+    s.path = (p.is_absolute() || dir.empty() ? p : dir / p).lexically_normal().string();
+    const std::string key = c.scenarios.size() > 1 ? "scenarios[" + std::to_string(i) + "]" : "scenarios";
+    auto sc = load_scenario_file(s.path);
+    if (!sc) {
+      const Diagnostic& e = sc.error();
+      std::string why = e.message;
+      if (e.line > 0) why = "line " + std::to_string(e.line) + (e.key.empty() ? "" : ", key '" + e.key + "'") + ": " + why;
+      return Result<Campaign>::failure(src.diagnostic_at(s.line, s.column, key,
+                                                         "scenario " + s.path + " does not load: " + why,
+                                                         static_cast<int>(s.written.size())));
+    }
+    s.exchange = sc->exchange == ExchangeMode::Eager ? "eager" : "paper";
+    s.ticks_per_unit = sc->ticks_per_unit;
+    for (const RobotSpec& r : sc->robots) {
+      s.robots.push_back(r.name);
+      if (r.kind == RobotKind::Heavy && !r.mission.empty()) s.mission_robots.push_back(r.name);
+    }
+  }
+  for (const FaultAxis& a : c.faults)
+    for (const FaultValue& v : a.values)
+      for (const FaultSpec& f : v.faults) {
+        if (f.robot.empty()) continue;
+        for (const CampaignScenario& s : c.scenarios)
+          if (std::find(s.robots.begin(), s.robots.end(), f.robot) == s.robots.end())
+            return Result<Campaign>::failure(src.diagnostic_at(
+                v.line, v.column, "faults." + std::string(fault_kind_info(a.kind).name),
+                "no robot named '" + f.robot + "' in scenario " + s.written, static_cast<int>(f.robot.size())));
+      }
+  return c;
+}
+
+}  // namespace mitl

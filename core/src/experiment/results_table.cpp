@@ -1,0 +1,180 @@
+#include "mitl/experiment/results_table.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "mitl/base/error.hpp"
+
+namespace mitl {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// One value of a row; `digits` says how a double is printed in the CSV (-1: 6 significant
+// digits, otherwise that many decimals). (A plain struct: GCC 12 warns falsely about a variant.)
+struct Value {
+  enum Kind { Null, Bool, Int, Double, Text, List } kind = Null;
+  bool b = false;
+  long long i = 0;
+  double d = 0;
+  std::string s;
+  std::vector<std::string> list;
+  int digits = -1;
+};
+Value none() { return {}; }
+Value boolean(bool x) { Value v; v.kind = Value::Bool; v.b = x; return v; }
+Value integer(long long x) { Value v; v.kind = Value::Int; v.i = x; return v; }
+Value real(double x, int digits = -1) { Value v; v.kind = Value::Double; v.d = x; v.digits = digits; return v; }
+Value text(std::string x) { Value v; v.kind = Value::Text; v.s = std::move(x); return v; }
+Value list(std::vector<std::string> x) { Value v; v.kind = Value::List; v.list = std::move(x); return v; }
+
+template <class T>
+Value opt(const std::optional<T>& x) {
+  if (!x) return none();
+  if constexpr (std::is_floating_point_v<T>) return real(*x);
+  else return integer(static_cast<long long>(*x));
+}
+
+std::vector<std::string> mission_robots(const Campaign& c) {
+  std::vector<std::string> out;
+  for (const CampaignScenario& s : c.scenarios)
+    for (const std::string& r : s.mission_robots)
+      if (std::find(out.begin(), out.end(), r) == out.end()) out.push_back(r);
+  return out;
+}
+
+std::vector<Value> row(const Campaign& c, const RunConfig& run, const RunResult& r,
+                       const std::vector<std::string>& robots) {
+  std::vector<Value> v;
+  v.push_back(text(run.id));
+  v.push_back(text(c.scenarios.at(run.scenario).label));
+  v.push_back(text(to_string(c.mode)));
+  v.push_back(text(run.transport));
+  v.push_back(text(run.exchange));
+  v.push_back(text(run.lookahead));
+  for (const FaultValue& f : run.faults) v.push_back(text(f.text()));
+  v.push_back(integer(static_cast<long long>(run.seed)));
+  v.push_back(text(to_string(r.status)));
+  v.push_back(integer(r.exit_code));
+  const std::optional<RunMetrics>& m = r.metrics;
+  v.push_back(m ? boolean(m->all_held) : none());
+  for (const std::string& robot : robots) v.push_back(m && m->verdict.count(robot) ? boolean(m->verdict.at(robot)) : none());
+  auto count = [&](int RunMetrics::*field) { return m ? integer((*m).*field) : none(); };
+  v.push_back(count(&RunMetrics::collected));
+  v.push_back(count(&RunMetrics::delivered));
+  v.push_back(count(&RunMetrics::accepted));
+  v.push_back(count(&RunMetrics::rejected));
+  v.push_back(m ? opt(m->exchange_end) : none());
+  v.push_back(m ? opt(m->exchange_time) : none());
+  v.push_back(m ? integer(static_cast<long long>(m->dropped.size())) : none());
+  v.push_back(m ? list(m->dropped) : none());
+  v.push_back(count(&RunMetrics::process_faults));
+  v.push_back(count(&RunMetrics::faults_detected));
+  v.push_back(m ? opt(m->detection_latency) : none());
+  v.push_back(count(&RunMetrics::lost));
+  v.push_back(count(&RunMetrics::lost_to_fault));
+  v.push_back(m ? opt(m->rounds) : none());
+  v.push_back(m ? opt(m->agent_steps) : none());
+  v.push_back(count(&RunMetrics::ticks));
+  v.push_back(real(r.wall_s, 3));
+  v.push_back(r.trace.empty() ? none() : text(r.trace));
+  return v;
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char ch : s) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return out + "\"";
+}
+
+std::string csv_text(const Value& x) {
+  switch (x.kind) {
+    case Value::Null: return {};
+    case Value::Bool: return x.b ? "true" : "false";
+    case Value::Int: return std::to_string(x.i);
+    case Value::Double: {
+      char buf[64];
+      if (x.digits < 0) std::snprintf(buf, sizeof buf, "%.6g", x.d);
+      else std::snprintf(buf, sizeof buf, "%.*f", x.digits, x.d);
+      return buf;
+    }
+    case Value::Text: return csv_field(x.s);
+    case Value::List: {
+      std::string out;
+      for (const auto& s : x.list) out += (out.empty() ? "" : ";") + s;
+      return csv_field(out);
+    }
+  }
+  return {};
+}
+
+Json json_value(const Value& x) {
+  switch (x.kind) {
+    case Value::Null: return nullptr;
+    case Value::Bool: return x.b;
+    case Value::Int: return x.i;
+    case Value::Double: return x.d;
+    case Value::Text: return x.s;
+    case Value::List: return x.list;
+  }
+  return nullptr;
+}
+
+void check_sizes(const std::vector<RunConfig>& runs, const std::vector<std::optional<RunResult>>& results) {
+  if (runs.size() != results.size()) throw InvalidArgument("results: one result slot per run is required");
+}
+
+}  // namespace
+
+std::vector<std::string> result_columns(const Campaign& c) {
+  std::vector<std::string> cols = {"run", "scenario", "mode", "transport", "exchange", "lookahead"};
+  for (const FaultAxis& a : c.faults) cols.emplace_back(fault_kind_info(a.kind).name);
+  cols.insert(cols.end(), {"seed", "status", "exit_code", "all_held"});
+  for (const std::string& r : mission_robots(c)) cols.push_back("verdict_" + r);
+  cols.insert(cols.end(), {"collected", "delivered", "accepted", "rejected", "exchange_end_tick", "exchange_time",
+                           "drops", "dropped", "process_faults", "faults_detected", "detection_latency", "lost",
+                           "lost_to_fault", "rounds", "agent_steps", "ticks", "wall_s", "trace"});
+  return cols;
+}
+
+std::string results_csv(const Campaign& c, const std::vector<RunConfig>& runs,
+                        const std::vector<std::optional<RunResult>>& results) {
+  check_sizes(runs, results);
+  const std::vector<std::string> robots = mission_robots(c);
+  std::string out;
+  const std::vector<std::string> cols = result_columns(c);
+  for (std::size_t i = 0; i < cols.size(); ++i) out += (i ? "," : "") + csv_field(cols[i]);
+  out += "\n";
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (!results[i]) continue;
+    const std::vector<Value> v = row(c, runs[i], *results[i], robots);
+    for (std::size_t k = 0; k < v.size(); ++k) out += (k ? "," : "") + csv_text(v[k]);
+    out += "\n";
+  }
+  return out;
+}
+
+std::string results_json(const Campaign& c, const std::vector<RunConfig>& runs,
+                         const std::vector<std::optional<RunResult>>& results) {
+  check_sizes(runs, results);
+  const std::vector<std::string> robots = mission_robots(c);
+  const std::vector<std::string> cols = result_columns(c);
+  Json rows = Json::array();
+  std::size_t finished = 0;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (!results[i]) continue;
+    ++finished;
+    const std::vector<Value> v = row(c, runs[i], *results[i], robots);
+    Json r = Json::object();
+    for (std::size_t k = 0; k < v.size(); ++k) r[cols[k]] = json_value(v[k]);
+    rows.push_back(std::move(r));
+  }
+  const Json j = {{"format", "mitl-experiment/1"}, {"campaign", c.name},          {"mode", to_string(c.mode)},
+                  {"runs_total", runs.size()},     {"runs_finished", finished},   {"complete", finished == runs.size()},
+                  {"columns", cols},               {"runs", rows}};
+  return j.dump(2) + "\n";
+}
+
+}  // namespace mitl
