@@ -11,6 +11,7 @@
 
 #include "mitl/agents/make_agent.hpp"
 #include "mitl/formula/mission.hpp"
+#include "mitl/transport/dds_options.hpp"
 #include "mitl/transport/dds_world_link.hpp"
 #include "mitl/protocol/run_secret.hpp"
 
@@ -34,9 +35,8 @@ bool set_policy(int policy, const std::string& kind) {
 int main(int argc, char** argv) {
   const std::string kind = MITL_AGENT_KIND;
   CLI::App app{"mitl-" + kind + ": one " + kind + " robot of a mitl-coord run, over DDS"};
-  std::string scenario_path, robot, profile, security, cyclone_config;
-  std::string transport = "fastdds";
-  int domain = 0;
+  std::string scenario_path, robot;
+  mitl::transport::DdsOptions dds;
   std::string run_id;
   bool insecure = false;
   // Longer than the world waits for every agent (30 s): when one robot never joins, the world
@@ -45,22 +45,7 @@ int main(int argc, char** argv) {
   std::string sched = "batch";
   app.add_option("--scenario", scenario_path, "Scenario YAML file")->required();
   app.add_option("--robot", robot, "Robot name")->required();
-  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
-  app.add_option("--transport", transport, "DDS implementation: fastdds or cyclone")
-      ->check(CLI::IsMember({"fastdds", "cyclone"}));
-  app.add_option("--profile", profile, "Fast DDS XML profile (default: $MITL_DDS_PROFILE or built-in QoS)");
-  app.add_option("--cyclone-config", cyclone_config, "Cyclone DDS XML configuration (default: $CYCLONEDDS_URI or built-in)")
-      ->check(CLI::ExistingFile);
-  app.add_option("--security", security, "DDS Security: directory made by deploy/dds/security/make_pki.sh (default: none)")->check(CLI::ExistingDirectory);
-  std::string discovery = "simple", discovery_address;
-  app.add_option("--discovery", discovery,
-                 "How participants find each other: simple (multicast), server (Fast DDS Discovery Server: the world "
-                 "serves, agents are clients) or peers (Cyclone static peers: agents announce themselves to the world's "
-                 "host); the same for every process of a run")
-      ->check(CLI::IsMember({"simple", "server", "peers"}));
-  app.add_option("--discovery-address", discovery_address,
-                 "server: the world's discovery server A.B.C.D:PORT (default 127.0.0.1:11811); peers: the world's host "
-                 "(default 127.0.0.1)");
+  dds.add_to(app, "Fast DDS XML profile (default: $MITL_DDS_PROFILE or built-in QoS)");
   // Not envname("MITL_RUN_ID"): a malformed secret must be reported as coming from where it
   // came from, which read_run_secret() knows and CLI11 does not say.
   app.add_option("--run-id", run_id,
@@ -81,10 +66,7 @@ int main(int argc, char** argv) {
     std::cerr << "mitl-" << kind << ": " << e.what() << "\n";
     return 2;
   }
-  if (const std::string e = mitl::transport::discovery_error(*mitl::transport::parse_vendor(transport),
-                                                              *mitl::transport::parse_discovery(discovery),
-                                                              discovery_address, !security.empty());
-      !e.empty()) {
+  if (const std::string e = dds.error(); !e.empty()) {
     std::cerr << "mitl-" << kind << ": " << e << "\n";
     return 2;
   }
@@ -123,13 +105,8 @@ int main(int argc, char** argv) {
   try {
     auto agent = mitl::make_agent(sc.value(), robot);  // keeps only this robot's mission
     mitl::transport::LinkOptions opt;
-    opt.vendor = *mitl::transport::parse_vendor(transport);
-    opt.dds.domain_id = domain;
-    opt.dds.profile_file = profile;
-    opt.dds.cyclone_config = cyclone_config;
-    opt.dds.discovery = *mitl::transport::parse_discovery(discovery);
-    opt.dds.discovery_address = discovery_address;
-    opt.dds.security_dir = security;
+    opt.vendor = dds.vendor();
+    dds.apply_to(opt.dds);
     opt.dds.security_identity = robot;
     for (const auto& r : sc->robots) opt.roster.push_back(r.name);
     opt.robot = robot;

@@ -16,6 +16,7 @@
 #include "mitl/world/lockstep.hpp"
 #include "mitl/trace/trace.hpp"
 #include "mitl/transport/dds_bus.hpp"
+#include "mitl/transport/dds_options.hpp"
 #include "mitl/protocol/run_secret.hpp"
 
 namespace {
@@ -38,14 +39,14 @@ bool parse_delay(const std::string& s, std::string& robot, int& ticks) {
 
 int main(int argc, char** argv) {
   CLI::App app{"mitl-world: the world arbiter of a mitl-coord run over DDS"};
-  std::string scenario_path, out_dir, exchange, profile, security, cyclone_config;
-  std::string transport = "fastdds";
+  std::string scenario_path, out_dir, exchange;
+  mitl::transport::DdsOptions dds;
   double loss = 0;
   std::uint64_t seed = 1;
   std::string run_id;
   bool insecure = false;
   std::vector<std::string> delays;
-  int domain = 0, deadline_ms = 2000, wait_ms = 30000;
+  int deadline_ms = 2000, wait_ms = 30000;
   bool progress = false;
   int progress_ms = 100;
   std::vector<long> progress_ticks;
@@ -55,22 +56,7 @@ int main(int argc, char** argv) {
   app.add_option("--loss", loss, "Fraction of radio messages dropped")->check(CLI::Range(0.0, 1.0));
   app.add_option("--seed", seed, "Seed of the loss fault");
   app.add_option("--delay", delays, "ROBOT:TICKS extra delivery delay (repeatable)");
-  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
-  app.add_option("--transport", transport, "DDS implementation: fastdds or cyclone")
-      ->check(CLI::IsMember({"fastdds", "cyclone"}));
-  app.add_option("--profile", profile, "Fast DDS XML profile");
-  app.add_option("--cyclone-config", cyclone_config, "Cyclone DDS XML configuration (default: $CYCLONEDDS_URI or built-in)")
-      ->check(CLI::ExistingFile);
-  app.add_option("--security", security, "DDS Security: directory made by deploy/dds/security/make_pki.sh (default: none)")->check(CLI::ExistingDirectory);
-  std::string discovery = "simple", discovery_address;
-  app.add_option("--discovery", discovery,
-                 "How participants find each other: simple (multicast), server (Fast DDS Discovery Server: the world "
-                 "serves, agents are clients) or peers (Cyclone static peers: agents announce themselves to the world's "
-                 "host); the same for every process of a run")
-      ->check(CLI::IsMember({"simple", "server", "peers"}));
-  app.add_option("--discovery-address", discovery_address,
-                 "server: the world's discovery server A.B.C.D:PORT (default 127.0.0.1:11811); peers: the world's host "
-                 "(default 127.0.0.1)");
+  dds.add_to(app, "Fast DDS XML profile");
   // Not envname("MITL_RUN_ID"): a malformed secret must be reported as coming from where it
   // came from, which read_run_secret() knows and CLI11 does not say.
   app.add_option("--run-id", run_id,
@@ -102,10 +88,7 @@ int main(int argc, char** argv) {
     std::cerr << "mitl-world: " << e.what() << "\n";
     return 2;
   }
-  if (const std::string e = mitl::transport::discovery_error(*mitl::transport::parse_vendor(transport),
-                                                              *mitl::transport::parse_discovery(discovery),
-                                                              discovery_address, !security.empty());
-      !e.empty()) {
+  if (const std::string e = dds.error(); !e.empty()) {
     std::cerr << "mitl-world: " << e << "\n";
     return 2;
   }
@@ -171,13 +154,8 @@ int main(int argc, char** argv) {
 
   try {
     mitl::transport::BusOptions opt;
-    opt.vendor = *mitl::transport::parse_vendor(transport);
-    opt.dds.domain_id = domain;
-    opt.dds.profile_file = profile;
-    opt.dds.cyclone_config = cyclone_config;
-    opt.dds.discovery = *mitl::transport::parse_discovery(discovery);
-    opt.dds.discovery_address = discovery_address;
-    opt.dds.security_dir = security;
+    opt.vendor = dds.vendor();
+    dds.apply_to(opt.dds);
     opt.dds.security_identity = "world";
     for (const auto& r : sc.robots) opt.roster.push_back(r.name);
     opt.grid = {sc.grid.rows(), sc.grid.cols()};
@@ -246,14 +224,14 @@ int main(int argc, char** argv) {
     std::sort(sorted.begin(), sorted.end());
     auto pct = [&](double p) { return sorted.empty() ? 0.0 : sorted[static_cast<std::size_t>(p * (sorted.size() - 1))]; };
     nlohmann::ordered_json processes = {{"world", ::getpid()}};
-    nlohmann::ordered_json vendors = {{"world", transport}};
+    nlohmann::ordered_json vendors = {{"world", dds.transport}};
     for (const auto& r : sc.robots) {
       if (auto pid = bus.agent_pid(r.name)) processes[r.name] = *pid;
       vendors[r.name] = bus.agent_vendor(r.name);
     }
-    nlohmann::ordered_json run = {{"transport", transport},
+    nlohmann::ordered_json run = {{"transport", dds.transport},
                                   {"vendors", vendors},
-                                  {"domain", domain},
+                                  {"domain", dds.domain},
                                   {"run_tag", bus.run_tag()},  // the secret itself is written nowhere
                                   {"processes", processes},
                                   {"dropped", bus.dropped()},

@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "mitl/agents/make_agent.hpp"
+#include "mitl/model/scenario_generator.hpp"
 #include "mitl/trace/trace.hpp"
 #include "mitl/world/lockstep.hpp"
 #include "support/random_scenario.hpp"
@@ -75,22 +77,59 @@ TEST(Lookahead, FaultsKeepTheirMeaning) {
   }
 }
 
+/// Seeds first_seed() .. first_seed() + runs - 1, from MITL_LOOKAHEAD_SEED (default 1) and
+/// MITL_LOOKAHEAD_RUNS (default `fallback`): other seeds, same property, e.g. for a long run.
+std::vector<std::uint64_t> seeds(int fallback) {
+  const char* first = std::getenv("MITL_LOOKAHEAD_SEED");
+  const char* runs = std::getenv("MITL_LOOKAHEAD_RUNS");
+  const std::uint64_t from = first ? std::strtoull(first, nullptr, 10) : 1;
+  const int n = runs ? std::max(1, std::atoi(runs)) : fallback;
+  std::vector<std::uint64_t> out;
+  for (int i = 0; i < n; ++i) out.push_back(from + static_cast<std::uint64_t>(i));
+  return out;
+}
+
 TEST(Lookahead, RandomScenariosGiveTheLockstepTrace) {
-  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+  for (const std::uint64_t seed : seeds(40)) {
     auto sc = load_scenario(testing::random_scenario_yaml(seed), "random.yaml");
     ASSERT_TRUE(sc.ok()) << sc.error().format();
     WorldFaults f;
     f.loss = seed % 3 == 0 ? 0.2 : 0;
     f.seed = seed;
+    // A delayed delivery makes its tick non-quiet for the recipient only.
+    if (seed % 4 == 1) f.delay[sc->robots.back().name] = static_cast<int>(1 + seed % 5);
     expect_same_run(sc.value(), "random seed " + std::to_string(seed), f);
     if (HasFailure()) return;
   }
-  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+  for (const std::uint64_t seed : seeds(40)) {
     testing::SoundnessOptions o;
     o.tight = seed % 2 == 0;
     auto sc = load_scenario(testing::soundness_scenario_yaml(seed, o), "soundness.yaml");
     ASSERT_TRUE(sc.ok()) << sc.error().format();
     expect_same_run(sc.value(), "soundness seed " + std::to_string(seed));
+    if (HasFailure()) return;
+  }
+}
+
+TEST(Lookahead, ScaleFamilyGivesTheLockstepTrace) {
+  // Many robots at once: promise queues, link changes and mail of several robots in one tick.
+  for (const std::uint64_t seed : seeds(6)) {
+    GeneratorOptions o;
+    o.robots = 6 + static_cast<int>(seed % 4) * 3;
+    o.region_rows = o.region_cols = 4 + static_cast<int>(seed % 3);
+    o.obstacles = seed % 2 == 0 ? 0.15 : 0;
+    o.seed = seed;
+    o.collab = seed % 3 == 0 ? GeneratedCollab::Task : GeneratedCollab::Meet;
+    o.exchange = seed % 4 == 3 ? ExchangeMode::Eager : ExchangeMode::Paper;
+    auto gen = generate_scenario(o);
+    ASSERT_TRUE(gen.ok()) << gen.error().format();
+    auto sc = load_scenario(gen->yaml, "generated.yaml");
+    ASSERT_TRUE(sc.ok()) << sc.error().format();
+    WorldFaults f;
+    f.loss = seed % 2 == 1 ? 0.3 : 0;
+    f.seed = seed;
+    const auto [off, on] = expect_same_run(sc.value(), "generated seed " + std::to_string(seed), f);
+    EXPECT_LT(on.rounds * 4, off.rounds) << "seed " << seed << ": lookahead should skip most ticks";
     if (HasFailure()) return;
   }
 }
