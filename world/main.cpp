@@ -189,7 +189,7 @@ int main(int argc, char** argv) {
       const auto now = std::chrono::steady_clock::now();
       round_us.push_back(std::chrono::duration<double, std::micro>(now - last).count());
       last = now;
-      const auto& ev = w.recording().events;
+      const auto& ev = w.events();  // not recording(): that syncs every path's length
       for (; seen_events < ev.size(); ++seen_events) {
         const auto& e = ev[seen_events];
         const bool first = counted.insert({std::string(mitl::to_string(e.type)) + e.from, e.seq}).second;
@@ -237,6 +237,9 @@ int main(int argc, char** argv) {
                                   {"dropped", bus.dropped()},
                                   {"discovery_s", discovery},
                                   {"wall_s", wall},
+                                  // Up to the last tick applied: wall_s without the end-of-run
+                                  // handshake (every agent confirms it saw the end) and the verdict.
+                                  {"ticks_s", std::chrono::duration<double>(last - t0).count()},
                                   {"lookahead", lookahead},
                                   {"rounds", stats.rounds},
                                   {"agent_steps", stats.agent_steps},
