@@ -121,8 +121,13 @@ void AgileAgent::promise(const Observation& obs, Decision& d) const {
   AgileAgent ahead(*this);
   Cell cell = d.next;
   Tick t = obs.tick + 1;
+  // One quiet observation, its tick and cell updated: copying the linked names every tick
+  // would cost more than the step itself.
+  Observation quiet{t, cell, obs.linked, {}};
   for (; t <= obs.tick + kHorizon; ++t) {
-    const Decision q = ahead.act(Observation{t, cell, obs.linked, {}});
+    quiet.tick = t;
+    quiet.cell = cell;
+    const Decision q = ahead.act(quiet);
     if (!q.outbox.empty() || !q.reports.empty()) break;
     if (q.next != cell) {
       if (d.moves.size() == kMaxMoves) break;

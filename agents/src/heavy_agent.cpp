@@ -69,13 +69,15 @@ void HeavyAgent::start(const Observation& obs, Decision& out) {
     return;
   }
   // The Monitor vouches for the run before the robot follows it (history is only tick 0).
-  if (!run_satisfies(sc_, name_, dec->path, dec->independent)) {
+  // Held as its changes once: the run spans the whole horizon but moves once per step at most.
+  TimedPath plan(dec->path);
+  if (!run_satisfies(sc_, name_, plan, dec->independent)) {
     out.reports.push_back(no_solution("unknown: the planned run failed the monitor check"));
     return;
   }
   solved_ = true;
   obligations_ = dec->independent;
-  set_plan(TimedPath(dec->path), obs.tick);
+  set_plan(std::move(plan), obs.tick);
   for (const auto& [target, terms] : dec->requests)
     outgoing_.push_back({name_, target, to_string(terms_formula(terms))});
   AgentReport rep;
