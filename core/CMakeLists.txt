@@ -37,6 +37,9 @@ add_library(mitl_core STATIC
   src/experiment/experiment_stats.cpp
   src/experiment/experiment_summary.cpp
   src/experiment/fault_spec.cpp
+  src/experiment/hosts_file.cpp
+  src/experiment/planning_study.cpp
+  src/experiment/planning_study_run.cpp
   src/experiment/results_table.cpp
   src/experiment/run_matrix.cpp
   src/experiment/run_metrics.cpp

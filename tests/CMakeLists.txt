@@ -27,7 +27,7 @@ function(mitl_add_test name src label)
 endfunction()
 
 # ---- unit: core ----
-foreach(t campaign central decompose exchange_bound experiment_stats formula_parser formula_printer link mission monitor replan scenario
+foreach(t campaign central decompose exchange_bound experiment_stats formula_parser formula_printer hosts_file link mission monitor replan scenario
           scenario_generator soundness sweep synth term_timeline timed_path trace trace_reader)
   mitl_add_test(${t}_test unit/core/${t}_test.cpp unit LIBS mitl::core mitl::world mitl::agents)
 endforeach()
@@ -41,7 +41,7 @@ foreach(t convert run_secret world_session agent_session)
 endforeach()
 
 # ---- integration: the command line ----
-foreach(t cli experiment generate render replay)
+foreach(t cli experiment experiment_planning generate render replay)
   mitl_add_test(${t}_test integration/${t}_test.cpp integration LIBS mitl::world mitl::agents mitl::protocol)
 endforeach()
 

@@ -9,6 +9,8 @@ add_executable(mitl
   launch_command.cpp
   main.cpp
   plan_command.cpp
+  planning_study.cpp
+  netns_hosts.cpp
   process_group.cpp
   render_command.cpp
   replay_command.cpp

@@ -35,5 +35,6 @@ Runner add_render(CLI::App& app);
 Runner add_replay(CLI::App& app);
 Runner add_generate(CLI::App& app);
 Runner add_experiment(CLI::App& app);
+Runner add_planning_run(CLI::App& app);  ///< hidden: one run of a planning campaign (planning_study.hpp)
 
 }  // namespace mitl::cli

@@ -11,6 +11,7 @@
 
 #include "command.hpp"
 #include "experiment_runner.hpp"
+#include "planning_study.hpp"
 #include "mitl/experiment/campaign.hpp"
 #include "mitl/experiment/experiment_summary.hpp"
 #include "mitl/experiment/results_table.hpp"
@@ -281,6 +282,8 @@ int run_experiment_command(const ExperimentCliOptions& o) {
   std::error_code ec;
   fs::create_directories(o.out, ec);
   if (ec) fail("--out: cannot create directory " + o.out + ": " + ec.message());
+  // mode planning: generated instances, timed planners, its own rows (planning_study.hpp).
+  if (c.planning) return run_planning_experiment(c, eo);
 
   std::cerr << "experiment " << c.name << ": " << runs.size() << " runs (" << to_string(c.mode) << "), " << eo.jobs
             << " at a time, into " << o.out << "\n";
@@ -317,7 +320,8 @@ int run_experiment_command(const ExperimentCliOptions& o) {
 
 Runner add_experiment(CLI::App& app) {
   auto o = std::make_shared<ExperimentCliOptions>();
-  CLI::App* sub = app.add_subcommand("experiment", "Run a fault-injection campaign: a matrix of sim or launch runs");
+  CLI::App* sub = app.add_subcommand(
+      "experiment", "Run a campaign: a matrix of sim or launch runs with faults, or a planning-time study (mode planning)");
   sub->add_option("campaign", o->campaign, "Campaign YAML file (docs/experiment.md)")->required();
   sub->add_option("--out", o->out, "Output directory: runs/<run-id>/, results.csv, results.json, summary.md, *.svg")
       ->required();

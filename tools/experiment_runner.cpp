@@ -209,6 +209,19 @@ ExperimentOutcome run_experiment(const Campaign& c, const std::vector<RunConfig>
     if (r && (r->status == RunStatus::Failed || r->status == RunStatus::Timeout)) ++failed;
   Progress progress(runs.size(), out.resumed);
   auto done = [&] { return out.resumed + out.ran; };
+  // A launch on hosts has network namespaces to delete, which SIGKILL would leave behind: it is
+  // asked first (SIGTERM to the leader alone: it kills its processes and deletes its network),
+  // and only what is still there after 5 s is killed. True when the leader has exited.
+  auto stop_hosts_run = [&](const std::string& id) {
+    if (!launch || c.hosts_path.empty()) return false;
+    group.signal(id, SIGCONT);
+    group.signal(id, SIGTERM);
+    for (int i = 0; i < 1000; ++i) {
+      if (group.reap(id)) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
+  };
 
   auto finish_run = [&](const Running& r, int exit_code, bool timed_out) {
     const RunConfig& run = runs[r.run];
@@ -220,7 +233,9 @@ ExperimentOutcome run_experiment(const Campaign& c, const std::vector<RunConfig>
     res.wall_s = std::chrono::duration<double>(Clock::now() - r.started).count();
     res.command = r.command;
     const fs::path trace = dir / "trace.json";
-    if (fs::exists(trace) && !timed_out) {
+    if (o.measure && !timed_out) {
+      o.measure(run, dir.string(), exit_code, res);  // planning runs: their own file, their own status
+    } else if (fs::exists(trace) && !timed_out) {
       auto t = read_trace(slurp(trace));
       if (t) {
         res.metrics = measure_run(t.value(), run.all_faults());
@@ -231,7 +246,7 @@ ExperimentOutcome run_experiment(const Campaign& c, const std::vector<RunConfig>
     } else {
       res.error = timed_out ? "timed out after " + std::to_string(o.timeout_s) + " s" : "no trace.json (see output.log)";
     }
-    res.status = timed_out ? RunStatus::Timeout : status_of(exit_code, res.metrics);
+    if (!o.measure || timed_out) res.status = timed_out ? RunStatus::Timeout : status_of(exit_code, res.metrics);
     if (res.status == RunStatus::Failed || res.status == RunStatus::Timeout) ++failed;
     write_file_atomically((dir / "result.json").string(), write_run_result(res));
     out.results[r.run] = std::move(res);
@@ -249,8 +264,13 @@ ExperimentOutcome run_experiment(const Campaign& c, const std::vector<RunConfig>
       fs::create_directories(dir, ec);
       if (ec) fail("--out: cannot create " + dir.string() + ": " + ec.message());
       std::vector<std::string> argv = {o.mitl};
-      for (std::string& a : run_arguments(c, run, dir.string())) argv.push_back(std::move(a));
+      for (std::string& a : o.arguments ? o.arguments(run, dir.string()) : run_arguments(c, run, dir.string()))
+        argv.push_back(std::move(a));
       if (launch) argv.insert(argv.end(), {"--domain", std::to_string(domains[slot])});
+      // Every run on the campaign's hosts (network namespaces that each `mitl launch` makes for
+      // itself and deletes afterwards, so parallel runs never share one); network faults are in
+      // run_arguments() as --fault like the others.
+      if (launch && !c.hosts_path.empty()) argv.insert(argv.end(), {"--hosts", c.hosts_path});
       ::setenv("MITL_EXPERIMENT_RUN", run.id.c_str(), 1);
       group.spawn(run.id, argv, (dir / "output.log").string(), false, true);
       slot_busy[slot] = true;
@@ -263,6 +283,7 @@ ExperimentOutcome run_experiment(const Campaign& c, const std::vector<RunConfig>
       bool ended = group.reap(id);
       bool timed_out = false;
       if (!ended && Clock::now() - r.started > std::chrono::duration<double>(o.timeout_s)) {
+        ended = stop_hosts_run(id);
         group.signal_group(id, SIGCONT);
         group.signal_group(id, SIGKILL);
         // SIGKILL cannot be caught: the leader is gone within moments (the others keep running).
@@ -286,6 +307,7 @@ ExperimentOutcome run_experiment(const Campaign& c, const std::vector<RunConfig>
   }
   if (g_stop) {
     out.interrupted = true;
+    for (const Running& r : running) (void)stop_hosts_run(runs[r.run].id);
     for (const Running& r : running) {
       const std::string& id = runs[r.run].id;
       group.signal_group(id, SIGCONT);

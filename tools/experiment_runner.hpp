@@ -5,6 +5,7 @@
 /// timeout, a progress line on stderr, and each finished run written at once (atomically) as
 /// DIR/runs/<run-id>/result.json. SIGINT/SIGTERM stop it cleanly: no run is started any more,
 /// the running ones are killed (their whole process groups) and the finished ones are kept.
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,6 +23,13 @@ struct ExperimentOptions {
   bool resume = false;      ///< skip runs whose result.json is there and is for their configuration
   double timeout_s = 300;   ///< per-run wall limit; then the run's group is killed (status timeout)
   int domain_base = 1;      ///< launch: runs use DDS domains from here on, one per parallel slot
+  /// Runs that are not `mitl sim`/`mitl launch` (mode planning, planning_study.hpp): when set,
+  /// the arguments of a run's `mitl` subprocess (instead of run_arguments()) ...
+  std::function<std::vector<std::string>(const RunConfig& run, const std::string& dir)> arguments;
+  /// ... and how a run that ended (not timed out) is measured from its directory instead of
+  /// its trace: it sets the result's status, trace (the file it read, relative to `out`) and
+  /// error. `exit_code` is the subprocess's.
+  std::function<void(const RunConfig& run, const std::string& dir, int exit_code, RunResult& result)> measure;
 };
 
 struct ExperimentOutcome {

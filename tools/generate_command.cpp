@@ -17,6 +17,8 @@ struct GenerateOptions {
   std::string exchange = "paper";
   std::string collab = "meet";
   std::string after = "total";
+  std::string style = "family";
+  bool collab_given = false;
   std::string out = "-";
 };
 
@@ -38,6 +40,9 @@ int run_generate(GenerateOptions o) {
   o.gen.exchange = o.exchange == "eager" ? ExchangeMode::Eager : ExchangeMode::Paper;
   o.gen.collab = o.collab == "task" ? GeneratedCollab::Task : GeneratedCollab::Meet;
   o.gen.bound = o.after == "worst" ? GeneratedBound::WorstCase : GeneratedBound::PaperTotal;
+  o.gen.style = o.style == "paper" ? GeneratorStyle::Paper : GeneratorStyle::Family;
+  if (o.gen.style == GeneratorStyle::Paper && o.collab_given)
+    fail("--collab: only for --style family (the paper style draws its collaborative terms at random)");
   const Result<GeneratedScenario> g = generate_scenario(o.gen);
   // The generator names the option at fault (without its dashes).
   if (!g) fail("--" + g.error().key + ": " + g.error().message);
@@ -85,9 +90,18 @@ Runner add_generate(CLI::App& app) {
                   "Collaborative windows after: total (the paper's t_total) or worst (the implementation's worst case)")
       ->check(CLI::IsMember({"total", "worst"}))
       ->capture_default_str();
-  sub->add_option("--name", o->gen.name, "Scenario name (default generated-<robots>-s<seed>)");
+  sub->add_option("--style", o->style,
+                  "Missions: family (the scale family) or paper (random missions in the case study's style, no "
+                  "obstacles: the timing study of the paper's Fig. 6)")
+      ->check(CLI::IsMember({"family", "paper"}))
+      ->capture_default_str();
+  sub->add_option("--name", o->gen.name,
+                  "Scenario name (default generated-<robots>-s<seed>, paper style paper-<robots>-<size>-s<seed>)");
   sub->add_option("--out", o->out, "Output YAML file, - for stdout")->capture_default_str();
-  return [o] { return run_generate(*o); };
+  return [o, sub] {
+    o->collab_given = sub->count("--collab") > 0;
+    return run_generate(*o);
+  };
 }
 
 }  // namespace mitl::cli

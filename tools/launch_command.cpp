@@ -1,5 +1,7 @@
 // `mitl launch`: the world and one OS process per robot over DDS, live progress, fault
-// injection (kill, stall, loss, delay), cleanup, and the same summary and exit codes as `mitl sim`.
+// injection (kill, stall, loss, delay; with --hosts also partition, netloss, flap), cleanup, and
+// the same summary and exit codes as `mitl sim`. With --hosts every process runs in the network
+// namespace of its host (tools/netns_hosts.hpp), made for the run and deleted afterwards.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
@@ -7,17 +9,23 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <thread>
 
 #include "cli_support.hpp"
 #include "command.hpp"
+#include "mitl/experiment/fault_spec.hpp"
+#include "mitl/experiment/hosts_file.hpp"
 #include "mitl/protocol/run_secret.hpp"
+#include "netns_hosts.hpp"
 #include "process_group.hpp"
 #include "run_summary.hpp"
 #include "trace_reader.hpp"
@@ -29,7 +37,7 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 struct LaunchOptions {
-  std::string scenario, out, transport = "fastdds", exchange, profile, cyclone_config, security, bin_dir;
+  std::string scenario, out, transport = "fastdds", exchange, profile, cyclone_config, security, bin_dir, hosts;
   std::string lookahead = "on";
   std::string discovery = "simple", discovery_address;
   std::vector<std::string> faults;
@@ -38,69 +46,62 @@ struct LaunchOptions {
   int deadline_ms = 2000;
 };
 
-// A parsed --fault.
+// A parsed --fault (the grammar of core's fault_spec.hpp) and what the launcher did with it.
 struct Fault {
-  enum Kind { Kill, Stall, Loss, Delay } kind;
-  std::string robot;
-  double at = 0;       ///< time units (kill, stall)
-  double seconds = 0;  ///< stall duration (wall)
-  double loss = 0;
-  int ticks = 0;       ///< delay
+  FaultSpec spec;
+  std::vector<std::string> robots;  ///< the robots it cuts off (kill, stall: its robot; network: see affected())
   bool fired = false;
   Clock::time_point fired_at{};
-  bool resumed = false;
+  bool resumed = false;                            ///< stall: SIGCONT sent
+  std::vector<std::pair<double, double>> windows;  ///< partition, flap: wall seconds after firing
+  std::size_t started = 0, healed = 0;             ///< windows begun / ended so far
+  [[nodiscard]] bool process() const { return spec.kind == FaultKind::Kill || spec.kind == FaultKind::Stall; }
+  [[nodiscard]] bool partitions() const { return !windows.empty(); }
 };
 
-double number(const std::string& spec, const std::string& text) {
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used != text.size() || !(v >= 0) || v > 1e9) throw std::invalid_argument(text);
-    return v;
-  } catch (const std::exception&) {
-    fail("--fault " + spec + ": '" + text + "' is not a non-negative number");
+// The robots a network fault on `host` cuts off from the world: those on it, or, when the world
+// is on it, every robot elsewhere.
+std::vector<std::string> affected(const HostsFile& hosts, const Scenario& sc, const std::string& host) {
+  const HostSpec* world = hosts.host_of(kWorldProcess);
+  std::vector<std::string> out;
+  for (const RobotSpec& r : sc.robots) {
+    const HostSpec* h = hosts.host_of(r.name);
+    const bool on = h && h->name == host;
+    if (world && world->name == host ? !on : on) out.push_back(r.name);
   }
+  return out;
 }
 
-Fault parse_fault(const std::string& spec, const Scenario& sc) {
-  const auto colon = spec.find(':');
-  if (colon == std::string::npos) fail("--fault " + spec + ": expected kill:R@T, stall:R@T:S, loss:P or delay:R:K");
-  const std::string kind = spec.substr(0, colon), rest = spec.substr(colon + 1);
-  auto robot = [&](const std::string& r) {
-    if (!sc.robot(r)) fail("--fault " + spec + ": no robot named '" + r + "' in " + sc.file);
-    return r;
-  };
-  Fault f{};
-  if (kind == "kill" || kind == "stall") {
-    const auto at = rest.find('@');
-    if (at == std::string::npos) fail("--fault " + spec + ": expected " + kind + ":ROBOT@TIME" + (kind == "stall" ? ":SECONDS" : ""));
-    f.robot = robot(rest.substr(0, at));
-    std::string when = rest.substr(at + 1);
-    if (kind == "stall") {
-      const auto c = when.find(':');
-      if (c == std::string::npos) fail("--fault " + spec + ": expected stall:ROBOT@TIME:SECONDS");
-      f.seconds = number(spec, when.substr(c + 1));
-      when = when.substr(0, c);
-    }
-    f.at = number(spec, when);
-    f.kind = kind == "kill" ? Fault::Kill : Fault::Stall;
-  } else if (kind == "loss") {
-    f.kind = Fault::Loss;
-    f.loss = number(spec, rest);
-    if (f.loss > 1) fail("--fault " + spec + ": the loss probability must be in [0,1]");
-  } else if (kind == "delay") {
-    const auto c = rest.rfind(':');
-    if (c == std::string::npos) fail("--fault " + spec + ": expected delay:ROBOT:TICKS");
-    f.kind = Fault::Delay;
-    f.robot = robot(rest.substr(0, c));
-    const double t = number(spec, rest.substr(c + 1));
-    if (t != static_cast<int>(t)) fail("--fault " + spec + ": the delay is a whole number of ticks");
-    f.ticks = static_cast<int>(t);
-  } else {
-    fail("--fault " + spec + ": unknown fault '" + kind + "' (kill, stall, loss, delay)");
+Fault parse_fault_arg(const std::string& arg, const Scenario& sc, const HostsFile* hosts) {
+  const auto colon = arg.find(':');
+  const FaultKindInfo* kind = colon == std::string::npos ? nullptr : find_fault_kind(arg.substr(0, colon));
+  if (!kind) {
+    std::string grammar;
+    for (const FaultKindInfo& k : fault_kinds())
+      grammar += (grammar.empty() ? "" : ", ") + std::string(k.name) + ":" + std::string(k.grammar);
+    fail("--fault " + arg + ": unknown fault '" + arg.substr(0, colon) + "': expected one of " + grammar);
+  }
+  auto parsed = parse_fault(kind->kind, std::string_view(arg).substr(colon + 1));
+  if (!parsed) fail("--fault " + arg + ": " + parsed.error());
+  Fault f;
+  f.spec = std::move(parsed).value();
+  if (!f.spec.robot.empty()) {
+    if (!sc.robot(f.spec.robot)) fail("--fault " + arg + ": no robot named '" + f.spec.robot + "' in " + sc.file);
+    f.robots = {f.spec.robot};
+  }
+  if (kind->network) {
+    if (!hosts)
+      fail("--fault " + arg + ": a " + std::string(kind->name) + " fault acts on a host's network: it needs --hosts FILE "
+           "(e.g. deploy/hosts/three_hosts.yaml)");
+    if (!hosts->host(f.spec.host)) fail("--fault " + arg + ": no host named '" + f.spec.host + "' in " + hosts->file);
+    f.robots = affected(*hosts, sc, f.spec.host);
+    f.windows = partition_windows(f.spec);
   }
   return f;
 }
+
+volatile std::sig_atomic_t g_launch_signal = 0;
+extern "C" void on_launch_signal(int sig) { g_launch_signal = sig; }
 
 // Where the per-process executables are: --bin-dir, $MITL_BIN_DIR, the build tree, or next to us.
 std::string executable(const LaunchOptions& o, const std::string& name) {
@@ -161,7 +162,8 @@ int free_loopback_udp_port() {
 // The discovery flags against --transport and --security; the address as every process gets it.
 // The processes check the address again (mitl/transport/discovery.hpp), but a bad one is better
 // reported here than as the world's exit code.
-std::string discovery_address(const LaunchOptions& o) {
+// With --hosts the world's host is `world_ip` (else empty): there, not 127.0.0.1, the agents find it.
+std::string discovery_address(const LaunchOptions& o, const std::string& world_ip) {
   const std::string& d = o.discovery;
   if (d == "simple") {
     if (!o.discovery_address.empty()) fail("--discovery-address: simple discovery is multicast and takes no address");
@@ -184,8 +186,11 @@ std::string discovery_address(const LaunchOptions& o) {
     if (o.discovery_address.find(':') != std::string::npos)
       fail("--discovery-address " + o.discovery_address + ": peers discovery takes the world's host alone (its port "
            "follows from the domain)");
-    return o.discovery_address.empty() ? "127.0.0.1" : o.discovery_address;
+    if (o.discovery_address.empty()) return world_ip.empty() ? "127.0.0.1" : world_ip;
+    return o.discovery_address;
   }
+  // In the world's fresh namespace every port is free: Fast DDS's default one.
+  if (o.discovery_address.empty() && !world_ip.empty()) return world_ip + ":11811";
   if (o.discovery_address.empty()) return "127.0.0.1:" + std::to_string(free_loopback_udp_port());
   const auto colon = o.discovery_address.rfind(':');
   in_addr ip{};
@@ -205,9 +210,35 @@ int run_launch(const LaunchOptions& o) {
   if (o.transport != "fastdds")
     fail("--transport " + o.transport + ": this build has no Cyclone DDS transport (configure with -DMITL_WITH_CYCLONE=ON)");
 #endif
+  // --hosts: which process runs on which host, checked against the scenario's roster.
+  std::optional<HostsFile> hosts;
+  if (!o.hosts.empty()) {
+    auto h = load_hosts_file(o.hosts, &sc);
+    if (!h) fail(h.error());
+    hosts = std::move(h).value();
+  }
   std::vector<Fault> faults;
-  for (const auto& spec : o.faults) faults.push_back(parse_fault(spec, sc));
-  const std::string discovery_at = discovery_address(o);
+  for (const auto& spec : o.faults) faults.push_back(parse_fault_arg(spec, sc, hosts ? &*hosts : nullptr));
+  bool network_faults = false;
+  for (const Fault& f : faults) network_faults = network_faults || fault_kind_info(f.spec.kind).network;
+  // Across hosts there is no shared memory: every process needs a UDP-only configuration of its
+  // vendor (the command line's, else the hosts file's).
+  std::string profile = o.profile, cyclone_config = o.cyclone_config;
+  if (hosts) {
+    if (profile.empty()) profile = hosts->fastdds_profile;
+    if (cyclone_config.empty()) cyclone_config = hosts->cyclone_config;
+    if (o.transport != "cyclone" && profile.empty())
+      fail("--hosts " + o.hosts + ": the Fast DDS processes need a UDPv4-only profile across hosts: give --profile "
+           "deploy/dds/udp_only.xml or fastdds_profile in the hosts file");
+    if (o.transport != "fastdds" && cyclone_config.empty())
+      fail("--hosts " + o.hosts + ": the Cyclone processes need a configuration for several hosts: give "
+           "--cyclone-config deploy/dds/cyclone_hosts.xml or cyclone_config in the hosts file");
+    for (const std::string& f : {profile, cyclone_config})
+      if (!f.empty() && !fs::is_regular_file(f)) fail("--hosts " + o.hosts + ": no such file " + f);
+    if (const std::string why = netns_unavailable(network_faults); !why.empty()) fail("mitl launch: " + why);
+  }
+  const std::string discovery_at =
+      discovery_address(o, hosts ? format_ipv4(hosts->host_of(kWorldProcess)->address) : std::string());
   std::error_code ec;
   fs::create_directories(fs::path(o.out) / "logs", ec);
   if (ec) fail("--out: cannot create " + o.out + ": " + ec.message());
@@ -237,45 +268,115 @@ int run_launch(const LaunchOptions& o) {
   const std::string world_vendor = o.transport == "mixed" ? "fastdds" : o.transport;
   auto add_dds = [&](std::vector<std::string>& argv, const std::string& vendor) {
     argv.insert(argv.end(), {"--transport", vendor});
-    if (!o.profile.empty()) argv.insert(argv.end(), {"--profile", o.profile});
-    if (!o.cyclone_config.empty()) argv.insert(argv.end(), {"--cyclone-config", o.cyclone_config});
+    if (!profile.empty()) argv.insert(argv.end(), {"--profile", profile});
+    if (!cyclone_config.empty()) argv.insert(argv.end(), {"--cyclone-config", cyclone_config});
     if (!o.security.empty()) argv.insert(argv.end(), {"--security", o.security});
     argv.insert(argv.end(), {"--discovery", o.discovery});
     if (!discovery_at.empty()) argv.insert(argv.end(), {"--discovery-address", discovery_at});
   };
   add_dds(world, world_vendor);
   for (const Fault& f : faults) {
-    // The world throttles its progress lines; the tick a kill or stall fires at must have one.
-    if (f.kind == Fault::Kill || f.kind == Fault::Stall) {
-      const std::string tick = std::to_string(static_cast<long>(std::ceil(f.at * sc.ticks_per_unit - 1e-9)));
+    const FaultSpec& s = f.spec;
+    // The world throttles its progress lines; the tick a kill, stall or partition fires at must
+    // have one. From the fault on, the robots it cuts off are asked every tick, as in the plain
+    // lockstep: a dead, stopped or unreachable process's promises must not keep its robot moving
+    // until the world notices, and a partition must meet a round to miss (with lookahead, rounds
+    // are rare: a partition between two rounds would go unnoticed).
+    if (f.process() || f.partitions()) {
+      const std::string tick = std::to_string(fault_tick(s.at, sc.ticks_per_unit));
       world.insert(world.end(), {"--progress-at-tick", tick});
-      // From the fault on, the robot is asked every tick, as in the plain lockstep: a dead
-      // process's promises must not keep its robot moving until the death is noticed.
-      world.insert(world.end(), {"--lockstep-from", f.robot + "@" + tick});
+      for (const std::string& r : f.robots) world.insert(world.end(), {"--lockstep-from", r + "@" + tick});
     }
-    if (f.kind == Fault::Loss) world.insert(world.end(), {"--loss", std::to_string(f.loss)});
-    if (f.kind == Fault::Delay) world.insert(world.end(), {"--delay", f.robot + ":" + std::to_string(f.ticks)});
+    if (s.kind == FaultKind::Loss) world.insert(world.end(), {"--loss", std::to_string(s.loss)});
+    if (s.kind == FaultKind::Delay) world.insert(world.end(), {"--delay", s.robot + ":" + std::to_string(s.ticks)});
   }
+
+  // Ctrl-C or SIGTERM (`mitl experiment` stopping a run) must not leave the hosts' namespaces
+  // behind: the handler only records the signal; the loop stops, the processes are killed and
+  // the network deleted (the destructors, in that order), and the launch exits 128 + signal.
+  struct SignalGuard {
+    bool on = false;
+    struct sigaction old_int {}, old_term {};
+    void install() {
+      struct sigaction sa {};
+      sa.sa_handler = on_launch_signal;
+      ::sigemptyset(&sa.sa_mask);
+      sa.sa_flags = SA_RESTART;
+      ::sigaction(SIGINT, &sa, &old_int);
+      ::sigaction(SIGTERM, &sa, &old_term);
+      on = true;
+    }
+    ~SignalGuard() {
+      if (!on) return;
+      ::sigaction(SIGINT, &old_int, nullptr);
+      ::sigaction(SIGTERM, &old_term, nullptr);
+    }
+  } signals;
+  std::optional<NetnsHosts> net;  // declared before the processes: deleted after they are gone
+  if (hosts) {
+    signals.install();
+    remove_stale_netns();
+    net.emplace(*hosts);
+    for (const Fault& f : faults)
+      if (f.spec.kind == FaultKind::NetLoss) net->set_loss(f.spec.host, f.spec.loss);
+    for (const HostSpec& h : hosts->hosts) {
+      std::cout << "host " << h.name << " (" << format_ipv4(h.address) << "/" << hosts->prefix << ", netns "
+                << net->netns(h.name) << "):";
+      for (const auto& p : h.processes) std::cout << " " << p;
+      std::cout << "\n";
+    }
+    for (const Fault& f : faults)
+      if (f.spec.kind == FaultKind::NetLoss)
+        std::cout << "fault: host " << f.spec.host << " drops packets with probability " << f.spec.loss << "\n";
+  }
+  auto place = [&](const std::string& process, std::vector<std::string> argv) {
+    return net ? net->inside(hosts->host_of(process)->name, argv) : argv;
+  };
   ProcessGroup group;
   const auto t0 = Clock::now();
-  Child& w = group.spawn("world", world, logs + "/world.log", true);
+  Child& w = group.spawn("world", place(std::string(kWorldProcess), world), logs + "/world.log", true);
   for (std::size_t i = 0; i < sc.robots.size(); ++i) {
     const RobotSpec& r = sc.robots[i];
     std::vector<std::string> argv = {executable(o, r.kind == RobotKind::Heavy ? "mitl-heavy" : "mitl-agile"),
                                      "--scenario", o.scenario, "--robot", r.name, "--domain", std::to_string(o.domain)};
     add_dds(argv, vendor_of(i));
-    group.spawn(r.name, argv, logs + "/" + r.name + ".log", false);
+    group.spawn(r.name, place(r.name, argv), logs + "/" + r.name + ".log", false);
   }
   std::cout << "launched world (pid " << w.pid << ") and " << sc.robots.size() << " robot processes; logs in " << logs
-            << "\n";
+            << std::endl;  // at once, also into a file: whoever watches the run learns its hosts and pids
   if (o.discovery == "server") std::cout << "discovery: server on " << discovery_at << " (the world's participant)\n";
   if (o.discovery == "peers") std::cout << "discovery: peers, the world on " << discovery_at << " (participant index 0)\n";
 
   const bool tty = ::isatty(STDOUT_FILENO) != 0;
+  auto since = [](const Fault& f) { return std::chrono::duration<double>(Clock::now() - f.fired_at).count(); };
+  // Begins and ends the partitions of fired network faults as their windows come; once the
+  // world is gone (`world_done`) no new one begins, but those under way still end on time.
+  auto step_partitions = [&](bool world_done) {
+    for (Fault& f : faults) {
+      if (!f.fired || !f.partitions()) continue;
+      const double t = since(f);
+      while (f.started < f.windows.size() && f.started == f.healed && t >= f.windows[f.started].first) {
+        if (world_done) {
+          f.started = f.healed = f.windows.size();
+          break;
+        }
+        net->partition(f.spec.host);
+        ++f.started;
+        std::cout << (tty ? "\n" : "") << "fault: cut host " << f.spec.host << " off (partition " << f.started << " of "
+                  << f.windows.size() << ")\n";
+      }
+      if (f.healed < f.started && t >= f.windows[f.healed].second) {
+        const long n = net->heal(f.spec.host);
+        ++f.healed;
+        std::cout << (tty ? "\n" : "") << "fault: reconnected host " << f.spec.host << " (" << n
+                  << " packets dropped while cut off)\n";
+      }
+    }
+  };
   std::string buffer, last_line;
   Tick tick = 0;
   long last_shown = -1;
-  for (bool open = true; open;) {
+  for (bool open = true; open && g_launch_signal == 0;) {
     pollfd p{w.stdout_fd, POLLIN, 0};
     if (::poll(&p, 1, 50) > 0) {
       char chunk[4096];
@@ -290,9 +391,8 @@ int run_launch(const LaunchOptions& o) {
         const std::string robot = field(line, "robot");
         std::cout << (tty ? "\n" : "") << robot << " dropped by the world at tick " << field(line, "tick");
         for (const Fault& f : faults)
-          if (f.robot == robot && f.fired)
-            std::cout << ", " << std::chrono::duration<double>(Clock::now() - f.fired_at).count()
-                      << " s after the fault";
+          if (f.fired && std::find(f.robots.begin(), f.robots.end(), robot) != f.robots.end())
+            std::cout << ", " << since(f) << " s after the fault";
         std::cout << "\n";
         continue;
       }
@@ -312,42 +412,80 @@ int run_launch(const LaunchOptions& o) {
       else if (decile != last_shown) std::cout << last_line << "\n";
       last_shown = decile;
     }
-    const double now_units = static_cast<double>(tick) / sc.ticks_per_unit;
     for (Fault& f : faults) {
-      if ((f.kind == Fault::Kill || f.kind == Fault::Stall) && !f.fired && now_units >= f.at) {
+      if ((f.process() || f.partitions()) && !f.fired && tick >= fault_tick(f.spec.at, sc.ticks_per_unit)) {
         f.fired = true;
         f.fired_at = Clock::now();
-        group.signal(f.robot, f.kind == Fault::Kill ? SIGKILL : SIGSTOP);
-        std::cout << (tty ? "\n" : "") << "fault: " << (f.kind == Fault::Kill ? "killed " : "stopped ") << f.robot
-                  << " at tick " << tick << "\n";
+        if (f.process()) {
+          const bool kill = f.spec.kind == FaultKind::Kill;
+          group.signal(f.spec.robot, kill ? SIGKILL : SIGSTOP);
+          std::cout << (tty ? "\n" : "") << "fault: " << (kill ? "killed " : "stopped ") << f.spec.robot << " at tick "
+                    << tick << "\n";
+        } else {
+          std::cout << (tty ? "\n" : "") << "fault: " << fault_kind_info(f.spec.kind).name << " of host " << f.spec.host
+                    << " at tick " << tick << " (cuts off";
+          for (const auto& r : f.robots) std::cout << " " << r;
+          std::cout << ")\n";
+        }
       }
-      if (f.kind == Fault::Stall && f.fired && !f.resumed &&
-          Clock::now() - f.fired_at >= std::chrono::duration<double>(f.seconds)) {
+      if (f.spec.kind == FaultKind::Stall && f.fired && !f.resumed && since(f) >= f.spec.seconds) {
         f.resumed = true;
-        group.signal(f.robot, SIGCONT);
-        std::cout << (tty ? "\n" : "") << "fault: resumed " << f.robot << "\n";
+        group.signal(f.spec.robot, SIGCONT);
+        std::cout << (tty ? "\n" : "") << "fault: resumed " << f.spec.robot << "\n";
       }
     }
+    step_partitions(false);
     if (group.reap("world") && buffer.empty() && p.revents == 0) open = false;
   }
   if (tty) std::cout << "\n";
-  // A stalled robot wakes up when its stall is over, even after the run: it must learn that it
-  // was dropped and exit by itself.
-  for (Fault& f : faults)
-    if (f.kind == Fault::Stall && f.fired && !f.resumed) {
-      std::this_thread::sleep_until(f.fired_at + std::chrono::duration_cast<Clock::duration>(
-                                                     std::chrono::duration<double>(f.seconds)));
-      f.resumed = true;
-      group.signal(f.robot, SIGCONT);
-      std::cout << "fault: resumed " << f.robot << "\n";
+  if (g_launch_signal != 0) {
+    std::cerr << "mitl launch: interrupted; stopping the run\n";
+    return 128 + g_launch_signal;  // the destructors kill the processes, then delete the network
+  }
+  // A stalled robot wakes up when its stall is over, even after the run, and a partitioned host
+  // is reconnected when its partition is over: its robots must learn that they were dropped
+  // (or that the world is gone) and exit by themselves.
+  for (;;) {
+    bool waiting = false;
+    for (Fault& f : faults) {
+      if (f.spec.kind == FaultKind::Stall && f.fired && !f.resumed) {
+        if (since(f) >= f.spec.seconds) {
+          f.resumed = true;
+          group.signal(f.spec.robot, SIGCONT);
+          std::cout << "fault: resumed " << f.spec.robot << "\n";
+        } else {
+          waiting = true;
+        }
+      }
+      if (f.fired && f.healed < f.started) waiting = true;
     }
+    if (net) step_partitions(true);
+    if (!waiting || g_launch_signal != 0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (g_launch_signal != 0) return 128 + g_launch_signal;
   group.wait_all(std::chrono::seconds(10));
   const int world_code = *group.child("world").exit_code;
   std::cout << "peak RSS (MB):";
   for (const auto& [name, c] : group.children()) std::cout << " " << name << " " << c.peak_rss_kb / 1024.0;
   std::cout << "\n";
+  if (net) {
+    std::cout << "exit codes:";
+    for (const auto& [name, c] : group.children()) std::cout << " " << name << " " << *c.exit_code;
+    std::cout << "\n";
+    // What crossed each host's eth0 (the bridge is its only way out) and what the loss dropped.
+    for (const HostSpec& h : hosts->hosts) {
+      const auto [rx, tx] = net->eth0_packets(h.name);
+      std::cout << "host " << h.name << " eth0: rx " << rx << " tx " << tx << " packets\n";
+    }
+    for (const Fault& f : faults)
+      if (f.spec.kind == FaultKind::NetLoss)
+        std::cout << "fault: host " << f.spec.host << " lost " << net->dropped(f.spec.host, "mitl_netloss")
+                  << " packets (netloss)\n";
+    net->destroy();
+  }
   bool killed = false;
-  for (const Fault& f : faults) killed = killed || (f.kind == Fault::Kill && f.fired);
+  for (const Fault& f : faults) killed = killed || (f.spec.kind == FaultKind::Kill && f.fired);
   if (killed) remove_stale_shm(o.domain);
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   if (world_code != 0 && world_code != 1) {
@@ -373,7 +511,13 @@ Runner add_launch(CLI::App& app) {
   sub->add_option("--lookahead", o->lookahead,
                   "on: rounds only where some robot leaves its promise (default); off: every robot every tick")
       ->check(CLI::IsMember({"on", "off"}));
-  sub->add_option("--fault", o->faults, "kill:R3@20 | stall:R1@10:5 | loss:0.3 | delay:R2:3 (repeatable)");
+  sub->add_option("--fault", o->faults,
+                  "kill:R3@20 | stall:R1@10:5 | loss:0.3 | delay:R2:3, and with --hosts partition:HOST@T:S | "
+                  "netloss:HOST:P | flap:HOST@T:S:N (repeatable)");
+  sub->add_option("--hosts", o->hosts,
+                  "Hosts file (deploy/hosts/): run every process in the network namespace of its host, made for "
+                  "the run and deleted afterwards (needs root, iproute2; network faults need nftables)")
+      ->check(CLI::ExistingFile);
   sub->add_option("--domain", o->domain, "DDS domain id")->check(CLI::Range(0, 232));
   sub->add_option("--seed", o->seed, "Seed of the loss fault");
   sub->add_option("--deadline-ms", o->deadline_ms, "Per-tick deadline before a robot is dropped")

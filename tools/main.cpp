@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   add(&mitl::cli::add_replay);
   add(&mitl::cli::add_generate);
   add(&mitl::cli::add_experiment);
+  add(&mitl::cli::add_planning_run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -226,4 +226,33 @@ double draw_legend(SvgWriter& w, double x, double y, std::string_view heading, c
   return y + 18;
 }
 
+LogAxis LogAxis::covering(const std::vector<double>& values, double px_lo, double px_hi) {
+  double lo = 0, hi = 0;
+  for (double v : values) {
+    if (!(v > 0) || !std::isfinite(v)) continue;
+    lo = lo == 0 ? v : std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  LogAxis a;
+  a.px_lo = px_lo;
+  a.px_hi = px_hi;
+  if (lo == 0) return a;  // nothing to show: the decade [1, 10]
+  a.lo = std::pow(10.0, std::floor(std::log10(lo) + 1e-9));
+  a.hi = std::pow(10.0, std::ceil(std::log10(hi) - 1e-9));
+  if (a.hi <= a.lo) a.hi = a.lo * 10;
+  return a;
+}
+
+double LogAxis::at(double v) const {
+  const double x = v > 0 ? std::clamp(v, lo, hi) : lo;
+  return px_lo + (std::log10(x) - std::log10(lo)) / (std::log10(hi) - std::log10(lo)) * (px_hi - px_lo);
+}
+
+std::vector<double> LogAxis::decades() const {
+  std::vector<double> out;
+  const int n = static_cast<int>(std::lround(std::log10(hi) - std::log10(lo)));
+  for (int k = 0; k <= n; ++k) out.push_back(lo * std::pow(10.0, k));
+  return out;
+}
+
 }  // namespace mitl::cli

@@ -119,4 +119,20 @@ struct LegendEntry {
 /// A heading at (x, y) and one row per entry below it, 18 px apart; returns the y below the last.
 double draw_legend(SvgWriter& w, double x, double y, std::string_view heading, const std::vector<LegendEntry>& entries);
 
+/// A logarithmic axis for plots: the values of [lo, hi] (whole decades, lo > 0) onto the pixels
+/// [px_lo, px_hi] (either order: a y axis runs upwards), at equal distances per decade.
+struct LogAxis {
+  double lo = 1;
+  double hi = 10;
+  double px_lo = 0;
+  double px_hi = 1;
+  /// The smallest span of whole decades holding every positive finite value of `values` (one
+  /// decade around 1 when there is none). Values <= 0 or not finite are ignored.
+  static LogAxis covering(const std::vector<double>& values, double px_lo, double px_hi);
+  /// The pixel of v, clamped into [lo, hi]; v <= 0 maps to lo.
+  [[nodiscard]] double at(double v) const;
+  /// lo, 10 lo, ..., hi: where the grid lines go.
+  [[nodiscard]] std::vector<double> decades() const;
+};
+
 }  // namespace mitl::cli

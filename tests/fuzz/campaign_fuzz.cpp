@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "mitl/experiment/campaign.hpp"
+#include "mitl/experiment/planning_study.hpp"
 #include "mitl/experiment/run_matrix.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -19,6 +20,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   const mitl::Campaign& c = r.value();
+  if (c.planning) {
+    // Mode planning has generated instances instead (planning_study.hpp): unique ids too.
+    const std::size_t n = c.planning->robots.size() * c.planning->region_sizes.size() *
+                          static_cast<std::size_t>(c.planning->instances);
+    if (n == 0 || !c.scenarios.empty() || !c.seeds.empty()) std::abort();
+    if (n > 2000) return 0;
+    std::set<std::string> ids;
+    for (const mitl::PlanningRun& run : mitl::expand_planning(c))
+      if (!ids.insert(run.run.id).second || mitl::planning_run_arguments(c, run, "out").size() != 11) std::abort();
+    if (ids.size() != n) std::abort();
+    return 0;
+  }
   if (c.scenarios.empty() || c.seeds.empty() || c.transports.empty() || c.exchanges.empty() || c.lookaheads.empty())
     std::abort();
   // Expanding a huge (but legal) matrix is slow, not wrong: keep the fuzzer fast.

@@ -1,6 +1,7 @@
 #include "mitl/exchange/decompose.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <limits>
 
@@ -30,6 +31,7 @@ struct Synth {
   const Wts& wts;
   StateId start;
   int calls = 0;
+  DecomposeStats* stats = nullptr;  ///< when set, the time of each synthesize() call
   /// `earliest`: the run the robot will follow; false for the a' scan, which only asks "is
   /// there one" (cheaper).
   Result<Plan, Infeasible> run(const std::vector<MissionTerm>& terms, bool earliest = true) {
@@ -38,7 +40,11 @@ struct Synth {
     if (!tt) return Result<Plan, Infeasible>::failure(tt.error());
     SynthesisProblem p(&wts, start, 0, std::move(tt.value()));
     p.earliest = earliest;
-    return synthesize(p);
+    if (!stats) return synthesize(p);
+    const auto t0 = std::chrono::steady_clock::now();
+    auto plan = synthesize(p);
+    stats->synthesis_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    return plan;
   }
 };
 
@@ -59,13 +65,14 @@ Formula terms_formula(const std::vector<MissionTerm>& terms) {
 
 Formula independent_formula(const Decomposition& d) { return terms_formula(d.independent); }
 
-Result<Decomposition, NoSolution> decompose(const Scenario& sc, const Mission& mission, ScanMethod method) {
+Result<Decomposition, NoSolution> decompose(const Scenario& sc, const Mission& mission, ScanMethod method,
+                                            DecomposeStats* stats) {
   const RobotSpec* me = sc.robot(mission.robot);
   if (!me || me->kind != RobotKind::Heavy) throw InvalidArgument("decompose: " + mission.robot + " is not a heavy robot");
   const Region* region = sc.region(me->region);
   const std::vector<bool> mask = region->mask(sc.grid);
   const Wts wts = Wts::from_grid(sc.grid, me->step_ticks, &mask);
-  Synth synth{wts, *wts.find(me->start)};
+  Synth synth{wts, *wts.find(me->start), 0, stats};
 
   Decomposition d;
   d.robot = mission.robot;
@@ -175,6 +182,7 @@ Result<Decomposition, NoSolution> decompose(const Scenario& sc, const Mission& m
   }
   d.syntheses = synth.calls;
   d.plan = std::move(plan).value();
+  d.path.reserve(d.plan.path.size());
   for (StateId s : d.plan.path) d.path.push_back(wts.label(s));
   return d;
 }

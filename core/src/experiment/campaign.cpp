@@ -6,8 +6,10 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 
+#include "mitl/experiment/hosts_file.hpp"
 #include "model/yaml_reader.hpp"
 
 namespace mitl {
@@ -21,6 +23,12 @@ constexpr int kMaxFlowNesting = 32;
 
 std::string stem_of(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
+std::string number_text(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
 class CampaignParser {
  public:
   explicit CampaignParser(const YamlSource& src) : src_(src) {}
@@ -30,11 +38,18 @@ class CampaignParser {
     const Field root{doc, "", "", doc.Mark().line >= 0 ? doc.Mark() : YAML::Mark()};
     const std::vector<Field> top =
         detail::read_map(src_, root, {"name", "scenarios", "mode", "transport", "exchange", "lookahead", "faults",
-                                      "seeds", "jobs", "timeout_s", "deadline_ms"});
+                                      "seeds", "jobs", "timeout_s", "deadline_ms", "hosts",
+                                      // mode planning (planning_study.hpp)
+                                      "robots", "region_sizes", "instances", "seed", "central_deadline_s"});
     c_.file = src_.file();
     c_.name = c_.file.empty() ? "campaign" : stem_of(c_.file);
     // The mode decides what the other keys may say, so it is read first.
-    c_.mode = detail::read_choice(src_, require(top, "mode"), {"sim", "launch"}) == "sim" ? RunMode::Sim : RunMode::Launch;
+    const std::string mode = detail::read_choice(src_, require(top, "mode"), {"sim", "launch", "planning"});
+    if (mode == "planning") return parse_planning(top);
+    for (const char* key : {"robots", "region_sizes", "instances", "seed", "central_deadline_s"})
+      if (const Field* f = detail::find_entry(top, key))
+        src_.fail_key(*f, std::string(key) + " is for mode planning (the timing study) only");
+    c_.mode = mode == "sim" ? RunMode::Sim : RunMode::Launch;
     if (const Field* f = detail::find_entry(top, "name")) {
       c_.name = detail::read_string(src_, *f);
       if (c_.name.empty() || c_.name.size() > 200) src_.fail(*f, "must be a name of 1 to 200 characters");
@@ -56,11 +71,94 @@ class CampaignParser {
         src_.fail_key(*f, "deadline_ms is the world's per-tick deadline over DDS: only for mode launch (sim runs have none)");
       c_.deadline_ms = static_cast<int>(detail::read_int(src_, *f, 10, 600000));
     }
+    if (const Field* f = detail::find_entry(top, "hosts")) {
+      if (c_.mode != RunMode::Launch)
+        src_.fail_key(*f, "hosts places the processes of `mitl launch` on hosts: only for mode launch (sim runs in one "
+                          "process)");
+      c_.hosts = detail::read_string(src_, *f);
+      if (c_.hosts.empty()) src_.fail(*f, "must be the path of a hosts file");
+      const auto [line, column] = src_.content_start(f->mark());
+      c_.hosts_line = line;
+      c_.hosts_column = column;
+    }
+    for (std::size_t a = 0; a < c_.faults.size(); ++a)
+      if (fault_kind_info(c_.faults[a].kind).network && c_.hosts.empty())
+        src_.fail_key(fault_entries_[a], std::string("a ") + std::string(fault_kind_info(c_.faults[a].kind).name) +
+                                             " fault acts on a host's network: it needs `hosts:` (a hosts file, "
+                                             "e.g. ../hosts/three_hosts.yaml)");
     check_size(seeds);
     return std::move(c_);
   }
 
  private:
+  // `mode: planning`: generated instances instead of scenarios, no faults, no seeds list.
+  Campaign parse_planning(const std::vector<Field>& top) {
+    const Field& mode = require(top, "mode");
+    c_.mode = RunMode::Sim;
+    PlanningCampaign p;
+    p.line = mode.mark().line + 1;
+    for (const char* key : {"scenarios", "transport", "exchange", "lookahead", "faults", "seeds", "deadline_ms", "hosts"})
+      if (const Field* f = detail::find_entry(top, key))
+        src_.fail_key(*f, std::string(key) + " is for modes sim and launch: mode planning generates its instances "
+                                             "(robots, region_sizes, instances, seed)");
+    if (const Field* f = detail::find_entry(top, "name")) {
+      c_.name = detail::read_string(src_, *f);
+      if (c_.name.empty() || c_.name.size() > 200) src_.fail(*f, "must be a name of 1 to 200 characters");
+    }
+    std::vector<std::pair<std::string, int>> seen;
+    for (const Field& item : items(require(top, "robots"))) {
+      p.robots.push_back(static_cast<int>(detail::read_int(src_, item, 1, 64)));
+      no_duplicate(seen, item, std::to_string(p.robots.back()));
+    }
+    seen.clear();
+    for (const Field& item : items(require(top, "region_sizes"))) {
+      p.region_sizes.push_back(read_region_size(item));
+      no_duplicate(seen, item, p.region_sizes.back().text());
+    }
+    const Field& instances = require(top, "instances");
+    p.instances = static_cast<int>(detail::read_int(src_, instances, 1, static_cast<long long>(kMaxCampaignRuns)));
+    if (const Field* f = detail::find_entry(top, "seed"))
+      p.seed = static_cast<std::uint64_t>(detail::read_int(src_, *f, 0, std::numeric_limits<long long>::max() / 2));
+    if (const Field* f = detail::find_entry(top, "central_deadline_s"))
+      p.central_deadline_s = detail::read_number(src_, *f, 0, 86400);
+    if (const Field* f = detail::find_entry(top, "jobs")) c_.jobs = static_cast<int>(detail::read_int(src_, *f, 1, 256));
+    c_.timeout_s = std::max(300.0, 2 * p.central_deadline_s + 60);
+    if (const Field* f = detail::find_entry(top, "timeout_s")) {
+      c_.timeout_s = detail::read_number(src_, *f, 0, 1e6);
+      if (c_.timeout_s < p.central_deadline_s + 10)
+        src_.fail(*f, "must be at least central_deadline_s + 10 = " +
+                          number_text(p.central_deadline_s + 10) +
+                          " s: a run waits for the centralized baseline, then writes its row");
+    }
+    const double runs =
+        static_cast<double>(p.robots.size()) * static_cast<double>(p.region_sizes.size()) * p.instances;
+    if (runs > static_cast<double>(kMaxCampaignRuns))
+      src_.fail_key(instances, "the campaign expands to " + std::to_string(static_cast<long long>(runs)) +
+                                   " runs, more than " + std::to_string(kMaxCampaignRuns));
+    c_.planning = std::move(p);
+    return std::move(c_);
+  }
+
+  // "RxC" (rows x columns) or "N" (N x N), each side 2..256.
+  RegionSize read_region_size(const Field& item) {
+    const std::string text = item.is_null() || !item.node.IsScalar() ? std::string() : item.node.Scalar();
+    RegionSize r;
+    const auto x = text.find('x');
+    auto side = [&](std::string_view s, int& out) {
+      if (s.empty() || s.size() > 4 || !std::all_of(s.begin(), s.end(), [](char ch) { return ch >= '0' && ch <= '9'; }))
+        return false;
+      out = std::stoi(std::string(s));
+      return out >= 2 && out <= 256;
+    };
+    const bool ok = x == std::string::npos ? side(text, r.rows) && side(text, r.cols)
+                                           : side(std::string_view(text).substr(0, x), r.rows) &&
+                                                 side(std::string_view(text).substr(x + 1), r.cols);
+    if (!ok)
+      src_.fail(item, "must be a region size ROWSxCOLS or SIDE with sides 2..256 (e.g. 3x2 or 5), got " +
+                          (text.empty() ? std::string("nothing") : "'" + text + "'"));
+    return r;
+  }
+
   YAML::Node load_document() { return detail::load_single_document(src_, "campaign", kMaxFlowNesting); }
 
   const Field& require(const std::vector<Field>& top, std::string_view key) {
@@ -142,7 +240,9 @@ class CampaignParser {
 
   void read_faults(const Field& faults) {
     // read_map takes an initializer list: the names of fault_kinds(), spelled out.
-    const std::vector<Field> entries = detail::read_map(src_, faults, {"loss", "kill", "stall", "delay"});
+    const std::vector<Field> entries =
+        detail::read_map(src_, faults, {"loss", "kill", "stall", "delay", "partition", "netloss", "flap"});
+    fault_entries_ = entries;
     for (const Field& e : entries) {
       const FaultKindInfo* kind = find_fault_kind(e.name);
       if (!kind) src_.fail_key(e, "unknown fault '" + e.name + "'");  // unreachable: read_map checked
@@ -203,6 +303,7 @@ class CampaignParser {
 
   const YamlSource& src_;
   Campaign c_;
+  std::vector<Field> fault_entries_;  ///< the `faults` entries, one per axis (for later messages)
 };
 
 Diagnostic file_problem(const std::string& path, std::string message) {
@@ -213,6 +314,8 @@ Diagnostic file_problem(const std::string& path, std::string message) {
 }
 
 }  // namespace
+
+std::string RegionSize::text() const { return std::to_string(rows) + "x" + std::to_string(cols); }
 
 std::string FaultValue::text() const {
   if (faults.empty()) return "none";
@@ -264,6 +367,32 @@ Result<Campaign> load_campaign_file(const std::string& path) {
       s.robots.push_back(r.name);
       if (r.kind == RobotKind::Heavy && !r.mission.empty()) s.mission_robots.push_back(r.name);
     }
+  }
+  if (!c.hosts.empty()) {
+    const std::filesystem::path p(c.hosts);
+    c.hosts_path = (p.is_absolute() || dir.empty() ? p : dir / p).lexically_normal().string();
+    std::optional<HostsFile> hosts;
+    for (const CampaignScenario& s : c.scenarios) {
+      auto sc = load_scenario_file(s.path);
+      auto h = load_hosts_file(c.hosts_path, sc ? &sc.value() : nullptr);
+      if (!h) {
+        const Diagnostic& e = h.error();
+        std::string why = e.message;
+        if (e.line > 0) why = "line " + std::to_string(e.line) + (e.key.empty() ? "" : ", key '" + e.key + "'") + ": " + why;
+        return Result<Campaign>::failure(src.diagnostic_at(c.hosts_line, c.hosts_column, "hosts",
+                                                           "hosts file " + c.hosts_path + " does not fit scenario " +
+                                                               s.written + ": " + why,
+                                                           static_cast<int>(c.hosts.size())));
+      }
+      hosts = std::move(h).value();
+    }
+    for (const FaultAxis& a : c.faults)
+      for (const FaultValue& v : a.values)
+        for (const FaultSpec& f : v.faults)
+          if (!f.host.empty() && hosts && !hosts->host(f.host))
+            return Result<Campaign>::failure(src.diagnostic_at(
+                v.line, v.column, "faults." + std::string(fault_kind_info(a.kind).name),
+                "no host named '" + f.host + "' in hosts file " + c.hosts, static_cast<int>(f.host.size())));
   }
   for (const FaultAxis& a : c.faults)
     for (const FaultValue& v : a.values)

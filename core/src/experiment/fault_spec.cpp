@@ -5,15 +5,19 @@
 #include <cmath>
 
 #include "mitl/base/error.hpp"
+#include "mitl/experiment/hosts_file.hpp"
 
 namespace mitl {
 namespace {
 
-constexpr std::array<FaultKindInfo, 4> kKinds = {{
-    {FaultKind::Loss, "loss", "PROBABILITY", true, true, false},
-    {FaultKind::Kill, "kill", "ROBOT@TIME", false, true, true},
-    {FaultKind::Stall, "stall", "ROBOT@TIME:SECONDS", false, true, true},
-    {FaultKind::Delay, "delay", "ROBOT:TICKS", false, true, false},
+constexpr std::array<FaultKindInfo, 7> kKinds = {{
+    {FaultKind::Loss, "loss", "PROBABILITY", true, true, false, false},
+    {FaultKind::Kill, "kill", "ROBOT@TIME", false, true, true, false},
+    {FaultKind::Stall, "stall", "ROBOT@TIME:SECONDS", false, true, true, false},
+    {FaultKind::Delay, "delay", "ROBOT:TICKS", false, true, false, false},
+    {FaultKind::Partition, "partition", "HOST@TIME:SECONDS", false, true, false, true},
+    {FaultKind::NetLoss, "netloss", "HOST:PROBABILITY", false, true, false, true},
+    {FaultKind::Flap, "flap", "HOST@TIME:SECONDS:COUNT", false, true, false, true},
 }};
 
 // A plain non-negative decimal (digits, one optional '.', digits), at most 1e9.
@@ -38,6 +42,13 @@ bool robot_name(std::string_view s) {
   for (char c : s)
     if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_')) return false;
   return true;
+}
+
+// The shortest decimal that reads back as `v` (one spelling per value: "0.10" is "0.1").
+std::string shortest(double v) {
+  char buf[32];
+  const auto [e, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, e) : std::string();
 }
 
 }  // namespace
@@ -78,9 +89,45 @@ Result<FaultSpec, std::string> parse_fault(FaultKind kind, std::string_view valu
       if (*p > 1) return R::failure("a loss probability must be between 0 and 1, got " + std::string(value));
       f.loss = *p;
       // One spelling per value ("0.10" and "0.1" are the same run): the shortest round trip.
-      char buf[32];
-      const auto [e, ec] = std::to_chars(buf, buf + sizeof buf, f.loss);
-      if (ec == std::errc()) f.text.assign(buf, e);
+      if (const std::string t = shortest(f.loss); !t.empty()) f.text = t;
+      return f;
+    }
+    case FaultKind::NetLoss: {
+      const auto c = value.rfind(':');
+      if (c == std::string_view::npos || !is_host_name(value.substr(0, c)))
+        return R::failure(expected + " (HOST: a host of the hosts file)");
+      f.host = std::string(value.substr(0, c));
+      const auto p = plain_number(value.substr(c + 1));
+      if (!p || *p > 1) return R::failure(expected + " (PROBABILITY: a number between 0 and 1)");
+      f.loss = *p;
+      if (const std::string t = shortest(f.loss); !t.empty()) f.text = f.host + ":" + t;
+      return f;
+    }
+    case FaultKind::Partition:
+    case FaultKind::Flap: {
+      const auto at = value.find('@');
+      if (at == std::string_view::npos || !is_host_name(value.substr(0, at)))
+        return R::failure(expected + " (HOST: a host of the hosts file)");
+      f.host = std::string(value.substr(0, at));
+      std::string_view rest = value.substr(at + 1);
+      f.count = 1;
+      if (kind == FaultKind::Flap) {
+        const auto c = rest.rfind(':');
+        if (c == std::string_view::npos) return R::failure(expected);
+        const auto n = plain_number(rest.substr(c + 1));
+        if (!n || *n != std::floor(*n) || *n < 1 || *n > 1000)
+          return R::failure(expected + " (COUNT: a whole number of partitions, 1 to 1000)");
+        f.count = static_cast<int>(*n);
+        rest = rest.substr(0, c);
+      }
+      const auto c = rest.find(':');
+      if (c == std::string_view::npos) return R::failure(expected);
+      const auto s = plain_number(rest.substr(c + 1));
+      if (!s || *s <= 0 || *s > 1e6) return R::failure(expected + " (SECONDS: a positive number of wall seconds)");
+      f.seconds = *s;
+      const auto t = plain_number(rest.substr(0, c));
+      if (!t) return R::failure(expected + " (TIME: a non-negative number of time units)");
+      f.at = *t;
       return f;
     }
     case FaultKind::Kill:
@@ -116,6 +163,14 @@ Result<FaultSpec, std::string> parse_fault(FaultKind kind, std::string_view valu
 }
 
 std::string fault_argument(const FaultSpec& f) { return std::string(fault_kind_info(f.kind).name) + ":" + f.text; }
+
+std::vector<std::pair<double, double>> partition_windows(const FaultSpec& f) {
+  std::vector<std::pair<double, double>> out;
+  if (f.kind != FaultKind::Partition && f.kind != FaultKind::Flap) return out;
+  const int n = f.kind == FaultKind::Flap ? f.count : 1;
+  for (int k = 0; k < n; ++k) out.emplace_back(2.0 * k * f.seconds, (2.0 * k + 1) * f.seconds);
+  return out;
+}
 
 long long fault_tick(double at, int ticks_per_unit) {
   return static_cast<long long>(std::ceil(at * ticks_per_unit - 1e-9));

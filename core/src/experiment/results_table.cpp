@@ -5,36 +5,24 @@
 #include <nlohmann/json.hpp>
 
 #include "mitl/base/error.hpp"
+#include "table_value.hpp"
 
 namespace mitl {
 namespace {
 
 using Json = nlohmann::ordered_json;
 
-// One value of a row; `digits` says how a double is printed in the CSV (-1: 6 significant
-// digits, otherwise that many decimals). (A plain struct: GCC 12 warns falsely about a variant.)
-struct Value {
-  enum Kind { Null, Bool, Int, Double, Text, List } kind = Null;
-  bool b = false;
-  long long i = 0;
-  double d = 0;
-  std::string s;
-  std::vector<std::string> list;
-  int digits = -1;
-};
-Value none() { return {}; }
-Value boolean(bool x) { Value v; v.kind = Value::Bool; v.b = x; return v; }
-Value integer(long long x) { Value v; v.kind = Value::Int; v.i = x; return v; }
-Value real(double x, int digits = -1) { Value v; v.kind = Value::Double; v.d = x; v.digits = digits; return v; }
-Value text(std::string x) { Value v; v.kind = Value::Text; v.s = std::move(x); return v; }
-Value list(std::vector<std::string> x) { Value v; v.kind = Value::List; v.list = std::move(x); return v; }
-
-template <class T>
-Value opt(const std::optional<T>& x) {
-  if (!x) return none();
-  if constexpr (std::is_floating_point_v<T>) return real(*x);
-  else return integer(static_cast<long long>(*x));
-}
+using Value = detail::TableValue;
+using detail::boolean;
+using detail::csv_field;
+using detail::csv_text;
+using detail::integer;
+using detail::json_value;
+using detail::list;
+using detail::none;
+using detail::opt;
+using detail::real;
+using detail::text;
 
 std::vector<std::string> mission_robots(const Campaign& c) {
   std::vector<std::string> out;
@@ -80,46 +68,6 @@ std::vector<Value> row(const Campaign& c, const RunConfig& run, const RunResult&
   v.push_back(real(r.wall_s, 3));
   v.push_back(r.trace.empty() ? none() : text(r.trace));
   return v;
-}
-
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char ch : s) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-  return out + "\"";
-}
-
-std::string csv_text(const Value& x) {
-  switch (x.kind) {
-    case Value::Null: return {};
-    case Value::Bool: return x.b ? "true" : "false";
-    case Value::Int: return std::to_string(x.i);
-    case Value::Double: {
-      char buf[64];
-      if (x.digits < 0) std::snprintf(buf, sizeof buf, "%.6g", x.d);
-      else std::snprintf(buf, sizeof buf, "%.*f", x.digits, x.d);
-      return buf;
-    }
-    case Value::Text: return csv_field(x.s);
-    case Value::List: {
-      std::string out;
-      for (const auto& s : x.list) out += (out.empty() ? "" : ";") + s;
-      return csv_field(out);
-    }
-  }
-  return {};
-}
-
-Json json_value(const Value& x) {
-  switch (x.kind) {
-    case Value::Null: return nullptr;
-    case Value::Bool: return x.b;
-    case Value::Int: return x.i;
-    case Value::Double: return x.d;
-    case Value::Text: return x.s;
-    case Value::List: return x.list;
-  }
-  return nullptr;
 }
 
 void check_sizes(const std::vector<RunConfig>& runs, const std::vector<std::optional<RunResult>>& results) {

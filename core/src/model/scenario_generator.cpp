@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <deque>
 #include <optional>
 #include <random>
@@ -217,6 +218,146 @@ std::string render(const GeneratorOptions& o, const std::string& name, const Can
   return y.str();
 }
 
+/// The regions in snake order: block row by block row, alternating direction; `block` gets
+/// the (block row, block col) of each.
+std::vector<Region> snake_regions(const GeneratorOptions& o, int br, int bc, std::vector<std::pair<int, int>>& block) {
+  std::vector<Region> regions;
+  for (int i = 0; i < br; ++i)
+    for (int j = 0; j < bc; ++j) {
+      const int col = i % 2 == 0 ? j : bc - 1 - j;
+      Region reg;
+      reg.name = region_name(static_cast<int>(regions.size()));
+      reg.row_lo = i * o.region_rows;
+      reg.row_hi = reg.row_lo + o.region_rows - 1;
+      reg.col_lo = col * o.region_cols;
+      reg.col_hi = reg.col_lo + o.region_cols - 1;
+      regions.push_back(reg);
+      block.emplace_back(i, col);
+    }
+  return regions;
+}
+
+/// The exchange bound of `bound` for the layout of `bare` (a scenario without missions), and
+/// its ticks per unit.
+std::pair<Tick, long long> layout_bound(const std::string& bare, GeneratedBound bound) {
+  auto loaded = load_scenario(bare, "generated");
+  if (!loaded) throw InvalidState("generate_scenario: the loader refuses the layout: " + loaded.error().format());
+  const std::optional<ScenarioSweep> sweep = scenario_sweep(*loaded, false);
+  if (!sweep) throw InvalidState("generate_scenario: no agile robot");  // render() always writes R0
+  return {bound == GeneratedBound::PaperTotal ? sweep->bounds.t_total : sweep->t_worst, loaded->ticks_per_unit};
+}
+
+/// The paper style of the file comment: random missions like Table I's, no obstacles.
+Result<GeneratedScenario> generate_paper_style(const GeneratorOptions& o, int br, int bc) {
+  if (o.obstacles != 0)
+    return Result<GeneratedScenario>::failure(
+        option_error("obstacles", "the paper style has no obstacles (the work regions of Fig. 6 are free)"));
+  std::vector<std::pair<int, int>> block;
+  const std::vector<Region> regions = snake_regions(o, br, bc, block);
+  const int rows = br * o.region_rows, cols = bc * o.region_cols;
+  const Canvas cv{rows, cols, std::vector<char>(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols), 0)};
+  std::mt19937_64 rng(o.seed);
+  const int n = o.robots;
+  std::vector<HeavyPlan> heavy(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const Region& reg = regions[static_cast<std::size_t>(i)];
+    heavy[static_cast<std::size_t>(i)].start = {reg.row_lo + draw_below(rng, o.region_rows),
+                                                reg.col_lo + draw_below(rng, o.region_cols)};
+  }
+  auto walk = [](Cell a, Cell b) { return static_cast<long long>(std::abs(a.row - b.row) + std::abs(a.col - b.col)); };
+  auto cell_text = [&](const Region& reg, Cell c) { return reg.name + "." + std::to_string(free_index(cv, reg, c)); };
+
+  // Own terms, one after the other with room for the walk between them.
+  std::vector<std::vector<std::string>> terms(static_cast<std::size_t>(n));
+  long long own_end = 0;
+  for (int i = 0; i < n; ++i) {
+    const Region& reg = regions[static_cast<std::size_t>(i)];
+    const std::string me = robot_name(i);
+    Cell at = heavy[static_cast<std::size_t>(i)].start;
+    long long t = 0;
+    const int count = 1 + draw_below(rng, 3);
+    for (int k = 0; k < count; ++k) {
+      const bool always = draw_below(rng, 2) == 0;
+      const Cell c = random_free_cell(cv, reg, rng);
+      const long long d = walk(at, c);
+      Window w;
+      if (always) {
+        w.lo = t + d + 1 + draw_below(rng, 4);
+        w.hi = w.lo + 3 + draw_below(rng, 3);
+      } else {
+        w.lo = t + 1 + draw_below(rng, 6);
+        w.hi = std::max(w.lo, t + d) + 4 + draw_below(rng, 12);
+      }
+      terms[static_cast<std::size_t>(i)].push_back(std::string(always ? "G" : "F") + window_text(w) + " " + me + "@" +
+                                                   cell_text(reg, c));
+      t = w.hi;
+      at = c;
+    }
+    own_end = std::max(own_end, t);
+  }
+  // Collaborative terms: which robots have one, with whom, of which kind, on which cell.
+  struct Collab {
+    int owner = 0, partner = 0, kind = 0;  // kind: 0 collab G, 1 collab F, 2 meet G, 3 meet F
+    Cell cell;
+  };
+  std::vector<Collab> collabs;
+  for (int i = 0; i < n && n > 1; ++i) {
+    if (draw_below(rng, 4) == 0) continue;
+    Collab c;
+    c.owner = i;
+    c.partner = draw_below(rng, n - 1);
+    if (c.partner >= i) ++c.partner;
+    c.kind = draw_below(rng, 4);
+    c.cell = random_free_cell(cv, regions[static_cast<std::size_t>(i)], rng);
+    collabs.push_back(c);
+  }
+
+  const std::string name = o.name.empty() ? "paper-" + std::to_string(n) + "-" + std::to_string(o.region_rows) + "x" +
+                                                std::to_string(o.region_cols) + "-s" + std::to_string(o.seed)
+                                          : o.name;
+  const std::vector<std::string> none(heavy.size());
+  const auto [bound, k] = layout_bound(render(o, name, cv, regions, heavy, none, ""), o.bound);
+  // The longest walk between two cells of the grid (no obstacles).
+  const long long trip = rows + cols - 2;
+  long long lo = std::max<long long>((bound + k - 1) / k + 1, own_end + trip + 1);
+  long long last = own_end;
+  for (const Collab& c : collabs) {
+    const bool always = c.kind % 2 == 0;
+    const Window w{lo, lo + (always ? 3 + draw_below(rng, 3) : 4 + draw_below(rng, 5))};
+    const std::string cell = cell_text(regions[static_cast<std::size_t>(c.owner)], c.cell);
+    const std::string partner = robot_name(c.partner) + "@" + cell;
+    const std::string psi = c.kind < 2 ? partner : "(" + robot_name(c.owner) + "@" + cell + " & " + partner + ")";
+    terms[static_cast<std::size_t>(c.owner)].push_back(std::string(always ? "G" : "F") + window_text(w) + " " + psi);
+    last = w.hi;
+    lo = w.hi + trip + 1;
+  }
+  std::vector<std::string> missions(heavy.size());
+  for (std::size_t i = 0; i < heavy.size(); ++i)
+    for (const std::string& t : terms[i]) missions[i] += (missions[i].empty() ? "" : " & ") + t;
+
+  std::ostringstream comment;
+  comment << "# Generated by `mitl generate --style paper --robots " << n << " --region-size " << o.region_rows << "x"
+          << o.region_cols << " --seed " << o.seed << " --metric "
+          << (o.metric == SensingMetric::Chebyshev ? "chebyshev" : "euclidean") << " --exchange "
+          << (o.exchange == ExchangeMode::Eager ? "eager" : "paper") << " --after "
+          << (o.bound == GeneratedBound::WorstCase ? "worst" : "total") << "`.\n"
+          << "# Random missions in the style of the case study (Fig. 6 of the paper): " << br << "x" << bc
+          << " regions in snake order, ticks_per_unit " << k << " (Eq. 8); exchange bound " << bound << " ticks ("
+          << (o.bound == GeneratedBound::WorstCase ? "worst case" : "t_total") << "); " << collabs.size()
+          << (collabs.size() == 1 ? " collaborative term, window" : " collaborative terms, windows") << " from time " << std::max<long long>((bound + k - 1) / k + 1, own_end + trip + 1)
+          << ".\n";
+
+  GeneratedScenario out;
+  out.yaml = render(o, name, cv, regions, heavy, missions, comment.str());
+  out.grid_rows = rows;
+  out.grid_cols = cols;
+  out.regions = static_cast<int>(regions.size());
+  out.ticks_per_unit = static_cast<int>(k);
+  out.exchange_bound = bound;
+  out.end_tick = last * k + k;  // default_end_tick(): the last window end plus one heavy step
+  return out;
+}
+
 }  // namespace
 
 Result<GeneratedScenario> generate_scenario(const GeneratorOptions& o) {
@@ -235,21 +376,10 @@ Result<GeneratedScenario> generate_scenario(const GeneratorOptions& o) {
                       std::to_string(o.region_cols) + " need a " + std::to_string(rows) + "x" + std::to_string(cols) +
                       " grid, more than " + std::to_string(kMaxGridSide) + " cells on a side"));
 
-  // Regions in snake order: block row by block row, alternating direction.
-  std::vector<Region> regions;
+  if (o.style == GeneratorStyle::Paper) return generate_paper_style(o, br, bc);
+
   std::vector<std::pair<int, int>> block;  // (block row, block col) of each region
-  for (int i = 0; i < br; ++i)
-    for (int j = 0; j < bc; ++j) {
-      const int col = i % 2 == 0 ? j : bc - 1 - j;
-      Region reg;
-      reg.name = region_name(static_cast<int>(regions.size()));
-      reg.row_lo = i * o.region_rows;
-      reg.row_hi = reg.row_lo + o.region_rows - 1;
-      reg.col_lo = col * o.region_cols;
-      reg.col_hi = reg.col_lo + o.region_cols - 1;
-      regions.push_back(reg);
-      block.emplace_back(i, col);
-    }
+  const std::vector<Region> regions = snake_regions(o, br, bc, block);
 
   std::mt19937_64 rng(o.seed);
   Canvas cv{static_cast<int>(rows), static_cast<int>(cols), std::vector<char>(static_cast<std::size_t>(rows * cols), 0)};

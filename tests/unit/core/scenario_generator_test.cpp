@@ -241,3 +241,149 @@ TEST(ScenarioGenerator, SmallScenariosRunWithEveryRequestAccepted) {
 
 }  // namespace
 }  // namespace mitl
+
+// ---- the paper style (GeneratorStyle::Paper, the timing study of Fig. 6) ----------------------
+
+#include "mitl/experiment/run_matrix.hpp"
+#include "mitl/formula/monitor.hpp"
+#include "mitl/planning/central_scenario.hpp"
+#include "mitl/planning/replan.hpp"
+
+namespace mitl {
+namespace {
+
+GeneratorOptions paper_options(int robots, int rows, int cols, std::uint64_t seed) {
+  GeneratorOptions o;
+  o.style = GeneratorStyle::Paper;
+  o.robots = robots;
+  o.region_rows = rows;
+  o.region_cols = cols;
+  o.seed = seed;
+  return o;
+}
+
+TEST(ScenarioGenerator, FamilyStaysByteIdentical) {
+  // Hashes of `mitl generate` output before the paper style existed: the family must not move.
+  GeneratorOptions a = options(4, 0, 1);
+  EXPECT_EQ(fnv1a64(generate(a).yaml), 0x680977ef233fe9e8ull);
+  GeneratorOptions b = options(2, 0, 5);
+  b.region_rows = 3;
+  b.region_cols = 2;
+  EXPECT_EQ(fnv1a64(generate(b).yaml), 0xbd5793857cb9c301ull);
+  GeneratorOptions c = options(9, 0.2, 3);
+  c.region_rows = 6;
+  c.region_cols = 7;
+  EXPECT_EQ(fnv1a64(generate(c).yaml), 0xeeb71f2a24d74e58ull);
+  GeneratorOptions d = options(6, 0, 11);
+  d.collab = GeneratedCollab::Task;
+  d.bound = GeneratedBound::WorstCase;
+  d.metric = SensingMetric::Chebyshev;
+  d.exchange = ExchangeMode::Eager;
+  EXPECT_EQ(fnv1a64(generate(d).yaml), 0xfcdca17850b73adeull);
+}
+
+TEST(ScenarioGenerator, PaperStyleIsSeededAndSizedAsAsked) {
+  const GeneratorOptions o = paper_options(4, 3, 2, 7);
+  const std::string a = generate(o).yaml;
+  EXPECT_EQ(a, generate(o).yaml);
+  EXPECT_NE(a, generate(paper_options(4, 3, 2, 8)).yaml);
+  EXPECT_NE(a, generate(options(4, 0, 7)).yaml);
+  struct Case {
+    int robots, rows, cols, grid_rows, grid_cols;
+  };
+  for (const Case& k : {Case{2, 3, 2, 3, 4}, Case{4, 3, 2, 6, 4}, Case{2, 4, 3, 4, 6}, Case{4, 10, 10, 20, 20},
+                        Case{1, 5, 5, 5, 5}}) {
+    SCOPED_TRACE(std::to_string(k.robots) + " robots, " + std::to_string(k.rows) + "x" + std::to_string(k.cols));
+    const GeneratedScenario g = generate(paper_options(k.robots, k.rows, k.cols, 3));
+    EXPECT_EQ(g.grid_rows, k.grid_rows);
+    EXPECT_EQ(g.grid_cols, k.grid_cols);
+    const Scenario sc = load(g);
+    EXPECT_EQ(sc.name, "paper-" + std::to_string(k.robots) + "-" + std::to_string(k.rows) + "x" + std::to_string(k.cols) + "-s3");
+    EXPECT_EQ(sc.grid.rows(), k.grid_rows);
+    EXPECT_EQ(sc.grid.cols(), k.grid_cols);
+    ASSERT_EQ(static_cast<int>(sc.regions.size()), g.regions);
+    for (const Region& reg : sc.regions) {
+      EXPECT_EQ(reg.height(), k.rows) << reg.name;
+      EXPECT_EQ(reg.width(), k.cols) << reg.name;
+      EXPECT_EQ(static_cast<int>(reg.free_cells(sc.grid).size()), k.rows * k.cols) << reg.name << ": no obstacles";
+    }
+    int heavy = 0;
+    for (const RobotSpec& r : sc.robots) heavy += r.kind == RobotKind::Heavy ? 1 : 0;
+    EXPECT_EQ(heavy, k.robots);
+  }
+  GeneratorOptions blocked = paper_options(2, 4, 4, 1);
+  blocked.obstacles = 0.1;
+  const Result<GeneratedScenario> no = generate_scenario(blocked);
+  ASSERT_FALSE(no.ok());
+  EXPECT_EQ(no.error().key, "obstacles");
+}
+
+// Every mission analyzes and is in the fragment, in the case study's style: 1-3 own terms in
+// the robot's region, at most one collaborative term on another robot at a cell of its own
+// region, after the exchange bound; and every instance is feasible: each independent task has
+// a plan the Monitor validates, and for small ones the centralized baseline finds a joint plan
+// the Monitor validates against every mission.
+TEST(ScenarioGenerator, PaperStyleMissionsAreInTheFragmentAndFeasible) {
+  std::set<std::string> kinds_seen;
+  for (const auto& [robots, rows, cols] :
+       {std::tuple{2, 3, 2}, std::tuple{4, 3, 3}, std::tuple{2, 4, 3}, std::tuple{4, 5, 5}, std::tuple{2, 10, 10}})
+    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+      SCOPED_TRACE(std::to_string(robots) + " robots, " + std::to_string(rows) + "x" + std::to_string(cols) + ", seed " +
+                   std::to_string(seed));
+      const GeneratedScenario g = generate(paper_options(robots, rows, cols, seed));
+      const Scenario sc = load(g);
+      for (const RobotSpec& r : sc.robots) {
+        if (r.kind != RobotKind::Heavy) continue;
+        ASSERT_FALSE(r.mission.empty()) << r.name;
+        const Result<Mission> m = analyze_mission(sc, r.name, r.mission);
+        ASSERT_TRUE(m.ok()) << m.error().format();
+        const Region& own = *sc.region(r.region);
+        int own_terms = 0, others = 0;
+        for (const MissionTerm& t : m->terms) {
+          for (const MissionAtom& a : t.atoms) EXPECT_TRUE(own.contains(a.cell)) << r.name << ": " << r.mission;
+          if (t.cls == TermClass::Own) {
+            ++own_terms;
+            continue;
+          }
+          ++others;
+          const MissionAtom& partner = t.atoms.back();
+          EXPECT_NE(partner.robot, r.name);
+          kinds_seen.insert(std::string(to_string(t.cls)) + (t.kind == TermKind::Always ? " G" : " F"));
+          // After the exchange bound: the request can have arrived.
+          EXPECT_GT(t.lo, g.exchange_bound) << r.mission;
+        }
+        EXPECT_GE(own_terms, 1);
+        EXPECT_LE(own_terms, 3);
+        EXPECT_LE(others, 1);
+        const Result<Decomposition, NoSolution> d = decompose(sc, m.value());
+        ASSERT_TRUE(d.ok()) << r.name << ": " << d.error().reason << "\n" << g.yaml;
+        EXPECT_TRUE(run_satisfies(sc, r.name, d->path, d->independent)) << r.name;
+        // The timing hook changes nothing.
+        DecomposeStats stats;
+        const Result<Decomposition, NoSolution> timed = decompose(sc, m.value(), ScanMethod::Binary, &stats);
+        ASSERT_TRUE(timed.ok());
+        EXPECT_EQ(timed->path, d->path);
+        EXPECT_EQ(to_string(independent_formula(timed.value())), to_string(independent_formula(d.value())));
+        EXPECT_EQ(static_cast<int>(stats.synthesis_s.size()), d->syntheses);
+      }
+      if (robots != 2 || rows * cols > 16) continue;
+      auto setup = central_setup(sc);
+      ASSERT_TRUE(setup.ok());
+      CentralOptions opt;
+      opt.deadline_s = 20;
+      const CentralResult res = synthesize_central(setup->problem, opt);
+      ASSERT_EQ(res.status, CentralStatus::Found) << g.yaml;
+      JointRun run;
+      for (std::size_t i = 0; i < res.paths.size(); ++i)
+        for (StateId s : res.paths[i]) run.paths[setup->problem.robots[i].name].push_back(setup->problem.robots[i].wts->label(s));
+      const Monitor monitor(run, sc.ticks_per_unit);
+      for (const RobotSpec& r : sc.robots) {
+        if (r.kind != RobotKind::Heavy) continue;
+        EXPECT_TRUE(monitor.holds(analyze_mission(sc, r.name, r.mission)->formula)) << r.name;
+      }
+    }
+  EXPECT_EQ(kinds_seen, (std::set<std::string>{"collab F", "collab G", "meet F", "meet G"}));
+}
+
+}  // namespace
+}  // namespace mitl

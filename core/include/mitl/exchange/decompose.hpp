@@ -43,10 +43,18 @@ struct NoSolution {
   bool out_of_budget = false;
 };
 
+/// Optional statistics of one decompose() call, for timing studies (planning_study.hpp):
+/// the wall time (steady clock) of every synthesize() call it made, in call order. Collecting
+/// them changes nothing about the result.
+struct DecomposeStats {
+  std::vector<double> synthesis_s;
+};
+
 /// Runs Alg. 1 for `mission` (of robot mission.robot, which must be a heavy robot of
-/// `scenario`): synthesis inside the robot's region from its start at tick 0.
+/// `scenario`): synthesis inside the robot's region from its start at tick 0. With `stats`,
+/// the synthesis times are appended to it.
 Result<Decomposition, NoSolution> decompose(const Scenario& scenario, const Mission& mission,
-                                            ScanMethod method = ScanMethod::Binary);
+                                            ScanMethod method = ScanMethod::Binary, DecomposeStats* stats = nullptr);
 
 /// ϕi as a formula (cells as (row,col)), e.g. "G[7,10] R1@(1,3) & G[50,55] R1@(1,5)".
 Formula independent_formula(const Decomposition& d);

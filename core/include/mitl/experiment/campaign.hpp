@@ -51,6 +51,26 @@ struct FaultAxis {
   int line = 0;  ///< where the key is written
 };
 
+/// A work-region size of a planning campaign: rows x columns ("3x2": 3 rows, 2 columns).
+struct RegionSize {
+  int rows = 0;
+  int cols = 0;
+  [[nodiscard]] std::string text() const;  ///< "3x2"
+  friend bool operator==(const RegionSize&, const RegionSize&) = default;
+};
+
+/// `mode: planning`: the timing study of the paper's Fig. 6 (planning_study.hpp). Every
+/// instance is `mitl generate --style paper` for one robot count, region size and seed,
+/// planned decentralized (Alg. 1 per robot) and by the centralized baseline.
+struct PlanningCampaign {
+  std::vector<int> robots;               ///< `robots`: heavy robots per instance (1..64), file order
+  std::vector<RegionSize> region_sizes;  ///< `region_sizes`: "RxC" or "N" (N x N), sides 2..256
+  int instances = 0;                     ///< `instances`: per (robots, region size)
+  std::uint64_t seed = 1;                ///< `seed`: instance i (1-based) is generated with seed + i - 1
+  double central_deadline_s = 60;        ///< `central_deadline_s`: the baseline's budget; 0: not run
+  int line = 0;                          ///< where `mode: planning` is written (1-based)
+};
+
 /// A parsed campaign. Every list is non-empty after parsing, in file order.
 struct Campaign {
   std::string file;  ///< as given to the parser
@@ -68,6 +88,16 @@ struct Campaign {
   std::optional<int> jobs;           ///< `jobs`: parallel runs (the command's --jobs wins)
   double timeout_s = 300;            ///< `timeout_s`: per-run wall limit
   int deadline_ms = 0;               ///< launch `deadline_ms`: the world's per-tick deadline, 0 = its default
+  /// Set for `mode: planning` (planning_study.hpp expands it). `mode` is then RunMode::Sim and
+  /// scenarios, transports, exchanges, lookaheads, faults and seeds are empty: expand() gives
+  /// no runs.
+  std::optional<PlanningCampaign> planning;
+  /// launch `hosts`: a hosts file (hosts_file.hpp) as written, every run `mitl launch --hosts`;
+  /// empty when absent. Network faults (partition, netloss, flap) need it.
+  std::string hosts;
+  std::string hosts_path;  ///< resolved against the campaign file's directory (load_campaign_file)
+  int hosts_line = 0;      ///< where its value is written (1-based)
+  int hosts_column = 0;
 };
 
 /// The largest matrix a campaign may expand to.
@@ -77,7 +107,11 @@ inline constexpr std::size_t kMaxCampaignRuns = 100000;
 /// name, scenarios (required), mode (required: sim | launch), transport (launch only: fastdds |
 /// cyclone, or a list), exchange (paper | eager, or a list), lookahead (on | off, or a list),
 /// faults (a mapping of fault kinds to a value or a list of values), seeds (required: a count N
-/// meaning 1..N, or a list of distinct non-negative integers), jobs, timeout_s, deadline_ms.
+/// meaning 1..N, or a list of distinct non-negative integers), jobs, timeout_s, deadline_ms,
+/// hosts (launch only: a hosts file; required by the network faults partition, netloss, flap).
+/// `mode: planning` takes instead robots, region_sizes, instances (required), seed and
+/// central_deadline_s (docs/experiment.md), besides name, jobs and timeout_s (default
+/// max(300, 2 central_deadline_s + 60), at least central_deadline_s + 10).
 /// Checks: known keys, types, ranges, fault grammar, faults the mode cannot realise (sim runs
 /// realise only loss), duplicate values in a list, and a matrix of at most kMaxCampaignRuns.
 /// Scenario paths are taken as written (not resolved, not loaded).
@@ -86,7 +120,8 @@ Result<Campaign> parse_campaign(std::string_view yaml_text, std::string_view fil
 /// Reads the file and parses it, then resolves each scenario against the file's directory,
 /// loads it (a scenario that does not load is a diagnostic at its line in the campaign, with
 /// the scenario's own diagnostic in the message) and checks that every robot a fault names is
-/// a robot of every scenario. A missing or unreadable file is a Diagnostic too.
+/// a robot of every scenario. With `hosts`, also loads the hosts file against every scenario's
+/// roster and checks that every host a network fault names is one of its hosts. A missing or unreadable file is a Diagnostic too.
 Result<Campaign> load_campaign_file(const std::string& path);
 
 }  // namespace mitl

@@ -30,6 +30,25 @@
 ///    Slot A starts after the exchange bound (the paper's t_total of Lemma IV-5 or the
 ///    implementation's worst case, sweep.hpp) in time units, and after every own term plus one
 ///    trip.
+///
+/// The paper style (GeneratorStyle::Paper, `mitl generate --style paper`): random missions in
+/// the style of the case study's Table I, for the timing study of the paper's Fig. 6
+/// (planning_study.hpp). The same layout (block grid, snake order, R0 on (0,0)), no obstacles,
+/// each heavy robot on a random cell of its region, and per robot:
+///  - 1 to 3 own terms, each G or F (even odds) on a random cell of its region, one after the
+///    other with room for the walk between them: a G window [lo, lo + 3..5] with lo at least
+///    the walk plus one after the previous term's end, an F window starting 1..6 after it and
+///    lasting at least the walk plus 4..15;
+///  - with probability 3/4 one collaborative term with a random other robot Rj on a random
+///    cell c of its own region: collab `G[w] Rj@c` or `F[w] Rj@c`, or meet
+///    `G[w] (Ri@c & Rj@c)` or `F[w] (Ri@c & Rj@c)` (even odds), as R2, R3 and R1 of Table I.
+///    The collaborative windows (G: 3..5 units, F: 4..8) follow each other in robot order, the
+///    first after the exchange bound (as above) and after every own term plus one trip across
+///    the whole grid, each next one a trip after the previous.
+/// Every robot can thus do its own terms alone inside its region and reach every
+/// collaborative cell in time: each instance is feasible for the centralized baseline and its
+/// independent tasks for Alg. 1. `collab` is not used; `bound`, `metric`, `exchange` and `name`
+/// are.
 #include <cstdint>
 #include <string>
 
@@ -42,6 +61,12 @@ namespace mitl {
 enum class GeneratedCollab {
   Meet,  ///< `F[e,f] (Ri@Wi.m & Rj@Wi.m)`: Rj comes to Ri's region
   Task,  ///< `F[e,f] Rj@Wj.m`: Rj visits a cell of its own region
+};
+
+/// Which missions generate_scenario() makes (see the file comment).
+enum class GeneratorStyle {
+  Family,  ///< the scale family: own G and F terms, one collaborative F with the next robot
+  Paper,   ///< random missions in the style of the case study (Fig. 6 of the paper)
 };
 
 /// Which exchange bound the collaborative windows are placed after.
@@ -61,7 +86,9 @@ struct GeneratorOptions {
   ExchangeMode exchange = ExchangeMode::Paper;
   GeneratedCollab collab = GeneratedCollab::Meet;
   GeneratedBound bound = GeneratedBound::PaperTotal;
-  std::string name;         ///< the scenario's `name`; empty: "generated-<robots>-s<seed>"
+  std::string name;         ///< the scenario's `name`; empty: "generated-<robots>-s<seed>" (paper style:
+                            ///< "paper-<robots>-<rows>x<cols>-s<seed>")
+  GeneratorStyle style = GeneratorStyle::Family;  ///< the paper style has no obstacles (else a failure, key "obstacles")
 };
 
 /// A generated scenario: its YAML text (load_scenario() accepts it) and figures about it.
