@@ -16,6 +16,7 @@ add_executable(mitl
   replay_command.cpp
   replay_page.cpp
   run_summary.cpp
+  shm_ports.cpp
   sim_command.cpp
   svg_writer.cpp
   sweep_report.cpp

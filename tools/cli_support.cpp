@@ -1,5 +1,9 @@
 #include "cli_support.hpp"
 
+#include <sstream>
+
+#include <fstream>
+
 #include "command.hpp"
 
 namespace mitl::cli {
@@ -38,6 +42,14 @@ std::string term_text(const MissionTerm& t) {
   Formula psi = make_conjunction(atoms);
   Formula f = t.kind == TermKind::Eventually ? make_eventually(t.interval, psi) : make_always(t.interval, psi);
   return to_string(f);
+}
+
+std::string read_text_file(const std::filesystem::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return {};
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
 }
 
 }  // namespace mitl::cli

@@ -2,6 +2,7 @@
 /// \file cli_support.hpp
 /// Small helpers shared by the subcommands: load-or-exit-2 wrappers and JSON of cells.
 #include <nlohmann/json.hpp>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,8 @@ namespace mitl::cli {
 
 /// Loads and validates the scenario, or ends with exit 2 and the diagnostic.
 Scenario load_or_fail(const std::string& path);
+/// The bytes of file `path`; empty when it cannot be read (callers tell a missing file apart).
+std::string read_text_file(const std::filesystem::path& path);
 /// The robot's spec, or exit 2 naming the unknown robot.
 const RobotSpec& robot_or_fail(const Scenario& sc, const std::string& name);
 /// Analyzes a mission, or exit 2 with the diagnostic.

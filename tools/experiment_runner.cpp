@@ -1,5 +1,8 @@
 #include "experiment_runner.hpp"
 
+#include "cli_support.hpp"
+#include "shm_ports.hpp"
+
 #include <signal.h>
 #include <unistd.h>
 
@@ -51,41 +54,6 @@ class StopSignals {
   struct sigaction old_term_ {};
 };
 
-// Fast DDS's shared-memory port files of `domain` (RTPS port mapping: 7400 + 250 * domain, 250
-// ports), the way `mitl launch` and the tests name them.
-bool port_file_of(const std::string& name, int domain) {
-  for (const std::string prefix : {"fastrtps_port", "sem.fastrtps_port"}) {
-    if (name.rfind(prefix, 0) != 0) continue;
-    const int port = std::atoi(name.c_str() + prefix.size());
-    if (port >= 7400 + 250 * domain && port < 7400 + 250 * (domain + 1)) return true;
-  }
-  return false;
-}
-
-bool domain_in_use(int domain) {
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator("/dev/shm", ec))
-    if (port_file_of(e.path().filename().string(), domain)) return true;
-  return false;
-}
-
-// After a launch run was killed as a whole (timeout, interruption) its SIGKILLed participants
-// leave their port files behind; nobody else uses the slot's domain, so they go (as `mitl
-// launch` does after a kill fault), and `fastdds shm clean` reclaims the unused data segments.
-void remove_stale_shm(int domain) {
-  (void)std::system("fastdds shm clean >/dev/null 2>&1");
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator("/dev/shm", ec))
-    if (port_file_of(e.path().filename().string(), domain)) fs::remove(e.path(), ec);
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  if (!f) return {};
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 
 std::string clock_text(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "--:--";
@@ -177,7 +145,7 @@ ExperimentOutcome run_experiment(const Campaign& c, const std::vector<RunConfig>
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const fs::path result = runs_dir / runs[i].id / "result.json";
     if (o.resume && fs::exists(result)) {
-      auto r = read_run_result(slurp(result), runs[i]);
+      auto r = read_run_result(read_text_file(result), runs[i]);
       if (r) {
         out.results[i] = std::move(r).value();
         ++out.resumed;
@@ -192,7 +160,7 @@ ExperimentOutcome run_experiment(const Campaign& c, const std::vector<RunConfig>
   std::vector<int> domains;  // one per slot
   if (launch) {
     for (int d = o.domain_base; d <= 232 && domains.size() < jobs; ++d)
-      if (!domain_in_use(d)) domains.push_back(d);
+      if (!domain_has_port_files(d)) domains.push_back(d);
     if (domains.size() < jobs)
       fail("--domain-base " + std::to_string(o.domain_base) + ": fewer than " + std::to_string(jobs) +
            " free DDS domains up to 232 for the parallel launch runs");
@@ -236,7 +204,7 @@ ExperimentOutcome run_experiment(const Campaign& c, const std::vector<RunConfig>
     if (o.measure && !timed_out) {
       o.measure(run, dir.string(), exit_code, res);  // planning runs: their own file, their own status
     } else if (fs::exists(trace) && !timed_out) {
-      auto t = read_trace(slurp(trace));
+      auto t = read_trace(read_text_file(trace));
       if (t) {
         res.metrics = measure_run(t.value(), run.all_faults());
         res.trace = (fs::path("runs") / run.id / "trace.json").string();
@@ -297,7 +265,7 @@ ExperimentOutcome run_experiment(const Campaign& c, const std::vector<RunConfig>
       // The run's leader is gone; nothing it started may outlive it.
       group.signal_group(id, SIGCONT);
       group.signal_group(id, SIGKILL);
-      if (launch && timed_out) remove_stale_shm(domains[r.slot]);
+      if (launch && timed_out) remove_stale_port_files(domains[r.slot]);
       finish_run(r, *group.child(id).exit_code, timed_out);
       slot_busy[r.slot] = false;
       running.erase(running.begin() + static_cast<std::ptrdiff_t>(k));
@@ -315,7 +283,7 @@ ExperimentOutcome run_experiment(const Campaign& c, const std::vector<RunConfig>
     }
     group.wait_all(std::chrono::seconds(10));
     if (launch)
-      for (const Running& r : running) remove_stale_shm(domains[r.slot]);
+      for (const Running& r : running) remove_stale_port_files(domains[r.slot]);
   }
   progress.update(done(), 0, failed, true);
   progress.finish();

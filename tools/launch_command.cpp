@@ -22,6 +22,7 @@
 
 #include "cli_support.hpp"
 #include "command.hpp"
+#include "shm_ports.hpp"
 #include "mitl/experiment/fault_spec.hpp"
 #include "mitl/experiment/hosts_file.hpp"
 #include "mitl/protocol/run_secret.hpp"
@@ -123,24 +124,6 @@ std::string field(const std::string& line, const std::string& key) {
   if (p == std::string::npos) return {};
   const auto b = p + key.size() + 2;
   return line.substr(b, line.find(' ', b) - b);
-}
-
-// A SIGKILLed Fast DDS participant leaves its shared-memory port files in /dev/shm, and
-// `fastdds shm clean` does not always reclaim them. Once every process of the run has exited,
-// the port files of this run's domain (ports 7400 + 250 * domain ...+249, RTPS port mapping)
-// belong to nobody and are removed.
-void remove_stale_shm(int domain) {
-  (void)std::system("fastdds shm clean >/dev/null 2>&1");
-  const int lo = 7400 + 250 * domain, hi = lo + 249;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator("/dev/shm", ec)) {
-    const std::string n = e.path().filename().string();
-    for (const std::string prefix : {"fastrtps_port", "sem.fastrtps_port"}) {
-      if (n.rfind(prefix, 0) != 0) continue;
-      const int port = std::atoi(n.c_str() + prefix.size());
-      if (port >= lo && port <= hi) fs::remove(e.path(), ec);
-    }
-  }
 }
 
 // A UDP port on 127.0.0.1 that nobody has bound right now, from the kernel: where the world's
@@ -486,7 +469,7 @@ int run_launch(const LaunchOptions& o) {
   }
   bool killed = false;
   for (const Fault& f : faults) killed = killed || (f.spec.kind == FaultKind::Kill && f.fired);
-  if (killed) remove_stale_shm(o.domain);
+  if (killed) remove_stale_port_files(o.domain);  // every process of the run has exited
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   if (world_code != 0 && world_code != 1) {
     std::cerr << "launch: mitl-world exited with code " << world_code << "; see " << logs << "/world.log\n";

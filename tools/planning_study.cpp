@@ -1,6 +1,8 @@
 // `mitl experiment` in mode planning and `mitl planning-run` (planning_study.hpp).
 #include "planning_study.hpp"
 
+#include "cli_support.hpp"
+
 #include <poll.h>
 #include <signal.h>
 #include <unistd.h>
@@ -27,13 +29,6 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  if (!f) return {};
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 
 std::string number_text(double x) {
   std::ostringstream s;
@@ -362,7 +357,7 @@ int run_planning_experiment(const Campaign& c, ExperimentOptions o) {
       res.error = "exit code " + std::to_string(exit_code) + " (see output.log)";
       return;
     }
-    auto m = fs::exists(file) ? read_planning_measurement(slurp(file))
+    auto m = fs::exists(file) ? read_planning_measurement(read_text_file(file))
                               : Result<PlanningMeasurement, std::string>::failure("no planning.json (see output.log)");
     if (!m) {
       res.status = RunStatus::Failed;
@@ -388,7 +383,7 @@ int run_planning_experiment(const Campaign& c, ExperimentOptions o) {
       ++bad;
       continue;
     }
-    auto m = read_planning_measurement(slurp(fs::path(o.out) / r->trace));
+    auto m = read_planning_measurement(read_text_file(fs::path(o.out) / r->trace));
     if (m) measured[i] = std::move(m).value();
     else ++bad;
   }
