@@ -115,6 +115,7 @@ int main(int argc, char** argv) {
     opt.startup_timeout = std::chrono::milliseconds(startup_ms);
     opt.idle_timeout = std::chrono::milliseconds(idle_ms);
     mitl::transport::DdsWorldLink link(opt);
+    agent->prepare();  // while the participants discover each other, not in the first rounds
     const std::int64_t ticks = link.serve([&](const mitl::Observation& o) { return agent->step(o); });
     using mitl::transport::LinkEnd;
     switch (link.end_reason()) {

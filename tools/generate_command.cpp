@@ -37,7 +37,7 @@ void parse_region_size(const std::string& text, GeneratorOptions& g) {
 int run_generate(GenerateOptions o) {
   parse_region_size(o.region_size, o.gen);
   o.gen.metric = o.metric == "chebyshev" ? SensingMetric::Chebyshev : SensingMetric::Euclidean;
-  o.gen.exchange = o.exchange == "eager" ? ExchangeMode::Eager : ExchangeMode::Paper;
+  o.gen.exchange = exchange_mode_from(o.exchange).value_or(ExchangeMode::Paper);
   o.gen.collab = o.collab == "task" ? GeneratedCollab::Task : GeneratedCollab::Meet;
   o.gen.bound = o.after == "worst" ? GeneratedBound::WorstCase : GeneratedBound::PaperTotal;
   o.gen.style = o.style == "paper" ? GeneratorStyle::Paper : GeneratorStyle::Family;

@@ -151,6 +151,7 @@ Json events_json(const TraceFile& t, const std::map<std::string, int>& index_of)
     switch (e.type) {
       case EventKind::Collect:
       case EventKind::Deliver:
+      case EventKind::Relay:
       case EventKind::Ack: {
         const bool first = seen.emplace(static_cast<int>(e.type), e.from, e.seq).second;
         row.insert(row.end(), {robot(e.from), robot(e.to), e.seq, first ? 1 : 0});

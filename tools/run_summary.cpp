@@ -61,9 +61,10 @@ int print_run_summary(std::ostream& out, const Scenario& sc, const Recording& re
     const ScenarioSweep sw = scenario_sweep(sc, false).value();
     out << "exchange finished at " << when(last_event) << "; worst-case bound " << when(sw.t_worst)
         << (last_event <= sw.t_worst ? " (within)" : " (EXCEEDED)")
-        << " [R0 as implemented: re-sweeps and exchange waits included]\n";
-    out << "  the paper's t_total (Lemma IV-5) = " << when(sw.bounds.t_total)
-        << (last_event <= sw.bounds.t_total ? " (within)" : " (beyond)")
+        << (sw.agile_count == 1 ? " [R0 as implemented: re-sweeps and exchange waits included]\n"
+                                : " [the agile robots as implemented: re-sweeps, exchange waits and meeting included]\n");
+    out << "  the paper's t_total (Lemma IV-5) = " << when(sw.t_total)
+        << (last_event <= sw.t_total ? " (within)" : " (beyond)")
         << ": one sweep per region, no waits; not a guarantee for this implementation\n";
     if (!sw.bounds.eq8_holds)
       out << "  Eq. 8 does not hold at the fastest heavy robot's speed: R0 may sweep past a robot (mitl check)\n";

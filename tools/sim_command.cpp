@@ -27,17 +27,19 @@ int run_sim(const SimOptions& o) {
   Scenario sc = load_or_fail(o.scenario);
   for (const RobotSpec& r : sc.robots)
     if (!r.mission.empty()) (void)mission_or_fail(sc, r.name, r.mission, true);
-  if (!o.exchange.empty()) sc = with_exchange(sc, o.exchange == "eager" ? ExchangeMode::Eager : ExchangeMode::Paper);
+  if (!o.exchange.empty()) sc = with_exchange(sc, exchange_mode_from(o.exchange).value_or(ExchangeMode::Paper));
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
   if (ec) fail("--out: cannot create directory " + o.out + ": " + ec.message());
 
-  const auto t0 = std::chrono::steady_clock::now();
   WorldFaults faults;
   faults.loss = o.loss;
   faults.seed = o.seed;
-  World world(sc, faults);
+  // The clock starts where mitl-world's does once discovery is over: agents built and
+  // prepared (their processes do that while they discover each other), the world not yet.
   InMemoryBus bus = in_memory_bus_for(sc);
+  const auto t0 = std::chrono::steady_clock::now();
+  World world(sc, faults);
   const LoopStats stats = run_world(world, bus, {}, o.lookahead == "off" ? Lookahead::Off : Lookahead::On);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "mitl/agents/agile_agent.hpp"
+#include "mitl/exchange/agile_plan.hpp"
 #include "mitl/exchange/sweep.hpp"
 
 namespace mitl::cli {
@@ -53,6 +54,29 @@ std::string exact_text(const ExactRatio& e) {
   return s.str();
 }
 
+/// The shares of several agile robots and their strategy's bounds (docs/design.md §3a).
+void print_agile_plan(std::ostream& out, const Scenario& sc, const ScenarioSweep& sw) {
+  const double k = sc.ticks_per_unit > 0 ? sc.ticks_per_unit : 1;
+  const AgilePlan plan = agile_plan(sc);
+  out << "  " << sw.agile_count << " agile robots, agile_strategy " << to_string(plan.strategy) << ", exchange "
+      << to_string(sc.exchange) << " (the Eq. 8 and exact checks above are " << sc.agile()->name << "'s)\n";
+  for (const AgileShare& share : plan.shares) {
+    out << "    " << share.robot << " collects";
+    if (share.chain.empty()) out << " nothing";
+    for (int i : share.chain) out << " " << sc.regions[static_cast<std::size_t>(i)].name;
+    out << (plan.meets() ? ", delivers there" : ", delivers in every region") << "\n";
+  }
+  if (plan.meets())
+    out << "    meeting cell " << to_string(*plan.meeting) << ": every robot there by tick " << plan.meet_by
+        << ", relays handed over by tick " << plan.leave_by << "\n";
+  out << "  t_total " << sw.t_total << " ticks = " << static_cast<double>(sw.t_total) / k
+      << " time units (Lemma IV-5 generalised: one sweep per region, instant exchanges)\n";
+  out << "  worst case " << sw.t_worst << " ticks = " << static_cast<double>(sw.t_worst) / k
+      << " time units (the agile robots as implemented: up to " << AgileAgent::kMaxSweeps
+      << " sweeps per region from anywhere, exchange waits up to " << AgileAgent::kExchangeTimeout + 1
+      << " ticks each" << (plan.meets() ? ", the meeting included" : "") << ")\n";
+}
+
 }  // namespace
 
 void print_sweep_report(std::ostream& out, const Scenario& sc) {
@@ -96,12 +120,16 @@ void print_sweep_report(std::ostream& out, const Scenario& sc) {
                          std::to_string(r.phase) + " + m*" + std::to_string(sw->heavy_step) + ")";
   }
   out << (failing.empty() ? "detection proven" : "NOT proven: " + failing) << "\n";
-  out << "  t_total " << b.t_total << " ticks = " << static_cast<double>(b.t_total) / k
-      << " time units (Lemma IV-5, the paper's: 2 rounds, one sweep per region, instant exchanges)\n";
-  out << "  worst case " << sw->t_worst << " ticks = " << static_cast<double>(sw->t_worst) / k
-      << " time units (R0 as implemented: 2 rounds, up to " << AgileAgent::kMaxSweeps
-      << " sweeps per region from anywhere, exchange waits up to " << AgileAgent::kExchangeTimeout + 1
-      << " ticks each)\n";
+  if (sw->agile_count == 1) {
+    out << "  t_total " << b.t_total << " ticks = " << static_cast<double>(b.t_total) / k
+        << " time units (Lemma IV-5, the paper's: 2 rounds, one sweep per region, instant exchanges)\n";
+    out << "  worst case " << sw->t_worst << " ticks = " << static_cast<double>(sw->t_worst) / k
+        << " time units (R0 as implemented: 2 rounds, up to " << AgileAgent::kMaxSweeps
+        << " sweeps per region from anywhere, exchange waits up to " << AgileAgent::kExchangeTimeout + 1
+        << " ticks each)\n";
+  } else {
+    print_agile_plan(out, sc, *sw);
+  }
   if (!b.eq8_possible) {
     out << "error: hatch h_a = " << agile.hatch << " >= 2 r0 = " << ratio_text(2 * agile.sensing_radius)
         << ": Eq. 8 cannot hold for any speed\n";

@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
         std::cerr << m.error().format() << "\n";
         return 2;
       }
-  if (!exchange.empty()) sc = mitl::with_exchange(sc, exchange == "eager" ? mitl::ExchangeMode::Eager : mitl::ExchangeMode::Paper);
+  if (!exchange.empty()) sc = mitl::with_exchange(sc, mitl::exchange_mode_from(exchange).value_or(mitl::ExchangeMode::Paper));
   std::map<std::string, mitl::Tick> lockstep_ticks;
   for (const std::string& spec : lockstep_from) {
     const auto at = spec.find('@');

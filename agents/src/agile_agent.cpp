@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "mitl/exchange/sweep.hpp"
+#include "mitl/formula/mission.hpp"
 
 namespace mitl {
 namespace {
@@ -17,13 +18,26 @@ std::shared_ptr<const AgileAgent::Context> AgileAgent::make_context(const Scenar
   auto ctx = std::make_shared<AgileAgent::Context>();
   ctx->sc = scenario;
   ctx->me = ctx->sc.robot(robot);
-  if (!ctx->me || ctx->me->kind != RobotKind::Agile) throw InvalidArgument("AgileAgent: " + robot + " is not the agile robot");
+  if (!ctx->me || ctx->me->kind != RobotKind::Agile) throw InvalidArgument("AgileAgent: " + robot + " is not an agile robot");
   // Once, not per region per step: next_region() asks for every region's owner.
   for (const Region& reg : ctx->sc.regions) {
     std::string owner;
     for (const RobotSpec& r : ctx->sc.robots)
       if (r.kind == RobotKind::Heavy && r.region == reg.name) owner = r.name;
     ctx->owners.push_back(owner);
+  }
+  ctx->plan = agile_plan(ctx->sc);
+  const AgileShare& mine = *ctx->plan.share(robot);
+  ctx->chain.assign(ctx->sc.regions.size(), false);
+  ctx->deliver.assign(ctx->sc.regions.size(), false);
+  for (int i : mine.chain) ctx->chain[static_cast<std::size_t>(i)] = true;
+  for (int i : mine.deliver) ctx->deliver[static_cast<std::size_t>(i)] = true;
+  for (const AgileShare& other : ctx->plan.shares) {
+    if (other.robot != robot) ctx->others.push_back(other.robot);
+    for (int i : other.deliver) {
+      const std::string& heavy = ctx->owners[static_cast<std::size_t>(i)];
+      if (!heavy.empty()) ctx->deliverer.emplace(heavy, other.robot);
+    }
   }
   return ctx;
 }
@@ -37,6 +51,7 @@ std::string AgileAgent::owner(int region) const { return ctx_->owners.at(static_
 
 bool AgileAgent::needs(const std::string& heavy) const {
   if (heavy.empty()) return false;
+  // round 1 visits only the chain (next_region marks the rest visited).
   if (round_ == 1) return !collected_.count(heavy);
   auto c = carried_.find(heavy);
   return (c != carried_.end() && !c->second.empty()) || in_flight_.count(heavy);
@@ -55,36 +70,131 @@ void AgileAgent::start_sweep(Cell from) {
   mode_ = Mode::Sweep;
 }
 
+void AgileAgent::begin_round2() {
+  round_ = 2;
+  for (std::size_t i = 0; i < sc_.regions.size(); ++i) visited_[i] = !ctx_->deliver[i];
+  region_ = -1;
+}
+
+int AgileAgent::most_urgent_region(Cell from) const {
+  const SweepParams params{me_->sensing_radius, me_->hatch, me_->flies, sc_.metric};
+  int best = -1;
+  Tick best_due = 0;
+  int best_d = 0;
+  for (std::size_t i = 0; i < sc_.regions.size(); ++i) {
+    if (visited_[i]) continue;
+    const auto due = due_.find(owner(static_cast<int>(i)));
+    const Tick t = due == due_.end() ? kPromiseForever : due->second;
+    const auto corners = start_corners(sc_.regions[i], params);
+    int d = manhattan(corners[0], from);
+    for (const Cell& c : corners) d = std::min(d, manhattan(c, from));
+    if (best < 0 || t < best_due || (t == best_due && d < best_d)) {
+      best = static_cast<int>(i);
+      best_due = t;
+      best_d = d;
+    }
+  }
+  return best;
+}
+
 void AgileAgent::next_region(Cell from) {
   if (region_ >= 0) visited_[static_cast<std::size_t>(region_)] = true;
+  if (!started_region_choice_) {
+    // Round 1 collects the chain only (every region with one agile robot).
+    started_region_choice_ = true;
+    for (std::size_t i = 0; i < sc_.regions.size(); ++i)
+      if (!ctx_->chain[i]) visited_[i] = true;
+  }
   // Regions with nothing to do this round count as visited: no detour for them.
   for (;;) {
     for (std::size_t i = 0; i < sc_.regions.size(); ++i)
       if (!visited_[i] && !needs(owner(static_cast<int>(i)))) visited_[i] = true;
-    region_ = closest_region(sc_.regions, visited_, from, SweepParams{me_->sensing_radius, me_->hatch, me_->flies, sc_.metric});
+    const bool urgent = round_ == 2 && sc_.exchange == ExchangeMode::Direct;
+    region_ = urgent ? most_urgent_region(from)
+                     : closest_region(sc_.regions, visited_, from,
+                                      SweepParams{me_->sensing_radius, me_->hatch, me_->flies, sc_.metric});
     if (region_ >= 0) break;
     if (round_ == 2) {
       mode_ = Mode::Done;
       route_.clear();
       return;
     }
-    round_ = 2;
-    visited_.assign(sc_.regions.size(), false);
+    if (ctx_->plan.meets()) {
+      // Collected: to the meeting cell, where the other agile robots get their chains' requests.
+      mode_ = Mode::Meet;
+      route_.clear();
+      for (const Cell& c : travel(sc_.grid, from, *ctx_->plan.meeting, me_->flies)) route_.push_back(c);
+      return;
+    }
+    begin_round2();
   }
   sweeps_ = 0;
   start_sweep(from);
 }
 
+void AgileAgent::carry(const std::vector<Request>& requests) {
+  for (const Request& r : requests) {
+    carried_[r.target].push_back(r);
+    if (sc_.exchange != ExchangeMode::Direct) continue;
+    // When the request must be there: a G window's start, an F window's end (unparsable or
+    // unbounded: never urgent). The recipient judges it; this only orders the visits.
+    Tick due = kPromiseForever;
+    if (const RobotSpec* t = sc_.robot(r.target); t != nullptr && t->kind == RobotKind::Heavy) {
+      if (auto m = analyze_mission(sc_, r.target, r.formula, false))
+        for (const MissionTerm& term : m->terms)
+          due = std::min(due, term.kind == TermKind::Always ? term.lo : (term.interval.unbounded() ? kPromiseForever : term.hi));
+    }
+    auto [it, fresh] = due_.emplace(r.target, due);
+    if (!fresh) it->second = std::min(it->second, due);
+  }
+}
+
+bool AgileAgent::meet(const Observation& obs, Decision& out) {
+  for (const std::string& other : ctx_->others) {
+    if (!contains(obs.linked, other) || relay_acked_.count(other)) continue;
+    auto f = relays_.find(other);
+    if (f == relays_.end()) {
+      // Everything carried for the heavy robots the other one delivers to; possibly nothing,
+      // which it must hear all the same to know it has every relay.
+      InFlight relay{next_seq_++, {}};
+      for (auto& [target, list] : carried_) {
+        auto d = ctx_->deliverer.find(target);
+        if (d == ctx_->deliverer.end() || d->second != other) continue;
+        relay.requests.insert(relay.requests.end(), list.begin(), list.end());
+        list.clear();
+        due_.erase(target);
+      }
+      f = relays_.emplace(other, std::move(relay)).first;
+    }
+    RadioMessage m;
+    m.sender = name_;
+    m.recipient = other;
+    m.seq = f->second.seq;
+    m.kind = MessageKind::Requests;
+    m.requests = f->second.requests;
+    out.outbox.push_back(std::move(m));  // resent every tick in range until acknowledged
+  }
+  if (!route_.empty()) return false;
+  if (obs.tick >= ctx_->plan.leave_by) return true;  // a robot that never came: go without it
+  return std::all_of(ctx_->others.begin(), ctx_->others.end(),
+                     [&](const std::string& o) { return relay_heard_.count(o) && relay_acked_.count(o); });
+}
+
 void AgileAgent::receive(const Observation& obs, Decision& out) {
   for (const RadioMessage& msg : obs.inbox) {
     if (msg.recipient != name_) continue;
+    const bool from_agile = contains(ctx_->others, msg.sender);
     if (msg.kind == MessageKind::Requests) {
-      // A bundle of requests from a heavy robot: keep it (once), always acknowledge.
+      // A bundle of requests from a heavy robot, or a relay from another agile robot: keep it
+      // (once), always acknowledge.
       if (seen_.insert({msg.sender, msg.seq}).second) {
-        collected_.insert(msg.sender);
-        for (const Request& r : msg.requests) carried_[r.target].push_back(r);
+        (from_agile ? relay_heard_ : collected_).insert(msg.sender);
+        carry(msg.requests);
       }
       out.outbox.push_back(ack_for(msg, name_, next_seq_++));
+    } else if (msg.kind == MessageKind::Ack && from_agile) {
+      auto it = relays_.find(msg.sender);
+      if (it != relays_.end() && it->second.seq == msg.ack_seq) relay_acked_.insert(msg.sender);
     } else if (msg.kind == MessageKind::Ack) {
       auto it = in_flight_.find(msg.sender);
       if (it != in_flight_.end() && it->second.seq == msg.ack_seq) in_flight_.erase(it);
@@ -100,6 +210,7 @@ void AgileAgent::send_deliveries(const Observation& obs, Decision& out) {
     if (!in_flight_.count(heavy) && c != carried_.end() && !c->second.empty()) {
       in_flight_[heavy] = {next_seq_++, std::move(c->second)};
       c->second.clear();
+      due_.erase(heavy);
     }
     auto f = in_flight_.find(heavy);
     if (f == in_flight_.end()) continue;
@@ -155,6 +266,15 @@ Decision AgileAgent::act(const Observation& obs) {
   }
   if (mode_ == Mode::Done) return out;
 
+  if (mode_ == Mode::Meet) {
+    if (meet(obs, out)) {
+      begin_round2();
+      next_region(obs.cell);
+      if (mode_ == Mode::Done) return out;
+    } else if (route_.empty()) {
+      return out;  // wait on the meeting cell
+    }
+  }
   if (mode_ == Mode::Exchange) {
     const std::string p = owner(region_);
     const bool heard = std::any_of(obs.inbox.begin(), obs.inbox.end(), [&](const RadioMessage& m) { return m.sender == p; });

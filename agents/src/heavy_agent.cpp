@@ -32,7 +32,13 @@ HeavyAgent::HeavyAgent(std::shared_ptr<const SharedKnowledge> shared, const std:
     : shared_(std::move(shared)), sc_(shared_->scenario()), name_(robot), mission_(std::move(mission)), scan_(scan) {
   const RobotSpec* me = sc_.robot(robot);
   if (!me || me->kind != RobotKind::Heavy) throw InvalidArgument("HeavyAgent: " + robot + " is not a heavy robot");
-  if (const RobotSpec* a = sc_.agile()) agile_ = a->name;
+  // Its bundle goes to the collector of its region (agile_plan.hpp: every robot derives the same
+  // plan from the scenario); deliveries are taken from any agile robot.
+  if (const AgilePlan* plan = shared_->agile_plan()) {
+    for (std::size_t i = 0; i < sc_.regions.size(); ++i)
+      if (sc_.regions[i].name == me->region) agile_ = plan->collector[i];
+    for (const RobotSpec* a : sc_.agiles()) agiles_.push_back(a->name);
+  }
   set_plan(TimedPath{me->start}, 0);
 }
 
@@ -86,6 +92,8 @@ void HeavyAgent::start(const Observation& obs, Decision& out) {
   rep.mission = to_string(independent_formula(dec.value()));
   out.reports.push_back(std::move(rep));
 }
+
+void HeavyAgent::prepare() { (void)shared_->grid_wts(sc_.robot(name_)->step_ticks); }
 
 void HeavyAgent::on_delivery(const RadioMessage& msg, const Observation& obs, Decision& out) {
   RadioMessage ack = ack_for(msg, name_, next_seq_++);
@@ -175,16 +183,18 @@ Decision HeavyAgent::act(const Observation& obs) {
   if (!started_) start(obs, out);
 
   for (const RadioMessage& msg : obs.inbox) {
-    if (msg.recipient != name_ || msg.sender != agile_) continue;  // the protocol goes through R0
+    // The protocol goes through the agile robots: heavy robots do not talk to each other.
+    if (msg.recipient != name_ || std::find(agiles_.begin(), agiles_.end(), msg.sender) == agiles_.end()) continue;
     if (msg.kind == MessageKind::Ack) {
-      if (msg.ack_seq == bundle_seq_ && bundle_seq_ != 0) bundle_acked_ = true;
+      if (msg.sender == agile_ && msg.ack_seq == bundle_seq_ && bundle_seq_ != 0) bundle_acked_ = true;
     } else if (auto it = answered_.find({msg.sender, msg.seq}); it != answered_.end()) {
       out.outbox.push_back(it->second);  // duplicate delivery: answer again, apply nothing
     } else {
       on_delivery(msg, obs, out);
     }
   }
-  // Hand our requests (possibly none: R0 must still learn it can move on) to R0 while in range.
+  // Hand our requests (possibly none: the collector must still learn it can move on) to the
+  // collector of our region while in range.
   const bool agile_linked = !agile_.empty() && std::find(obs.linked.begin(), obs.linked.end(), agile_) != obs.linked.end();
   if (agile_linked && !bundle_acked_) {
     if (bundle_seq_ == 0) bundle_seq_ = next_seq_++;

@@ -33,7 +33,10 @@ InMemoryBus in_memory_bus_for(const Scenario& scenario) {
   // One copy of the map and of the whole-grid WTS for all the agents of the process.
   const auto shared = std::make_shared<const SharedKnowledge>(scenario);
   std::map<std::string, std::unique_ptr<Agent>> agents;
-  for (const RobotSpec& r : scenario.robots) agents[r.name] = make_agent(scenario, r.name, shared);
+  for (const RobotSpec& r : scenario.robots) {
+    agents[r.name] = make_agent(scenario, r.name, shared);
+    agents[r.name]->prepare();
+  }
   return InMemoryBus(std::move(agents));
 }
 

@@ -4,6 +4,7 @@ namespace mitl {
 
 SharedKnowledge::SharedKnowledge(const Scenario& scenario) : sc_(scenario) {
   for (RobotSpec& r : sc_.robots) r.mission.clear();
+  if (sc_.agile() != nullptr) plan_ = mitl::agile_plan(sc_);
 }
 
 const Wts& SharedKnowledge::grid_wts(int step_ticks) const {

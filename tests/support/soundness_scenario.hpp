@@ -19,6 +19,12 @@ struct SoundnessOptions {
   double p_many_f = 0.015;  ///< per heavy robot: a robot gets 21-24 wide F terms
   /// Tight: windows short and close together, few slack (for completeness comparisons).
   bool tight = false;
+  /// Agile robots: R0 plus agiles - 1 more named A1, A2, ... at random cells (drawn after
+  /// everything else, so that agiles = 1 gives the same file as before for every seed).
+  int agiles = 1;
+  /// Written as the scenario's `agile_strategy` / `exchange` when not empty.
+  std::string strategy;
+  std::string exchange;
 };
 
 inline std::string soundness_scenario_yaml(std::uint64_t seed, const SoundnessOptions& o = {}) {
@@ -56,7 +62,10 @@ inline std::string soundness_scenario_yaml(std::uint64_t seed, const SoundnessOp
   };
 
   std::ostringstream y;
-  y << "name: soundness-" << seed << "\nticks_per_unit: " << k << "\nmap: |\n";
+  y << "name: soundness-" << seed << "\nticks_per_unit: " << k << "\n";
+  if (!o.strategy.empty()) y << "agile_strategy: " << o.strategy << "\n";
+  if (!o.exchange.empty()) y << "exchange: " << o.exchange << "\n";
+  y << "map: |\n";
   for (const auto& line : map) y << "  " << line << "\n";
   y << "regions:\n";
   for (int i = 0; i < n; ++i)
@@ -103,6 +112,11 @@ inline std::string soundness_scenario_yaml(std::uint64_t seed, const SoundnessOp
     y << "  " << me << ": {kind: heavy, start: [" << starts[static_cast<std::size_t>(i)].first << ", "
       << starts[static_cast<std::size_t>(i)].second << "], region: W" << i + 1 << ", sensing_radius: 1, mission: \""
       << mission << "\"}\n";
+  }
+  for (int a = 1; a < o.agiles; ++a) {
+    const auto at = free_in(uni(0, n - 1));
+    y << "  A" << a << ": {kind: agile, start: [" << at.first << ", " << at.second
+      << "], sensing_radius: " << (chance(0.5) ? 2 : 1.5) << ", hatch: " << uni(1, 2) << "}\n";
   }
   return y.str();
 }

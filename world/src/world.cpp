@@ -302,8 +302,11 @@ void World::advance(std::span<const Act> acts) {
         e.ack_seq = m.ack_seq;
         e.accepted = m.accepted;
       } else {
-        // Requests to the messenger are collected; requests to a heavy robot are delivered.
-        e.type = to->kind == RobotKind::Agile ? EventKind::Collect : EventKind::Deliver;
+        // Requests to a messenger are collected (from a heavy robot) or relayed (from another
+        // messenger); requests to a heavy robot are delivered.
+        e.type = to->kind == RobotKind::Heavy   ? EventKind::Deliver
+                 : spec->kind == RobotKind::Agile ? EventKind::Relay
+                                                  : EventKind::Collect;
         e.requests = request_texts(m);
       }
       rec_.events.push_back(std::move(e));

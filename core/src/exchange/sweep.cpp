@@ -10,6 +10,7 @@
 #include <string>
 
 #include "mitl/base/error.hpp"
+#include "mitl/exchange/agile_plan.hpp"
 #include "mitl/model/link.hpp"
 
 namespace mitl {
@@ -102,26 +103,6 @@ std::vector<Cell> bfs_path(const Grid& grid, Cell from, Cell to, const Region* i
   return path;
 }
 
-/// Hop distances over free cells from `src` to every cell (-1: unreachable or blocked).
-std::vector<int> bfs_distances(const Grid& grid, Cell src) {
-  std::vector<int> dist(static_cast<std::size_t>(grid.size()), -1);
-  if (!grid.is_free(src)) return dist;
-  std::deque<Cell> queue{src};
-  dist[static_cast<std::size_t>(grid.index(src))] = 0;
-  while (!queue.empty()) {
-    const Cell c = queue.front();
-    queue.pop_front();
-    const int d = dist[static_cast<std::size_t>(grid.index(c))];
-    for (const Cell& n : grid.free_neighbors(c)) {
-      int& dn = dist[static_cast<std::size_t>(grid.index(n))];
-      if (dn != -1) continue;
-      dn = d + 1;
-      queue.push_back(n);
-    }
-  }
-  return dist;
-}
-
 /// Index (SweepCorner order) of the corner nearest to `from`; the first wins ties.
 int nearest_corner(const std::array<Cell, 4>& corners, Cell from) {
   int best = 0;
@@ -151,6 +132,25 @@ int closest_region_impl(const std::vector<Region>& regions, const std::vector<bo
 }
 
 }  // namespace
+
+std::vector<int> free_distances(const Grid& grid, Cell src) {
+  std::vector<int> dist(static_cast<std::size_t>(grid.size()), -1);
+  if (!grid.is_free(src)) return dist;
+  std::deque<Cell> queue{src};
+  dist[static_cast<std::size_t>(grid.index(src))] = 0;
+  while (!queue.empty()) {
+    const Cell c = queue.front();
+    queue.pop_front();
+    const int d = dist[static_cast<std::size_t>(grid.index(c))];
+    for (const Cell& n : grid.free_neighbors(c)) {
+      int& dn = dist[static_cast<std::size_t>(grid.index(n))];
+      if (dn != -1) continue;
+      dn = d + 1;
+      queue.push_back(n);
+    }
+  }
+  return dist;
+}
 
 bool within_range(Cell a, Cell b, double r, SensingMetric m) {
   if (!(r >= 0)) return false;
@@ -215,7 +215,7 @@ std::vector<Cell> serpentine_from_corner(const Grid& grid, const Region& region,
     if (it == waypoints.end()) return {};
     anchor = *it;
   }
-  const std::vector<int> reach = bfs_distances(grid, anchor);
+  const std::vector<int> reach = free_distances(grid, anchor);
   std::vector<Cell> path;
   for (const Cell& w : waypoints) {
     if (reach[static_cast<std::size_t>(grid.index(w))] < 0) continue;
@@ -282,7 +282,7 @@ SweepBounds sweep_bounds(const Grid& grid, const std::vector<Region>& regions, c
   for (const Region& r : regions) check_region(grid, r);
 
   // Cells R0 can ever occupy when it does not fly: the free component it starts in.
-  const std::vector<int> from_start = params.flies ? std::vector<int>{} : bfs_distances(grid, agile_start);
+  const std::vector<int> from_start = params.flies ? std::vector<int>{} : free_distances(grid, agile_start);
   const Cell grid_corners[4] = {{0, 0}, {0, grid.cols() - 1}, {grid.rows() - 1, 0}, {grid.rows() - 1, grid.cols() - 1}};
 
   SweepBounds b;
@@ -318,7 +318,7 @@ SweepBounds sweep_bounds(const Grid& grid, const std::vector<Region>& regions, c
         }
         for (const Cell& gc : grid_corners) reach = std::max<Tick>(reach, manhattan(gc, s));
       } else {
-        const std::vector<int> dist = bfs_distances(grid, s);
+        const std::vector<int> dist = free_distances(grid, s);
         longest = std::max<Tick>(longest, std::max(0, dist[static_cast<std::size_t>(grid.index(agile_start))]));
         for (std::size_t j = 0; j < regions.size(); ++j) {
           if (!is_source_region(j)) continue;
@@ -667,11 +667,10 @@ std::optional<ScenarioSweep> scenario_sweep(const Scenario& sc, bool exact) {
   out.heavy_step = fastest > 0 ? fastest : std::max(1, sc.ticks_per_unit);
   out.heavy_radius = std::isinf(weakest) ? 0 : weakest;
   out.bounds = sweep_bounds(sc.grid, sc.regions, out.params, out.agile_step, out.heavy_step, agile->start);
-  std::vector<bool> owned(sc.regions.size(), false);
-  for (std::size_t i = 0; i < sc.regions.size(); ++i)
-    for (const RobotSpec& r : sc.robots)
-      if (r.kind == RobotKind::Heavy && r.region == sc.regions[i].name) owned[i] = true;
-  out.t_worst = exchange_worst_case(out.bounds, owned, kMaxSweeps, kExchangeTimeout);
+  const ExchangeBounds eb = exchange_bounds(sc, agile_plan(sc), out.heavy_step);
+  out.t_worst = eb.t_worst;
+  out.t_total = eb.t_total;
+  out.agile_count = static_cast<int>(sc.agiles().size());
   if (!exact) return out;
   RobotSpec worst;
   worst.name = "heavy";

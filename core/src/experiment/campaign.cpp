@@ -361,7 +361,7 @@ Result<Campaign> load_campaign_file(const std::string& path) {
                                                          "scenario " + s.path + " does not load: " + why,
                                                          static_cast<int>(s.written.size())));
     }
-    s.exchange = sc->exchange == ExchangeMode::Eager ? "eager" : "paper";
+    s.exchange = std::string(to_string(sc->exchange));
     s.ticks_per_unit = sc->ticks_per_unit;
     for (const RobotSpec& r : sc->robots) {
       s.robots.push_back(r.name);

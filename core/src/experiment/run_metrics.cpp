@@ -23,8 +23,8 @@ std::optional<Tick> exchange_end_tick(const Scenario& sc, const Recording& rec) 
   Tick last = -1;
   for (const TraceEvent& e : rec.events) {
     if (e.type == EventKind::Replan) replanned = true;
-    if (e.type == EventKind::Collect || e.type == EventKind::Deliver || e.type == EventKind::Ack ||
-        e.type == EventKind::Replan)
+    if (e.type == EventKind::Collect || e.type == EventKind::Deliver || e.type == EventKind::Relay ||
+        e.type == EventKind::Ack || e.type == EventKind::Replan)
       last = std::max(last, e.tick);
   }
   if (!replanned) return std::nullopt;

@@ -27,6 +27,38 @@ const Region* Scenario::region(std::string_view name) const {
   return nullptr;
 }
 
+std::string_view to_string(ExchangeMode mode) {
+  switch (mode) {
+    case ExchangeMode::Eager: return "eager";
+    case ExchangeMode::Direct: return "direct";
+    case ExchangeMode::Paper: break;
+  }
+  return "paper";
+}
+
+std::optional<ExchangeMode> exchange_mode_from(std::string_view text) {
+  for (ExchangeMode m : {ExchangeMode::Paper, ExchangeMode::Eager, ExchangeMode::Direct})
+    if (to_string(m) == text) return m;
+  return std::nullopt;
+}
+
+std::string_view to_string(AgileStrategy strategy) {
+  return strategy == AgileStrategy::Staggered ? "staggered" : "partition";
+}
+
+std::optional<AgileStrategy> agile_strategy_from(std::string_view text) {
+  for (AgileStrategy s : {AgileStrategy::Partition, AgileStrategy::Staggered})
+    if (to_string(s) == text) return s;
+  return std::nullopt;
+}
+
+std::vector<const RobotSpec*> Scenario::agiles() const {
+  std::vector<const RobotSpec*> out;
+  for (const RobotSpec& r : robots)
+    if (r.kind == RobotKind::Agile) out.push_back(&r);
+  return out;
+}
+
 const RobotSpec* Scenario::agile() const {
   for (const RobotSpec& r : robots)
     if (r.kind == RobotKind::Agile) return &r;
@@ -112,7 +144,8 @@ class Loader {
     if (!root_node.IsMap())
       src_.fail_at(root.mark(), "", "a scenario must be a mapping with keys name, map, robots, ...");
     const std::vector<Field> top = detail::read_map(
-        src_, root, {"name", "ticks_per_unit", "exchange", "map", "regions", "cells", "sensing", "robots"});
+        src_, root,
+        {"name", "ticks_per_unit", "exchange", "agile_strategy", "map", "regions", "cells", "sensing", "robots"});
 
     s_.file = src_.file();
     const Field& name = detail::require_entry(src_, top, "name", root);
@@ -126,7 +159,9 @@ class Loader {
       s_.ticks_per_unit_given = true;
     }
     if (const Field* ex = detail::find_entry(top, "exchange"); ex != nullptr)
-      s_.exchange = detail::read_choice(src_, *ex, {"paper", "eager"}) == "eager" ? ExchangeMode::Eager : ExchangeMode::Paper;
+      s_.exchange = *exchange_mode_from(detail::read_choice(src_, *ex, {"paper", "eager", "direct"}));
+    if (const Field* st = detail::find_entry(top, "agile_strategy"); st != nullptr)
+      s_.agile_strategy = *agile_strategy_from(detail::read_choice(src_, *st, {"partition", "staggered"}));
     if (const Field* sensing = detail::find_entry(top, "sensing"); sensing != nullptr) {
       const std::vector<Field> keys = detail::read_map(src_, *sensing, {"metric"});
       if (const Field* metric = detail::find_entry(keys, "metric"); metric != nullptr)
@@ -138,6 +173,7 @@ class Loader {
     if (regions_field_ != nullptr) read_regions(*regions_field_);
     if (const Field* cells = detail::find_entry(top, "cells"); cells != nullptr) read_cells(*cells);
     read_robots(detail::require_entry(src_, top, "robots", root));
+    check_agile_regions(detail::require_entry(src_, top, "robots", root));
     finish_timing();
     return std::move(s_);
   }
@@ -293,7 +329,7 @@ class Loader {
   void read_robot(const Field& e) {
     claim_name(e, "robot");
     const std::vector<Field> keys = detail::read_map(
-        src_, e, {"kind", "start", "sensing_radius", "step_ticks", "region", "mission", "hatch", "flies"});
+        src_, e, {"kind", "start", "sensing_radius", "step_ticks", "region", "mission", "hatch", "flies", "regions"});
     RobotSpec r;
     r.name = e.name;
     r.kind = detail::read_choice(src_, detail::require_entry(src_, keys, "kind", e), {"heavy", "agile"}) == "agile"
@@ -302,14 +338,9 @@ class Loader {
     const bool heavy = r.kind == RobotKind::Heavy;
     for (const Field& k : keys) {
       const bool heavy_only = k.name == "region" || k.name == "mission";
-      const bool agile_only = k.name == "hatch" || k.name == "flies";
+      const bool agile_only = k.name == "hatch" || k.name == "flies" || k.name == "regions";
       if ((heavy && agile_only) || (!heavy && heavy_only))
         src_.fail_key(k, "key '" + k.name + "' is not allowed for " + (heavy ? "a heavy" : "an agile") + " robot");
-    }
-    if (!heavy) {
-      if (const RobotSpec* other = s_.agile(); other != nullptr)
-        src_.fail_key(e, "robot " + r.name + " is a second agile robot (" + other->name +
-                             " is one already); at most one agile robot is allowed");
     }
     const Field& start = detail::require_entry(src_, keys, "start", e);
     r.start = read_cell(start);
@@ -321,13 +352,53 @@ class Loader {
     } else {
       const Field& hatch = detail::require_entry(src_, keys, "hatch", e);
       r.hatch = static_cast<int>(detail::read_int(src_, hatch, 1, kMaxTicks));
-      agile_hatch_ = hatch;
+      if (agile_hatch_.name.empty()) agile_hatch_ = hatch;
+      if (const Field* regs = detail::find_entry(keys, "regions"); regs != nullptr) read_agile_regions(r, *regs);
       if (const Field* flies = detail::find_entry(keys, "flies"); flies != nullptr) r.flies = detail::read_bool(src_, *flies);
       if (step == nullptr) r.step_ticks = 1;
       if (!r.flies && !s_.grid.is_free(r.start))
         src_.fail(start, "start " + to_string(r.start) + " is an obstacle (and " + r.name + " does not fly)");
     }
     s_.robots.push_back(std::move(r));
+  }
+
+  /// An agile robot's `regions:` list: names of regions, each once; across agile robots a
+  /// region is listed at most once (checked in check_agile_regions once all robots are read).
+  void read_agile_regions(RobotSpec& r, const Field& f) {
+    if (f.is_null() || !f.node.IsSequence() || f.node.size() == 0)
+      src_.fail(f, "must be a non-empty list of region names, e.g. [W1, W2]");
+    const YAML::Node& seq = f.node;
+    for (std::size_t i = 0; i < seq.size(); ++i) {
+      const YAML::Node item = seq[i];
+      const Field it{item, f.path + "[" + std::to_string(i) + "]", f.name, item.Mark().line >= 0 ? item.Mark() : f.mark()};
+      const std::string name = detail::read_string(src_, it);
+      if (s_.region(name) == nullptr) src_.fail(it, "unknown region '" + name + "'");
+      if (std::find(r.regions.begin(), r.regions.end(), name) != r.regions.end())
+        src_.fail(it, "region " + name + " is listed twice");
+      for (const RobotSpec& other : s_.robots)
+        if (std::find(other.regions.begin(), other.regions.end(), name) != other.regions.end())
+          src_.fail(it, "region " + name + " is already in agile robot " + other.name + "'s regions");
+      r.regions.push_back(name);
+    }
+  }
+
+  /// When every agile robot lists its regions, nobody would collect from a region left out.
+  void check_agile_regions(const Field& robots) {
+    const std::vector<const RobotSpec*> agiles = s_.agiles();
+    if (agiles.empty() || std::any_of(agiles.begin(), agiles.end(), [](const RobotSpec* a) { return a->regions.empty(); }))
+      return;
+    for (const RobotSpec& r : s_.robots) {
+      if (r.kind != RobotKind::Heavy) continue;
+      const bool listed = std::any_of(agiles.begin(), agiles.end(), [&](const RobotSpec* a) {
+        return std::find(a->regions.begin(), a->regions.end(), r.region) != a->regions.end();
+      });
+      if (listed) continue;
+      for (const Field& e : detail::read_map(src_, robots, {}))
+        if (e.name == agiles.back()->name)
+          for (const Field& k : detail::read_map(src_, e, {}))
+            if (k.name == "regions")
+              src_.fail(k, "region " + r.region + " has a heavy robot but is in no agile robot's regions");
+    }
   }
 
   void read_heavy(RobotSpec& r, const Field& e, const std::vector<Field>& keys, const Field& start) {
@@ -361,7 +432,9 @@ class Loader {
   /// `mitl check` reports the error. Heavy robots then default to one move per time unit.
   void finish_timing() {
     if (!s_.ticks_per_unit_given) {
-      if (const RobotSpec* a = s_.agile(); a != nullptr) {
+      // With several agile robots the most demanding one decides: every one must find the
+      // heavy robots of the regions it sweeps.
+      for (const RobotSpec* a : s_.agiles()) {
         std::optional<long long> ratio = eq8_paper_min_ratio(s_.regions, a->sensing_radius, a->hatch);
         const bool paper = ratio.has_value();
         if (!paper) ratio = exact_ratio(*a);
@@ -372,7 +445,7 @@ class Loader {
                        std::string("ticks_per_unit derived from ") + (paper ? "Eq. (8)" : "the exact evasion check") +
                            " would be " + (ratio.value_or(1) > kMaxTicks ? "above " : std::to_string(derived) + ", above ") +
                            std::to_string(kMaxTicks) + "; set ticks_per_unit explicitly");
-        s_.ticks_per_unit = static_cast<int>(derived);
+        s_.ticks_per_unit = std::max(a == s_.agile() ? 1 : s_.ticks_per_unit, static_cast<int>(derived));
       }
     }
     for (RobotSpec& r : s_.robots)

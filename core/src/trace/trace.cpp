@@ -16,6 +16,7 @@ constexpr std::pair<EventKind, const char*> kEventNames[] = {
     {EventKind::Plan, "plan"},           {EventKind::Replan, "replan"},
     {EventKind::NoSolution, "no_solution"},
     {EventKind::Drop, "drop"},           {EventKind::InvalidMove, "invalid_move"},
+    {EventKind::Relay, "relay"},
 };
 }  // namespace
 
@@ -77,7 +78,7 @@ Json event_json(const TraceEvent& e) {
   j["tick"] = e.tick;
   j["type"] = to_string(e.type);
   const EventKind t = e.type;
-  if (t == EventKind::Collect || t == EventKind::Deliver) {
+  if (t == EventKind::Collect || t == EventKind::Deliver || t == EventKind::Relay) {
     j["from"] = e.from;
     j["to"] = e.to;
     j["seq"] = e.seq;
@@ -118,6 +119,7 @@ Json robot_json(const Scenario& sc, const RobotSpec& r, const Recording& rec) {
   } else {
     j["hatch"] = r.hatch;
     j["flies"] = r.flies;
+    if (!r.regions.empty()) j["regions"] = r.regions;
   }
   if (heavy) j["mission"] = r.mission;
   const auto it = rec.paths.find(r.name);
@@ -196,7 +198,9 @@ std::string write_trace(const Scenario& sc, const Recording& rec, const RunInfo&
   for (const auto& [name, c] : sc.cells) cells[name] = cell_json(c);
   j["cells"] = std::move(cells);
   j["sensing"] = Json{{"metric", sc.metric == SensingMetric::Euclidean ? "euclidean" : "chebyshev"}};
-  j["exchange"] = sc.exchange == ExchangeMode::Paper ? "paper" : "eager";
+  j["exchange"] = std::string(to_string(sc.exchange));
+  if (sc.agiles().size() > 1 || sc.agile_strategy != AgileStrategy::Partition)
+    j["agile_strategy"] = std::string(to_string(sc.agile_strategy));
   Json robots = Json::object();
   for (const RobotSpec& r : sc.robots) robots[r.name] = robot_json(sc, r, rec);
   j["robots"] = std::move(robots);

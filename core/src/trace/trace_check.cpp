@@ -109,8 +109,10 @@ class Checker {
     const RobotSpec* to = event_robot(e.to, "to", t, e.type, ti);
     if (!from || !to) return;
     if (from == to) out_.at(t, from->name, type + " event to itself");
-    if (e.type == EventKind::Collect && to->kind != RobotKind::Agile)
-      out_.at(t, from->name, "collect event to " + to->name + ", which is not the agile robot");
+    if (e.type == EventKind::Collect && (to->kind != RobotKind::Agile || from->kind != RobotKind::Heavy))
+      out_.at(t, from->name, "collect event " + from->name + " -> " + to->name + ", which is not heavy -> agile");
+    if (e.type == EventKind::Relay && (to->kind != RobotKind::Agile || from->kind != RobotKind::Agile))
+      out_.at(t, from->name, "relay event " + from->name + " -> " + to->name + ", which is not agile -> agile");
     if (e.type == EventKind::Deliver && to->kind != RobotKind::Heavy)
       out_.at(t, from->name, "deliver event to " + to->name + ", which is not a heavy robot");
     for (const RobotSpec* r : {from, to}) {
@@ -163,6 +165,7 @@ class Checker {
       switch (e.type) {
         case EventKind::Collect:
         case EventKind::Deliver:
+        case EventKind::Relay:
         case EventKind::Ack:
           check_message(e);
           replans.remember_message(e, i);

@@ -67,13 +67,14 @@ class EventReader {
     switch (*kind) {
       case EventKind::Collect:
       case EventKind::Deliver:
+      case EventKind::Relay:
       case EventKind::Ack:
       case EventKind::Lost:
       case EventKind::InvalidMessage:
         text("from", ev.from);
         text("to", ev.to);
         seq("seq", ev.seq);
-        if (*kind == EventKind::Collect || *kind == EventKind::Deliver) {
+        if (*kind == EventKind::Collect || *kind == EventKind::Deliver || *kind == EventKind::Relay) {
           requests();
         } else if (*kind == EventKind::Ack) {
           seq("ack_seq", ev.ack_seq);

@@ -39,7 +39,7 @@ int nesting(std::string_view text) {
 }
 
 const std::vector<std::string> kTopLevel = {"format",  "scenario", "ticks_per_unit", "map",
-                                            "regions", "cells",    "sensing",        "exchange",
+                                            "regions", "cells",    "sensing",        "exchange", "agile_strategy",
                                             "robots",  "events",   "verdict",        "run"};
 
 class Reader {
@@ -104,10 +104,18 @@ class Reader {
       }
     }
     const auto exchange = f_.string(Fields::member(j, "exchange"), "exchange");
-    if (exchange == "paper" || exchange == "eager") {
-      sc().exchange = *exchange == "paper" ? ExchangeMode::Paper : ExchangeMode::Eager;
+    if (const auto mode = exchange ? exchange_mode_from(*exchange) : std::nullopt) {
+      sc().exchange = *mode;
     } else if (exchange) {
-      f_.problem("exchange", "'" + *exchange + "' is not \"paper\" or \"eager\"");
+      f_.problem("exchange", "'" + *exchange + "' is not \"paper\", \"eager\" or \"direct\"");
+    }
+    if (const Json* st = Fields::member(j, "agile_strategy")) {
+      const auto text = f_.string(st, "agile_strategy");
+      if (const auto strategy = text ? agile_strategy_from(*text) : std::nullopt) {
+        sc().agile_strategy = *strategy;
+      } else if (text) {
+        f_.problem("agile_strategy", "'" + *text + "' is not \"partition\" or \"staggered\"");
+      }
     }
   }
 
@@ -232,7 +240,7 @@ class Reader {
       f_.unknown_keys(v, key, {"kind", "sensing_radius", "step_ticks", "start", "region", "mission", "path"},
                       "a heavy robot");
     if (agile)
-      f_.unknown_keys(v, key, {"kind", "sensing_radius", "step_ticks", "start", "hatch", "flies", "path"},
+      f_.unknown_keys(v, key, {"kind", "sensing_radius", "step_ticks", "start", "hatch", "flies", "regions", "path"},
                       "an agile robot");
     if (auto radius = f_.non_negative(Fields::member(v, "sensing_radius"), key + ".sensing_radius"))
       r.sensing_radius = *radius;
@@ -246,6 +254,12 @@ class Reader {
       if (auto hatch = f_.integer(Fields::member(v, "hatch"), key + ".hatch", 0, std::numeric_limits<int>::max()))
         r.hatch = static_cast<int>(*hatch);
       if (auto flies = f_.boolean(Fields::member(v, "flies"), key + ".flies")) r.flies = *flies;
+      if (const Json* regs = Fields::member(v, "regions")) {
+        if (const Json* list = f_.array(regs, key + ".regions")) {
+          for (std::size_t i = 0; i < list->size(); ++i)
+            if (auto name = f_.string(&(*list)[i], key + ".regions[" + std::to_string(i) + "]")) r.regions.push_back(*name);
+        }
+      }
     }
     auto p = read_path(Fields::member(v, "path"), key + ".path");
     if (p) path = std::move(*p);

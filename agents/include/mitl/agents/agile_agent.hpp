@@ -1,8 +1,12 @@
 #pragma once
 /// \file agile_agent.hpp
-/// The agile robot R0 (Sec. IV-3): sweeps each region in a serpentine until it meets the
-/// region's heavy robot, round 1 collecting requests, round 2 delivering them. It keeps every
-/// request until acknowledged and never waits forever on a robot that does not answer.
+/// An agile robot (Sec. IV-3): sweeps each region in a serpentine until it meets the region's
+/// heavy robot, round 1 collecting requests, round 2 delivering them. It keeps every request
+/// until acknowledged and never waits forever on a robot that does not answer. With several
+/// agile robots (agile_plan.hpp) it collects its chain only; under `partition` it then meets
+/// the others at the meeting cell and hands each the requests for its chain (relays) before it
+/// delivers in its chain; under `staggered` it delivers wherever its requests are due. With
+/// `exchange: direct` round 2 takes the region whose requests are due first.
 #include <cstdint>
 #include <deque>
 #include <map>
@@ -12,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "mitl/exchange/agile_plan.hpp"
 #include "mitl/exchange/sweep.hpp"
 #include "mitl/runtime/promising_agent.hpp"
 
@@ -24,7 +29,7 @@ class AgileAgent : public PromisingAgent {
   static constexpr Tick kExchangeTimeout = mitl::kExchangeTimeout;
   static constexpr int kMaxSweeps = mitl::kMaxSweeps;
 
-  /// Throws InvalidArgument when `robot` is not the agile robot of `scenario`.
+  /// Throws InvalidArgument when `robot` is not an agile robot of `scenario`.
   AgileAgent(const Scenario& scenario, const std::string& robot);
 
   [[nodiscard]] const std::string& name() const override { return name_; }
@@ -33,7 +38,7 @@ class AgileAgent : public PromisingAgent {
   [[nodiscard]] bool finished() const { return mode_ == Mode::Done; }
 
  private:
-  enum class Mode { Sweep, Exchange, Done };
+  enum class Mode { Sweep, Exchange, Meet, Done };
   struct InFlight {
     std::uint32_t seq = 0;
     std::vector<Request> requests;
@@ -47,6 +52,15 @@ class AgileAgent : public PromisingAgent {
   void send_deliveries(const Observation& obs, Decision& out);
   [[nodiscard]] bool needs(const std::string& heavy) const;  ///< exchange still due this round
   void next_region(Cell from);
+  /// Round 2 from `from`: the regions it delivers to count as unvisited.
+  void begin_round2();
+  /// At or on the way to the meeting cell: relays to the agile robots in range, and whether it
+  /// may leave (every relay heard and acknowledged, or leave_by reached).
+  [[nodiscard]] bool meet(const Observation& obs, Decision& out);
+  /// The next region of round 2 under exchange: direct (earliest due request, then nearest).
+  [[nodiscard]] int most_urgent_region(Cell from) const;
+  /// Stores requests carried for their targets (and when the first of them is due).
+  void carry(const std::vector<Request>& requests);
   void start_sweep(Cell from);
   [[nodiscard]] std::string owner(int region) const;
 
@@ -55,6 +69,12 @@ class AgileAgent : public PromisingAgent {
     Scenario sc;
     const RobotSpec* me = nullptr;     ///< into sc
     std::vector<std::string> owners;   ///< heavy robot of each region, "" if none
+    AgilePlan plan;
+    std::vector<bool> chain;           ///< regions it collects from
+    std::vector<bool> deliver;         ///< regions it delivers to
+    std::vector<std::string> others;   ///< the other agile robots, file order
+    /// Heavy robot -> the agile robot that delivers to it after a meeting (partition).
+    std::map<std::string, std::string> deliverer;
   };
   static std::shared_ptr<const Context> make_context(const Scenario& scenario, const std::string& robot);
   std::shared_ptr<const Context> ctx_;
@@ -64,6 +84,7 @@ class AgileAgent : public PromisingAgent {
   int round_ = 1;
   Mode mode_ = Mode::Sweep;
   bool started_ = false;
+  bool started_region_choice_ = false;    ///< round 1's regions outside the chain marked visited
   int region_ = -1;                       ///< index into sc_.regions being served
   std::vector<bool> visited_;             ///< this round
   std::deque<Cell> route_;
@@ -73,6 +94,10 @@ class AgileAgent : public PromisingAgent {
   std::map<std::string, InFlight> in_flight_;             ///< target → sent, not yet acked
   std::set<std::string> collected_;       ///< heavy robots whose bundle we hold
   std::set<std::pair<std::string, std::uint32_t>> seen_;  ///< bundles already stored
+  std::map<std::string, Tick> due_;       ///< target → the earliest tick one of its requests needs
+  std::map<std::string, InFlight> relays_;  ///< other agile robot → relay sent, not yet acked
+  std::set<std::string> relay_acked_;     ///< other agile robots that acknowledged our relay
+  std::set<std::string> relay_heard_;     ///< other agile robots whose relay we hold
   std::uint32_t next_seq_ = 1;
 };
 

@@ -35,6 +35,8 @@ class HeavyAgent : public PromisingAgent {
   HeavyAgent(const Scenario& scenario, const std::string& robot, ScanMethod scan = ScanMethod::Binary);
 
   [[nodiscard]] const std::string& name() const override { return name_; }
+  /// Builds the whole-grid WTS its replans plan on (shared with the process's other agents).
+  void prepare() override;
 
   /// The obligations the current run satisfies (ϕi plus accepted requests), absolute time.
   [[nodiscard]] const std::vector<MissionTerm>& obligations() const { return obligations_; }
@@ -58,7 +60,8 @@ class HeavyAgent : public PromisingAgent {
   std::string name_;
   std::string mission_;
   ScanMethod scan_;
-  std::string agile_;                     ///< the agile robot's name, empty if none
+  std::string agile_;                     ///< the collector of its region (agile_plan.hpp), empty if none
+  std::vector<std::string> agiles_;       ///< every agile robot: deliveries come from any of them
   bool started_ = false;
   bool solved_ = false;                   ///< false after "no solution": the robot stays put
   std::vector<MissionTerm> obligations_;

@@ -17,7 +17,8 @@ Scenario restrict_to_robot(const Scenario& scenario, const std::string& robot);
 /// HeavyAgent or AgileAgent for `robot`, built from restrict_to_robot(scenario, robot).
 /// Throws InvalidArgument for an unknown robot.
 std::unique_ptr<Agent> make_agent(const Scenario& scenario, const std::string& robot);
-/// A single-process bus with one agent per robot of the scenario (make_agent).
+/// A single-process bus with one agent per robot of the scenario (make_agent), each prepared
+/// (Agent::prepare).
 InMemoryBus in_memory_bus_for(const Scenario& scenario);
 
 }  // namespace mitl

@@ -7,7 +7,9 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 
+#include "mitl/exchange/agile_plan.hpp"
 #include "mitl/model/scenario.hpp"
 #include "mitl/model/wts.hpp"
 
@@ -22,6 +24,8 @@ class SharedKnowledge {
   explicit SharedKnowledge(const Scenario& scenario);
 
   [[nodiscard]] const Scenario& scenario() const { return sc_; }
+  /// agile_plan(scenario()), computed once; nullptr when there is no agile robot.
+  [[nodiscard]] const AgilePlan* agile_plan() const { return plan_ ? &*plan_ : nullptr; }
 
   /// Wts::from_grid(scenario().grid, step_ticks), built on the first call for each step length
   /// and kept; the reference stays valid as long as this object. Throws as from_grid does.
@@ -29,6 +33,7 @@ class SharedKnowledge {
 
  private:
   Scenario sc_;
+  std::optional<AgilePlan> plan_;
   mutable std::mutex mutex_;
   mutable std::map<int, std::unique_ptr<const Wts>> wts_;
 };

@@ -115,6 +115,10 @@ std::vector<Cell> serpentine_from_corner(const Grid& grid, const Region& region,
 /// Throws InvalidArgument when either cell is outside the grid.
 std::vector<Cell> travel(const Grid& grid, Cell from, Cell to, bool flies);
 
+/// Hop distances over free cells from `src` to every cell, indexed by Grid::index (-1:
+/// unreachable or blocked; all -1 when `src` is blocked). Precondition: src is in the grid.
+std::vector<int> free_distances(const Grid& grid, Cell src);
+
 /// Index of the unvisited region whose nearest start corner is closest (Manhattan) to `from`;
 /// ties go to the lower index; -1 when every region is visited. The corners are those of
 /// start_corners(region, params). Throws InvalidArgument when visited.size() != regions.size().
@@ -275,9 +279,16 @@ struct ScenarioSweep {
   std::vector<EvasionResult> at_actual;
   /// Every entry of at_actual is Detected.
   bool exact_holds = false;
-  /// exchange_worst_case() for the regions that have a heavy robot, with AgileAgent's
-  /// kMaxSweeps and kExchangeTimeout.
+  /// The bound the agile robots as implemented keep (exchange_bounds(), agile_plan.hpp): for
+  /// one agile robot exchange_worst_case() for the regions that have a heavy robot, with
+  /// AgileAgent's kMaxSweeps and kExchangeTimeout; for several, its generalisation under the
+  /// scenario's strategy.
   Tick t_worst = 0;
+  /// Lemma IV-5 generalised to the scenario's agile robots and strategy (ExchangeBounds::
+  /// t_total); bounds.t_total for one agile robot.
+  Tick t_total = 0;
+  /// Number of agile robots; the Eq. 8 and exact checks above are for the first one.
+  int agile_count = 1;
 };
 
 /// ScenarioSweep for a loaded scenario; std::nullopt without an agile robot. `exact` runs the

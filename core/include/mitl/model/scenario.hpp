@@ -16,7 +16,25 @@ namespace mitl {
 
 enum class RobotKind { Heavy, Agile };
 enum class SensingMetric { Euclidean, Chebyshev };
-enum class ExchangeMode { Paper, Eager };
+/// How agile robots exchange requests (docs/design.md §2, §3a). Paper: two full rounds, the
+/// second delivering; Eager: round one also delivers what is already carried; Direct: round two
+/// visits only the regions it carries requests for, earliest deadline first.
+enum class ExchangeMode { Paper, Eager, Direct };
+/// How several agile robots share the work regions (docs/design.md §3a); with one agile robot
+/// both are the single robot's procedure. Partition: the route is cut into one contiguous chain
+/// per agile robot; each collects and delivers in its chain, and the robots hand each other the
+/// requests for the other chains at a rendezvous. Staggered: the same chains for collecting,
+/// then each robot follows the whole route on, delivering what it carries wherever it is due.
+enum class AgileStrategy { Partition, Staggered };
+
+/// "paper", "eager", "direct" (the scenario key `exchange`).
+std::string_view to_string(ExchangeMode mode);
+/// The mode named `text` (as to_string writes it); nullopt for anything else.
+std::optional<ExchangeMode> exchange_mode_from(std::string_view text);
+/// "partition", "staggered" (the scenario key `agile_strategy`).
+std::string_view to_string(AgileStrategy strategy);
+/// The strategy named `text`; nullopt for anything else.
+std::optional<AgileStrategy> agile_strategy_from(std::string_view text);
 
 /// Where a value came from in the scenario file (for diagnostics raised after loading).
 struct SourceLocation {
@@ -35,6 +53,9 @@ struct RobotSpec {
   int hatch = 0;              ///< agile: hatch distance h_a (>= 1)
   bool flies = true;          ///< agile: may fly over obstacles
   std::string mission;        ///< heavy: mission formula text (may be empty: no mission)
+  /// agile: the regions it collects from (its chain), in the order given; empty: assigned by
+  /// the strategy (agile_plan.hpp).
+  std::vector<std::string> regions;
   SourceLocation mission_location;  ///< where the mission string starts in the file
 };
 
@@ -49,12 +70,15 @@ struct Scenario {
   std::map<std::string, Cell> cells;  ///< named cells
   SensingMetric metric = SensingMetric::Euclidean;
   ExchangeMode exchange = ExchangeMode::Paper;
+  AgileStrategy agile_strategy = AgileStrategy::Partition;
   std::vector<RobotSpec> robots;
 
   [[nodiscard]] const RobotSpec* robot(std::string_view name) const;
   [[nodiscard]] const Region* region(std::string_view name) const;
-  /// The single agile robot, if any.
+  /// The first agile robot in file order, if any.
   [[nodiscard]] const RobotSpec* agile() const;
+  /// Every agile robot, in file order.
+  [[nodiscard]] std::vector<const RobotSpec*> agiles() const;
 };
 
 /// Loads and validates a scenario from YAML text. `file` names the input in diagnostics.

@@ -18,6 +18,11 @@ class Agent {
   /// skipped only while the previous decision's promise covers it (Decision::quiet_until), and
   /// the agent must then act as if it had received the quiet observations of the skipped ticks.
   virtual Decision step(const Observation& obs) = 0;
+  /// Builds ahead of the run what its steps would otherwise build on first use (e.g. the
+  /// whole-grid WTS a replan plans on), so that no round waits for it: a robot's process calls
+  /// it while discovery runs, `mitl sim` before its clock starts. Changes no decision; calling
+  /// it is optional, and calling it again does nothing.
+  virtual void prepare() {}
   [[nodiscard]] virtual const std::string& name() const = 0;
 };
 

@@ -27,6 +27,7 @@ enum class EventKind {
   NoSolution,      ///< "no_solution": an agent found no plan
   Drop,            ///< "drop": the world dropped a robot
   InvalidMove,     ///< "invalid_move": a move the world refused
+  Relay,           ///< "relay": an agile robot handed requests to another agile robot
 };
 
 /// The kind's name in traces ("collect", "invalid_message", ...).
