@@ -166,13 +166,7 @@ bool AgileAgent::meet(const Observation& obs, Decision& out) {
       }
       f = relays_.emplace(other, std::move(relay)).first;
     }
-    RadioMessage m;
-    m.sender = name_;
-    m.recipient = other;
-    m.seq = f->second.seq;
-    m.kind = MessageKind::Requests;
-    m.requests = f->second.requests;
-    out.outbox.push_back(std::move(m));  // resent every tick in range until acknowledged
+    out.outbox.push_back(requests_to(other, f->second));  // resent every tick in range until acknowledged
   }
   if (!route_.empty()) return false;
   if (obs.tick >= ctx_->plan.leave_by) return true;  // a robot that never came: go without it
@@ -214,14 +208,18 @@ void AgileAgent::send_deliveries(const Observation& obs, Decision& out) {
     }
     auto f = in_flight_.find(heavy);
     if (f == in_flight_.end()) continue;
-    RadioMessage m;
-    m.sender = name_;
-    m.recipient = heavy;
-    m.seq = f->second.seq;
-    m.kind = MessageKind::Requests;
-    m.requests = f->second.requests;
-    out.outbox.push_back(std::move(m));  // resent every tick in range until acknowledged
+    out.outbox.push_back(requests_to(heavy, f->second));  // resent every tick in range until acknowledged
   }
+}
+
+RadioMessage AgileAgent::requests_to(const std::string& recipient, const InFlight& bundle) const {
+  RadioMessage m;
+  m.sender = name_;
+  m.recipient = recipient;
+  m.seq = bundle.seq;
+  m.kind = MessageKind::Requests;
+  m.requests = bundle.requests;
+  return m;
 }
 
 void AgileAgent::promise(const Observation& obs, Decision& d) const {

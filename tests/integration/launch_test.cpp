@@ -205,6 +205,61 @@ TEST_P(LaunchOver, StalledRobotIsDroppedAndExitsByItselfWhenItWakes) {
   EXPECT_NE(text.find("exiting"), std::string::npos) << "R1 must exit by itself: " << text;
 }
 
+const std::string kThreeAgile = std::string(MITL_SOURCE_DIR) + "/deploy/scenarios/three_agile.yaml";
+
+// Three agile robots (partition: chains, a meeting with relays, deliveries in each chain) are
+// three more processes like any other; the world gates their links like any other.
+TEST_P(LaunchOver, ThreeAgileRobotsGiveTheSingleProcessTrace) {
+  Result sim = run(kCli + " sim " + kThreeAgile + " --out " + (dir_ / "sim").string());
+  ASSERT_EQ(sim.code, 0) << sim.output;
+  Result r;
+  const std::string out = launch("dds", "--transport " + GetParam(), r, kThreeAgile);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto a = load(dir_ / "sim" / "trace.json");
+  const auto b = load(fs::path(out) / "trace.json");
+  ASSERT_EQ(b["run"]["processes"].size(), 8u) << b["run"].dump();  // world, R0..R4, R5, R6
+  mitl::testing::expect_trace_equal_apart_from_run(a, b);
+  std::set<std::string> relayed;
+  for (const auto& e : b["events"])
+    if (e["type"] == "relay") relayed.insert(e["from"].get<std::string>() + ">" + e["to"].get<std::string>());
+  EXPECT_EQ(relayed.size(), 6u) << "every agile robot hands every other one its relay";
+}
+
+// Staggered: no agile robot waits for another, so killing one loses exactly what it carried;
+// the requests the others collected are delivered as in the run without the fault.
+TEST_F(Launch, KilledAgileRobotOfThreeLosesOnlyWhatItCarried) {
+  const fs::path staggered = dir_ / "staggered.yaml";
+  {
+    std::ofstream f(staggered);
+    std::string text = slurp_file(kThreeAgile);
+    text.replace(text.find("agile_strategy: partition"), 25, "agile_strategy: staggered");
+    f << text;
+  }
+  Result sim = run(kCli + " sim " + staggered.string() + " --out " + (dir_ / "sim").string());
+  ASSERT_EQ(sim.code, 0) << sim.output;
+  Result r;
+  const std::string out = launch("kill", "--fault kill:R5@2", r, staggered.string());
+  EXPECT_EQ(r.code, 1) << r.output;  // R3's request travelled with R5
+  const auto t = load(fs::path(out) / "trace.json");
+  const auto clean = load(dir_ / "sim" / "trace.json");
+  std::set<std::string> carried_by_r5;
+  for (const auto& e : clean["events"])
+    if (e["type"] == "collect" && e["to"] == "R5") carried_by_r5.insert(e["from"].get<std::string>());
+  ASSERT_EQ(carried_by_r5, std::set<std::string>{"R3"});
+  auto deliveries = [](const nlohmann::json& trace) {
+    std::set<std::string> d;
+    for (const auto& e : trace["events"])
+      if (e["type"] == "deliver") d.insert(e["from"].get<std::string>() + ">" + e["to"].get<std::string>());
+    return d;
+  };
+  std::set<std::string> expected;
+  for (const std::string& d : deliveries(clean))
+    if (d.rfind("R5>", 0) != 0) expected.insert(d);
+  EXPECT_EQ(deliveries(t), expected);
+  for (const char* ok : {"R1", "R2", "R4"}) EXPECT_TRUE(t["verdict"][ok]["satisfied"].get<bool>()) << ok << "\n" << r.output;
+  EXPECT_FALSE(t["verdict"]["R3"]["satisfied"].get<bool>());
+}
+
 INSTANTIATE_TEST_SUITE_P(Vendors, LaunchOver, ::testing::Values("fastdds", "cyclone", "mixed"),
                          [](const auto& info) { return info.param; });
 

@@ -50,6 +50,8 @@ class AgileAgent : public PromisingAgent {
   void promise(const Observation& obs, Decision& d) const override;
   void receive(const Observation& obs, Decision& out);
   void send_deliveries(const Observation& obs, Decision& out);
+  /// `bundle` as a Requests message from this robot to `recipient`.
+  [[nodiscard]] RadioMessage requests_to(const std::string& recipient, const InFlight& bundle) const;
   [[nodiscard]] bool needs(const std::string& heavy) const;  ///< exchange still due this round
   void next_region(Cell from);
   /// Round 2 from `from`: the regions it delivers to count as unvisited.
