@@ -95,7 +95,7 @@
   const shown = [];  // events worth a log line: first copies, losses, reports, drops
   events.forEach((e, k) => {
     const type = e[1];
-    const first = (type === EV.collect || type === EV.deliver || type === EV.ack) ? e[5] === 1 : true;
+    const first = (type === EV.collect || type === EV.deliver || type === EV.relay || type === EV.ack) ? e[5] === 1 : true;
     cumCollected[k + 1] = cumCollected[k] + (type === EV.collect && first ? 1 : 0);
     cumDelivered[k + 1] = cumDelivered[k] + (type === EV.deliver && first ? 1 : 0);
     cumLost[k + 1] = cumLost[k] + (type === EV.lost ? 1 : 0);
@@ -360,7 +360,7 @@
     for (let k = eventsUpTo(t - 3); k < events.length && evTick[k] <= t; ++k) {
       const e = events[k];
       const type = e[1];
-      if (type !== EV.collect && type !== EV.deliver && type !== EV.ack && type !== EV.lost) continue;
+      if (type !== EV.collect && type !== EV.deliver && type !== EV.relay && type !== EV.ack && type !== EV.lost) continue;
       if (e[2] < 0 || e[3] < 0) continue;
       const a = cellAt(e[2], e[0]);
       const b = cellAt(e[3], e[0]);
@@ -368,6 +368,7 @@
       const w = Math.max(1.5, cell * 0.1);
       if (type === EV.collect) arrow(cx(a), cy(a), cx(b), cy(b), '#ff7f0e', w, false, false);
       else if (type === EV.deliver) arrow(cx(a), cy(a), cx(b), cy(b), '#7b2cbf', w, false, false);
+      else if (type === EV.relay) arrow(cx(a), cy(a), cx(b), cy(b), '#2a9d8f', w, false, false);
       else if (type === EV.ack) arrow(cx(a), cy(a), cx(b), cy(b), '#777', Math.max(1, w * 0.5), false, false);
       else arrow(cx(a), cy(a), cx(b), cy(b), '#d62728', w, true, true);
       ctx.globalAlpha = 1;
@@ -550,6 +551,7 @@
     switch (type) {
       case 'collect': return name(e[2]) + ' \u2192 ' + name(e[3]) + ': bundle #' + e[4] + ' collected (' + e[6] + ' request' + (e[6] === 1 ? '' : 's') + ')';
       case 'deliver': return name(e[2]) + ' \u2192 ' + name(e[3]) + ': bundle #' + e[4] + ' delivered (' + e[6] + ' request' + (e[6] === 1 ? '' : 's') + ')';
+      case 'relay': return name(e[2]) + ' \u2192 ' + name(e[3]) + ': relay #' + e[4] + ' handed over (' + e[6] + ' request' + (e[6] === 1 ? '' : 's') + ')';
       case 'ack': return name(e[2]) + ' \u2192 ' + name(e[3]) + ': ack of #' + e[6];
       case 'lost': return name(e[2]) + ' \u2192 ' + name(e[3]) + ': #' + e[4] + ' lost (' + e[5] + ')';
       case 'invalid_message': return name(e[2]) + ': invalid message (' + e[5] + ')';
