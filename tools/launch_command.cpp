@@ -490,7 +490,7 @@ Runner add_launch(CLI::App& app) {
                   "DDS implementation of every process: fastdds, cyclone, or mixed (the world and R1, R3, ... on "
                   "Fast DDS, R0, R2, ... on Cyclone)")
       ->check(CLI::IsMember({"fastdds", "cyclone", "mixed"}));
-  sub->add_option("--exchange", o->exchange, "paper | eager")->check(CLI::IsMember({"paper", "eager"}));
+  sub->add_option("--exchange", o->exchange, "paper | eager | direct")->check(CLI::IsMember({"paper", "eager", "direct"}));
   sub->add_option("--lookahead", o->lookahead,
                   "on: rounds only where some robot leaves its promise (default); off: every robot every tick")
       ->check(CLI::IsMember({"on", "off"}));

@@ -239,7 +239,7 @@ Result<std::string> replay_data(const TraceFile& t) {
   j["ticks"] = ticks;
   j["ticks_per_unit"] = sc.ticks_per_unit;
   j["metric"] = sc.metric == SensingMetric::Euclidean ? "euclidean" : "chebyshev";
-  j["exchange"] = sc.exchange == ExchangeMode::Paper ? "paper" : "eager";
+  j["exchange"] = std::string(to_string(sc.exchange));
   j["map"] = sc.grid.to_ascii();
   Json regions = Json::array();
   for (const Region& r : sc.regions)

@@ -59,8 +59,8 @@ Runner add_sim(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("sim", "Run the decentralized method in one process and write a trace");
   sub->add_option("scenario", o->scenario, "Scenario YAML file")->required();
   sub->add_option("--out", o->out, "Output directory for trace.json")->required();
-  sub->add_option("--exchange", o->exchange, "Request exchange: paper (two rounds) or eager")
-      ->check(CLI::IsMember({"paper", "eager"}));
+  sub->add_option("--exchange", o->exchange, "Request exchange: paper (two rounds), eager or direct (round 2 by earliest due request)")
+      ->check(CLI::IsMember({"paper", "eager", "direct"}));
   sub->add_option("--loss", o->loss, "Fraction of radio messages the world drops")->check(CLI::Range(0.0, 1.0));
   sub->add_option("--seed", o->seed, "Seed of the loss fault");
   sub->add_option("--lookahead", o->lookahead,

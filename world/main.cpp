@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
   std::vector<long> progress_ticks;
   app.add_option("--scenario", scenario_path, "Scenario YAML file")->required();
   app.add_option("--out", out_dir, "Output directory for trace.json")->required();
-  app.add_option("--exchange", exchange, "paper | eager")->check(CLI::IsMember({"paper", "eager"}));
+  app.add_option("--exchange", exchange, "paper | eager | direct")->check(CLI::IsMember({"paper", "eager", "direct"}));
   app.add_option("--loss", loss, "Fraction of radio messages dropped")->check(CLI::Range(0.0, 1.0));
   app.add_option("--seed", seed, "Seed of the loss fault");
   app.add_option("--delay", delays, "ROBOT:TICKS extra delivery delay (repeatable)");

@@ -56,7 +56,7 @@ class CampaignParser {
     }
     read_scenarios(require(top, "scenarios"));
     read_transports(detail::find_entry(top, "transport"));
-    c_.exchanges = read_choices(detail::find_entry(top, "exchange"), {"paper", "eager"}, "");
+    c_.exchanges = read_choices(detail::find_entry(top, "exchange"), {"paper", "eager", "direct"}, "");
     c_.lookaheads = read_choices(detail::find_entry(top, "lookahead"), {"on", "off"}, "on");
     if (const Field* f = detail::find_entry(top, "faults")) read_faults(*f);
     const Field& seeds = require(top, "seeds");
