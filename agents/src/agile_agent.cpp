@@ -45,6 +45,7 @@ std::shared_ptr<const AgileAgent::Context> AgileAgent::make_context(const Scenar
 AgileAgent::AgileAgent(const Scenario& scenario, const std::string& robot)
     : ctx_(make_context(scenario, robot)), sc_(ctx_->sc), me_(ctx_->me), name_(robot) {
   visited_.assign(sc_.regions.size(), false);
+  reopened_.assign(sc_.regions.size(), false);
 }
 
 std::string AgileAgent::owner(int region) const { return ctx_->owners.at(static_cast<std::size_t>(region)); }
@@ -132,6 +133,19 @@ void AgileAgent::next_region(Cell from) {
   start_sweep(from);
 }
 
+void AgileAgent::reopen_for(const std::vector<Request>& requests) {
+  // A bundle collected late (its robot was missed in round 1): the regions of round 2 it has
+  // requests for come back once each, if this robot delivers there. Requests for another
+  // partition chain stay carried: the relays are over (docs/design.md §3b).
+  for (const Request& r : requests)
+    for (std::size_t i = 0; i < sc_.regions.size(); ++i)
+      if (owner(static_cast<int>(i)) == r.target && ctx_->deliver[i] && visited_[i] && !reopened_[i] &&
+          static_cast<int>(i) != region_) {
+        visited_[i] = false;
+        reopened_[i] = true;
+      }
+}
+
 void AgileAgent::carry(const std::vector<Request>& requests) {
   for (const Request& r : requests) {
     carried_[r.target].push_back(r);
@@ -184,6 +198,7 @@ void AgileAgent::receive(const Observation& obs, Decision& out) {
       if (seen_.insert({msg.sender, msg.seq}).second) {
         (from_agile ? relay_heard_ : collected_).insert(msg.sender);
         carry(msg.requests);
+        if (round_ == 2 && !from_agile && !ctx_->others.empty()) reopen_for(msg.requests);
       }
       out.outbox.push_back(ack_for(msg, name_, next_seq_++));
     } else if (msg.kind == MessageKind::Ack && from_agile) {

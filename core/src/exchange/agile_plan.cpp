@@ -187,7 +187,9 @@ ExchangeBounds exchange_bounds(const Scenario& sc, const AgilePlan& plan, int he
     const SweepBounds& b = out.per_robot[k];
     const AgileShare& s = plan.shares[k];
     const Tick collect_worst = exchange_worst_case(b, mask(s.chain), kMaxSweeps, kExchangeTimeout, 1);
-    const Tick deliver = exchange_worst_case(b, mask(s.deliver), kMaxSweeps, kExchangeTimeout, 1);
+    // Round 2 visits a region at most twice: once in order, once more when a bundle collected
+    // late (its robot missed in round 1) has requests for it (AgileAgent::reopen_for).
+    const Tick deliver = exchange_worst_case(b, mask(s.deliver), kMaxSweeps, kExchangeTimeout, 2);
     if (plan.meets()) {
       collect_paper = std::max(collect_paper, paper_sum(b, s.chain));
       deliver_paper = std::max(deliver_paper, paper_sum(b, s.deliver));

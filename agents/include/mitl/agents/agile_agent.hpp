@@ -61,6 +61,9 @@ class AgileAgent : public PromisingAgent {
   [[nodiscard]] bool meet(const Observation& obs, Decision& out);
   /// The next region of round 2 under exchange: direct (earliest due request, then nearest).
   [[nodiscard]] int most_urgent_region(Cell from) const;
+  /// With several agile robots, in round 2: marks unvisited again (once each) the regions this
+  /// robot delivers to that `requests`, collected late, are for.
+  void reopen_for(const std::vector<Request>& requests);
   /// Stores requests carried for their targets (and when the first of them is due).
   void carry(const std::vector<Request>& requests);
   void start_sweep(Cell from);
@@ -89,6 +92,7 @@ class AgileAgent : public PromisingAgent {
   bool started_region_choice_ = false;    ///< round 1's regions outside the chain marked visited
   int region_ = -1;                       ///< index into sc_.regions being served
   std::vector<bool> visited_;             ///< this round
+  std::vector<bool> reopened_;            ///< round 2: regions visited again for a late bundle
   std::deque<Cell> route_;
   int sweeps_ = 0;                        ///< sweeps of the current region so far
   Tick exchange_since_ = 0;
