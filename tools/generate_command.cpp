@@ -18,7 +18,9 @@ struct GenerateOptions {
   std::string collab = "meet";
   std::string after = "total";
   std::string style = "family";
+  std::string strategy = "partition";
   bool collab_given = false;
+  bool strategy_given = false;
   std::string out = "-";
 };
 
@@ -41,6 +43,7 @@ int run_generate(GenerateOptions o) {
   o.gen.collab = o.collab == "task" ? GeneratedCollab::Task : GeneratedCollab::Meet;
   o.gen.bound = o.after == "worst" ? GeneratedBound::WorstCase : GeneratedBound::PaperTotal;
   o.gen.style = o.style == "paper" ? GeneratorStyle::Paper : GeneratorStyle::Family;
+  if (o.strategy_given) o.gen.strategy = agile_strategy_from(o.strategy).value_or(AgileStrategy::Partition);
   if (o.gen.style == GeneratorStyle::Paper && o.collab_given)
     fail("--collab: only for --style family (the paper style draws its collaborative terms at random)");
   const Result<GeneratedScenario> g = generate_scenario(o.gen);
@@ -55,7 +58,11 @@ int run_generate(GenerateOptions o) {
   }
   // The figures go to stderr, so that `mitl generate > s.yaml` leaves a clean file.
   std::cerr << "generated " << o.gen.robots << " heavy robots on a " << g->grid_rows << "x" << g->grid_cols << " grid ("
-            << g->regions << " regions), ticks_per_unit " << g->ticks_per_unit << ", exchange bound "
+            << g->regions << " regions"
+            << (o.gen.agiles > 1 ? ", " + std::to_string(o.gen.agiles) + " agile robots, " +
+                                       std::string(to_string(o.gen.strategy.value_or(AgileStrategy::Partition)))
+                                 : std::string())
+            << "), ticks_per_unit " << g->ticks_per_unit << ", exchange bound "
             << g->exchange_bound << " ticks, run of " << g->end_tick << " ticks"
             << (o.out == "-" ? "" : ": " + o.out) << "\n";
   return 0;
@@ -66,7 +73,8 @@ int run_generate(GenerateOptions o) {
 Runner add_generate(CLI::App& app) {
   auto o = std::make_shared<GenerateOptions>();
   CLI::App* sub = app.add_subcommand(
-      "generate", "Write a seeded scale-study scenario: regions in snake order, one heavy robot each, one agile robot");
+      "generate",
+      "Write a seeded scale-study scenario: regions in snake order, one heavy robot each, one or more agile robots");
   sub->add_option("--robots", o->gen.robots, "Heavy robots (one per region, regions near-square)")
       ->check(CLI::Range(1, 65535))
       ->capture_default_str();
@@ -78,8 +86,18 @@ Runner add_generate(CLI::App& app) {
   sub->add_option("--metric", o->metric, "Sensing metric")
       ->check(CLI::IsMember({"euclidean", "chebyshev"}))
       ->capture_default_str();
-  sub->add_option("--exchange", o->exchange, "Request exchange: paper (two rounds) or eager")
-      ->check(CLI::IsMember({"paper", "eager"}))
+  sub->add_option("--exchange", o->exchange,
+                  "Request exchange: paper (two rounds), eager (round one delivers too) or direct (round two only "
+                  "where requests are due)")
+      ->check(CLI::IsMember({"paper", "eager", "direct"}))
+      ->capture_default_str();
+  sub->add_option("--agile", o->gen.agiles,
+                  "Agile robots (R0, A1, ...): the route is cut into one chain each, every one starting on its chain")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  sub->add_option("--strategy", o->strategy,
+                  "How several agile robots share the exchange (agile_strategy, written when --agile > 1 or given)")
+      ->check(CLI::IsMember({"partition", "staggered"}))
       ->capture_default_str();
   sub->add_option("--collab", o->collab,
                   "Collaborative term with the next robot: meet (it comes to a cell of this robot's region) or task "
@@ -100,6 +118,7 @@ Runner add_generate(CLI::App& app) {
   sub->add_option("--out", o->out, "Output YAML file, - for stdout")->capture_default_str();
   return [o, sub] {
     o->collab_given = sub->count("--collab") > 0;
+    o->strategy_given = sub->count("--strategy") > 0;
     return run_generate(*o);
   };
 }

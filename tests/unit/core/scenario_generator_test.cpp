@@ -387,3 +387,158 @@ TEST(ScenarioGenerator, PaperStyleMissionsAreInTheFragmentAndFeasible) {
 
 }  // namespace
 }  // namespace mitl
+
+// ---- several agile robots (GeneratorOptions::agiles, `mitl generate --agile K`) ---------------
+
+#include "mitl/exchange/agile_plan.hpp"
+#include "mitl/experiment/run_metrics.hpp"
+
+namespace mitl {
+namespace {
+
+GeneratorOptions multi_options(int robots, int agiles, std::optional<AgileStrategy> strategy, double obstacles = 0,
+                               std::uint64_t seed = 1) {
+  GeneratorOptions o = options(robots, obstacles, seed);
+  o.agiles = agiles;
+  o.strategy = strategy;
+  return o;
+}
+
+TEST(ScenarioGenerator, OneAgileRobotStaysTheSingleRobotsFile) {
+  // agiles = 1 without a strategy is the default, byte for byte, in both styles and every mode.
+  for (const ExchangeMode mode : {ExchangeMode::Paper, ExchangeMode::Eager, ExchangeMode::Direct}) {
+    GeneratorOptions o = options(6, 0.1, 4);
+    o.exchange = mode;
+    GeneratorOptions one = o;
+    one.agiles = 1;
+    EXPECT_EQ(generate(o).yaml, generate(one).yaml);
+    EXPECT_EQ(generate(o).yaml.find("agile_strategy"), std::string::npos);
+    EXPECT_NE(generate(o).yaml.find("exchange: " + std::string(to_string(mode)) + "\n"), std::string::npos);
+  }
+  // A strategy given with one agile robot is written (and changes nothing else that loads).
+  GeneratorOptions s = options(4, 0, 1);
+  s.strategy = AgileStrategy::Staggered;
+  const GeneratedScenario g = generate(s);
+  EXPECT_NE(g.yaml.find("agile_strategy: staggered\n"), std::string::npos);
+  EXPECT_NE(g.yaml.find(" --strategy staggered`"), std::string::npos);
+  const Scenario sc = load(g);
+  EXPECT_EQ(sc.agile_strategy, AgileStrategy::Staggered);
+  EXPECT_EQ(sc.agiles().size(), 1u);
+  EXPECT_EQ(g.exchange_bound, generate(options(4, 0, 1)).exchange_bound);
+}
+
+TEST(ScenarioGenerator, SeveralAgileRobotsStartOnTheirChains) {
+  struct Case {
+    int robots, agiles;
+    AgileStrategy strategy;
+    double obstacles;
+    GeneratedBound bound;
+    SensingMetric metric;
+  };
+  for (const Case& c : {Case{16, 2, AgileStrategy::Partition, 0, GeneratedBound::PaperTotal, SensingMetric::Euclidean},
+                        Case{16, 4, AgileStrategy::Staggered, 0.2, GeneratedBound::WorstCase, SensingMetric::Euclidean},
+                        Case{9, 3, AgileStrategy::Partition, 0.1, GeneratedBound::WorstCase, SensingMetric::Chebyshev},
+                        Case{10, 4, AgileStrategy::Partition, 0, GeneratedBound::PaperTotal, SensingMetric::Euclidean},
+                        Case{7, 7, AgileStrategy::Staggered, 0, GeneratedBound::PaperTotal, SensingMetric::Euclidean},
+                        Case{64, 8, AgileStrategy::Partition, 0, GeneratedBound::PaperTotal, SensingMetric::Euclidean}}) {
+    SCOPED_TRACE(std::to_string(c.robots) + " heavy, " + std::to_string(c.agiles) + " agile, " +
+                 std::string(to_string(c.strategy)));
+    GeneratorOptions o = multi_options(c.robots, c.agiles, c.strategy, c.obstacles, 3);
+    o.bound = c.bound;
+    o.metric = c.metric;
+    const GeneratedScenario g = generate(o);
+    EXPECT_EQ(g.yaml, generate(o).yaml);  // seeded
+    const Scenario sc = load(g);
+    if (c.robots <= 16) expect_valid(sc);
+    EXPECT_EQ(sc.agile_strategy, c.strategy);
+    const std::vector<const RobotSpec*> agiles = sc.agiles();
+    ASSERT_EQ(static_cast<int>(agiles.size()), c.agiles);
+    const AgilePlan plan = agile_plan(sc);
+    ASSERT_EQ(plan.shares.size(), agiles.size());
+    std::size_t longest = 0, covered = 0;
+    for (std::size_t k = 0; k < agiles.size(); ++k) {
+      EXPECT_EQ(agiles[k]->name, k == 0 ? std::string("R0") : "A" + std::to_string(k));
+      EXPECT_TRUE(sc.grid.is_free(agiles[k]->start)) << agiles[k]->name;
+      const AgileShare& s = plan.shares[k];
+      ASSERT_FALSE(s.chain.empty()) << s.robot;
+      // Nearly equal chains, the earlier robots taking the longer ones.
+      if (k == 0) longest = s.chain.size();
+      EXPECT_TRUE(s.chain.size() == longest || s.chain.size() + 1 == longest) << s.robot;
+      if (k > 0) {
+        EXPECT_LE(s.chain.size(), plan.shares[k - 1].chain.size());
+      }
+      covered += s.chain.size();
+      // Agile robot k starts on the top-left cell of the first region of agile_plan()'s chain k.
+      const Region& first = sc.regions[static_cast<std::size_t>(s.chain.front())];
+      EXPECT_EQ(agiles[k]->start, (Cell{first.row_lo, first.col_lo})) << s.robot;
+    }
+    EXPECT_EQ(static_cast<int>(covered), c.robots);
+    // The windows follow the multi-agile bound of the scenario's strategy.
+    const std::optional<ScenarioSweep> sw = scenario_sweep(sc, false);
+    ASSERT_TRUE(sw.has_value());
+    EXPECT_EQ(sw->agile_count, c.agiles);
+    EXPECT_EQ(g.exchange_bound, c.bound == GeneratedBound::PaperTotal ? sw->t_total : sw->t_worst);
+    for (const RobotSpec& r : sc.robots) {
+      if (r.kind != RobotKind::Heavy || r.mission.empty()) continue;
+      const Result<Mission> m = analyze_mission(sc, r.name, r.mission);
+      ASSERT_TRUE(m.ok()) << m.error().format();
+      for (const MissionTerm& t : m->terms)
+        if (t.cls != TermClass::Own) {
+          EXPECT_GT(t.lo, g.exchange_bound) << r.name;
+        }
+    }
+  }
+}
+
+TEST(ScenarioGenerator, SeveralAgileRobotsShortenTheBound) {
+  // The bound is recomputed for the agile robots, not the single robot's: with 16 regions,
+  // four partitioned chains bound the exchange well below one robot's two rounds.
+  const GeneratedScenario one = generate(multi_options(16, 1, std::nullopt));
+  const GeneratedScenario four = generate(multi_options(16, 4, AgileStrategy::Partition));
+  EXPECT_LT(four.exchange_bound, one.exchange_bound);
+  EXPECT_NE(four.yaml.find(" --agile 4 --strategy partition`"), std::string::npos);
+  EXPECT_NE(four.yaml.find("agile_strategy: partition\n"), std::string::npos);
+  // No strategy given with K > 1: partition, written.
+  EXPECT_EQ(generate(multi_options(16, 4, std::nullopt)).yaml, four.yaml);
+  // The paper style takes the agile robots too.
+  GeneratorOptions p = paper_options(6, 4, 4, 2);
+  p.agiles = 3;
+  p.strategy = AgileStrategy::Staggered;
+  const Scenario sc = load(generate(p));
+  EXPECT_EQ(sc.agiles().size(), 3u);
+  EXPECT_EQ(sc.agile_strategy, AgileStrategy::Staggered);
+}
+
+TEST(ScenarioGenerator, AgileCountOutOfRange) {
+  const Result<GeneratedScenario> r = generate_scenario(multi_options(3, 4, std::nullopt));
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().key, "agile");
+  EXPECT_THROW((void)generate_scenario(multi_options(100, 0, std::nullopt)), InvalidArgument);
+  EXPECT_THROW((void)generate_scenario(multi_options(100, 65, std::nullopt)), InvalidArgument);
+}
+
+TEST(ScenarioGenerator, SmallMultiAgileScenariosRunWithinTheBound) {
+  for (const AgileStrategy strategy : {AgileStrategy::Partition, AgileStrategy::Staggered}) {
+    SCOPED_TRACE(std::string(to_string(strategy)));
+    const Scenario sc = load(generate(multi_options(6, 2, strategy, 0.1, 5)));
+    World world(sc);
+    InMemoryBus bus = in_memory_bus_for(sc);
+    run_world(world, bus);
+    int requests = 0;
+    for (const TraceEvent& e : world.recording().events) {
+      if (e.type != EventKind::Replan) continue;
+      for (const RequestOutcome& out : e.outcomes) {
+        ++requests;
+        EXPECT_TRUE(out.accepted) << e.robot << ": " << out.detail;
+      }
+    }
+    EXPECT_EQ(requests, 5);
+    for (const auto& [robot, v] : world.recording().verdict) EXPECT_TRUE(v.satisfied) << robot;
+    const std::optional<Tick> end = exchange_end_tick(sc, world.recording());
+    ASSERT_TRUE(end.has_value());
+    EXPECT_LE(*end, scenario_sweep(sc, false)->t_worst);
+  }
+}
+
+}  // namespace
+}  // namespace mitl

@@ -31,6 +31,15 @@
 ///    implementation's worst case, sweep.hpp) in time units, and after every own term plus one
 ///    trip.
 ///
+/// Several agile robots (GeneratorOptions::agiles = K > 1): R0 and A1..A(K-1), all like R0, in
+/// that file order, with `agile_strategy` written. agile_plan() (exchange/agile_plan.hpp) cuts
+/// the route (the single robot's visiting order from R0's start; not always the snake order)
+/// of the regions with a heavy robot into K contiguous chains, the earlier robots taking the
+/// longer ones; agile robot k starts on the top-left cell of the first region of chain k (R0's
+/// is (0,0), as with one agile robot), a cell never blocked. The exchange bound is the
+/// multi-agile one (ScenarioSweep::t_total / t_worst for the scenario's strategy). With K = 1
+/// and no strategy given the file is exactly the single agile robot's.
+///
 /// The paper style (GeneratorStyle::Paper, `mitl generate --style paper`): random missions in
 /// the style of the case study's Table I, for the timing study of the paper's Fig. 6
 /// (planning_study.hpp). The same layout (block grid, snake order, R0 on (0,0)), no obstacles,
@@ -50,6 +59,7 @@
 /// independent tasks for Alg. 1. `collab` is not used; `bound`, `metric`, `exchange` and `name`
 /// are.
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "mitl/base/result.hpp"
@@ -89,6 +99,10 @@ struct GeneratorOptions {
   std::string name;         ///< the scenario's `name`; empty: "generated-<robots>-s<seed>" (paper style:
                             ///< "paper-<robots>-<rows>x<cols>-s<seed>")
   GeneratorStyle style = GeneratorStyle::Family;  ///< the paper style has no obstacles (else a failure, key "obstacles")
+  /// Agile robots, 1..64 (R0, A1, A2, ...); more than `robots` is a failure (key "agile").
+  int agiles = 1;
+  /// Written as `agile_strategy` when set or when agiles > 1 (then nullopt means partition).
+  std::optional<AgileStrategy> strategy;
 };
 
 /// A generated scenario: its YAML text (load_scenario() accepts it) and figures about it.
@@ -104,9 +118,10 @@ struct GeneratedScenario {
 
 /// Generates the scenario of the file comment; the same options give the same bytes. Failures
 /// are values: a grid above 4096 cells on a side, or an obstacle density that some region
-/// cannot reach while staying connected (the Diagnostic's key names the option: "robots",
-/// "region-size", "obstacles"). Throws InvalidArgument for values outside the documented ranges
-/// (robots, region size, a density outside [0, 1) or NaN).
+/// cannot reach while staying connected, or more agile robots than heavy ones (the Diagnostic's
+/// key names the option: "robots", "region-size", "obstacles", "agile"). Throws InvalidArgument
+/// for values outside the documented ranges (robots, region size, agiles, a density outside
+/// [0, 1) or NaN).
 Result<GeneratedScenario> generate_scenario(const GeneratorOptions& options);
 
 }  // namespace mitl
