@@ -78,21 +78,33 @@ void AgileAgent::begin_round2() {
 }
 
 int AgileAgent::most_urgent_region(Cell from) const {
+  // The nearest region, as `paper` would take, unless serving it first makes a region whose
+  // requests are due sooner come too late while going there directly would not.
   const SweepParams params{me_->sensing_radius, me_->hatch, me_->flies, sc_.metric};
-  int best = -1;
-  Tick best_due = 0;
-  int best_d = 0;
-  for (std::size_t i = 0; i < sc_.regions.size(); ++i) {
-    if (visited_[i]) continue;
-    const auto due = due_.find(owner(static_cast<int>(i)));
-    const Tick t = due == due_.end() ? kPromiseForever : due->second;
+  const int nearest = closest_region(sc_.regions, visited_, from, params);
+  if (nearest < 0) return -1;
+  const Tick step = me_->step_ticks;
+  auto reach = [&](std::size_t i, Cell at) {
     const auto corners = start_corners(sc_.regions[i], params);
-    int d = manhattan(corners[0], from);
-    for (const Cell& c : corners) d = std::min(d, manhattan(c, from));
-    if (best < 0 || t < best_due || (t == best_due && d < best_d)) {
+    int d = manhattan(corners[0], at);
+    for (const Cell& c : corners) d = std::min(d, manhattan(c, at));
+    return static_cast<Tick>(d) * step;
+  };
+  const std::vector<Cell> sweep = serpentine(sc_.grid, sc_.regions[static_cast<std::size_t>(nearest)], params, from);
+  const Cell after = sweep.empty() ? from : sweep.back();
+  const Tick done_nearest = now_ + reach(static_cast<std::size_t>(nearest), from) +
+                            static_cast<Tick>(sweep.empty() ? 0 : sweep.size() - 1) * step;
+  int best = nearest;
+  Tick best_due = kPromiseForever;
+  for (std::size_t i = 0; i < sc_.regions.size(); ++i) {
+    if (visited_[i] || static_cast<int>(i) == nearest) continue;
+    const auto due = due_.find(owner(static_cast<int>(i)));
+    if (due == due_.end() || due->second >= best_due) continue;
+    const bool in_time_now = now_ + reach(i, from) <= due->second;
+    const bool late_after = done_nearest + reach(i, after) > due->second;
+    if (in_time_now && late_after) {
       best = static_cast<int>(i);
-      best_due = t;
-      best_d = d;
+      best_due = due->second;
     }
   }
   return best;
@@ -268,6 +280,7 @@ void AgileAgent::promise(const Observation& obs, Decision& d) const {
 }
 
 Decision AgileAgent::act(const Observation& obs) {
+  now_ = obs.tick;
   Decision out;
   out.tick = obs.tick;
   out.next = obs.cell;

@@ -6,7 +6,8 @@
 /// agile robots (agile_plan.hpp) it collects its chain only; under `partition` it then meets
 /// the others at the meeting cell and hands each the requests for its chain (relays) before it
 /// delivers in its chain; under `staggered` it delivers wherever its requests are due. With
-/// `exchange: direct` round 2 takes the region whose requests are due first.
+/// `exchange: direct` round 2 goes to the nearest region unless that makes requests due
+/// elsewhere late.
 #include <cstdint>
 #include <deque>
 #include <map>
@@ -59,7 +60,8 @@ class AgileAgent : public PromisingAgent {
   /// At or on the way to the meeting cell: relays to the agile robots in range, and whether it
   /// may leave (every relay heard and acknowledged, or leave_by reached).
   [[nodiscard]] bool meet(const Observation& obs, Decision& out);
-  /// The next region of round 2 under exchange: direct (earliest due request, then nearest).
+  /// The next region of round 2 under exchange: direct: the nearest, unless serving it first
+  /// would make requests due elsewhere late that are still in time now (the earliest of those).
   [[nodiscard]] int most_urgent_region(Cell from) const;
   /// With several agile robots, in round 2: marks unvisited again (once each) the regions this
   /// robot delivers to that `requests`, collected late, are for.
@@ -89,6 +91,7 @@ class AgileAgent : public PromisingAgent {
   int round_ = 1;
   Mode mode_ = Mode::Sweep;
   bool started_ = false;
+  Tick now_ = 0;                          ///< tick of the observation being acted on
   bool started_region_choice_ = false;    ///< round 1's regions outside the chain marked visited
   int region_ = -1;                       ///< index into sc_.regions being served
   std::vector<bool> visited_;             ///< this round
