@@ -20,7 +20,7 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 const std::vector<std::string> kScenarios = {"two_robots_small", "chebyshev_no_fly", "single_robot",
-                                             "paper_case_study"};
+                                             "paper_case_study", "three_agile"};
 
 struct SimRun {
   Scenario scenario;
@@ -155,6 +155,7 @@ TEST(TraceReader, WriteThenReadIsTheRecordingAndTheScenario) {
     EXPECT_EQ(got.cells, want.cells);
     EXPECT_EQ(got.metric, want.metric);
     EXPECT_EQ(got.exchange, want.exchange);
+    EXPECT_EQ(got.agile_strategy, want.agile_strategy);
     ASSERT_EQ(got.robots.size(), want.robots.size());
     for (std::size_t i = 0; i < want.robots.size(); ++i) {
       const RobotSpec& g = got.robots[i];
@@ -170,6 +171,7 @@ TEST(TraceReader, WriteThenReadIsTheRecordingAndTheScenario) {
       } else {
         EXPECT_EQ(g.hatch, w.hatch);
         EXPECT_EQ(g.flies, w.flies);
+        EXPECT_EQ(g.regions, w.regions);
       }
     }
     EXPECT_EQ(Json::parse(t->run.json), Json::parse(R"({"transport": "in-memory", "wall_s": 0.25})"));
@@ -418,6 +420,38 @@ TEST(TraceReader, ManyProblemsAreCapped) {
   EXPECT_LE(t.error().diagnostics.size(), 1001U);
   EXPECT_EQ(t.error().diagnostics.back().message, "too many problems; the rest are not listed");
   EXPECT_LE(check_trace(j.dump()).problems.size(), 1001U);
+}
+
+}  // namespace
+}  // namespace mitl
+
+namespace mitl {
+namespace {
+
+// Several agile robots: relays pass check_trace() only between agile robots, collects only
+// from a heavy robot to an agile one.
+TEST(TraceReader, RelaysAreCheckedByKind) {
+  const SimRun run = simulate("three_agile");
+  EXPECT_TRUE(check_trace(run.text).problems.empty());
+  Json j = Json::parse(run.text);
+  std::size_t relay = 0, collect = 0;
+  for (std::size_t i = 0; i < j["events"].size(); ++i) {
+    if (j["events"][i]["type"] == "relay" && relay == 0) relay = i;
+    if (j["events"][i]["type"] == "collect" && collect == 0) collect = i;
+  }
+  ASSERT_GT(relay, 0u);
+  ASSERT_GT(collect, 0u);
+  Json bad_relay = j;
+  bad_relay["events"][relay]["type"] = "deliver";  // agile -> agile is no delivery
+  Json bad_collect = j;
+  bad_collect["events"][collect]["type"] = "relay";  // heavy -> agile is no relay
+  auto has = [](const TraceProblems& p, const std::string& what) {
+    for (const std::string& s : p.problems)
+      if (s.find(what) != std::string::npos) return true;
+    return false;
+  };
+  EXPECT_TRUE(has(check_trace(bad_relay.dump()), "which is not a heavy robot"));
+  EXPECT_TRUE(has(check_trace(bad_collect.dump()), "which is not agile -> agile"));
 }
 
 }  // namespace
