@@ -467,8 +467,11 @@ int run_launch(const LaunchOptions& o) {
                   << " packets (netloss)\n";
     net->destroy();
   }
+  // A SIGKILLed participant leaves its port files behind: a kill fault's, or one that wait_all()
+  // had to kill (e.g. a robot that never joined and never gave up).
   bool killed = false;
   for (const Fault& f : faults) killed = killed || (f.spec.kind == FaultKind::Kill && f.fired);
+  for (const auto& [name, c] : group.children()) killed = killed || (c.exit_code && *c.exit_code == 128 + SIGKILL);
   if (killed) remove_stale_port_files(o.domain);  // every process of the run has exited
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   if (world_code != 0 && world_code != 1) {

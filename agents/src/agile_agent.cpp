@@ -263,6 +263,7 @@ void AgileAgent::promise(const Observation& obs, Decision& d) const {
   for (; t <= obs.tick + kHorizon; ++t) {
     quiet.tick = t;
     quiet.cell = cell;
+    const bool was_done = ahead.mode_ == Mode::Done;
     const Decision q = ahead.act(quiet);
     if (!q.outbox.empty() || !q.reports.empty()) break;
     if (q.next != cell) {
@@ -270,8 +271,11 @@ void AgileAgent::promise(const Observation& obs, Decision& d) const {
       d.moves.push_back({t, q.next});
     }
     cell = q.next;
-    // Done and silent on these links: nothing of what a quiet tick reads will change again.
-    if (ahead.mode_ == Mode::Done) {
+    // Done for a whole tick and silent on these links: nothing of what a quiet tick reads will
+    // change again. Not the tick it became done: it acted on part of the tick in its earlier
+    // mode (it may, say, have started round 2 only after the deliveries were due, and deliver
+    // to a robot in range on the next tick).
+    if (was_done && ahead.mode_ == Mode::Done) {
       d.quiet_until = kPromiseForever;
       return;
     }

@@ -22,6 +22,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <exception>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -283,7 +284,13 @@ TEST(MultiAgile, RandomScenariosKeepEveryProperty) {
       std::mt19937_64 rng(seed * 1000003 + static_cast<std::uint64_t>(fam.agiles));
       const std::string what = "seed " + std::to_string(seed) + ", agiles " + std::to_string(fam.agiles) + ", " +
                                (fam.strategy.empty() ? "default" : fam.strategy) + ", " + fam.exchange;
-      check_run(testing::soundness_scenario_yaml(seed, o), what, fam.agiles >= 2, rng, tally);
+      // An agent that breaks its contract throws (e.g. a promise it does not keep): say which run.
+      const std::string yaml = testing::soundness_scenario_yaml(seed, o);
+      try {
+        check_run(yaml, what, fam.agiles >= 2, rng, tally);
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << what << ": " << e.what() << "\n" << yaml;
+      }
       if (HasFailure()) return;
     }
   }
