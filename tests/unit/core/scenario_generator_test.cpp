@@ -70,6 +70,22 @@ void expect_valid(const Scenario& sc) {
   EXPECT_TRUE(sw->exact_holds);
 }
 
+/// Runs `sc` in one process on `world`; every request outcome must be an acceptance. Returns
+/// how many requests were judged.
+int run_expecting_every_request_accepted(const Scenario& sc, World& world) {
+  InMemoryBus bus = in_memory_bus_for(sc);
+  run_world(world, bus);
+  int requests = 0;
+  for (const TraceEvent& e : world.recording().events) {
+    if (e.type != EventKind::Replan) continue;
+    for (const RequestOutcome& out : e.outcomes) {
+      ++requests;
+      EXPECT_TRUE(out.accepted) << e.robot << ": " << out.detail;
+    }
+  }
+  return requests;
+}
+
 TEST(ScenarioGenerator, LayoutIsNearSquareInSnakeOrder) {
   struct Case {
     int robots, rows, cols, regions;
@@ -223,16 +239,7 @@ TEST(ScenarioGenerator, SmallScenariosRunWithEveryRequestAccepted) {
     SCOPED_TRACE("robots " + std::to_string(o.robots) + " seed " + std::to_string(o.seed));
     const Scenario sc = load(generate(o));
     World world(sc);
-    InMemoryBus bus = in_memory_bus_for(sc);
-    run_world(world, bus);
-    int requests = 0;
-    for (const TraceEvent& e : world.recording().events) {
-      if (e.type != EventKind::Replan) continue;
-      for (const RequestOutcome& out : e.outcomes) {
-        ++requests;
-        EXPECT_TRUE(out.accepted) << e.robot << ": " << out.detail;
-      }
-    }
+    const int requests = run_expecting_every_request_accepted(sc, world);
     EXPECT_EQ(requests, o.robots - 1);  // one request per robot but the last
     ASSERT_EQ(static_cast<int>(world.recording().verdict.size()), o.robots);
     for (const auto& [robot, v] : world.recording().verdict) EXPECT_TRUE(v.satisfied) << robot;
@@ -522,16 +529,7 @@ TEST(ScenarioGenerator, SmallMultiAgileScenariosRunWithinTheBound) {
     SCOPED_TRACE(std::string(to_string(strategy)));
     const Scenario sc = load(generate(multi_options(6, 2, strategy, 0.1, 5)));
     World world(sc);
-    InMemoryBus bus = in_memory_bus_for(sc);
-    run_world(world, bus);
-    int requests = 0;
-    for (const TraceEvent& e : world.recording().events) {
-      if (e.type != EventKind::Replan) continue;
-      for (const RequestOutcome& out : e.outcomes) {
-        ++requests;
-        EXPECT_TRUE(out.accepted) << e.robot << ": " << out.detail;
-      }
-    }
+    const int requests = run_expecting_every_request_accepted(sc, world);
     EXPECT_EQ(requests, 5);
     for (const auto& [robot, v] : world.recording().verdict) EXPECT_TRUE(v.satisfied) << robot;
     const std::optional<Tick> end = exchange_end_tick(sc, world.recording());
