@@ -228,13 +228,7 @@ TEST_P(LaunchOver, ThreeAgileRobotsGiveTheSingleProcessTrace) {
 // Staggered: no agile robot waits for another, so killing one loses exactly what it carried;
 // the requests the others collected are delivered as in the run without the fault.
 TEST_F(Launch, KilledAgileRobotOfThreeLosesOnlyWhatItCarried) {
-  const fs::path staggered = dir_ / "staggered.yaml";
-  {
-    std::ofstream f(staggered);
-    std::string text = slurp_file(kThreeAgile);
-    text.replace(text.find("agile_strategy: partition"), 25, "agile_strategy: staggered");
-    f << text;
-  }
+  const fs::path staggered = std::string(MITL_SOURCE_DIR) + "/deploy/scenarios/three_agile_staggered.yaml";
   Result sim = run(kCli + " sim " + staggered.string() + " --out " + (dir_ / "sim").string());
   ASSERT_EQ(sim.code, 0) << sim.output;
   Result r;
