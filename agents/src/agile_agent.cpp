@@ -44,7 +44,9 @@ std::shared_ptr<const AgileAgent::Context> AgileAgent::make_context(const Scenar
 
 AgileAgent::AgileAgent(const Scenario& scenario, const std::string& robot)
     : ctx_(make_context(scenario, robot)), sc_(ctx_->sc), me_(ctx_->me), name_(robot) {
+  // Round 1 collects the chain only (every region with one agile robot).
   visited_.assign(sc_.regions.size(), false);
+  for (std::size_t i = 0; i < sc_.regions.size(); ++i) visited_[i] = !ctx_->chain[i];
   reopened_.assign(sc_.regions.size(), false);
 }
 
@@ -112,12 +114,6 @@ int AgileAgent::most_urgent_region(Cell from) const {
 
 void AgileAgent::next_region(Cell from) {
   if (region_ >= 0) visited_[static_cast<std::size_t>(region_)] = true;
-  if (!started_region_choice_) {
-    // Round 1 collects the chain only (every region with one agile robot).
-    started_region_choice_ = true;
-    for (std::size_t i = 0; i < sc_.regions.size(); ++i)
-      if (!ctx_->chain[i]) visited_[i] = true;
-  }
   // Regions with nothing to do this round count as visited: no detour for them.
   for (;;) {
     for (std::size_t i = 0; i < sc_.regions.size(); ++i)

@@ -92,7 +92,6 @@ class AgileAgent : public PromisingAgent {
   Mode mode_ = Mode::Sweep;
   bool started_ = false;
   Tick now_ = 0;                          ///< tick of the observation being acted on
-  bool started_region_choice_ = false;    ///< round 1's regions outside the chain marked visited
   int region_ = -1;                       ///< index into sc_.regions being served
   std::vector<bool> visited_;             ///< this round
   std::vector<bool> reopened_;            ///< round 2: regions visited again for a late bundle
