@@ -49,6 +49,17 @@ std::vector<int> processes_of(const fs::path& dir) {
   return out;
 }
 
+// How many of processes_of(dir) run mitl-world, mitl-heavy or mitl-agile.
+std::size_t world_and_robots_of(const fs::path& dir) {
+  std::size_t n = 0;
+  for (int pid : processes_of(dir)) {
+    std::string comm = mitl::testing::slurp(fs::path("/proc") / std::to_string(pid) / "comm");
+    if (!comm.empty() && comm.back() == '\n') comm.pop_back();
+    if (comm == "mitl-world" || comm == "mitl-heavy" || comm == "mitl-agile") ++n;
+  }
+  return n;
+}
+
 // Waits a little for killed processes to be gone (init reaps orphans asynchronously).
 std::vector<int> lingering(const fs::path& dir) {
   std::vector<int> left = processes_of(dir);
@@ -140,11 +151,14 @@ TEST_F(ExperimentLaunch, InterruptKillsTheRunningLaunchesAndTheirProcesses) {
   const fs::path out = dir_ / "out";
   mitl::testing::Child child({kCli, "experiment", c, "--out", out.string(), "--domain-base", std::to_string(kDomainBase)},
                              dir_ / "experiment.log");
-  // Wait until both slots run a launch with its world and robots up.
+  // Wait until both slots run a launch with its world and five robots up. Only executed world and
+  // robot programs count: a child between fork and exec carries the environment too, and is
+  // gone (or renamed) a moment later.
   const auto deadline = std::chrono::steady_clock::now() + 60s;
-  while (processes_of(out).size() < 2 * 7 && std::chrono::steady_clock::now() < deadline)
+  std::size_t up = 0;
+  while ((up = world_and_robots_of(out)) < 2 * 6 && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(20ms);
-  ASSERT_GE(processes_of(out).size(), 2u * 7u) << slurp(dir_ / "experiment.log");
+  ASSERT_GE(up, 2u * 6u) << slurp(dir_ / "experiment.log");
   child.signal(SIGINT);
   const auto code = child.wait(30s);
   ASSERT_TRUE(code.has_value()) << "mitl experiment did not stop on SIGINT";

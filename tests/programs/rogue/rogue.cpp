@@ -437,6 +437,7 @@ RogueReport Rogue::run(const std::atomic<bool>& stop) {
   const auto start = Clock::now();
   const auto end = start + m.options.duration;
   auto next_huge = start + m.options.huge_every;
+  bool huge_in_run = false;  // a 10 MB sample was written after the world was first seen
   for (auto next = start; !stop.load() && Clock::now() < end;) {
     m.cycle();
     // With claims selected, 10 MB samples only once the run is on: before it they would starve
@@ -447,8 +448,12 @@ RogueReport Rogue::run(const std::atomic<bool>& stop) {
     // against the flow controller's RTPSMessageGroup::send).
     const bool claims = selected(m.options.only, Category::BadStatus);
     const bool on = (m.world_seen.load() || !claims) && !m.run_over.load();
-    if (m.selection.huge && on && Clock::now() >= next_huge) {
+    // The first 10 MB sample once the world has spoken goes out at once, whatever the pace:
+    // an idle machine runs a whole case study in less than huge_every.
+    const bool world_now = m.world_seen.load();
+    if (m.selection.huge && on && (Clock::now() >= next_huge || (world_now && !huge_in_run))) {
       m.huge();
+      huge_in_run = huge_in_run || world_now;
       next_huge = Clock::now() + m.options.huge_every;  // no burst to catch up on a late start
     }
     // A cycle slower than the period (a loaded machine) is followed by the next one at once,

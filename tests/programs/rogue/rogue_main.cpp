@@ -63,6 +63,10 @@ int main(int argc, char** argv) {
   }
   for (const auto& r : sc->robots) options.roster.push_back(r.name);
   options.grid = {sc->grid.rows(), sc->grid.cols()};
+  // Announce every 50 ms, not the run's 500: a run's processes start after the rogue, and on an
+  // idle machine a whole case study (400 ms over Cyclone) could be over before they learnt of
+  // it from a periodic announcement.
+  options.dds.announcement = std::chrono::milliseconds(50);
   options.duration = std::chrono::milliseconds(duration_ms);
   options.period = std::chrono::milliseconds(period_ms);
   options.huge_every = std::chrono::milliseconds(huge_every_ms);
