@@ -33,6 +33,7 @@ add_library(mitl_core STATIC
   src/planning/synth_brute_force.cpp
   src/exchange/decompose.cpp
   src/exchange/agile_plan.cpp
+  src/exchange/scenario_sweep.cpp
   src/exchange/sweep.cpp
   src/experiment/campaign.cpp
   src/experiment/experiment_stats.cpp

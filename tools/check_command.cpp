@@ -1,6 +1,7 @@
 // `mitl check`: validate a scenario and every mission; show the term classes and sweep bounds.
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "cli_support.hpp"
 #include "command.hpp"
@@ -13,10 +14,14 @@ namespace {
 /// Where ticks_per_unit came from (scenario.cpp, finish_timing()).
 std::string ticks_origin(const Scenario& sc) {
   if (sc.ticks_per_unit_given) return "";
-  const RobotSpec* a = sc.agile();
-  if (a == nullptr) return " (default)";
-  if (eq8_paper_min_ratio(sc.regions, a->sensing_radius, a->hatch)) return " (derived from Eq. 8)";
-  return " (Eq. 8 is impossible: the exact check's smallest proven ratio, 1 when it proves none)";
+  const std::vector<const RobotSpec*> agiles = sc.agiles();
+  if (agiles.empty()) return " (default)";
+  bool paper = true;
+  for (const RobotSpec* a : agiles) paper = paper && eq8_paper_min_ratio(sc.regions, a->sensing_radius, a->hatch);
+  if (paper) return agiles.size() == 1 ? " (derived from Eq. 8)" : " (derived from Eq. 8, the most demanding agile robot)";
+  if (agiles.size() == 1) return " (Eq. 8 is impossible: the exact check's smallest proven ratio, 1 when it proves none)";
+  return " (derived per agile robot from Eq. 8, or where it is impossible from the exact check's smallest proven "
+         "ratio; the largest decides)";
 }
 
 int run_check(const std::string& path) {

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "mitl/exchange/scenario_sweep.hpp"
 #include "mitl/exchange/sweep.hpp"
 #include "mitl/experiment/run_metrics.hpp"
 #include "sweep_report.hpp"
@@ -66,8 +67,10 @@ int print_run_summary(std::ostream& out, const Scenario& sc, const Recording& re
     out << "  the paper's t_total (Lemma IV-5) = " << when(sw.t_total)
         << (last_event <= sw.t_total ? " (within)" : " (beyond)")
         << ": one sweep per region, no waits; not a guarantee for this implementation\n";
-    if (!sw.bounds.eq8_holds)
-      out << "  Eq. 8 does not hold at the fastest heavy robot's speed: R0 may sweep past a robot (mitl check)\n";
+    for (const AgileDetection& d : sw.detection)
+      if (!d.eq8_holds)
+        out << "  Eq. 8 does not hold at the fastest heavy robot's speed: " << d.robot
+            << " may sweep past a robot (mitl check)\n";
   }
   bool all = true;
   for (const auto& [robot, v] : rec.verdict) {

@@ -7,6 +7,7 @@
 
 #include "mitl/agents/agile_agent.hpp"
 #include "mitl/exchange/agile_plan.hpp"
+#include "mitl/exchange/scenario_sweep.hpp"
 #include "mitl/exchange/sweep.hpp"
 
 namespace mitl::cli {
@@ -54,17 +55,42 @@ std::string exact_text(const ExactRatio& e) {
   return s.str();
 }
 
+/// One agile robot's Eq. 8 and exact check over the regions it sweeps.
+std::string detection_text(const Scenario& sc, const ScenarioSweep& sw, const AgileDetection& d) {
+  std::ostringstream s;
+  if (d.regions.empty()) return "sweeps no region";
+  s << "Eq. 8 over its regions: ";
+  if (!d.eq8_possible) {
+    s << "impossible (h_a >= 2 r0)";
+  } else {
+    s << "ratio " << ratio_text(d.eq8_actual_ratio) << ", needs >= " << ratio_text(d.eq8_required_ratio) << ": "
+      << (d.eq8_holds ? "holds" : "VIOLATED");
+  }
+  if (d.at_actual.empty()) return s.str();
+  std::string failing;
+  for (std::size_t j = 0; j < d.regions.size(); ++j) {
+    if (d.at_actual[j].verdict == Evasion::Detected) continue;
+    failing += (failing.empty() ? "" : ", ") + sc.regions[static_cast<std::size_t>(d.regions[j])].name +
+               (d.at_actual[j].verdict == Evasion::Undecided ? " undecided" : " escapes");
+  }
+  s << "; exact check at heavy step " << sw.heavy_step << ": "
+    << (failing.empty() ? "detection proven" : "NOT proven: " + failing);
+  return s.str();
+}
+
 /// The shares of several agile robots and their strategy's bounds (docs/design.md §3a).
 void print_agile_plan(std::ostream& out, const Scenario& sc, const ScenarioSweep& sw) {
   const double k = sc.ticks_per_unit > 0 ? sc.ticks_per_unit : 1;
   const AgilePlan plan = agile_plan(sc);
   out << "  " << sw.agile_count << " agile robots, agile_strategy " << to_string(plan.strategy) << ", exchange "
-      << to_string(sc.exchange) << " (the Eq. 8 and exact checks above are " << sc.agile()->name << "'s)\n";
-  for (const AgileShare& share : plan.shares) {
+      << to_string(sc.exchange) << " (the region lines above are " << sc.agile()->name << "'s)\n";
+  for (std::size_t k = 0; k < plan.shares.size(); ++k) {
+    const AgileShare& share = plan.shares[k];
     out << "    " << share.robot << " collects";
     if (share.chain.empty()) out << " nothing";
     for (int i : share.chain) out << " " << sc.regions[static_cast<std::size_t>(i)].name;
     out << (plan.meets() ? ", delivers there" : ", delivers in every region") << "\n";
+    out << "      " << detection_text(sc, sw, sw.detection[k]) << "\n";
   }
   if (plan.meets())
     out << "    meeting cell " << to_string(*plan.meeting) << ": every robot there by tick " << plan.meet_by
@@ -130,19 +156,28 @@ void print_sweep_report(std::ostream& out, const Scenario& sc) {
   } else {
     print_agile_plan(out, sc, *sw);
   }
-  if (!b.eq8_possible) {
-    out << "error: hatch h_a = " << agile.hatch << " >= 2 r0 = " << ratio_text(2 * agile.sensing_radius)
-        << ": Eq. 8 cannot hold for any speed\n";
-  } else if (!b.eq8_holds) {
-    out << "warning: the agile robot is too slow for Eq. 8; a heavy robot may slip through the sweep and the "
-           "paper's bound t_total no longer holds\n";
-  }
-  if (!sw->exact_holds) {
-    out << "warning: the exact check does not prove detection at ratio " << ratio_text(b.eq8_actual_ratio)
-        << ": R0 may sweep a region without finding its robot (it gives up after " << AgileAgent::kMaxSweeps
-        << " sweeps)\n";
-  } else if (!b.eq8_holds) {
-    out << "note: the exact check proves detection at this ratio all the same\n";
+  // Each agile robot is judged over the regions it sweeps (detection_text()).
+  for (std::size_t k = 0; k < sw->detection.size(); ++k) {
+    const AgileDetection& d = sw->detection[k];
+    const RobotSpec& a = *sc.agiles()[k];
+    const bool one = sw->agile_count == 1;
+    const std::string who = one ? "" : d.robot + ": ";
+    if (!d.eq8_possible) {
+      out << "error: " << who << "hatch h_a = " << a.hatch << " >= 2 r0 = " << ratio_text(2 * a.sensing_radius)
+          << ": Eq. 8 cannot hold for any speed\n";
+    } else if (!d.eq8_holds) {
+      out << "warning: " << (one ? "the agile robot" : "agile robot " + d.robot)
+          << " is too slow for Eq. 8; a heavy robot may slip through the sweep and the paper's bound t_total no "
+             "longer holds\n";
+    }
+    if (!d.exact_holds) {
+      out << "warning: " << who << "the exact check does not prove detection at ratio "
+          << ratio_text(d.eq8_actual_ratio) << ": " << d.robot
+          << " may sweep a region without finding its robot (it gives up after " << AgileAgent::kMaxSweeps
+          << " sweeps)\n";
+    } else if (!d.eq8_holds) {
+      out << "note: " << who << "the exact check proves detection at this ratio all the same\n";
+    }
   }
 }
 

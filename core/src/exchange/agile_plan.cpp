@@ -83,6 +83,16 @@ const AgileShare* AgilePlan::share(const std::string& robot) const {
   return nullptr;
 }
 
+std::vector<int> AgilePlan::swept(std::size_t k, std::size_t region_count) const {
+  std::vector<bool> in(region_count, shares.size() == 1);
+  for (int i : shares.at(k).chain) in.at(static_cast<std::size_t>(i)) = true;
+  for (int i : shares.at(k).deliver) in.at(static_cast<std::size_t>(i)) = true;
+  std::vector<int> out;
+  for (std::size_t i = 0; i < in.size(); ++i)
+    if (in[i]) out.push_back(static_cast<int>(i));
+  return out;
+}
+
 AgilePlan agile_plan(const Scenario& sc) {
   const std::vector<const RobotSpec*> agiles = sc.agiles();
   if (agiles.empty()) throw InvalidArgument("agile_plan: the scenario has no agile robot");

@@ -10,7 +10,6 @@
 #include <string>
 
 #include "mitl/base/error.hpp"
-#include "mitl/exchange/agile_plan.hpp"
 #include "mitl/model/link.hpp"
 
 namespace mitl {
@@ -645,44 +644,6 @@ ExactRatio exact_min_ratio(const Grid& grid, const Region& region, const SweepPa
   }
   out.upper = static_cast<int>(n);
   out.unbounded = true;
-  return out;
-}
-
-std::optional<ScenarioSweep> scenario_sweep(const Scenario& sc, bool exact) {
-  const RobotSpec* agile = sc.agile();
-  if (agile == nullptr) return std::nullopt;
-  ScenarioSweep out;
-  out.params = SweepParams{agile->sensing_radius, agile->hatch, agile->flies, sc.metric};
-  out.agile_step = effective_step_ticks(sc, *agile);
-  // The fastest heavy robot is the one that can slip through a sweep; the weakest heavy sensor
-  // links the least. Together they are the worst-case heavy robot for every region.
-  int fastest = 0;
-  double weakest = std::numeric_limits<double>::infinity();
-  for (const RobotSpec& r : sc.robots) {
-    if (r.kind != RobotKind::Heavy) continue;
-    const int step = effective_step_ticks(sc, r);
-    fastest = fastest == 0 ? step : std::min(fastest, step);
-    weakest = std::min(weakest, r.sensing_radius);
-  }
-  out.heavy_step = fastest > 0 ? fastest : std::max(1, sc.ticks_per_unit);
-  out.heavy_radius = std::isinf(weakest) ? 0 : weakest;
-  out.bounds = sweep_bounds(sc.grid, sc.regions, out.params, out.agile_step, out.heavy_step, agile->start);
-  const ExchangeBounds eb = exchange_bounds(sc, agile_plan(sc), out.heavy_step);
-  out.t_worst = eb.t_worst;
-  out.t_total = eb.t_total;
-  out.agile_count = static_cast<int>(sc.agiles().size());
-  if (!exact) return out;
-  RobotSpec worst;
-  worst.name = "heavy";
-  worst.kind = RobotKind::Heavy;
-  worst.sensing_radius = out.heavy_radius;
-  out.exact_holds = true;
-  for (const Region& reg : sc.regions) {
-    out.exact.push_back(exact_min_ratio(sc.grid, reg, out.params, worst, agile->start));
-    out.at_actual.push_back(
-        find_evasion(sc.grid, reg, out.params, worst, out.agile_step, out.heavy_step, agile->start));
-    out.exact_holds = out.exact_holds && out.at_actual.back().verdict == Evasion::Detected;
-  }
   return out;
 }
 

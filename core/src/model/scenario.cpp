@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "mitl/base/error.hpp"
+#include "mitl/exchange/agile_plan.hpp"
 #include "mitl/exchange/sweep.hpp"
 #include "yaml_reader.hpp"
 
@@ -433,11 +434,20 @@ class Loader {
   void finish_timing() {
     if (!s_.ticks_per_unit_given) {
       // With several agile robots the most demanding one decides: every one must find the
-      // heavy robots of the regions it sweeps.
-      for (const RobotSpec* a : s_.agiles()) {
-        std::optional<long long> ratio = eq8_paper_min_ratio(s_.regions, a->sensing_radius, a->hatch);
+      // heavy robots of the regions it sweeps (its share of agile_plan(), which does not depend
+      // on ticks_per_unit); a lone one sweeps every region.
+      const std::vector<const RobotSpec*> agiles = s_.agiles();
+      std::optional<AgilePlan> plan;
+      if (agiles.size() > 1) plan = agile_plan(s_);
+      for (std::size_t k = 0; k < agiles.size(); ++k) {
+        const RobotSpec* a = agiles[k];
+        std::vector<Region> swept = plan ? std::vector<Region>{} : s_.regions;
+        if (plan) {
+          for (int i : plan->swept(k, s_.regions.size())) swept.push_back(s_.regions[static_cast<std::size_t>(i)]);
+        }
+        std::optional<long long> ratio = eq8_paper_min_ratio(swept, a->sensing_radius, a->hatch);
         const bool paper = ratio.has_value();
-        if (!paper) ratio = exact_ratio(*a);
+        if (!paper) ratio = exact_ratio(*a, swept);
         // Both factors are at most kMaxTicks, so the product fits; the ratio alone may not.
         const long long derived = std::min(ratio.value_or(1), kMaxTicks + 1) * a->step_ticks;
         if (derived > kMaxTicks)
@@ -456,7 +466,7 @@ class Loader {
   /// weakest heavy sensor (radius 0 without heavy robots), std::nullopt when some region has
   /// none. Region i is proven on [K_i, upper_i] and detection need not be monotone, so the
   /// largest K_i is checked again where that range is bounded and ends below it.
-  std::optional<long long> exact_ratio(const RobotSpec& agile) const {
+  std::optional<long long> exact_ratio(const RobotSpec& agile, const std::vector<Region>& regions) const {
     RobotSpec heavy;
     heavy.kind = RobotKind::Heavy;
     heavy.sensing_radius = 0;
@@ -469,14 +479,14 @@ class Loader {
     const SweepParams p{agile.sensing_radius, agile.hatch, agile.flies, s_.metric};
     std::vector<ExactRatio> per_region;
     long long k = 1;
-    for (const Region& reg : s_.regions) {
+    for (const Region& reg : regions) {
       per_region.push_back(exact_min_ratio(s_.grid, reg, p, heavy, agile.start, false));
       if (!per_region.back().min_ratio) return std::nullopt;
       k = std::max<long long>(k, *per_region.back().min_ratio);
     }
-    for (std::size_t i = 0; i < s_.regions.size(); ++i)
+    for (std::size_t i = 0; i < regions.size(); ++i)
       if (!per_region[i].unbounded && per_region[i].upper < k &&
-          find_evasion(s_.grid, s_.regions[i], p, heavy, 1, static_cast<int>(k), agile.start).verdict != Evasion::Detected)
+          find_evasion(s_.grid, regions[i], p, heavy, 1, static_cast<int>(k), agile.start).verdict != Evasion::Detected)
         return std::nullopt;
     return k;
   }

@@ -13,6 +13,7 @@
 
 #include "mitl/base/error.hpp"
 #include "mitl/exchange/agile_plan.hpp"
+#include "mitl/exchange/scenario_sweep.hpp"
 #include "mitl/exchange/sweep.hpp"
 #include "mitl/model/grid.hpp"
 

@@ -15,6 +15,7 @@
 
 #include "mitl/base/error.hpp"
 #include "mitl/exchange/agile_plan.hpp"
+#include "mitl/exchange/scenario_sweep.hpp"
 #include "mitl/exchange/sweep.hpp"
 #include "mitl/model/scenario.hpp"
 #include "support/soundness_scenario.hpp"

@@ -24,6 +24,7 @@
 #include "mitl/agents/agile_agent.hpp"
 #include "mitl/agents/make_agent.hpp"
 #include "mitl/world/lockstep.hpp"
+#include "mitl/exchange/scenario_sweep.hpp"
 #include "mitl/exchange/sweep.hpp"
 
 namespace mitl {

@@ -37,6 +37,7 @@
 #include "mitl/agents/make_agent.hpp"
 #include "mitl/exchange/agile_plan.hpp"
 #include "mitl/exchange/decompose.hpp"
+#include "mitl/exchange/scenario_sweep.hpp"
 #include "mitl/exchange/sweep.hpp"
 #include "mitl/experiment/run_metrics.hpp"
 #include "mitl/formula/mission.hpp"

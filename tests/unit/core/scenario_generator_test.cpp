@@ -12,6 +12,7 @@
 #include "mitl/agents/make_agent.hpp"
 #include "mitl/base/error.hpp"
 #include "mitl/exchange/decompose.hpp"
+#include "mitl/exchange/scenario_sweep.hpp"
 #include "mitl/exchange/sweep.hpp"
 #include "mitl/formula/mission.hpp"
 #include "mitl/formula/verdict.hpp"

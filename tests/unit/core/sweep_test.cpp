@@ -1,5 +1,6 @@
 // Tests of the agile robot's serpentine sweep and the Sec. IV-3 bounds (sweep.hpp).
 #include "mitl/exchange/sweep.hpp"
+#include "mitl/exchange/scenario_sweep.hpp"
 
 #include <gtest/gtest.h>
 

@@ -62,6 +62,10 @@ struct AgilePlan {
   [[nodiscard]] const AgileShare* share(const std::string& robot) const;
   /// Whether the robots hand each other requests at the meeting cell (partition, K >= 2).
   [[nodiscard]] bool meets() const { return meeting.has_value(); }
+  /// The regions the k-th agile robot (file order) sweeps, ascending: every region of the
+  /// scenario (`region_count` of them) for a lone robot, as sweep_bounds() counts them; else
+  /// its chain and where it delivers. Eq. 8 must hold for it there. Precondition: k < shares.size().
+  [[nodiscard]] std::vector<int> swept(std::size_t k, std::size_t region_count) const;
 };
 
 /// Ticks the agile robots may spend at the meeting cell after meet_by, to hand each other

@@ -262,37 +262,4 @@ struct ExactRatio {
 ExactRatio exact_min_ratio(const Grid& grid, const Region& region, const SweepParams& params, const RobotSpec& heavy,
                            Cell reach_from, bool extend = true, long long budget = kEvasionBudget);
 
-/// Everything `mitl check` and the run summary report about the exchange of one scenario.
-struct ScenarioSweep {
-  SweepParams params;
-  int agile_step = 1;
-  /// The fastest heavy robot's step, min over heavy robots of effective_step_ticks() (the one
-  /// that can escape a sweep); ticks_per_unit without heavy robots.
-  int heavy_step = 1;
-  /// The smallest heavy sensing radius (the weakest heavy sensor; 0 without heavy robots): the
-  /// exact check assumes this worst-case heavy robot in every region.
-  double heavy_radius = 0;
-  SweepBounds bounds;  ///< sweep_bounds() with heavy_step
-  /// Per region, exact_min_ratio() for the worst-case heavy robot (empty when not asked for).
-  std::vector<ExactRatio> exact;
-  /// Per region, find_evasion() at the scenario's steps (empty when not asked for).
-  std::vector<EvasionResult> at_actual;
-  /// Every entry of at_actual is Detected.
-  bool exact_holds = false;
-  /// The bound the agile robots as implemented keep (exchange_bounds(), agile_plan.hpp): for
-  /// one agile robot exchange_worst_case() for the regions that have a heavy robot, with
-  /// AgileAgent's kMaxSweeps and kExchangeTimeout; for several, its generalisation under the
-  /// scenario's strategy.
-  Tick t_worst = 0;
-  /// Lemma IV-5 generalised to the scenario's agile robots and strategy (ExchangeBounds::
-  /// t_total); bounds.t_total for one agile robot.
-  Tick t_total = 0;
-  /// Number of agile robots; the Eq. 8 and exact checks above are for the first one.
-  int agile_count = 1;
-};
-
-/// ScenarioSweep for a loaded scenario; std::nullopt without an agile robot. `exact` runs the
-/// exact checks too (up to twice kEvasionBudget work units per region).
-std::optional<ScenarioSweep> scenario_sweep(const Scenario& scenario, bool exact = true);
-
 }  // namespace mitl
