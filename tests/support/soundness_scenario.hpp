@@ -20,7 +20,8 @@ struct SoundnessOptions {
   /// Tight: windows short and close together, few slack (for completeness comparisons).
   bool tight = false;
   /// Agile robots: R0 plus agiles - 1 more named A1, A2, ... at random cells (drawn after
-  /// everything else, so that agiles = 1 gives the same file as before for every seed).
+  /// everything else, so that agiles = 1 gives the same file as before for every seed), each
+  /// with r0 1.5 or 2, h_a 1 or 2, and now and then a move every 2 ticks.
   int agiles = 1;
   /// Written as the scenario's `agile_strategy` / `exchange` when not empty.
   std::string strategy;
@@ -116,7 +117,8 @@ inline std::string soundness_scenario_yaml(std::uint64_t seed, const SoundnessOp
   for (int a = 1; a < o.agiles; ++a) {
     const auto at = free_in(uni(0, n - 1));
     y << "  A" << a << ": {kind: agile, start: [" << at.first << ", " << at.second
-      << "], sensing_radius: " << (chance(0.5) ? 2 : 1.5) << ", hatch: " << uni(1, 2) << "}\n";
+      << "], sensing_radius: " << (chance(0.5) ? 2 : 1.5) << ", hatch: " << uni(1, 2)
+      << (chance(0.3) ? ", step_ticks: 2" : "") << "}\n";  // now and then slower than R0
   }
   return y.str();
 }
