@@ -429,14 +429,24 @@ TEST_F(Netns, WorldAndRobotsOnThreeHostsGiveTheSingleProcessTrace) {
 // certain whatever the timing: from tick 55 every tick is a round that waits for them, the first
 // one after the nftables rules are in misses its 2 s deadline. (`--lookahead off` would give the
 // same, at 781 rounds for the whole run.) 4 s is twice the deadline and the participant lease.
-TEST_F(Netns, PartitionedHostIsDroppedAndItsRobotsExitByThemselves) {
+/// The network faults over each vendor: every process on Fast DDS, or every one on Cyclone.
+class NetnsOver : public Netns, public ::testing::WithParamInterface<std::string> {
+ protected:
+  /// Every process of the run was on the vendor under test.
+  void expect_vendor(const nlohmann::json& trace) const {
+    for (const auto& [p, host] : kHostOf) EXPECT_EQ(trace["run"]["vendors"].value(p, ""), GetParam()) << p;
+  }
+};
+
+TEST_P(NetnsOver, PartitionedHostIsDroppedAndItsRobotsExitByThemselves) {
   if (sh("nft --version").code != 0) GTEST_SKIP() << "needs nftables (Debian package nftables)";
   const auto start = Clock::now();
-  RUN_OR_SKIP("--fault partition:c@5:4", 45);
+  RUN_OR_SKIP("--transport " + GetParam() + " --fault partition:c@5:4", 45);
   EXPECT_EQ(launch_.code(), 1) << launch_.output();  // R2..R4 are gone: their missions cannot hold
   ASSERT_TRUE(fs::exists(out_ / "trace.json")) << launch_.output() << logs();
   const auto trace = load(out_ / "trace.json");
   expect_processes_on_their_hosts(trace);
+  expect_vendor(trace);
   expect_consistent(out_ / "trace.json");
   // Exactly the robots on host c, each for a missed deadline, at or after the fault's tick.
   EXPECT_EQ(dropped(trace), (std::set<std::string>{"R2", "R3", "R4"})) << launch_.output();
@@ -468,18 +478,19 @@ TEST_F(Netns, PartitionedHostIsDroppedAndItsRobotsExitByThemselves) {
 }
 
 // 5% of the packets in and out of hosts b and c (R0..R4: every robot) dropped for the whole run.
-// Fast DDS's reliable QoS repairs the losses (heartbeats every 100 ms against a 2 s deadline), so
+// Reliable QoS repairs the losses (Fast DDS: heartbeats every 100 ms against a 2 s deadline), so
 // the run completes; whether some robot still misses a deadline depends on the draws and the
 // machine's load, so what is asserted is what is exact either way: the run ends within bounds,
 // its trace obeys every rule, a drop (if any) has its reason, without one the trace is `mitl sim`'s.
-TEST_F(Netns, PacketLossIsRepairedAndTheRunCompletes) {
+TEST_P(NetnsOver, PacketLossIsRepairedAndTheRunCompletes) {
   if (sh("nft --version").code != 0) GTEST_SKIP() << "needs nftables (Debian package nftables)";
   const auto expected = simulate();
-  RUN_OR_SKIP("--fault netloss:b:0.05 --fault netloss:c:0.05", 45);
+  RUN_OR_SKIP("--transport " + GetParam() + " --fault netloss:b:0.05 --fault netloss:c:0.05", 45);
   ASSERT_TRUE(launch_.code() == 0 || launch_.code() == 1) << launch_.output() << logs();
   ASSERT_TRUE(fs::exists(out_ / "trace.json")) << launch_.output() << logs();
   const auto trace = load(out_ / "trace.json");
   expect_processes_on_their_hosts(trace);
+  expect_vendor(trace);
   expect_consistent(out_ / "trace.json");
   const auto gone = dropped(trace);
   if (gone.empty()) {
@@ -500,6 +511,9 @@ TEST_F(Netns, PacketLossIsRepairedAndTheRunCompletes) {
       EXPECT_EQ(code, 0) << name << "\n" << logs();
     }
 }
+
+INSTANTIATE_TEST_SUITE_P(Vendors, NetnsOver, ::testing::Values("fastdds", "cyclone"),
+                         [](const auto& info) { return info.param; });
 
 // Network faults need hosts, and a bad hosts file is bad input naming file, line and key. Both are
 // found before anything is made, so these need no root.
