@@ -45,6 +45,11 @@ int main(int argc, char** argv) {
   std::string sched = "batch";
   app.add_option("--scenario", scenario_path, "Scenario YAML file")->required();
   app.add_option("--robot", robot, "Robot name")->required();
+  // The world's --exchange overrides the scenario's policy for the trace; the agile robots act
+  // on it, so every process of a run must be given the same (mitl launch passes it to all).
+  std::string exchange;
+  app.add_option("--exchange", exchange, "paper | eager | direct: overrides the scenario's exchange policy")
+      ->check(CLI::IsMember({"paper", "eager", "direct"}));
   dds.add_to(app, "Fast DDS XML profile (default: $MITL_DDS_PROFILE or built-in QoS)");
   // Not envname("MITL_RUN_ID"): a malformed secret must be reported as coming from where it
   // came from, which read_run_secret() knows and CLI11 does not say.
@@ -88,6 +93,7 @@ int main(int argc, char** argv) {
     std::cerr << sc.error().format() << "\n";
     return 2;
   }
+  if (!exchange.empty()) sc->exchange = mitl::exchange_mode_from(exchange).value_or(mitl::ExchangeMode::Paper);
   const mitl::RobotSpec* spec = sc->robot(robot);
   if (!spec || (spec->kind == mitl::RobotKind::Heavy) != (kind == "heavy")) {
     std::cerr << "mitl-" << kind << ": --robot " << robot << " is not a " << kind << " robot of " << scenario_path << "\n";

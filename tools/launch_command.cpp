@@ -322,6 +322,7 @@ int run_launch(const LaunchOptions& o) {
     const RobotSpec& r = sc.robots[i];
     std::vector<std::string> argv = {executable(o, r.kind == RobotKind::Heavy ? "mitl-heavy" : "mitl-agile"),
                                      "--scenario", o.scenario, "--robot", r.name, "--domain", std::to_string(o.domain)};
+    if (!o.exchange.empty()) argv.insert(argv.end(), {"--exchange", o.exchange});  // as the world's
     add_dds(argv, vendor_of(i));
     group.spawn(r.name, place(r.name, argv), logs + "/" + r.name + ".log", false);
   }

@@ -225,6 +225,29 @@ TEST_P(LaunchOver, ThreeAgileRobotsGiveTheSingleProcessTrace) {
   EXPECT_EQ(relayed.size(), 6u) << "every agile robot hands every other one its relay";
 }
 
+// `--exchange` overrides the scenario's policy in every process, not only in the world: each
+// policy gives `mitl sim --exchange`'s trace, and eager's and direct's differ from paper's
+// (eager delivers in round 1).
+TEST_P(LaunchOver, ExchangeFlagReachesEveryProcess) {
+  Result paper = run(kCli + " sim " + kScenario + " --out " + (dir_ / "paper").string());
+  ASSERT_EQ(paper.code, 0) << paper.output;
+  for (const std::string policy : {"eager", "direct"}) {
+    SCOPED_TRACE(policy);
+    Result sim = run(kCli + " sim " + kScenario + " --exchange " + policy + " --out " + (dir_ / ("sim-" + policy)).string());
+    ASSERT_EQ(sim.code, 0) << sim.output;
+    Result r;
+    const std::string out = launch_over("dds-" + policy, "--exchange " + policy, r);
+    ASSERT_EQ(r.code, 0) << r.output;
+    const auto a = load(dir_ / ("sim-" + policy) / "trace.json");
+    const auto b = load(fs::path(out) / "trace.json");
+    EXPECT_EQ(b["exchange"], policy);
+    mitl::testing::expect_trace_equal_apart_from_run(a, b);
+    if (policy == "eager") {
+      EXPECT_NE(a["events"], load(dir_ / "paper" / "trace.json")["events"]);
+    }
+  }
+}
+
 // Staggered: no agile robot waits for another, so killing one loses exactly what it carried;
 // the requests the others collected are delivered as in the run without the fault.
 TEST_F(Launch, KilledAgileRobotOfThreeLosesOnlyWhatItCarried) {
