@@ -214,7 +214,7 @@ class CampaignParser {
       c_.transports = {"in-memory"};
       return;
     }
-    c_.transports = read_choices(f, {"fastdds", "cyclone"}, "fastdds");
+    c_.transports = read_choices(f, {"fastdds", "cyclone", "mixed"}, "fastdds");
   }
 
   std::vector<std::string> read_choices(const Field* f, std::initializer_list<std::string_view> choices,

@@ -96,7 +96,7 @@ TEST(Campaign, DefaultsAndSeedCount) {
 TEST(Campaign, LaunchFaultsInTheLaunchGrammar) {
   const Campaign c = parse_ok(R"(scenarios: s.yaml
 mode: launch
-transport: [fastdds, cyclone]
+transport: [fastdds, cyclone, mixed]
 lookahead: [on, off]
 faults:
   kill: [none, R3@20, [R3@20, R0@5.5]]
@@ -106,7 +106,7 @@ faults:
 seeds: 2
 deadline_ms: 500
 )");
-  EXPECT_EQ(c.transports, (std::vector<std::string>{"fastdds", "cyclone"}));
+  EXPECT_EQ(c.transports, (std::vector<std::string>{"fastdds", "cyclone", "mixed"}));
   EXPECT_EQ(c.lookaheads, (std::vector<std::string>{"on", "off"}));
   ASSERT_EQ(c.faults.size(), 4u);
   EXPECT_EQ(c.faults[0].kind, FaultKind::Kill);  // file order
@@ -175,7 +175,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"sim_has_no_deadline", kHead + "mode: sim\nseeds: 1\ndeadline_ms: 100\n", 4, "deadline_ms",
                 "only for mode launch"},
         BadCase{"bad_transport", kHead + "mode: launch\ntransport: [fastdds, zenoh]\nseeds: 1\n", 3, "transport[1]",
-                "must be one of fastdds, cyclone"},
+                "must be one of fastdds, cyclone, mixed"},
         BadCase{"loss_above_one", kHead + "mode: sim\nfaults:\n  loss: [0, 1.5]\nseeds: 1\n", 4, "faults.loss[1]",
                 "between 0 and 1"},
         BadCase{"loss_not_a_number", kHead + "mode: sim\nfaults:\n  loss: [lots]\nseeds: 1\n", 4, "faults.loss[0]",
