@@ -179,8 +179,50 @@ void remove_stale_netns() {
   }
 }
 
+void NetnsHosts::start_reaper(const std::vector<std::string>& names) {
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) return;  // without one, remove_stale_netns() is the fallback
+  // `read` returns at end of file only: nobody ever writes to the pipe. The names are ours
+  // (mitlh<pid>-<host>, host names of [A-Za-z0-9_-]) and go as arguments, not as script text.
+  std::vector<std::string> argv = {"/bin/sh", "-c",
+                                   "ip=\"$1\"; shift; while read -r _; do :; done; "
+                                   "for n in \"$@\"; do \"$ip\" netns delete \"$n\" 2>/dev/null; done",
+                                   "mitl-netns-reaper", ip_program()};
+  argv.insert(argv.end(), names.begin(), names.end());
+  std::vector<char*> args;
+  for (auto& a : argv) args.push_back(a.data());
+  args.push_back(nullptr);
+  const int null = ::open("/dev/null", O_RDWR | O_CLOEXEC);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    // Only async-signal-safe calls until exec.
+    ::setsid();
+    ::dup2(fds[0], STDIN_FILENO);
+    if (null >= 0) {
+      ::dup2(null, STDOUT_FILENO);
+      ::dup2(null, STDERR_FILENO);
+    }
+    ::execv(args[0], args.data());
+    ::_exit(127);
+  }
+  if (null >= 0) ::close(null);
+  ::close(fds[0]);
+  if (pid < 0) {
+    ::close(fds[1]);
+    return;
+  }
+  reaper_ = pid;
+  reaper_fd_ = fds[1];
+}
+
 NetnsHosts::NetnsHosts(const HostsFile& hosts) : hosts_(hosts), pid_(::getpid()) {
   const std::string sw = switch_netns_name(pid_);
+  {
+    std::vector<std::string> names;
+    for (const HostSpec& h : hosts.hosts) names.push_back(netns_name(pid_, h.name));
+    names.push_back(sw);
+    start_reaper(names);
+  }
   const std::string prefix = "/" + std::to_string(hosts.prefix);
   std::vector<std::vector<std::string>> steps = {{"netns", "add", sw},
                                                  {"-n", sw, "link", "add", "br0", "type", "bridge", "mcast_snooping", "0"},
@@ -280,6 +322,13 @@ void NetnsHosts::destroy() {
   }
   made_.clear();
   cut_.clear();
+  if (reaper_fd_ >= 0) {
+    ::close(reaper_fd_);  // the reaper finds nothing left to delete, and exits
+    reaper_fd_ = -1;
+    while (::waitpid(reaper_, nullptr, 0) < 0 && errno == EINTR) {
+    }
+    reaper_ = -1;
+  }
 }
 
 }  // namespace mitl::cli

@@ -43,6 +43,11 @@ void remove_stale_netns();
 /// The network of one run. The constructor builds it (and undoes what it built when a step
 /// fails, then throws Exit: 2 when permission is denied, 70 otherwise); the destructor deletes
 /// it. Call destroy() once no process runs in the namespaces any more.
+/// A launcher killed with SIGKILL cannot delete them: before it makes any, the constructor
+/// starts a reaper, a shell in a session of its own (so a kill of the launcher's process group
+/// spares it) that blocks on a pipe only the launcher holds and, when that pipe closes (the
+/// launcher's destroy() or its death, whatever the cause), deletes the run's namespaces by name;
+/// after destroy() they are gone already and it finds nothing. destroy() waits for it.
 class NetnsHosts {
  public:
   explicit NetnsHosts(const HostsFile& hosts);
@@ -77,6 +82,11 @@ class NetnsHosts {
   pid_t pid_;
   std::vector<std::string> made_;     ///< namespaces created, to delete
   std::map<std::string, int> cut_;    ///< partition depth per host
+  int reaper_fd_ = -1;                ///< the write end of the reaper's pipe (see class comment)
+  pid_t reaper_ = -1;
+
+  /// Starts the reaper for `names` (hosts first, the switch last, as destroy() deletes them).
+  void start_reaper(const std::vector<std::string>& names);
 };
 
 }  // namespace mitl::cli

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -21,10 +22,19 @@ Child& ProcessGroup::spawn(const std::string& name, const std::vector<std::strin
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
   if (pid == 0) {
     // Child: only async-signal-safe calls until exec.
+    // It dies with its supervisor: a launcher or an experiment killed by SIGKILL (the OOM killer,
+    // a timeout's kill of its group) leaves no half-run behind that waits out its time-outs on
+    // its own. SIGTERM: the default action for the world and the agents; a `mitl launch` run of
+    // `mitl experiment` handles it by stopping its own processes and deleting its network. It
+    // survives exec (neither `ip netns exec` nor our programs are set-user-ID). The spawning
+    // thread is the main thread in every caller (the death signal follows the thread).
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) ::_exit(127);  // the parent died before prctl
     if (own_group) ::setpgid(0, 0);
     ::dup2(pipe_stdout ? fds[1] : log, STDOUT_FILENO);
     ::dup2(log, STDERR_FILENO);

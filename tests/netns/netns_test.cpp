@@ -172,6 +172,15 @@ class Launch {
     }
   }
 
+  /// SIGKILL for the launcher alone, as the OOM killer or `kill -9` would: it cleans up nothing.
+  void kill_hard() {
+    if (pid_ <= 0 || code_) return;
+    ::kill(pid_, SIGKILL);
+    ::waitpid(pid_, nullptr, 0);
+    code_ = 137;
+    output_text_ = slurp(output_);
+  }
+
   [[nodiscard]] int code() const { return code_.value_or(-1); }
   [[nodiscard]] const std::string& output() const { return output_text_; }
   /// host -> its namespace, as the launch announced them.
@@ -429,6 +438,50 @@ TEST_F(Netns, WorldAndRobotsOnThreeHostsGiveTheSingleProcessTrace) {
 // certain whatever the timing: from tick 55 every tick is a round that waits for them, the first
 // one after the nftables rules are in misses its 2 s deadline. (`--lookahead off` would give the
 // same, at 781 rounds for the whole run.) 4 s is twice the deadline and the participant lease.
+// A launcher killed with SIGKILL cannot clean up. Its reaper (netns_hosts.hpp) deletes the run's
+// namespaces as soon as it is gone, and the run's processes die with it (their parent-death
+// signal, process_group.cpp): without the switch's namespace they could not reach each other,
+// and would wait out their start-up timeouts (30 s world, 60 s agents) in the dark.
+TEST_F(Netns, LauncherKilledWithSigkillLeavesNoNamespaceBehind) {
+  out_ = dir_ / "dds";
+  ASSERT_EQ(launch_.start(kScenario + " --out " + out_.string() + " --hosts " + kHostsFile + " --domain " +
+                              std::to_string(domain_) + " --lookahead off",
+                          dir_ / "launch.out"),
+            "");
+  // Until a process of the run is seen inside its host's namespace (every 50 ms).
+  const auto until = Clock::now() + std::chrono::seconds(30);
+  while (launch_.seen().empty() && Clock::now() < until && !launch_.wait(Clock::now() + std::chrono::milliseconds(60))) {
+  }
+  if (launch_.code() == 2 && launch_.output().find("Operation not permitted") != std::string::npos)
+    GTEST_SKIP() << "root here lacks CAP_SYS_ADMIN/CAP_NET_ADMIN: " << launch_.output();
+  ASSERT_EQ(launch_.code(), -1) << "the launch ended before it could be killed:\n" << launch_.output();
+  ASSERT_FALSE(launch_.seen().empty()) << "no process of the run was seen in a host's namespace";
+  ASSERT_EQ(launch_.netns().size(), kHosts.size());
+  std::set<std::string> ours;
+  for (const auto& [host, ns] : launch_.netns()) ours.insert(ns);
+  ours.insert(launch_.netns().at("a").substr(0, launch_.netns().at("a").rfind('-')) + "sw");
+  launch_.kill_hard();
+  const auto killed = Clock::now();
+  auto left = [&] {
+    std::set<std::string> out;
+    for (const auto& n : netns_names())
+      if (ours.count(n)) out.insert(n);
+    return out;
+  };
+  while (!left().empty() && Clock::now() - killed < std::chrono::seconds(5))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_TRUE(left().empty()) << left().size() << " namespaces of the killed launcher left, e.g. " << *left().begin();
+  std::cout << "namespaces gone "
+            << std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - killed).count()
+            << " ms after the SIGKILL\n";
+  // Its processes are gone at once (TearDown checks each; init reaps them asynchronously).
+  for (const auto& [pid, inode] : launch_.seen()) {
+    for (int i = 0; i < 250 && ::kill(static_cast<pid_t>(pid), 0) == 0; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    EXPECT_NE(::kill(static_cast<pid_t>(pid), 0), 0) << "pid " << pid << " outlived its launcher by 5 s";
+  }
+}
+
 /// The network faults over each vendor: every process on Fast DDS, or every one on Cyclone.
 class NetnsOver : public Netns, public ::testing::WithParamInterface<std::string> {
  protected:
