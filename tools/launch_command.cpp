@@ -469,9 +469,12 @@ int run_launch(const LaunchOptions& o) {
     net->destroy();
   }
   // A SIGKILLed participant leaves its port files behind: a kill fault's, or one that wait_all()
-  // had to kill (e.g. a robot that never joined and never gave up).
+  // had to kill (e.g. a robot that never joined and never gave up). A stall fault's SIGSTOPped
+  // participant now and then too (seen once under ctest -j2: the world's unicast port and its
+  // mutex, every process exited cleanly): the others' sends to a port that stops draining
+  // fail, and Fast DDS 2.9 then leaves the segment to nobody.
   bool killed = false;
-  for (const Fault& f : faults) killed = killed || (f.spec.kind == FaultKind::Kill && f.fired);
+  for (const Fault& f : faults) killed = killed || (f.process() && f.fired);
   for (const auto& [name, c] : group.children()) killed = killed || (c.exit_code && *c.exit_code == 128 + SIGKILL);
   if (killed) remove_stale_port_files(o.domain);  // every process of the run has exited
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
