@@ -470,9 +470,9 @@ int run_launch(const LaunchOptions& o) {
   }
   // A SIGKILLed participant leaves its port files behind: a kill fault's, or one that wait_all()
   // had to kill (e.g. a robot that never joined and never gave up). A stall fault's SIGSTOPped
-  // participant now and then too (seen once under ctest -j2: the world's unicast port and its
-  // mutex, every process exited cleanly): the others' sends to a port that stops draining
-  // fail, and Fast DDS 2.9 then leaves the segment to nobody.
+  // participant may too: once under ctest -j2, a campaign's stall run left the world's unicast
+  // port and its mutex on its domain (cause not pinned down; a port that stops draining makes
+  // the others' sends to it fail, which is the likeliest way in).
   bool killed = false;
   for (const Fault& f : faults) killed = killed || (f.process() && f.fired);
   for (const auto& [name, c] : group.children()) killed = killed || (c.exit_code && *c.exit_code == 128 + SIGKILL);
