@@ -470,9 +470,9 @@ int run_launch(const LaunchOptions& o) {
   }
   // A SIGKILLed participant leaves its port files behind: a kill fault's, or one that wait_all()
   // had to kill (e.g. a robot that never joined and never gave up). A stall fault's SIGSTOPped
-  // participant may too: once under ctest -j2, a campaign's stall run left the world's unicast
-  // port and its mutex on its domain (cause not pinned down; a port that stops draining makes
-  // the others' sends to it fail, which is the likeliest way in).
+  // participant may too: once under ctest -j2, a campaign of kill and stall runs left a unicast
+  // port and its mutex on the domain of one of its two slots (cause not pinned down; a port
+  // that stops draining makes the others' sends to it fail, the likeliest way in).
   bool killed = false;
   for (const Fault& f : faults) killed = killed || (f.process() && f.fired);
   for (const auto& [name, c] : group.children()) killed = killed || (c.exit_code && *c.exit_code == 128 + SIGKILL);
