@@ -249,6 +249,7 @@ const std::map<std::string, BadCase>& bad_cases() {
       {"quoted_int", {"ticks_per_unit", 2, 17, "got the string \"11\""}},
       {"agile_regions_overlap", {"robots.R3.regions[1]", 14, 78, "already in agile robot R0's regions"}},
       {"agile_regions_unknown", {"robots.R3.regions[1]", 14, 78, "unknown region 'C'"}},
+      {"agile_regions_twice", {"robots.R3.regions[1]", 14, 78, "region B is listed twice"}},
       {"agile_regions_missing", {"robots.R3.regions", 15, 74, "region B has a heavy robot but is in no agile robot's regions"}},
       {"bad_agile_strategy", {"agile_strategy", 10, 17, "partition, staggered"}},
       {"cell_on_obstacle", {"cells.DOCK", 11, 9, "obstacle"}},
