@@ -47,9 +47,12 @@ int main(int argc, char** argv) {
   app.add_option("--robot", robot, "Robot name")->required();
   // The world's --exchange overrides the scenario's policy for the trace; the agile robots act
   // on it, so every process of a run must be given the same (mitl launch passes it to all).
-  std::string exchange;
+  std::string exchange, agile_strategy;
   app.add_option("--exchange", exchange, "paper | eager | direct: overrides the scenario's exchange policy")
       ->check(CLI::IsMember({"paper", "eager", "direct"}));
+  // The same for the agile robots' plan, which every heavy and agile robot derives on its own.
+  app.add_option("--agile-strategy", agile_strategy, "partition | staggered: overrides the scenario's agile_strategy (its ticks_per_unit stays as loaded)")
+      ->check(CLI::IsMember({"partition", "staggered"}));
   dds.add_to(app, "Fast DDS XML profile (default: $MITL_DDS_PROFILE or built-in QoS)");
   // Not envname("MITL_RUN_ID"): a malformed secret must be reported as coming from where it
   // came from, which read_run_secret() knows and CLI11 does not say.
@@ -94,6 +97,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (!exchange.empty()) sc->exchange = mitl::exchange_mode_from(exchange).value_or(mitl::ExchangeMode::Paper);
+  if (!agile_strategy.empty())
+    sc->agile_strategy = mitl::agile_strategy_from(agile_strategy).value_or(mitl::AgileStrategy::Partition);
   const mitl::RobotSpec* spec = sc->robot(robot);
   if (!spec || (spec->kind == mitl::RobotKind::Heavy) != (kind == "heavy")) {
     std::cerr << "mitl-" << kind << ": --robot " << robot << " is not a " << kind << " robot of " << scenario_path << "\n";

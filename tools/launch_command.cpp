@@ -38,7 +38,7 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 struct LaunchOptions {
-  std::string scenario, out, transport = "fastdds", exchange, profile, cyclone_config, security, bin_dir, hosts;
+  std::string scenario, out, transport = "fastdds", exchange, agile_strategy, profile, cyclone_config, security, bin_dir, hosts;
   std::string lookahead = "on";
   std::string discovery = "simple", discovery_address;
   std::vector<std::string> faults;
@@ -241,6 +241,7 @@ int run_launch(const LaunchOptions& o) {
                                     "--domain", std::to_string(o.domain), "--deadline-ms", std::to_string(o.deadline_ms),
                                     "--seed", std::to_string(o.seed), "--progress"};
   if (!o.exchange.empty()) world.insert(world.end(), {"--exchange", o.exchange});
+  if (!o.agile_strategy.empty()) world.insert(world.end(), {"--agile-strategy", o.agile_strategy});
   world.insert(world.end(), {"--lookahead", o.lookahead});
   // mixed: the world and every second robot (R1, R3, ...) on Fast DDS, the others (R0, R2, ...)
   // on Cyclone, so that half of the world's links cross vendors and both vendors' agents run.
@@ -323,6 +324,7 @@ int run_launch(const LaunchOptions& o) {
     std::vector<std::string> argv = {executable(o, r.kind == RobotKind::Heavy ? "mitl-heavy" : "mitl-agile"),
                                      "--scenario", o.scenario, "--robot", r.name, "--domain", std::to_string(o.domain)};
     if (!o.exchange.empty()) argv.insert(argv.end(), {"--exchange", o.exchange});  // as the world's
+    if (!o.agile_strategy.empty()) argv.insert(argv.end(), {"--agile-strategy", o.agile_strategy});
     add_dds(argv, vendor_of(i));
     group.spawn(r.name, place(r.name, argv), logs + "/" + r.name + ".log", false);
   }
@@ -498,6 +500,8 @@ Runner add_launch(CLI::App& app) {
                   "Fast DDS, R0, R2, ... on Cyclone)")
       ->check(CLI::IsMember({"fastdds", "cyclone", "mixed"}));
   sub->add_option("--exchange", o->exchange, "paper | eager | direct")->check(CLI::IsMember({"paper", "eager", "direct"}));
+  sub->add_option("--agile-strategy", o->agile_strategy, "partition | staggered: overrides the scenario's agile_strategy (its ticks_per_unit stays as loaded)")
+      ->check(CLI::IsMember({"partition", "staggered"}));
   sub->add_option("--lookahead", o->lookahead,
                   "on: rounds only where some robot leaves its promise (default); off: every robot every tick")
       ->check(CLI::IsMember({"on", "off"}));

@@ -18,6 +18,7 @@ struct SimOptions {
   std::string scenario;
   std::string out;
   std::string exchange;
+  std::string agile_strategy;
   double loss = 0;
   std::uint64_t seed = 1;
   std::string lookahead = "on";
@@ -28,6 +29,8 @@ int run_sim(const SimOptions& o) {
   for (const RobotSpec& r : sc.robots)
     if (!r.mission.empty()) (void)mission_or_fail(sc, r.name, r.mission, true);
   if (!o.exchange.empty()) sc = with_exchange(sc, exchange_mode_from(o.exchange).value_or(ExchangeMode::Paper));
+  if (!o.agile_strategy.empty())
+    sc.agile_strategy = agile_strategy_from(o.agile_strategy).value_or(AgileStrategy::Partition);
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
   if (ec) fail("--out: cannot create directory " + o.out + ": " + ec.message());
@@ -61,6 +64,8 @@ Runner add_sim(CLI::App& app) {
   sub->add_option("--out", o->out, "Output directory for trace.json")->required();
   sub->add_option("--exchange", o->exchange, "Request exchange: paper (two rounds), eager or direct (round 2 by earliest due request)")
       ->check(CLI::IsMember({"paper", "eager", "direct"}));
+  sub->add_option("--agile-strategy", o->agile_strategy, "partition | staggered: overrides the scenario's agile_strategy (its ticks_per_unit stays as loaded)")
+      ->check(CLI::IsMember({"partition", "staggered"}));
   sub->add_option("--loss", o->loss, "Fraction of radio messages the world drops")->check(CLI::Range(0.0, 1.0));
   sub->add_option("--seed", o->seed, "Seed of the loss fault");
   sub->add_option("--lookahead", o->lookahead,

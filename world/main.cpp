@@ -39,7 +39,7 @@ bool parse_delay(const std::string& s, std::string& robot, int& ticks) {
 
 int main(int argc, char** argv) {
   CLI::App app{"mitl-world: the world arbiter of a mitl-coord run over DDS"};
-  std::string scenario_path, out_dir, exchange;
+  std::string scenario_path, out_dir, exchange, agile_strategy;
   mitl::transport::DdsOptions dds;
   double loss = 0;
   std::uint64_t seed = 1;
@@ -53,6 +53,8 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", scenario_path, "Scenario YAML file")->required();
   app.add_option("--out", out_dir, "Output directory for trace.json")->required();
   app.add_option("--exchange", exchange, "paper | eager | direct")->check(CLI::IsMember({"paper", "eager", "direct"}));
+  app.add_option("--agile-strategy", agile_strategy, "partition | staggered: overrides the scenario's agile_strategy (its ticks_per_unit stays as loaded)")
+      ->check(CLI::IsMember({"partition", "staggered"}));
   app.add_option("--loss", loss, "Fraction of radio messages dropped")->check(CLI::Range(0.0, 1.0));
   app.add_option("--seed", seed, "Seed of the loss fault");
   app.add_option("--delay", delays, "ROBOT:TICKS extra delivery delay (repeatable)");
@@ -118,6 +120,8 @@ int main(int argc, char** argv) {
         return 2;
       }
   if (!exchange.empty()) sc = mitl::with_exchange(sc, mitl::exchange_mode_from(exchange).value_or(mitl::ExchangeMode::Paper));
+  if (!agile_strategy.empty())
+    sc.agile_strategy = mitl::agile_strategy_from(agile_strategy).value_or(mitl::AgileStrategy::Partition);
   std::map<std::string, mitl::Tick> lockstep_ticks;
   for (const std::string& spec : lockstep_from) {
     const auto at = spec.find('@');

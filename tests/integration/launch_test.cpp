@@ -103,6 +103,18 @@ class LaunchOver : public Launch, public ::testing::WithParamInterface<std::stri
   std::string launch_over(const std::string& name, const std::string& extra, Result& r) {
     return launch(name, extra + " --transport " + GetParam(), r);
   }
+  /// `mitl sim scenario flags` into DIR/sim-<name> and `mitl launch scenario flags` over this
+  /// vendor into DIR/<name>, both succeeding; their traces. Use with ASSERT_NO_FATAL_FAILURE.
+  void sim_then_launch(const std::string& name, const std::string& scenario, const std::string& flags,
+                       nlohmann::json& sim, nlohmann::json& dds) {
+    const Result s = run(kCli + " sim " + scenario + " " + flags + " --out " + (dir_ / ("sim-" + name)).string());
+    ASSERT_EQ(s.code, 0) << s.output;
+    Result r;
+    const std::string out = launch(name, flags + " --transport " + GetParam(), r, scenario);
+    ASSERT_EQ(r.code, 0) << r.output;
+    sim = load(dir_ / ("sim-" + name) / "trace.json");
+    dds = load(fs::path(out) / "trace.json");
+  }
   /// The vendor each process must report in run.vendors.
   [[nodiscard]] std::string vendor_of(const std::string& process) const {
     if (GetParam() != "mixed") return GetParam();
@@ -210,13 +222,8 @@ const std::string kThreeAgile = std::string(MITL_SOURCE_DIR) + "/deploy/scenario
 // Three agile robots (partition: chains, a meeting with relays, deliveries in each chain) are
 // three more processes like any other; the world gates their links like any other.
 TEST_P(LaunchOver, ThreeAgileRobotsGiveTheSingleProcessTrace) {
-  Result sim = run(kCli + " sim " + kThreeAgile + " --out " + (dir_ / "sim").string());
-  ASSERT_EQ(sim.code, 0) << sim.output;
-  Result r;
-  const std::string out = launch("dds", "--transport " + GetParam(), r, kThreeAgile);
-  ASSERT_EQ(r.code, 0) << r.output;
-  const auto a = load(dir_ / "sim" / "trace.json");
-  const auto b = load(fs::path(out) / "trace.json");
+  nlohmann::json a, b;
+  ASSERT_NO_FATAL_FAILURE(sim_then_launch("dds", kThreeAgile, "", a, b));
   ASSERT_EQ(b["run"]["processes"].size(), 8u) << b["run"].dump();  // world, R0..R4, R5, R6
   mitl::testing::expect_trace_equal_apart_from_run(a, b);
   std::set<std::string> relayed;
@@ -233,19 +240,24 @@ TEST_P(LaunchOver, ExchangeFlagReachesEveryProcess) {
   ASSERT_EQ(paper.code, 0) << paper.output;
   for (const std::string policy : {"eager", "direct"}) {
     SCOPED_TRACE(policy);
-    Result sim = run(kCli + " sim " + kScenario + " --exchange " + policy + " --out " + (dir_ / ("sim-" + policy)).string());
-    ASSERT_EQ(sim.code, 0) << sim.output;
-    Result r;
-    const std::string out = launch_over("dds-" + policy, "--exchange " + policy, r);
-    ASSERT_EQ(r.code, 0) << r.output;
-    const auto a = load(dir_ / ("sim-" + policy) / "trace.json");
-    const auto b = load(fs::path(out) / "trace.json");
+    nlohmann::json a, b;
+    ASSERT_NO_FATAL_FAILURE(sim_then_launch(policy, kScenario, "--exchange " + policy, a, b));
     EXPECT_EQ(b["exchange"], policy);
     mitl::testing::expect_trace_equal_apart_from_run(a, b);
     if (policy == "eager") {
       EXPECT_NE(a["events"], load(dir_ / "paper" / "trace.json")["events"]);
     }
   }
+}
+
+// `--agile-strategy` too: every heavy and agile robot derives the agile plan on its own, so all
+// of them must get it. Three agile robots made staggered give `mitl sim --agile-strategy`'s trace.
+TEST_P(LaunchOver, AgileStrategyFlagReachesEveryProcess) {
+  nlohmann::json a, b;
+  ASSERT_NO_FATAL_FAILURE(sim_then_launch("dds", kThreeAgile, "--agile-strategy staggered", a, b));
+  EXPECT_EQ(b["agile_strategy"], "staggered");
+  mitl::testing::expect_trace_equal_apart_from_run(a, b);
+  for (const auto& e : b["events"]) EXPECT_NE(e["type"], "relay") << "staggered robots hand nothing to each other";
 }
 
 // Staggered: no agile robot waits for another, so killing one loses exactly what it carried;

@@ -37,7 +37,7 @@ class CampaignParser {
     const YAML::Node doc = load_document();
     const Field root{doc, "", "", doc.Mark().line >= 0 ? doc.Mark() : YAML::Mark()};
     const std::vector<Field> top =
-        detail::read_map(src_, root, {"name", "scenarios", "mode", "transport", "exchange", "lookahead", "faults",
+        detail::read_map(src_, root, {"name", "scenarios", "mode", "transport", "exchange", "agile_strategy", "lookahead", "faults",
                                       "seeds", "jobs", "timeout_s", "deadline_ms", "hosts",
                                       // mode planning (planning_study.hpp)
                                       "robots", "region_sizes", "instances", "seed", "central_deadline_s"});
@@ -57,6 +57,7 @@ class CampaignParser {
     read_scenarios(require(top, "scenarios"));
     read_transports(detail::find_entry(top, "transport"));
     c_.exchanges = read_choices(detail::find_entry(top, "exchange"), {"paper", "eager", "direct"}, "");
+    c_.agile_strategies = read_choices(detail::find_entry(top, "agile_strategy"), {"partition", "staggered"}, "");
     c_.lookaheads = read_choices(detail::find_entry(top, "lookahead"), {"on", "off"}, "on");
     if (const Field* f = detail::find_entry(top, "faults")) read_faults(*f);
     const Field& seeds = require(top, "seeds");
@@ -97,7 +98,8 @@ class CampaignParser {
     c_.mode = RunMode::Sim;
     PlanningCampaign p;
     p.line = mode.mark().line + 1;
-    for (const char* key : {"scenarios", "transport", "exchange", "lookahead", "faults", "seeds", "deadline_ms", "hosts"})
+    for (const char* key :
+         {"scenarios", "transport", "exchange", "agile_strategy", "lookahead", "faults", "seeds", "deadline_ms", "hosts"})
       if (const Field* f = detail::find_entry(top, key))
         src_.fail_key(*f, std::string(key) + " is for modes sim and launch: mode planning generates its instances "
                                              "(robots, region_sizes, instances, seed)");
@@ -294,7 +296,7 @@ class CampaignParser {
 
   void check_size(const Field& seeds) {
     double runs = static_cast<double>(c_.scenarios.size() * c_.transports.size() * c_.exchanges.size() *
-                                      c_.lookaheads.size() * c_.seeds.size());
+                                      c_.agile_strategies.size() * c_.lookaheads.size() * c_.seeds.size());
     for (const FaultAxis& a : c_.faults) runs *= static_cast<double>(a.values.size());
     if (runs > static_cast<double>(kMaxCampaignRuns))
       src_.fail_key(seeds, "the campaign expands to " + std::to_string(static_cast<long long>(runs)) +
@@ -362,6 +364,7 @@ Result<Campaign> load_campaign_file(const std::string& path) {
                                                          static_cast<int>(s.written.size())));
     }
     s.exchange = std::string(to_string(sc->exchange));
+    s.agile_strategy = std::string(to_string(sc->agile_strategy));
     s.ticks_per_unit = sc->ticks_per_unit;
     for (const RobotSpec& r : sc->robots) {
       s.robots.push_back(r.name);

@@ -36,6 +36,7 @@ std::vector<SweptAxis> swept_axes(const Campaign& c) {
     out.push_back(std::move(s));
   }
   if (c.exchanges.size() > 1) out.push_back({"exchange", c.exchanges, false});
+  if (c.agile_strategies.size() > 1) out.push_back({"agile_strategy", c.agile_strategies, false});
   if (c.lookaheads.size() > 1) out.push_back({"lookahead", c.lookaheads, false});
   if (c.transports.size() > 1) out.push_back({"transport", c.transports, false});
   if (c.scenarios.size() > 1) {
@@ -50,6 +51,7 @@ std::string axis_value(const Campaign& c, const RunConfig& run, const std::strin
   if (name == "scenario") return c.scenarios.at(run.scenario).label;
   if (name == "transport") return run.transport;
   if (name == "exchange") return run.exchange;
+  if (name == "agile_strategy") return run.agile_strategy;
   if (name == "lookahead") return run.lookahead;
   for (std::size_t a = 0; a < c.faults.size(); ++a)
     if (fault_kind_info(c.faults[a].kind).name == name) return run.faults.at(a).text();

@@ -32,6 +32,11 @@ std::vector<std::string> mission_robots(const Campaign& c) {
   return out;
 }
 
+/// The agile_strategy column exists only for campaigns with the key (older tables keep their shape).
+bool strategy_column(const Campaign& c) {
+  return !c.agile_strategies.empty() && c.agile_strategies != std::vector<std::string>{""};
+}
+
 std::vector<Value> row(const Campaign& c, const RunConfig& run, const RunResult& r,
                        const std::vector<std::string>& robots) {
   std::vector<Value> v;
@@ -40,6 +45,7 @@ std::vector<Value> row(const Campaign& c, const RunConfig& run, const RunResult&
   v.push_back(text(to_string(c.mode)));
   v.push_back(text(run.transport));
   v.push_back(text(run.exchange));
+  if (strategy_column(c)) v.push_back(text(run.agile_strategy));
   v.push_back(text(run.lookahead));
   for (const FaultValue& f : run.faults) v.push_back(text(f.text()));
   v.push_back(integer(static_cast<long long>(run.seed)));
@@ -77,7 +83,9 @@ void check_sizes(const std::vector<RunConfig>& runs, const std::vector<std::opti
 }  // namespace
 
 std::vector<std::string> result_columns(const Campaign& c) {
-  std::vector<std::string> cols = {"run", "scenario", "mode", "transport", "exchange", "lookahead"};
+  std::vector<std::string> cols = {"run", "scenario", "mode", "transport", "exchange"};
+  if (strategy_column(c)) cols.emplace_back("agile_strategy");
+  cols.emplace_back("lookahead");
   for (const FaultAxis& a : c.faults) cols.emplace_back(fault_kind_info(a.kind).name);
   cols.insert(cols.end(), {"seed", "status", "exit_code", "all_held"});
   for (const std::string& r : mission_robots(c)) cols.push_back("verdict_" + r);

@@ -27,9 +27,12 @@ void finish(const Campaign& c, RunConfig& r) {
   const CampaignScenario& s = c.scenarios[r.scenario];
   std::string key = "scenario=" + s.written + ";mode=" + to_string(c.mode) + ";transport=" + r.transport +
                     ";exchange=" + r.exchange + ";lookahead=" + r.lookahead;
+  // Only with the key: the ids of campaigns written before it existed stay what they were.
+  if (!r.agile_strategy.empty()) key += ";agile_strategy=" + r.agile_strategy;
   std::string readable = s.label;
   if (c.mode == RunMode::Launch) readable += "-" + r.transport;
   readable += "-" + (r.exchange.empty() ? std::string("default") : r.exchange);
+  if (!r.agile_strategy.empty()) readable += "-" + r.agile_strategy;
   if (r.lookahead != "on") readable += "-lookahead" + r.lookahead;
   // Fault kinds in their canonical order, so that reordering the campaign's keys keeps the ids.
   for (const FaultKindInfo& k : fault_kinds())
@@ -74,9 +77,13 @@ std::vector<RunConfig> expand(const Campaign& c) {
     }
     return false;
   };
+  // A Campaign built in code may leave the strategies empty: that is the scenarios' own.
+  const std::vector<std::string> strategies =
+      c.agile_strategies.empty() ? std::vector<std::string>{""} : c.agile_strategies;
   for (std::size_t s = 0; s < c.scenarios.size(); ++s)
     for (const std::string& transport : c.transports)
       for (const std::string& exchange : c.exchanges)
+        for (const std::string& strategy : strategies)
         for (const std::string& lookahead : c.lookaheads) {
           std::fill(pick.begin(), pick.end(), 0);
           do {
@@ -86,6 +93,7 @@ std::vector<RunConfig> expand(const Campaign& c) {
               r.scenario = s;
               r.transport = transport;
               r.exchange = exchange.empty() ? c.scenarios[s].exchange : exchange;
+              r.agile_strategy = strategy;
               r.lookahead = lookahead;
               for (std::size_t a = 0; a < c.faults.size(); ++a) r.faults.push_back(c.faults[a].values[pick[a]]);
               r.seed = seed;
@@ -101,6 +109,7 @@ std::vector<std::string> run_arguments(const Campaign& c, const RunConfig& run, 
   const CampaignScenario& s = c.scenarios[run.scenario];
   std::vector<std::string> a = {to_string(c.mode), s.path, "--out", out_dir};
   if (!run.exchange.empty()) a.insert(a.end(), {"--exchange", run.exchange});
+  if (!run.agile_strategy.empty()) a.insert(a.end(), {"--agile-strategy", run.agile_strategy});
   a.insert(a.end(), {"--lookahead", run.lookahead, "--seed", std::to_string(run.seed)});
   if (c.mode == RunMode::Sim) {
     for (const FaultSpec& f : run.all_faults())

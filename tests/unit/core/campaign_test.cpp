@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -89,6 +90,7 @@ TEST(Campaign, DefaultsAndSeedCount) {
   EXPECT_EQ(c.name, "c");  // the file's stem
   EXPECT_EQ(c.seeds, (std::vector<std::uint64_t>{1, 2, 3, 4}));
   EXPECT_EQ(c.exchanges, std::vector<std::string>{""});  // the scenario's own
+  EXPECT_EQ(c.agile_strategies, std::vector<std::string>{""});
   EXPECT_TRUE(c.faults.empty());
   EXPECT_FALSE(c.jobs.has_value());
 }
@@ -174,6 +176,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "for mode launch only"},
         BadCase{"sim_has_no_deadline", kHead + "mode: sim\nseeds: 1\ndeadline_ms: 100\n", 4, "deadline_ms",
                 "only for mode launch"},
+        BadCase{"bad_agile_strategy", kHead + "mode: sim\nagile_strategy: [partition, relay]\nseeds: 1\n", 3,
+                "agile_strategy[1]", "must be one of partition, staggered"},
         BadCase{"bad_transport", kHead + "mode: launch\ntransport: [fastdds, zenoh]\nseeds: 1\n", 3, "transport[1]",
                 "must be one of fastdds, cyclone, mixed"},
         BadCase{"loss_above_one", kHead + "mode: sim\nfaults:\n  loss: [0, 1.5]\nseeds: 1\n", 4, "faults.loss[1]",
@@ -340,6 +344,39 @@ TEST(RunMatrix, CommandLines) {
             (std::vector<std::string>{"launch", "s.yaml", "--out", "OUT", "--exchange", "paper", "--lookahead", "on",
                                       "--seed", "1", "--transport", "fastdds", "--deadline-ms", "900", "--fault",
                                       "kill:R3@20", "--fault", "kill:R1@2", "--fault", "delay:R2:3"}));
+}
+
+// agile_strategy is an axis like exchange; without the key nothing about it changes (ids,
+// command lines, columns), so campaigns written before it keep their results.
+TEST(RunMatrix, AgileStrategyAxis) {
+  Campaign c = parse_ok("scenarios: s.yaml\nmode: launch\nagile_strategy: [partition, staggered]\nseeds: 1\n");
+  c.scenarios[0].exchange = "paper";
+  EXPECT_EQ(c.agile_strategies, (std::vector<std::string>{"partition", "staggered"}));
+  const std::vector<RunConfig> runs = mitl::expand(c);
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[1].agile_strategy, "staggered");
+  EXPECT_NE(runs[0].id, runs[1].id);
+  EXPECT_NE(runs[1].id.find("-staggered-"), std::string::npos) << runs[1].id;
+  EXPECT_EQ(mitl::run_arguments(c, runs[1], "OUT"),
+            (std::vector<std::string>{"launch", "s.yaml", "--out", "OUT", "--exchange", "paper", "--agile-strategy",
+                                      "staggered", "--lookahead", "on", "--seed", "1", "--transport", "fastdds"}));
+  const std::vector<std::string> cols = mitl::result_columns(c);
+  const auto at = std::find(cols.begin(), cols.end(), "agile_strategy");
+  ASSERT_NE(at, cols.end());
+  EXPECT_EQ(*(at - 1), "exchange");
+  const auto axes = mitl::swept_axes(c);
+  EXPECT_TRUE(std::any_of(axes.begin(), axes.end(), [](const auto& a) { return a.name == "agile_strategy"; }));
+
+  Campaign plain = parse_ok("scenarios: s.yaml\nmode: launch\nseeds: 1\n");
+  plain.scenarios[0].exchange = "paper";
+  const std::vector<RunConfig> p = mitl::expand(plain);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].agile_strategy, "");
+  EXPECT_EQ(p[0].config_key.find("agile_strategy"), std::string::npos) << p[0].config_key;
+  const std::vector<std::string> args = mitl::run_arguments(plain, p[0], "OUT");
+  EXPECT_EQ(std::find(args.begin(), args.end(), "--agile-strategy"), args.end());
+  const std::vector<std::string> plain_cols = mitl::result_columns(plain);
+  EXPECT_EQ(std::find(plain_cols.begin(), plain_cols.end(), "agile_strategy"), plain_cols.end());
 }
 
 // ---- metrics and results ---------------------------------------------------------------------

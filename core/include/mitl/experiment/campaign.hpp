@@ -26,9 +26,10 @@ struct CampaignScenario {
   std::string label;     ///< the file's stem ("paper_case_study"): its value in the results
   int line = 0;          ///< where it is written (1-based)
   int column = 0;        ///< (1-based)
-  /// Filled by load_campaign_file(): the scenario's exchange policy ("paper"/"eager"), its
+  /// Filled by load_campaign_file(): the scenario's exchange policy and agile strategy, its
   /// heavy robots with a mission (verdict columns), every robot, and ticks per unit.
   std::string exchange;
+  std::string agile_strategy;  ///< "partition" / "staggered"
   std::vector<std::string> mission_robots;
   std::vector<std::string> robots;
   int ticks_per_unit = 1;
@@ -81,6 +82,9 @@ struct Campaign {
   std::vector<std::string> transports;
   /// `exchange` values; {""} when absent: each scenario's own policy (named in the results).
   std::vector<std::string> exchanges;
+  /// `agile_strategy` values (partition | staggered); {""} when absent: each scenario's own,
+  /// and the results then have no agile_strategy column (as before the key existed).
+  std::vector<std::string> agile_strategies;
   /// `lookahead` values (on | off), default {"on"}.
   std::vector<std::string> lookaheads;
   std::vector<FaultAxis> faults;     ///< `faults` entries in file order

@@ -15,7 +15,10 @@ struct RunConfig {
   std::size_t index = 0;           ///< position in matrix order (0-based)
   std::size_t scenario = 0;        ///< index into Campaign::scenarios
   std::string transport;           ///< "in-memory" (sim), "fastdds", "cyclone"
-  std::string exchange;            ///< "paper" / "eager": the campaign's, else the scenario's own
+  std::string exchange;            ///< "paper" / "eager" / "direct": the campaign's, else the scenario's own
+  /// "partition" / "staggered" from the campaign's `agile_strategy`; "" when it has none (the
+  /// scenario's own strategy is then used, and the value is in neither the id nor the results).
+  std::string agile_strategy;
   std::string lookahead;           ///< "on" / "off"
   std::vector<FaultValue> faults;  ///< one value per Campaign::faults axis, in axis order
   std::uint64_t seed = 1;
@@ -33,7 +36,8 @@ struct RunConfig {
   [[nodiscard]] std::vector<FaultSpec> all_faults() const;
 };
 
-/// The runs in matrix order: scenarios (outermost), transports, exchange policies, lookahead,
+/// The runs in matrix order: scenarios (outermost), transports, exchange policies, agile
+/// strategies, lookahead,
 /// the fault axes in file order, seeds (innermost), each list in file order.
 std::vector<RunConfig> expand(const Campaign& c);
 
