@@ -184,9 +184,16 @@ TEST_P(DdsRogueOver, GarbageOnEveryTopicChangesNothingAndCrashesNothing) {
   Child& rogue = *rogue_process;
   ASSERT_FALSE(rogue.wait(0ms)) << "the rogue died before the run:\n" << slurp(dir_ / "rogue.out");
 
-  const fs::path out = dir_ / "run";
+  fs::path out;
   std::optional<int> launch_code;
-  {
+  std::map<std::string, std::set<int>> seen_last;  // the processes of the last attempt
+  // The premise is that the garbage meets the run, which the run cannot arrange: an idle machine
+  // runs the case study over Cyclone in 0.4-0.6 s, and now and then (1 in 6-8 here) that was
+  // over before the endpoints of the run and of the rogue had matched across the vendors: the
+  // world logged no rejection, or the rogue never heard the world. The same rogue then meets a
+  // new launch of the run.
+  for (int attempt = 1; attempt <= 3; ++attempt) {
+    out = dir_ / ("run" + std::to_string(attempt));
     // Every robot every tick (--lookahead off): the run then lasts long enough (781 rounds)
     // for the rogue to go through every kind of garbage while it is on; with lookahead the
     // case study needs 39 rounds, over in milliseconds.
@@ -197,7 +204,14 @@ TEST_P(DdsRogueOver, GarbageOnEveryTopicChangesNothingAndCrashesNothing) {
     launch_code = launch.wait(kLaunchBudget);
     if (!launch_code) launch.kill_group();
     watch.stop();
-    pids_.insert(watch.seen().begin(), watch.seen().end());
+    seen_last = watch.seen();
+    for (const auto& [name, pids] : seen_last) pids_[name + "#" + std::to_string(attempt)] = pids;
+    // Both ways: the world rejected the rogue's samples, and the rogue heard the world (its
+    // replies to real observations, 10 MB formulas and forged world need that).
+    const bool met = slurp(out / "logs" / "world.log").find("rejected decision") != std::string::npos &&
+                     slurp(dir_ / "rogue.out").find("mitl-rogue: heard the world") != std::string::npos;
+    if (met || launch_code != std::optional<int>(0)) break;
+    std::cout << "attempt " << attempt << ": the run was over before it met the rogue; launching it again\n";
   }
   const bool rogue_lasted = !rogue.wait(0ms);
   rogue.signal(SIGTERM);
@@ -236,7 +250,7 @@ TEST_P(DdsRogueOver, GarbageOnEveryTopicChangesNothingAndCrashesNothing) {
   const auto recorded = dds["run"]["processes"];
   ASSERT_EQ(recorded.size(), 6u) << recorded.dump();
   for (auto it = recorded.begin(); it != recorded.end(); ++it) {
-    const auto& seen = pids_[it.key()];
+    const auto& seen = seen_last[it.key()];
     EXPECT_EQ(seen.size(), 1u) << it.key() << ": pids seen in /proc";
     const int pid = static_cast<int>(it->get<double>());
     EXPECT_TRUE(seen.count(pid)) << it.key() << " recorded with pid " << pid << ", its process is "

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -90,7 +91,9 @@ class ExperimentLaunch : public ::testing::Test {
     for (int d = kDomainBase; d <= 232; ++d) leftover.merge(mitl::testing::new_port_segments(shm_before_, d));
     EXPECT_TRUE(leftover.empty()) << leftover.size() << " shared-memory port segments left in /dev/shm, e.g. "
                                   << (leftover.empty() ? "" : *leftover.begin());
-    fs::remove_all(dir_);
+    // A failure keeps the runs' logs and traces for a look.
+    if (HasFailure()) std::cerr << "experiment_launch_test: kept " << dir_ << "\n";
+    else fs::remove_all(dir_);
   }
   std::string campaign(const std::string& text) const {
     const fs::path p = dir_ / "campaign.yaml";

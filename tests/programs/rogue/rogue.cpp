@@ -5,6 +5,7 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
+#include <iostream>
 #include <mutex>
 #include <thread>
 #include <unistd.h>
@@ -217,7 +218,8 @@ struct Rogue::Impl {
         mitl_wire::Observation o;
         if (!deserialize_real<mitl_wire::ObservationPubSubType>(sample.bytes, o) || o.robot() != robot) continue;
         learn(o.run_id(), o.tick());
-        world_seen = true;
+        // Said at once (stderr is unbuffered): a test can tell whether the garbage met a run.
+        if (!world_seen.exchange(true)) std::cerr << "mitl-rogue: heard the world\n";
         if (!forged.exchange(true)) forge_world();  // Control{Start} was missed: too late to win, sent anyway
         if (o.status() == static_cast<std::uint8_t>(protocol::ObservationStatus::Ended)) run_over = true;
         if (o.status() == static_cast<std::uint8_t>(protocol::ObservationStatus::Running)) react(robot, o.tick());
