@@ -69,7 +69,7 @@ std::optional<ScenarioSweep> scenario_sweep(const Scenario& sc, bool exact) {
       d.eq8_required_ratio =
           std::max(d.eq8_required_ratio, eq8_paper_ratio(regions.back(), a.sensing_radius, a.hatch));
     }
-    d.eq8_possible = regions.empty() || eq8_paper_min_ratio(regions, a.sensing_radius, a.hatch).has_value();
+    d.eq8_possible = eq8_paper_min_ratio(regions, a.sensing_radius, a.hatch).has_value();  // 1 with no region
     d.eq8_actual_ratio = static_cast<double>(out.heavy_step) / step;
     d.eq8_holds = eq8_paper_holds(regions, a.sensing_radius, a.hatch, d.eq8_actual_ratio);
     out.eq8_all_hold = out.eq8_all_hold && d.eq8_holds;

@@ -434,17 +434,14 @@ class Loader {
   void finish_timing() {
     if (!s_.ticks_per_unit_given) {
       // With several agile robots the most demanding one decides: every one must find the
-      // heavy robots of the regions it sweeps (its share of agile_plan(), which does not depend
-      // on ticks_per_unit); a lone one sweeps every region.
+      // heavy robots of the regions it sweeps (AgilePlan::swept(): a lone one every region; the
+      // plan does not depend on ticks_per_unit).
       const std::vector<const RobotSpec*> agiles = s_.agiles();
-      std::optional<AgilePlan> plan;
-      if (agiles.size() > 1) plan = agile_plan(s_);
+      const std::optional<AgilePlan> plan = agiles.empty() ? std::nullopt : std::optional(agile_plan(s_));
       for (std::size_t k = 0; k < agiles.size(); ++k) {
         const RobotSpec* a = agiles[k];
-        std::vector<Region> swept = plan ? std::vector<Region>{} : s_.regions;
-        if (plan) {
-          for (int i : plan->swept(k, s_.regions.size())) swept.push_back(s_.regions[static_cast<std::size_t>(i)]);
-        }
+        std::vector<Region> swept;
+        for (int i : plan->swept(k, s_.regions.size())) swept.push_back(s_.regions[static_cast<std::size_t>(i)]);
         std::optional<long long> ratio = eq8_paper_min_ratio(swept, a->sensing_radius, a->hatch);
         const bool paper = ratio.has_value();
         if (!paper) ratio = exact_ratio(*a, swept);
