@@ -149,5 +149,57 @@ TEST(ScenarioSweep, AnAgileRobotWithoutRegionsHasNothingToMeet) {
   EXPECT_TRUE(sw.exact_all_hold);
 }
 
+TEST(ScenarioSweep, FastestHeavyRobotDecides) {
+  // R1 is slow enough for Eq. 8 (11 ticks per move); R2, the fastest, decides.
+  const std::string head = R"(name: fastest
+ticks_per_unit: 11
+map: |
+  ....................
+  ....................
+  ....................
+  ....................
+  ....................
+  ....................
+  ....................
+  ....................
+  ....................
+  ....................
+regions:
+  A: {rows: [0, 9], cols: [0, 9]}
+  B: {rows: [0, 9], cols: [10, 19]}
+robots:
+  R0: {kind: agile, start: [0, 0], sensing_radius: 2, hatch: 2}
+  R1: {kind: heavy, start: [0, 0], region: A, sensing_radius: 3}
+)";
+  auto with_r2 = [&](int step) {
+    auto sc = load_scenario(head + "  R2: {kind: heavy, start: [0, 10], region: B, sensing_radius: 1, step_ticks: " +
+                            std::to_string(step) + "}\n");
+    EXPECT_TRUE(sc.ok()) << sc.error().format();
+    return scenario_sweep(sc.value()).value();
+  };
+  // 8 < 11: Eq. 8 fails, but the exact check proves every ratio from 7 up in open 10x10
+  // regions, 8 included.
+  const ScenarioSweep s8 = with_r2(8);
+  EXPECT_EQ(s8.heavy_step, 8);
+  EXPECT_DOUBLE_EQ(s8.heavy_radius, 1.0);
+  EXPECT_DOUBLE_EQ(s8.bounds.eq8_actual_ratio, 8.0);
+  EXPECT_FALSE(s8.bounds.eq8_holds);
+  ASSERT_EQ(s8.exact.size(), 2u);
+  for (const ExactRatio& e : s8.exact) EXPECT_EQ(e.min_ratio, 7);
+  EXPECT_TRUE(s8.exact_holds);
+  // 6: both fail, and the exact check names an escape.
+  const ScenarioSweep s6 = with_r2(6);
+  EXPECT_FALSE(s6.bounds.eq8_holds);
+  EXPECT_FALSE(s6.exact_holds);
+  EXPECT_EQ(s6.at_actual[0].verdict, Evasion::Escapes);
+  // Without R2 the slowest and the fastest coincide and Eq. 8 holds.
+  auto slow = load_scenario(head);
+  ASSERT_TRUE(slow.ok()) << slow.error().format();
+  const auto s11 = scenario_sweep(slow.value(), false);
+  EXPECT_EQ(s11->heavy_step, 11);
+  EXPECT_TRUE(s11->bounds.eq8_holds);
+  EXPECT_TRUE(s11->exact.empty());
+}
+
 }  // namespace
 }  // namespace mitl
