@@ -8,6 +8,8 @@
 #   exchange  decomposition into tasks and requests, sweeps and the exchange bound
 #   experiment  campaigns (`mitl experiment`): parser, run matrix, run metrics, statistics, results
 #   trace     the recording and its JSON trace format: writer, reader, checker
+#   journal   the run journal: an MCAP writer and reader (from the specification), the journal's
+#             channels written as the run goes, and read back into a trace
 #   runtime   the ports between world and agents (AgentBus, WorldLink, Agent), InMemoryBus
 add_library(mitl_core STATIC
   src/base/diagnostic.cpp
@@ -52,10 +54,17 @@ add_library(mitl_core STATIC
   src/trace/trace_check.cpp
   src/trace/trace_event_reader.cpp
   src/trace/trace_reader.cpp
+  src/journal/journal_json.cpp
+  src/journal/journal_reader.cpp
+  src/journal/journal_schemas.cpp
+  src/journal/journal_writer.cpp
+  src/journal/mcap_reader.cpp
+  src/journal/mcap_writer.cpp
   src/runtime/in_memory_bus.cpp
   src/runtime/promising_agent.cpp)
 add_library(mitl::core ALIAS mitl_core)
 target_include_directories(mitl_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(mitl_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+find_package(ZLIB REQUIRED)  # crc32() for MCAP's CRC-32 fields
+target_link_libraries(mitl_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json ZLIB::ZLIB)
 set_target_properties(mitl_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -10,7 +10,7 @@ MITL_PACKAGES=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   libspdlog-dev libfmt-dev libeigen3-dev
   libfastrtps-dev libfastcdr-dev libtinyxml2-dev fastddsgen fastdds-tools cyclonedds-dev cyclonedds-tools
-  iproute2 nftables procps python3 openssl
+  zlib1g-dev iproute2 nftables procps python3 openssl
   chromium fonts-dejavu-core
 )
 

@@ -32,6 +32,7 @@ Runner add_decompose(CLI::App& app);
 Runner add_sim(CLI::App& app);
 Runner add_launch(CLI::App& app);
 Runner add_render(CLI::App& app);
+Runner add_trace(CLI::App& app);
 Runner add_replay(CLI::App& app);
 Runner add_generate(CLI::App& app);
 Runner add_experiment(CLI::App& app);

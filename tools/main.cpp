@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   add(&mitl::cli::add_sim);
   add(&mitl::cli::add_launch);
   add(&mitl::cli::add_render);
+  add(&mitl::cli::add_trace);
   add(&mitl::cli::add_replay);
   add(&mitl::cli::add_generate);
   add(&mitl::cli::add_experiment);

@@ -7,6 +7,9 @@
 #include "cli_support.hpp"
 #include "command.hpp"
 #include "mitl/agents/make_agent.hpp"
+#include "mitl/formula/verdict.hpp"
+#include "mitl/journal/journal_writer.hpp"
+#include "mitl/world/journal_recorder.hpp"
 #include "mitl/world/lockstep.hpp"
 #include "mitl/trace/trace.hpp"
 #include "run_summary.hpp"
@@ -22,6 +25,7 @@ struct SimOptions {
   double loss = 0;
   std::uint64_t seed = 1;
   std::string lookahead = "on";
+  bool journal_sync = false;
 };
 
 int run_sim(const SimOptions& o) {
@@ -41,13 +45,36 @@ int run_sim(const SimOptions& o) {
   // The clock starts where mitl-world's does once discovery is over: agents built and
   // prepared (their processes do that while they discover each other), the world not yet.
   InMemoryBus bus = in_memory_bus_for(sc);
+  // The journal (DIR/run.mcap) is written as the run goes: a run killed half-way leaves what
+  // it did on disk, and `mitl trace DIR` rebuilds the trace from it.
+  JournalHeader header;
+  header.writer = "mitl sim";
+  header.scenario_file = o.scenario;
+  header.scenario_yaml = read_text_file(o.scenario);
+  header.exchange = sc.exchange;
+  header.agile_strategy = sc.agile_strategy;
+  header.loss = faults.loss;
+  header.seed = faults.seed;
+  header.lookahead = o.lookahead != "off";
+  header.end_tick = default_end_tick(sc);
+  header.run_json = nlohmann::ordered_json{{"transport", "in-memory"}, {"processes", 1}, {"lookahead", o.lookahead}}.dump();
+  const std::string journal_path = (std::filesystem::path(o.out) / "run.mcap").string();
+  auto journal = JournalWriter::create(journal_path, sc, header);
+  if (!journal) fail("--out: " + journal.error().format());
+  JournalPolicy policy;
+  policy.sync = o.journal_sync;
+  JournalRecorder recorder(*journal.value(), policy);
+  LoopOptions loop;
+  loop.lookahead = o.lookahead == "off" ? Lookahead::Off : Lookahead::On;
+  recorder.attach(loop);
   const auto t0 = std::chrono::steady_clock::now();
   World world(sc, faults);
-  const LoopStats stats = run_world(world, bus, {}, o.lookahead == "off" ? Lookahead::Off : Lookahead::On);
+  const LoopStats stats = run_world(world, bus, [&](const World& w) { recorder.on_tick(w); }, loop);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   nlohmann::ordered_json run = {{"transport", "in-memory"}, {"processes", 1}, {"wall_s", wall},
                                 {"lookahead", o.lookahead}, {"rounds", stats.rounds}, {"agent_steps", stats.agent_steps}};
+  if (!recorder.finish(world, RunInfo{run.dump()})) fail("--out: cannot write the journal " + journal_path);
   const std::string path = (std::filesystem::path(o.out) / "trace.json").string();
   std::ofstream f(path);
   f << write_trace(sc, world.recording(), RunInfo{run.dump()});
@@ -61,7 +88,8 @@ Runner add_sim(CLI::App& app) {
   auto o = std::make_shared<SimOptions>();
   CLI::App* sub = app.add_subcommand("sim", "Run the decentralized method in one process and write a trace");
   sub->add_option("scenario", o->scenario, "Scenario YAML file")->required();
-  sub->add_option("--out", o->out, "Output directory for trace.json")->required();
+  sub->add_option("--out", o->out, "Output directory for trace.json and the journal run.mcap")->required();
+  sub->add_flag("--journal-sync", o->journal_sync, "fdatasync the journal at every flush (survives a machine crash, slower)");
   sub->add_option("--exchange", o->exchange, "Request exchange: paper (two rounds), eager or direct (round 2 by earliest due request)")
       ->check(CLI::IsMember({"paper", "eager", "direct"}));
   sub->add_option("--agile-strategy", o->agile_strategy, "partition | staggered: overrides the scenario's agile_strategy (its ticks_per_unit stays as loaded)")

@@ -11,8 +11,12 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
+#include <sstream>
 
 #include "mitl/formula/mission.hpp"
+#include "mitl/formula/verdict.hpp"
+#include "mitl/journal/journal_writer.hpp"
+#include "mitl/world/journal_recorder.hpp"
 #include "mitl/world/lockstep.hpp"
 #include "mitl/trace/trace.hpp"
 #include "mitl/transport/dds_bus.hpp"
@@ -48,10 +52,15 @@ int main(int argc, char** argv) {
   std::vector<std::string> delays;
   int deadline_ms = 2000, wait_ms = 30000;
   bool progress = false;
+  bool journal_sync = false;
+  int journal_ms = 50;
   int progress_ms = 100;
   std::vector<long> progress_ticks;
   app.add_option("--scenario", scenario_path, "Scenario YAML file")->required();
-  app.add_option("--out", out_dir, "Output directory for trace.json")->required();
+  app.add_option("--out", out_dir, "Output directory for trace.json and the journal run.mcap")->required();
+  app.add_flag("--journal-sync", journal_sync, "fdatasync the journal at every flush (survives a machine crash, slower)");
+  app.add_option("--journal-ms", journal_ms, "The most that recorded data waits before it reaches the journal file")
+      ->check(CLI::Range(1, 100));
   app.add_option("--exchange", exchange, "paper | eager | direct")->check(CLI::IsMember({"paper", "eager", "direct"}));
   app.add_option("--agile-strategy", agile_strategy, "partition | staggered: overrides the scenario's agile_strategy (its ticks_per_unit stays as loaded)")
       ->check(CLI::IsMember({"partition", "staggered"}));
@@ -172,6 +181,36 @@ int main(int argc, char** argv) {
     const auto t_discovery = std::chrono::steady_clock::now();
     const auto missing = bus.wait_for_agents(std::chrono::milliseconds(wait_ms));
     const auto t0 = std::chrono::steady_clock::now();
+    // The journal: DIR/run.mcap, written as the run goes (docs/design.md §4).
+    mitl::JournalHeader header;
+    header.writer = "mitl-world";
+    header.scenario_file = scenario_path;
+    {
+      std::ifstream in(scenario_path, std::ios::binary);
+      std::ostringstream text;
+      text << in.rdbuf();
+      header.scenario_yaml = text.str();
+    }
+    header.exchange = sc.exchange;
+    header.agile_strategy = sc.agile_strategy;
+    header.loss = faults.loss;
+    header.seed = faults.seed;
+    header.delay = faults.delay;
+    header.lookahead = lookahead != "off";
+    header.end_tick = mitl::default_end_tick(sc);
+    header.run_json = nlohmann::ordered_json{{"transport", dds.transport}, {"domain", dds.domain},
+                                             {"run_tag", bus.run_tag()}, {"lookahead", lookahead}}
+                          .dump();
+    const std::string journal_path = (std::filesystem::path(out_dir) / "run.mcap").string();
+    auto journal = mitl::JournalWriter::create(journal_path, sc, header);
+    if (!journal) {
+      std::cerr << "mitl-world: --out: " << journal.error().format() << "\n";
+      return 2;
+    }
+    mitl::JournalPolicy policy;
+    policy.interval = std::chrono::milliseconds(journal_ms);
+    policy.sync = journal_sync;
+    mitl::JournalRecorder recorder(*journal.value(), policy);
     mitl::World world(sc, faults);
     for (const auto& r : missing) world.drop(r, "never joined");
     if (!missing.empty()) {
@@ -190,6 +229,7 @@ int main(int argc, char** argv) {
     auto last_progress = std::chrono::steady_clock::time_point{};
     int last_counts = -1;
     auto on_tick = [&](const mitl::World& w) {
+      recorder.on_tick(w);
       const auto now = std::chrono::steady_clock::now();
       round_us.push_back(std::chrono::duration<double, std::micro>(now - last).count());
       last = now;
@@ -220,6 +260,7 @@ int main(int argc, char** argv) {
     mitl::LoopOptions loop;
     loop.lookahead = lookahead == "off" ? mitl::Lookahead::Off : mitl::Lookahead::On;
     loop.lockstep_from = lockstep_ticks;
+    recorder.attach(loop);
     const mitl::LoopStats stats = mitl::run_world(world, bus, on_tick, loop);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double discovery = std::chrono::duration<double>(t0 - t_discovery).count();
@@ -251,6 +292,10 @@ int main(int argc, char** argv) {
                                   {"round_us_median", pct(0.5)},
                                   {"round_us_p99", pct(0.99)},
                                   {"faults", {{"loss", loss}, {"seed", seed}, {"delay", faults.delay}}}};
+    if (!recorder.finish(world, mitl::RunInfo{run.dump()})) {
+      std::cerr << "mitl-world: cannot write the journal " << journal_path << "\n";
+      return 2;
+    }
     const std::string path = (std::filesystem::path(out_dir) / "trace.json").string();
     std::ofstream f(path);
     f << mitl::write_trace(sc, world.recording(), mitl::RunInfo{run.dump()});

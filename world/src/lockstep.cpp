@@ -40,7 +40,7 @@ using DueQueue = std::priority_queue<Due, std::vector<Due>, std::greater<>>;
 class Loop {
  public:
   Loop(World& world, AgentBus& bus, const TickCallback& on_tick, const LoopOptions& options)
-      : world_(world), bus_(bus), on_tick_(on_tick), mode_(options.lookahead), promises_(world.size()),
+      : world_(world), bus_(bus), on_tick_(on_tick), on_round_(options.on_round), mode_(options.lookahead), promises_(world.size()),
         linked_(world.size()), lockstep_from_(world.size(), std::numeric_limits<Tick>::max()),
         mark_(world.size(), 0) {
     for (const auto& [name, t] : options.lockstep_from) lockstep_from_[world.index_of(name)] = t;
@@ -64,6 +64,7 @@ class Loop {
           round.observations.emplace(world_.scenario().robots[i].name, world_.observation(i));
         }
         asked_ = std::move(ask);
+        if (on_round_) sent_ = round.observations;  // the bus takes the round
         ++stats_.rounds;
         stats_.agent_steps += static_cast<std::int64_t>(round.observations.size());
         return round;
@@ -76,6 +77,7 @@ class Loop {
   /// The decisions of a round, merged with the promised moves of its tick, applied to the world.
   std::optional<AgentBus::Round> advance(const std::map<std::string, Decision>& decisions) {
     const Tick t = world_.tick();
+    if (on_round_) on_round_(t, sent_, decisions);
     std::vector<Act> acts;
     acts.reserve(asked_.size());
     for (const std::size_t i : asked_) {
@@ -199,6 +201,8 @@ class Loop {
   World& world_;
   AgentBus& bus_;
   const TickCallback& on_tick_;
+  const RoundCallback& on_round_;
+  std::map<std::string, Observation> sent_;       ///< the open round's observations (for on_round_)
   Lookahead mode_;
   std::vector<std::optional<Promise>> promises_;
   std::vector<std::vector<std::size_t>> linked_;  ///< links of the observation last sent

@@ -260,6 +260,7 @@ void World::advance(std::span<const Act> acts) {
     path_of_[i]->append(tick_, c);
     links_.place(i, c);
   }
+  last_moves_ = std::move(moves);
   refresh_links();
 
   for (const auto& [from, d] : acting) {

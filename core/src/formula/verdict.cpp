@@ -25,8 +25,11 @@ Tick default_end_tick(const Scenario& scenario) {
   return last + step;
 }
 
-std::map<std::string, RobotVerdict> evaluate_missions(const Scenario& scenario,
-                                                      const std::map<std::string, TimedPath>& paths) {
+namespace {
+
+/// Both evaluations; `so_far` judges as evaluate_missions_so_far() does.
+std::map<std::string, RobotVerdict> evaluate(const Scenario& scenario, const std::map<std::string, TimedPath>& paths,
+                                             bool so_far) {
   std::map<std::string, RobotVerdict> out;
   for (const RobotSpec& r : scenario.robots)
     if (!paths.count(r.name)) throw InvalidArgument("evaluate_missions: no path for robot " + r.name);
@@ -42,16 +45,46 @@ std::map<std::string, RobotVerdict> evaluate_missions(const Scenario& scenario,
     const std::vector<Formula> texts = conjuncts(written.value());
     const std::vector<Formula> terms = conjuncts(m->formula);
     if (texts.size() != terms.size()) throw InvalidState("evaluate_missions: resolving changed the terms of " + r.name);
+    if (terms.size() != m->terms.size()) throw InvalidState("evaluate_missions: the terms of " + r.name + " do not classify one by one");
     RobotVerdict v;
     v.satisfied = true;
+    bool violated = false;
+    const Tick h = monitor.horizon();
     for (std::size_t i = 0; i < terms.size(); ++i) {
       const bool ok = monitor.holds(terms[i], 0);
-      v.terms.push_back({to_string(texts[i]), ok});
-      v.satisfied = v.satisfied && ok;
+      TermVerdict tv{to_string(texts[i]), ok, false};
+      if (so_far) {
+        // Decided iff no continuation after H can change it (verdict.hpp): the window is
+        // empty or over by H, or it opened by H and was met (F) or failed (G) inside [a, H]
+        // (with a <= H the Monitor's tail value s[H] is itself a tick of [a, H]).
+        const MissionTerm& t = m->terms[i];
+        const bool bounded = !t.interval.unbounded();
+        const bool over = bounded && (t.hi < t.lo || t.hi <= h);
+        const bool settled = t.lo <= h && (t.kind == TermKind::Eventually ? ok : !ok);
+        tv.undecided = !over && !settled;
+        if (tv.undecided) tv.satisfied = false;
+      }
+      violated = violated || (!tv.undecided && !tv.satisfied);
+      v.satisfied = v.satisfied && tv.satisfied;
+      v.undecided = v.undecided || tv.undecided;
+      v.terms.push_back(std::move(tv));
     }
+    if (violated) v.undecided = false;
     out.emplace(r.name, std::move(v));
   }
   return out;
+}
+
+}  // namespace
+
+std::map<std::string, RobotVerdict> evaluate_missions(const Scenario& scenario,
+                                                      const std::map<std::string, TimedPath>& paths) {
+  return evaluate(scenario, paths, false);
+}
+
+std::map<std::string, RobotVerdict> evaluate_missions_so_far(const Scenario& scenario,
+                                                             const std::map<std::string, TimedPath>& paths) {
+  return evaluate(scenario, paths, true);
 }
 
 }  // namespace mitl

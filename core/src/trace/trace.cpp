@@ -6,6 +6,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "trace_json.hpp"
+
 namespace mitl {
 
 namespace {
@@ -180,6 +182,24 @@ void pretty(const Json& j, int indent, std::string& out) {
 
 }  // namespace
 
+namespace trace_detail {
+
+Json event_to_json(const TraceEvent& e) { return event_json(e); }
+
+Json verdict_json(const std::map<std::string, RobotVerdict>& verdict) {
+  // An undecided verdict (a truncated trace) is written as null.
+  const auto word = [](bool satisfied, bool undecided) { return undecided ? Json(nullptr) : Json(satisfied); };
+  Json out = Json::object();
+  for (const auto& [name, v] : verdict) {
+    Json terms = Json::array();
+    for (const TermVerdict& t : v.terms) terms.push_back(Json{{"term", t.term}, {"satisfied", word(t.satisfied, t.undecided)}});
+    out[name] = Json{{"satisfied", word(v.satisfied, v.undecided)}, {"terms", std::move(terms)}};
+  }
+  return out;
+}
+
+}  // namespace trace_detail
+
 std::string write_trace(const Scenario& sc, const Recording& rec, const RunInfo& run) {
   Json j;
   j["format"] = "mitl-trace/1";
@@ -201,19 +221,14 @@ std::string write_trace(const Scenario& sc, const Recording& rec, const RunInfo&
   j["exchange"] = std::string(to_string(sc.exchange));
   if (sc.agiles().size() > 1 || sc.agile_strategy != AgileStrategy::Partition)
     j["agile_strategy"] = std::string(to_string(sc.agile_strategy));
+  if (rec.truncated) j["truncated"] = true;
   Json robots = Json::object();
   for (const RobotSpec& r : sc.robots) robots[r.name] = robot_json(sc, r, rec);
   j["robots"] = std::move(robots);
   Json events = Json::array();
   for (const TraceEvent& e : rec.events) events.push_back(event_json(e));
   j["events"] = std::move(events);
-  Json verdict = Json::object();
-  for (const auto& [name, v] : rec.verdict) {
-    Json terms = Json::array();
-    for (const TermVerdict& t : v.terms) terms.push_back(Json{{"term", t.term}, {"satisfied", t.satisfied}});
-    verdict[name] = Json{{"satisfied", v.satisfied}, {"terms", std::move(terms)}};
-  }
-  j["verdict"] = std::move(verdict);
+  j["verdict"] = trace_detail::verdict_json(rec.verdict);
   j["run"] = run_json(run);
   // Invalid UTF-8 (e.g. a reason string off the wire) is replaced, which keeps the writer total.
   std::string out;

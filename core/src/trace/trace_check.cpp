@@ -200,24 +200,27 @@ class Checker {
     }
     std::map<std::string, RobotVerdict> expected;
     try {
-      expected = evaluate_missions(sc, rec_.paths);
+      expected = rec_.truncated ? evaluate_missions_so_far(sc, rec_.paths) : evaluate_missions(sc, rec_.paths);
     } catch (const Error& e) {
       out_.add(std::string("verdict: cannot be re-evaluated: ") + e.what());
       return;
     }
-    const auto word = [](bool b) { return b ? std::string("satisfied") : std::string("violated"); };
+    const auto word_of = [](bool b, bool undecided) {
+      return undecided ? std::string("undecided") : b ? std::string("satisfied") : std::string("violated");
+    };
     for (const auto& [name, v] : rec_.verdict)
       if (!expected.count(name)) out_.add("robot " + name + ": verdict recorded, but it has no mission");
     for (const auto& [name, want] : expected) {
       if (p_.verdict_unreadable.count(name)) continue;  // the reader said why
       auto got = rec_.verdict.find(name);
       if (got == rec_.verdict.end()) {
-        out_.add("robot " + name + ": verdict missing or malformed (the monitor says " + word(want.satisfied) + ")");
+        out_.add("robot " + name + ": verdict missing or malformed (the monitor says " + word_of(want.satisfied, want.undecided) + ")");
         continue;
       }
       const RobotVerdict& v = got->second;
-      if (v.satisfied != want.satisfied)
-        out_.add("robot " + name + ": verdict says " + word(v.satisfied) + ", the monitor says " + word(want.satisfied));
+      if (v.satisfied != want.satisfied || v.undecided != want.undecided)
+        out_.add("robot " + name + ": verdict says " + word_of(v.satisfied, v.undecided) + ", the monitor says " +
+                 word_of(want.satisfied, want.undecided));
       if (v.terms.size() != want.terms.size()) {
         out_.add("robot " + name + ": verdict has " + std::to_string(v.terms.size()) + " terms, the mission has " +
                  std::to_string(want.terms.size()));
@@ -226,9 +229,9 @@ class Checker {
       for (std::size_t i = 0; i < want.terms.size(); ++i) {
         const std::string label = "robot " + name + ": term " + std::to_string(i) + " '" + want.terms[i].term + "'";
         if (v.terms[i].term != want.terms[i].term) out_.add(label + ": recorded with another text");
-        if (v.terms[i].satisfied != want.terms[i].satisfied)
-          out_.add(label + ": verdict says " + word(v.terms[i].satisfied) + ", the monitor says " +
-                   word(want.terms[i].satisfied));
+        if (v.terms[i].satisfied != want.terms[i].satisfied || v.terms[i].undecided != want.terms[i].undecided)
+          out_.add(label + ": verdict says " + word_of(v.terms[i].satisfied, v.terms[i].undecided) + ", the monitor says " +
+                   word_of(want.terms[i].satisfied, want.terms[i].undecided));
       }
     }
   }

@@ -39,7 +39,7 @@ int nesting(std::string_view text) {
 }
 
 const std::vector<std::string> kTopLevel = {"format",  "scenario", "ticks_per_unit", "map",
-                                            "regions", "cells",    "sensing",        "exchange", "agile_strategy",
+                                            "regions", "cells",    "sensing",        "exchange", "agile_strategy", "truncated",
                                             "robots",  "events",   "verdict",        "run"};
 
 class Reader {
@@ -67,6 +67,7 @@ class Reader {
     header(j);
     robots(Fields::member(j, "robots"));
     if (const Json* events = f_.array(Fields::member(j, "events"), "events")) read_events(*events, f_, out_);
+    truncated_ = out_.file.recording.truncated;
     verdict(Fields::member(j, "verdict"));
     if (const Json* run = f_.object(Fields::member(j, "run"), "run")) out_.file.run.json = run->dump();
   }
@@ -108,6 +109,9 @@ class Reader {
       sc().exchange = *mode;
     } else if (exchange) {
       f_.problem("exchange", "'" + *exchange + "' is not \"paper\", \"eager\" or \"direct\"");
+    }
+    if (const Json* tr = Fields::member(j, "truncated")) {
+      if (auto b = f_.boolean(tr, "truncated")) out_.file.recording.truncated = *b;
     }
     if (const Json* st = Fields::member(j, "agile_strategy")) {
       const auto text = f_.string(st, "agile_strategy");
@@ -338,7 +342,9 @@ class Reader {
       RobotVerdict rv;
       if (f_.object(&item.value(), key)) {
         f_.unknown_keys(item.value(), key, {"satisfied", "terms"}, "a verdict");
-        if (auto sat = f_.boolean(Fields::member(item.value(), "satisfied"), key + ".satisfied")) rv.satisfied = *sat;
+        const Json* rsat = Fields::member(item.value(), "satisfied");
+        if (rsat != nullptr && rsat->is_null() && truncated_) rv.undecided = true;
+        else if (auto sat = f_.boolean(rsat, key + ".satisfied")) rv.satisfied = *sat;
         if (const Json* terms = f_.array(Fields::member(item.value(), "terms"), key + ".terms")) {
           for (std::size_t i = 0; i < terms->size(); ++i) {
             const std::string tkey = index(key + ".terms", i);
@@ -347,7 +353,10 @@ class Reader {
             f_.unknown_keys(t, tkey, {"term", "satisfied"}, "a term verdict");
             TermVerdict tv;
             if (auto text = f_.string(Fields::member(t, "term"), tkey + ".term")) tv.term = *text;
-            if (auto sat = f_.boolean(Fields::member(t, "satisfied"), tkey + ".satisfied")) tv.satisfied = *sat;
+            // null: undecided, which only a truncated trace may say (docs/trace.md).
+            const Json* tsat = Fields::member(t, "satisfied");
+            if (tsat != nullptr && tsat->is_null() && truncated_) tv.undecided = true;
+            else if (auto sat = f_.boolean(tsat, tkey + ".satisfied")) tv.satisfied = *sat;
             rv.terms.push_back(std::move(tv));
           }
         }
@@ -360,6 +369,7 @@ class Reader {
   ParsedTrace& out_;
   Fields f_;
   bool model_ok_ = false;  ///< the header's share of ParsedTrace::model_ok
+  bool truncated_ = false;  ///< "truncated": true was read (undecided verdicts allowed)
 };
 
 }  // namespace

@@ -17,10 +17,15 @@ namespace mitl {
 struct TermVerdict {
   std::string term;  ///< the term's text, cells as written in the mission
   bool satisfied = false;
+  /// Only for a run cut short (evaluate_missions_so_far()): no continuation of the recorded
+  /// ticks is known, and the term's verdict depends on one. `satisfied` is then false.
+  bool undecided = false;
   friend bool operator==(const TermVerdict&, const TermVerdict&) = default;
 };
 struct RobotVerdict {
-  bool satisfied = false;
+  bool satisfied = false;  ///< every term satisfied
+  /// No term violated but some undecided (a run cut short); `satisfied` is then false.
+  bool undecided = false;
   std::vector<TermVerdict> terms;
   friend bool operator==(const RobotVerdict&, const RobotVerdict&) = default;
 };
@@ -36,5 +41,13 @@ Tick default_end_tick(const Scenario& scenario);
 /// robots x ticks.
 std::map<std::string, RobotVerdict> evaluate_missions(const Scenario& scenario,
                                                       const std::map<std::string, TimedPath>& paths);
+
+/// evaluate_missions() for a run cut short after the last tick H of `paths` (a journal whose
+/// writer died, docs/trace.md "Truncated traces"): a term is decided only when no continuation
+/// of the run can change its verdict, i.e. when its window [a, b] (in ticks) is empty or ends at
+/// or before H, or when a ≤ H and it is an F already met or a G already failed in [a, H].
+/// Every other term is `undecided`. A decided term has the Monitor's verdict on `paths`.
+std::map<std::string, RobotVerdict> evaluate_missions_so_far(const Scenario& scenario,
+                                                             const std::map<std::string, TimedPath>& paths);
 
 }  // namespace mitl

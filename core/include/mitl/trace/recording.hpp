@@ -67,6 +67,9 @@ struct Recording {
   std::map<std::string, TimedPath> paths;
   std::vector<TraceEvent> events;               ///< in tick order, then in order of occurrence
   std::map<std::string, RobotVerdict> verdict;  ///< heavy robots with a mission
+  /// The run was cut short (rebuilt from a journal whose writer died): the paths end at the
+  /// last tick recorded, and the verdict is evaluate_missions_so_far()'s (terms may be undecided).
+  bool truncated = false;
   friend bool operator==(const Recording&, const Recording&) = default;
 };
 

@@ -23,6 +23,12 @@ enum class Lookahead {
   Off,  ///< a round at every tick for every robot (the plain lockstep; same trace)
 };
 
+/// Called for every closed round, before its decisions are applied: the tick, the observations
+/// sent and the decisions received (a robot asked but missing missed its deadline). Runs on
+/// the thread that advances the world, like TickCallback.
+using RoundCallback = std::function<void(Tick, const std::map<std::string, Observation>&,
+                                         const std::map<std::string, Decision>&)>;
+
 /// How the loop asks the agents.
 struct LoopOptions {
   Lookahead lookahead = Lookahead::On;
@@ -30,6 +36,8 @@ struct LoopOptions {
   /// For a robot a fault will hit at that tick (a killed or stopped process): its promises must
   /// not move it on after it is gone, and its loss is noticed as in the plain lockstep run.
   std::map<std::string, Tick> lockstep_from;
+  /// Sees every round (e.g. the journal, journal_recorder.hpp); may be empty.
+  RoundCallback on_round;
 };
 
 /// What the loop did, for the trace's "run" object.

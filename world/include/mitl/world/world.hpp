@@ -68,6 +68,9 @@ class World {
   [[nodiscard]] const std::vector<std::size_t>& linked(std::size_t i) const { return links_.linked(i); }
   /// Robot i's observation for tick() (as observations() has it); i must be live.
   [[nodiscard]] Observation observation(std::size_t i) const;
+  /// (roster position, new cell) of every robot whose cell changed at tick(), by the last
+  /// advance(), in roster order: what a journal records of a tick (journal_writer.hpp).
+  [[nodiscard]] const std::vector<std::pair<std::size_t, Cell>>& last_moves() const { return last_moves_; }
   /// Roster positions of the live robots with a message delivered at tick(), ascending.
   [[nodiscard]] const std::vector<std::size_t>& mail() const { return mail_; }
   /// Roster positions of the robots whose links may have changed since the last call (a
@@ -129,6 +132,7 @@ class World {
   LinkIndex links_;              // the link graph of the live robots at tick_
   std::vector<Pending> pending_;
   std::vector<std::size_t> mail_;                // live recipients of deliveries at tick_
+  std::vector<std::pair<std::size_t, Cell>> last_moves_;  // see last_moves()
   std::vector<std::size_t> link_changes_;        // see take_link_changes()
   std::vector<char> link_changed_;               // membership of link_changes_
   std::vector<TimedPath*> path_of_;              // roster position -> rec_.paths entry

@@ -1,0 +1,59 @@
+#pragma once
+/// \file journal_reader.hpp
+/// Reads a run journal (journal_writer.hpp), complete or cut off, back into the run it records:
+/// the scenario as run, the recording up to the last tick the file holds, the rounds, and,
+/// for a complete journal, the verdict and the "run" object the writer ended with. From that
+/// `journal_trace()` writes the run's trace (`mitl trace`).
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "mitl/base/diagnostic.hpp"
+#include "mitl/base/result.hpp"
+#include "mitl/journal/journal_writer.hpp"
+#include "mitl/model/message.hpp"
+#include "mitl/model/scenario.hpp"
+#include "mitl/trace/recording.hpp"
+#include "mitl/trace/trace.hpp"
+
+namespace mitl {
+
+/// One closed round as the journal holds it.
+struct JournalRound {
+  Tick tick = 0;
+  std::map<std::string, Observation> observations;
+  std::map<std::string, Decision> decisions;
+  friend bool operator==(const JournalRound&, const JournalRound&) = default;
+};
+
+/// A journal read back.
+struct Journal {
+  JournalHeader header;
+  /// The scenario loaded from the journal's text, with the recorded overrides applied.
+  Scenario scenario;
+  /// Paths over ticks 0 .. ticks-1 and the events up to there; `verdict` is the written one
+  /// for a complete journal and evaluate_missions_so_far()'s (with `truncated` set) otherwise.
+  Recording recording;
+  Tick ticks = 1;                     ///< ticks covered (the paths' length)
+  std::vector<JournalRound> rounds;   ///< in tick order
+  bool complete = false;              ///< `/mitl/end` read and the MCAP file closed properly
+  /// Empty when complete; else where and why the journal stops.
+  std::string truncation;
+  /// The "run" object: `/mitl/end`'s for a complete journal, else `/mitl/run`'s with
+  /// "journal": {"truncated_at_tick": ..., "stopped": ...} added.
+  RunInfo run;
+};
+
+/// Reads the journal at `path`. Failure (a Diagnostic naming the file and, for a bad record,
+/// the channel and the key): not an MCAP file, a damaged record before the end, no
+/// `/mitl/run` first, a scenario that no longer loads, a payload that is not what its channel
+/// says (bad JSON, a missing or mistyped key, ticks out of order, a robot index off the
+/// roster). A journal cut off at its end is not a failure. Never throws.
+Result<Journal, Diagnostic> read_journal(const std::string& path);
+
+/// The trace of a journal: write_trace() of its scenario, recording and run. For a complete
+/// journal this is the trace the run wrote (trace.json), byte for byte.
+std::string journal_trace(const Journal& journal);
+
+}  // namespace mitl
