@@ -28,11 +28,11 @@ endfunction()
 
 # ---- unit: core ----
 foreach(t agile_plan campaign central decompose exchange_bound experiment_stats formula_parser formula_printer hosts_file link mission monitor multi_agile replan scenario
-          planning_campaign scenario_generator scenario_sweep soundness sweep synth term_timeline timed_path trace trace_reader)
+          planning_campaign scenario_generator scenario_sweep soundness sweep synth term_timeline timed_path trace trace_reader mcap)
   mitl_add_test(${t}_test unit/core/${t}_test.cpp unit LIBS mitl::core mitl::world mitl::agents)
 endforeach()
 # ---- unit: world (with the agents over InMemoryBus) ----
-foreach(t world simulation lookahead link_index)
+foreach(t world simulation lookahead link_index journal)
   mitl_add_test(${t}_test unit/world/${t}_test.cpp unit LIBS mitl::world mitl::agents)
 endforeach()
 # ---- unit: protocol (the sessions and the wire rules, no DDS) ----
@@ -41,7 +41,7 @@ foreach(t convert run_secret world_session agent_session)
 endforeach()
 
 # ---- integration: the command line ----
-foreach(t cli experiment experiment_planning generate render replay)
+foreach(t cli experiment experiment_planning generate journal_node render replay)
   mitl_add_test(${t}_test integration/${t}_test.cpp integration LIBS mitl::world mitl::agents mitl::protocol)
 endforeach()
 

@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
+#include <optional>
 
 #include "cli_support.hpp"
 #include "command.hpp"
@@ -26,6 +28,7 @@ struct SimOptions {
   std::uint64_t seed = 1;
   std::string lookahead = "on";
   bool journal_sync = false;
+  bool no_journal = false;
 };
 
 int run_sim(const SimOptions& o) {
@@ -59,22 +62,29 @@ int run_sim(const SimOptions& o) {
   header.end_tick = default_end_tick(sc);
   header.run_json = nlohmann::ordered_json{{"transport", "in-memory"}, {"processes", 1}, {"lookahead", o.lookahead}}.dump();
   const std::string journal_path = (std::filesystem::path(o.out) / "run.mcap").string();
-  auto journal = JournalWriter::create(journal_path, sc, header);
-  if (!journal) fail("--out: " + journal.error().format());
-  JournalPolicy policy;
-  policy.sync = o.journal_sync;
-  JournalRecorder recorder(*journal.value(), policy);
+  std::unique_ptr<JournalWriter> journal;
+  std::optional<JournalRecorder> recorder;
   LoopOptions loop;
   loop.lookahead = o.lookahead == "off" ? Lookahead::Off : Lookahead::On;
-  recorder.attach(loop);
+  if (!o.no_journal) {
+    auto created = JournalWriter::create(journal_path, sc, header);
+    if (!created) fail("--out: " + created.error().format());
+    journal = std::move(created.value());
+    JournalPolicy policy;
+    policy.sync = o.journal_sync;
+    recorder.emplace(*journal, policy);
+    recorder->attach(loop);
+  }
   const auto t0 = std::chrono::steady_clock::now();
   World world(sc, faults);
-  const LoopStats stats = run_world(world, bus, [&](const World& w) { recorder.on_tick(w); }, loop);
+  TickCallback on_tick;
+  if (recorder) on_tick = [&](const World& w) { recorder->on_tick(w); };
+  const LoopStats stats = run_world(world, bus, on_tick, loop);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   nlohmann::ordered_json run = {{"transport", "in-memory"}, {"processes", 1}, {"wall_s", wall},
                                 {"lookahead", o.lookahead}, {"rounds", stats.rounds}, {"agent_steps", stats.agent_steps}};
-  if (!recorder.finish(world, RunInfo{run.dump()})) fail("--out: cannot write the journal " + journal_path);
+  if (recorder && !recorder->finish(world, RunInfo{run.dump()})) fail("--out: cannot write the journal " + journal_path);
   const std::string path = (std::filesystem::path(o.out) / "trace.json").string();
   std::ofstream f(path);
   f << write_trace(sc, world.recording(), RunInfo{run.dump()});
@@ -90,6 +100,7 @@ Runner add_sim(CLI::App& app) {
   sub->add_option("scenario", o->scenario, "Scenario YAML file")->required();
   sub->add_option("--out", o->out, "Output directory for trace.json and the journal run.mcap")->required();
   sub->add_flag("--journal-sync", o->journal_sync, "fdatasync the journal at every flush (survives a machine crash, slower)");
+  sub->add_flag("--no-journal", o->no_journal, "Write no journal (run.mcap), only trace.json: for measuring what the journal costs");
   sub->add_option("--exchange", o->exchange, "Request exchange: paper (two rounds), eager or direct (round 2 by earliest due request)")
       ->check(CLI::IsMember({"paper", "eager", "direct"}));
   sub->add_option("--agile-strategy", o->agile_strategy, "partition | staggered: overrides the scenario's agile_strategy (its ticks_per_unit stays as loaded)")

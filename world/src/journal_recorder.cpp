@@ -71,6 +71,7 @@ void JournalRecorder::on_tick(const World& world) {
   t.links = changed ? &pairs_ : nullptr;
   std::lock_guard<std::mutex> lock(mutex_);
   writer_.tick(t);
+  if (policy_.flush_ticks > 0 && t.tick % policy_.flush_ticks == 0 && !failed_ && !writer_.flush(policy_.sync)) failed_ = true;
 }
 
 bool JournalRecorder::finish(const World& world, const RunInfo& run) {

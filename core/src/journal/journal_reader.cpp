@@ -24,7 +24,9 @@ class Reader {
     if (!file) return Result<Journal, Diagnostic>::failure(file.error());
     const mcap::McapFile& f = file.value();
     const mcap::Channel* run = f.channel("/mitl/run");
-    if (run == nullptr) return fail("", "no /mitl/run channel: not a mitl-coord journal");
+    if (run == nullptr)
+      return fail("", f.complete ? "no /mitl/run channel: not a mitl-coord journal"
+                                 : "no /mitl/run message: the journal ends before the run started");
     const mcap::Channel* ticks = f.channel("/mitl/ticks");
     const mcap::Channel* rounds = f.channel("/mitl/round");
     const mcap::Channel* end = f.channel("/mitl/end");

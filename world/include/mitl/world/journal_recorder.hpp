@@ -28,6 +28,9 @@ struct JournalPolicy {
   /// Also fdatasync(2) at every flush (--journal-sync): survives a machine crash, costs a
   /// disk round trip per flush.
   bool sync = false;
+  /// Also flush after every this many ticks (0: only by time). Deterministic chunking, for
+  /// tests that cut a journal between chunks of a run that takes milliseconds.
+  Tick flush_ticks = 0;
 };
 
 /// Records one run. Usage: construct with the writer, call attach() on the loop's options,
