@@ -15,6 +15,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -28,6 +29,7 @@
 #include "mitl/protocol/run_secret.hpp"
 #include "netns_hosts.hpp"
 #include "process_group.hpp"
+#include "mitl/journal/journal_reader.hpp"
 #include "run_summary.hpp"
 #include "trace_reader.hpp"
 
@@ -86,7 +88,10 @@ Fault parse_fault_arg(const std::string& arg, const Scenario& sc, const HostsFil
   if (!parsed) fail("--fault " + arg + ": " + parsed.error());
   Fault f;
   f.spec = std::move(parsed).value();
-  if (!f.spec.robot.empty()) {
+  if (f.spec.kind == FaultKind::Kill && f.spec.robot == kWorldProcess) {
+    // kill:world@T: the world dies; its journal keeps the run up to then (mitl trace).
+    if (sc.robot(kWorldProcess)) fail("--fault " + arg + ": '" + std::string(kWorldProcess) + "' names both a robot and the world");
+  } else if (!f.spec.robot.empty()) {
     if (!sc.robot(f.spec.robot)) fail("--fault " + arg + ": no robot named '" + f.spec.robot + "' in " + sc.file);
     f.robots = {f.spec.robot};
   }
@@ -480,6 +485,25 @@ int run_launch(const LaunchOptions& o) {
   for (const auto& [name, c] : group.children()) killed = killed || (c.exit_code && *c.exit_code == 128 + SIGKILL);
   if (killed) remove_stale_port_files(o.domain);  // every process of the run has exited
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  const bool world_killed = std::any_of(faults.begin(), faults.end(), [](const Fault& f) {
+    return f.spec.kind == FaultKind::Kill && f.spec.robot == kWorldProcess && f.fired;
+  });
+  if (world_killed) {
+    // The world died with the run in its memory, but not only there: its journal holds every
+    // tick it flushed (at most --journal-ms before the kill), from which the trace is rebuilt.
+    const std::string journal = (fs::path(o.out) / "run.mcap").string();
+    auto j = read_journal(journal);
+    if (!j) {
+      std::cerr << "launch: the world was killed and its journal does not read: " << j.error().format() << "\n";
+      return 70;
+    }
+    const std::string trace = (fs::path(o.out) / "trace.json").string();
+    std::ofstream(trace, std::ios::binary) << journal_trace(j.value());
+    std::cout << "the world was killed: " << trace << " rebuilt from " << journal << " ("
+              << (j.value().complete ? std::string("complete") : "ticks 0.." + std::to_string(j.value().ticks - 1)) << ")\n";
+    const int code = print_run_summary(std::cout, sc, read_recording(trace), trace, wall);
+    return code;
+  }
   if (world_code != 0 && world_code != 1) {
     std::cerr << "launch: mitl-world exited with code " << world_code << "; see " << logs << "/world.log\n";
     return world_code == 2 ? kBadInput : 70;

@@ -72,15 +72,22 @@ int print_run_summary(std::ostream& out, const Scenario& sc, const Recording& re
         out << "  Eq. 8 does not hold at the fastest heavy robot's speed: " << d.robot
             << " may sweep past a robot (mitl check)\n";
   }
-  bool all = true;
+  bool all = true, undecided = false;
   for (const auto& [robot, v] : rec.verdict) {
     all = all && v.satisfied;
-    out << robot << ": " << (v.satisfied ? "satisfied" : "VIOLATED");
+    undecided = undecided || v.undecided;
+    out << robot << ": " << (v.satisfied ? "satisfied" : v.undecided ? "undecided" : "VIOLATED");
     for (const auto& t : v.terms)
-      if (!t.satisfied) out << "  [violated: " << t.term << "]";
+      if (!t.satisfied) out << "  [" << (t.undecided ? "undecided" : "violated") << ": " << t.term << "]";
     out << "\n";
   }
-  out << "verdict: " << (all ? "all missions hold" : "some mission does not hold") << "\n";
+  if (rec.truncated && !rec.paths.empty())
+    out << "the run was cut short at tick " << rec.paths.begin()->second.ticks() - 1
+        << ": a term whose window had not closed is undecided\n";
+  out << "verdict: "
+      << (all ? "all missions hold" : undecided && rec.truncated ? "not every mission was decided before the run ended"
+                                                                  : "some mission does not hold")
+      << "\n";
   out << "trace: " << trace_path << "  (" << std::setprecision(3) << wall_s << " s wall)\n";
   return all ? 0 : 1;
 }
