@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
 
 #include "support/shell.hpp"
 #include "support/soundness_scenario.hpp"
@@ -19,6 +20,7 @@
 #include <string>
 
 #include "mitl/agents/make_agent.hpp"
+#include "mitl/trace/trace.hpp"
 #include "mitl/world/lockstep.hpp"
 
 namespace {
@@ -299,6 +301,61 @@ TEST_F(Launch, BadFaultSpecIsBadInput) {
   EXPECT_NE(r.output.find("R9"), std::string::npos) << r.output;
   launch("bad2", "--fault explode:R1", r);
   EXPECT_EQ(r.code, 2);
+}
+
+// The world is the single point of failure of a run, but not of its record: killed at random
+// moments of a 16-robot launch, it leaves a journal from which the launch rebuilds a trace that
+// obeys every rule, covers a prefix of the run, and whose decided verdicts are the full run's.
+// MITL_WORLD_KILLS sets how many moments (default 5; the closing note of issue 19 used 20).
+TEST_F(Launch, KilledWorldLeavesAJournalTheTraceIsRebuiltFrom) {
+  const fs::path scenario = dir_ / "g16.yaml";
+  ASSERT_EQ(run(kCli + " generate --robots 16 --seed 3 --out " + scenario.string()).code, 0);
+  const Result full = run(kCli + " sim " + scenario.string() + " --out " + (dir_ / "full").string());
+  ASSERT_EQ(full.code, 0) << full.output;
+  const auto whole = load(dir_ / "full" / "trace.json");
+  const int ticks = whole["robots"]["R1"]["path"]["ticks"].get<int>();
+  const int k = whole["ticks_per_unit"].get<int>();
+  const int kills = std::getenv("MITL_WORLD_KILLS") ? std::atoi(std::getenv("MITL_WORLD_KILLS")) : 5;
+  std::mt19937 rng(19);
+  for (int n = 0; n < kills; ++n) {
+    const int at = 1 + static_cast<int>(rng() % static_cast<unsigned>(ticks / k - 1));  // time units
+    Result r;
+    const std::string out =
+        launch("kill-world-" + std::to_string(n), "--fault kill:world@" + std::to_string(at), r, scenario.string());
+    ASSERT_TRUE(r.code == 0 || r.code == 1) << r.output;
+    ASSERT_NE(r.output.find("fault: killed world at tick"), std::string::npos) << r.output;
+    ASSERT_NE(r.output.find("rebuilt from"), std::string::npos) << r.output;
+    const std::string text = slurp_file(fs::path(out) / "trace.json");
+    const auto problems = mitl::check_trace(text);
+    EXPECT_TRUE(problems.problems.empty()) << "kill at " << at << ": " << problems.problems.front();
+    const auto t = nlohmann::json::parse(text);
+    const int covered = t["robots"]["R1"]["path"]["ticks"].get<int>();
+    EXPECT_LE(covered, ticks);
+    if (covered < ticks) {
+      EXPECT_TRUE(t.value("truncated", false)) << "kill at " << at;
+    }
+    // Every path is the full run's over the covered ticks; every decided verdict is its verdict.
+    for (const auto& [robot, spec] : t["robots"].items()) {
+      const auto& mine = spec["path"]["changes"];
+      const auto& all = whole["robots"][robot]["path"]["changes"];
+      std::size_t i = 0;
+      for (; i < mine.size(); ++i) EXPECT_EQ(mine[i], all[i]) << robot << " kill at " << at;
+      if (i < all.size()) {
+        EXPECT_GE(all[i][0].get<int>(), covered) << robot << ": a change of a covered tick is missing";
+      }
+    }
+    for (const auto& [robot, v] : t["verdict"].items()) {
+      for (std::size_t i = 0; i < v["terms"].size(); ++i) {
+        const auto& term = v["terms"][i];
+        if (!term["satisfied"].is_null()) {
+          EXPECT_EQ(term["satisfied"], whole["verdict"][robot]["terms"][i]["satisfied"]) << robot << " term " << i << " kill at " << at;
+        }
+      }
+    }
+    // No process of the run outlives the launch (the rebuilt trace names none: look by directory).
+    const Result left = run("pgrep -f -- '--out " + out + "( |$)' || true");
+    EXPECT_TRUE(left.output.find_first_not_of(" \n") == std::string::npos) << "left running: " << left.output;
+  }
 }
 
 // Partial acceptance across processes: scenarios of the soundness family in which some
