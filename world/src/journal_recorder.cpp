@@ -41,22 +41,26 @@ void JournalRecorder::on_tick(const World& world) {
   seen_events_ = events.size();
   // Links change only where a robot moved or was dropped: look at those robots alone.
   if (partners_.size() != world.size()) partners_.assign(world.size(), {});
-  std::vector<std::size_t> touched;
+  std::vector<std::size_t>& touched = touched_;  // reused: a tick must not cost an allocation
+  touched.clear();
   for (const auto& [i, c] : world.last_moves()) touched.push_back(i);
   for (const TraceEvent& e : fresh)
     if (e.type == EventKind::Drop) touched.push_back(world.index_of(e.robot));
   if (world.tick() == 1)
     for (std::size_t i = 0; i < world.size(); ++i) touched.push_back(i);  // the links of the start
   bool changed = false;
+  static const std::vector<std::size_t> kNone;
   for (const std::size_t i : touched) {
-    std::set<std::size_t> now;
-    if (world.live(i))
-      for (const std::size_t j : world.linked(i)) now.insert(j);
+    // World::linked() is sorted, like partners_: the common case (no change) allocates nothing.
+    const std::vector<std::size_t>& now = world.live(i) ? world.linked(i) : kNone;
     if (now == partners_[i]) continue;
     changed = true;
-    for (const std::size_t j : partners_[i]) partners_[j].erase(i);
-    for (const std::size_t j : now) partners_[j].insert(i);
-    partners_[i] = std::move(now);
+    for (const std::size_t j : partners_[i]) std::erase(partners_[j], i);
+    for (const std::size_t j : now) {
+      auto& p = partners_[j];
+      p.insert(std::lower_bound(p.begin(), p.end(), i), i);
+    }
+    partners_[i] = now;
   }
   if (changed) {
     pairs_.clear();

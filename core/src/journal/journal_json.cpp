@@ -1,41 +1,72 @@
 // JSON forms of observations and decisions (journal_json.hpp). Field names follow message.hpp.
 #include "journal_json.hpp"
 
+#include <algorithm>
+#include <charconv>
 #include <limits>
 
 namespace mitl::journal_detail {
 namespace {
 
-Json cell_json(Cell c) { return Json::array({c.row, c.col}); }
-
-Json message_json(const RadioMessage& m) {
-  Json j;
-  j["sender"] = m.sender;
-  j["recipient"] = m.recipient;
-  j["seq"] = m.seq;
-  j["kind"] = m.kind == MessageKind::Ack ? "ack" : "requests";
-  if (m.kind == MessageKind::Ack) {
-    j["ack_seq"] = m.ack_seq;
-    j["accepted"] = m.accepted;
-  } else {
-    Json rs = Json::array();
-    for (const Request& r : m.requests) rs.push_back(Json{{"origin", r.origin}, {"target", r.target}, {"formula", r.formula}});
-    j["requests"] = std::move(rs);
-  }
-  return j;
+void cell_to(std::string& out, Cell c) {
+  out += '[';
+  append_int(out, c.row);
+  out += ',';
+  append_int(out, c.col);
+  out += ']';
 }
 
-Json report_json(const AgentReport& r) {
-  Json j;
-  j["kind"] = r.kind == AgentReport::Kind::Plan ? "plan" : r.kind == AgentReport::Kind::Replan ? "replan" : "no_solution";
-  j["accepted"] = r.accepted;
-  j["mission"] = r.mission;
-  j["requests"] = r.requests;
-  Json os = Json::array();
-  for (const RequestOutcome& o : r.outcomes)
-    os.push_back(Json{{"accepted", o.accepted}, {"reason", static_cast<int>(o.reason)}, {"detail", o.detail}});
-  j["outcomes"] = std::move(os);
-  return j;
+void message_to(std::string& out, const RadioMessage& m) {
+  out += "{\"sender\":";
+  append_json_string(out, m.sender);
+  out += ",\"recipient\":";
+  append_json_string(out, m.recipient);
+  out += ",\"seq\":";
+  append_int(out, m.seq);
+  if (m.kind == MessageKind::Ack) {
+    out += ",\"kind\":\"ack\",\"ack_seq\":";
+    append_int(out, m.ack_seq);
+    out += ",\"accepted\":[";
+    for (std::size_t i = 0; i < m.accepted.size(); ++i) out += (i ? ",": "") + std::string(m.accepted[i] ? "true" : "false");
+    out += "]}";
+  } else {
+    out += ",\"kind\":\"requests\",\"requests\":[";
+    for (std::size_t i = 0; i < m.requests.size(); ++i) {
+      const Request& r = m.requests[i];
+      out += i ? ",{\"origin\":" : "{\"origin\":";
+      append_json_string(out, r.origin);
+      out += ",\"target\":";
+      append_json_string(out, r.target);
+      out += ",\"formula\":";
+      append_json_string(out, r.formula);
+      out += '}';
+    }
+    out += "]}";
+  }
+}
+
+void report_to(std::string& out, const AgentReport& r) {
+  out += "{\"kind\":";
+  out += r.kind == AgentReport::Kind::Plan ? "\"plan\"" : r.kind == AgentReport::Kind::Replan ? "\"replan\"" : "\"no_solution\"";
+  out += r.accepted ? ",\"accepted\":true,\"mission\":" : ",\"accepted\":false,\"mission\":";
+  append_json_string(out, r.mission);
+  out += ",\"requests\":[";
+  for (std::size_t i = 0; i < r.requests.size(); ++i) {
+    if (i) out += ',';
+    append_json_string(out, r.requests[i]);
+  }
+  out += "],\"outcomes\":[";
+  for (std::size_t i = 0; i < r.outcomes.size(); ++i) {
+    const RequestOutcome& o = r.outcomes[i];
+    out += i ? ",{\"accepted\":" : "{\"accepted\":";
+    out += o.accepted ? "true" : "false";
+    out += ",\"reason\":";
+    append_int(out, static_cast<int>(o.reason));
+    out += ",\"detail\":";
+    append_json_string(out, o.detail);
+    out += '}';
+  }
+  out += "]}";
 }
 
 /// Reads typed members; the first problem wins and later reads are no-ops.
@@ -156,32 +187,74 @@ std::vector<RadioMessage> messages_from(const Json& j, const char* name, const s
 
 }  // namespace
 
-Json observation_json(const Observation& o) {
-  Json j;
-  j["tick"] = o.tick;
-  j["cell"] = cell_json(o.cell);
-  j["linked"] = o.linked;
-  Json inbox = Json::array();
-  for (const RadioMessage& m : o.inbox) inbox.push_back(message_json(m));
-  j["inbox"] = std::move(inbox);
-  return j;
+void append_int(std::string& out, std::int64_t v) {
+  char buf[24];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
 }
 
-Json decision_json(const Decision& d) {
-  Json j;
-  j["tick"] = d.tick;
-  j["next"] = cell_json(d.next);
-  Json outbox = Json::array();
-  for (const RadioMessage& m : d.outbox) outbox.push_back(message_json(m));
-  j["outbox"] = std::move(outbox);
-  Json reports = Json::array();
-  for (const AgentReport& r : d.reports) reports.push_back(report_json(r));
-  j["reports"] = std::move(reports);
-  j["quiet_until"] = d.quiet_until;
-  Json moves = Json::array();
-  for (const PromisedMove& m : d.moves) moves.push_back(Json::array({m.tick, m.next.row, m.next.col}));
-  j["moves"] = std::move(moves);
-  return j;
+void append_json_string(std::string& out, std::string_view s) {
+  // Plain ASCII without quotes, backslashes or controls (names, formulas) is copied as it is;
+  // anything else goes through the JSON library's escaping.
+  const bool plain = std::all_of(s.begin(), s.end(), [](char ch) {
+    const auto u = static_cast<unsigned char>(ch);
+    return u >= 0x20 && u < 0x7F && ch != '"' && ch != '\\';
+  });
+  if (plain) {
+    out += '"';
+    out.append(s);
+    out += '"';
+  } else {
+    out += Json(std::string(s)).dump(-1, ' ', false, Json::error_handler_t::replace);
+  }
+}
+
+void append_observation_json(std::string& out, const Observation& o) {
+  out += "{\"tick\":";
+  append_int(out, o.tick);
+  out += ",\"cell\":";
+  cell_to(out, o.cell);
+  out += ",\"linked\":[";
+  for (std::size_t i = 0; i < o.linked.size(); ++i) {
+    if (i) out += ',';
+    append_json_string(out, o.linked[i]);
+  }
+  out += "],\"inbox\":[";
+  for (std::size_t i = 0; i < o.inbox.size(); ++i) {
+    if (i) out += ',';
+    message_to(out, o.inbox[i]);
+  }
+  out += "]}";
+}
+
+void append_decision_json(std::string& out, const Decision& d) {
+  out += "{\"tick\":";
+  append_int(out, d.tick);
+  out += ",\"next\":";
+  cell_to(out, d.next);
+  out += ",\"outbox\":[";
+  for (std::size_t i = 0; i < d.outbox.size(); ++i) {
+    if (i) out += ',';
+    message_to(out, d.outbox[i]);
+  }
+  out += "],\"reports\":[";
+  for (std::size_t i = 0; i < d.reports.size(); ++i) {
+    if (i) out += ',';
+    report_to(out, d.reports[i]);
+  }
+  out += "],\"quiet_until\":";
+  append_int(out, d.quiet_until);
+  out += ",\"moves\":[";
+  for (std::size_t i = 0; i < d.moves.size(); ++i) {
+    out += i ? ",[" : "[";
+    append_int(out, d.moves[i].tick);
+    out += ',';
+    append_int(out, d.moves[i].next.row);
+    out += ',';
+    append_int(out, d.moves[i].next.col);
+    out += ']';
+  }
+  out += "]}";
 }
 
 std::optional<Observation> observation_from(const Json& j, const std::string& key, std::string& problem) {

@@ -49,6 +49,50 @@ Json entity(std::uint64_t ns, const std::string& id) {
               {"triangles", Json::array()}, {"texts", Json::array()}, {"models", Json::array()}};
 }
 
+void append_time(std::string& out, std::uint64_t ns) {
+  out += "{\"sec\":";
+  journal_detail::append_int(out, static_cast<std::int64_t>(ns / 1000000000ULL));
+  out += ",\"nsec\":";
+  journal_detail::append_int(out, static_cast<std::int64_t>(ns % 1000000000ULL));
+  out += '}';
+}
+
+/// A cell centre's coordinate: an integer plus one half, written exactly ("3.5", "-0.5").
+void append_half(std::string& out, int twice) {
+  if (twice < 0 && twice > -2) out += '-';  // -0.5
+  journal_detail::append_int(out, twice / 2);
+  out += (twice % 2 != 0) ? ".5" : "";
+}
+
+/// The entity of one robot at its cell, written directly: it is written for every robot in
+/// every time unit in which it moved, which at a thousand robots is most of the journal's work.
+void append_robot_entity(std::string& out, const std::string& name, bool heavy, Cell c, std::uint64_t ns) {
+  auto position = [&](const char* z) {
+    out += "{\"position\":{\"x\":";
+    append_half(out, 2 * c.col + 1);
+    out += ",\"y\":";
+    append_half(out, -(2 * c.row + 1));
+    out += ",\"z\":";
+    out += z;
+    out += "},\"orientation\":{\"x\":0,\"y\":0,\"z\":0,\"w\":1}}";
+  };
+  out += "{\"timestamp\":";
+  append_time(out, ns);
+  out += ",\"frame_id\":\"map\",\"id\":";
+  journal_detail::append_json_string(out, "robot/" + name);
+  out += ",\"lifetime\":{\"sec\":0,\"nsec\":0},\"frame_locked\":false,\"metadata\":[{\"key\":\"kind\",\"value\":";
+  out += heavy ? "\"heavy\"" : "\"agile\"";
+  out += "}],\"arrows\":[],\"cubes\":[{\"pose\":";
+  position("0.4");
+  out += ",\"size\":{\"x\":0.8,\"y\":0.8,\"z\":0.8},\"color\":";
+  out += heavy ? "{\"r\":0.2,\"g\":0.45,\"b\":0.9,\"a\":1}" : "{\"r\":1,\"g\":0.55,\"b\":0.1,\"a\":1}";
+  out += "}],\"spheres\":[],\"cylinders\":[],\"lines\":[],\"triangles\":[],\"texts\":[{\"pose\":";
+  position("1.2");
+  out += ",\"billboard\":true,\"font_size\":14,\"scale_invariant\":true,\"color\":{\"r\":1,\"g\":1,\"b\":1,\"a\":1},\"text\":";
+  journal_detail::append_json_string(out, name);
+  out += "}],\"models\":[]}";
+}
+
 /// One line for humans per event, for foxglove.Log.
 std::string describe(const TraceEvent& e) {
   std::string s = std::string(to_string(e.type)) + ": ";
@@ -93,8 +137,8 @@ struct JournalWriter::Impl {
   std::uint16_t run_ch = 0, ticks_ch = 0, round_ch = 0, end_ch = 0, scene_ch = 0, log_ch = 0;
   // The tick batch being gathered for the next flush.
   Tick batch_from = 1, last_tick = 0;
-  Json moves = Json::array();
-  Json events = Json::array();
+  std::string moves;   // "[tick,robot,row,col]" entries, comma-separated
+  std::string events;  // trace event objects, comma-separated
   bool batch_open = false;
   // The scene: robots that moved in the current time unit, and the links last written.
   Tick frame = 0;                       // the time unit of the ticks gathered in `moved`
@@ -108,14 +152,9 @@ struct JournalWriter::Impl {
     out->write(ch, ns, ns, j.dump(-1, ' ', false, Json::error_handler_t::replace));
   }
 
-  Json robot_entity(std::size_t i, Tick t) {
+  void robot_entity(std::string& out_text, std::size_t i, Tick t) {
     const RobotSpec& r = sc.robots[i];
-    Json e = entity(tick_ns(t, k), "robot/" + r.name);
-    const bool heavy = r.kind == RobotKind::Heavy;
-    e["cubes"].push_back(cube(cells[i], 0.4, 0.8, heavy ? color(0.2, 0.45, 0.9, 1) : color(1.0, 0.55, 0.1, 1), 0.8));
-    e["texts"].push_back(text(cells[i], 1.2, r.name));
-    e["metadata"].push_back(Json{{"key", "kind"}, {"value", heavy ? "heavy" : "agile"}});
-    return e;
+    append_robot_entity(out_text, r.name, r.kind == RobotKind::Heavy, cells[i], tick_ns(t, k));
   }
 
   /// The scene of time unit `frame` (written at its last tick): the robots that moved in it,
@@ -123,8 +162,13 @@ struct JournalWriter::Impl {
   void close_frame() {
     if (moved.empty() && !links_changed) return;
     const Tick t = std::min<Tick>((frame + 1) * k - 1, last_tick);
-    Json update{{"deletions", Json::array()}, {"entities", Json::array()}};
-    for (const auto& [i, c] : moved) update["entities"].push_back(robot_entity(i, t));
+    std::string text = "{\"deletions\":[],\"entities\":[";
+    bool first = true;
+    for (const auto& [i, c] : moved) {
+      if (!first) text += ',';
+      first = false;
+      robot_entity(text, i, t);
+    }
     if (links_changed) {
       Json e = entity(tick_ns(t, k), "links");
       Json points = Json::array();
@@ -135,18 +179,31 @@ struct JournalWriter::Impl {
       e["lines"].push_back(Json{{"type", 2}, {"pose", pose(0, 0, 0)}, {"thickness", 0.08}, {"scale_invariant", false},
                                 {"points", std::move(points)}, {"color", color(0.3, 0.9, 0.3, 0.9)},
                                 {"colors", Json::array()}, {"indices", Json::array()}});
-      update["entities"].push_back(std::move(e));
+      if (!first) text += ',';
+      text += e.dump(-1, ' ', false, Json::error_handler_t::replace);
     }
-    write_json(scene_ch, t, update);
+    text += "]}";
+    const std::uint64_t ns = tick_ns(t, k);
+    out->write(scene_ch, ns, ns, text);
     moved.clear();
     links_changed = false;
   }
 
   void close_batch() {
     if (!batch_open) return;
-    write_json(ticks_ch, last_tick, Json{{"from", batch_from}, {"to", last_tick}, {"moves", std::move(moves)}, {"events", std::move(events)}});
-    moves = Json::array();
-    events = Json::array();
+    std::string text = "{\"from\":";
+    journal_detail::append_int(text, batch_from);
+    text += ",\"to\":";
+    journal_detail::append_int(text, last_tick);
+    text += ",\"moves\":[";
+    text += moves;
+    text += "],\"events\":[";
+    text += events;
+    text += "]}";
+    const std::uint64_t ns = tick_ns(last_tick, k);
+    out->write(ticks_ch, ns, ns, text);
+    moves.clear();
+    events.clear();
     batch_open = false;
     batch_from = last_tick + 1;
   }
@@ -182,8 +239,15 @@ struct JournalWriter::Impl {
           }
     }
     update["entities"].push_back(std::move(terms));
-    for (std::size_t i = 0; i < sc.robots.size(); ++i) update["entities"].push_back(robot_entity(i, 0));
-    write_json(scene_ch, 0, update);
+    std::string text = update.dump(-1, ' ', false, Json::error_handler_t::replace);
+    text.pop_back();  // "]}": the robots join the entities
+    text.pop_back();
+    for (std::size_t i = 0; i < sc.robots.size(); ++i) {
+      text += ',';
+      robot_entity(text, i, 0);
+    }
+    text += "]}";
+    out->write(scene_ch, 0, 0, text);
   }
 };
 
@@ -249,7 +313,16 @@ void JournalWriter::tick(const JournalTick& t) {
   s.batch_open = true;
   for (const auto& [i, c] : t.moves) {
     if (i >= s.cells.size()) throw InvalidArgument("JournalWriter::tick: roster position out of range");
-    s.moves.push_back(Json::array({t.tick, i, c.row, c.col}));
+    if (!s.moves.empty()) s.moves += ',';
+    s.moves += '[';
+    journal_detail::append_int(s.moves, t.tick);
+    s.moves += ',';
+    journal_detail::append_int(s.moves, static_cast<std::int64_t>(i));
+    s.moves += ',';
+    journal_detail::append_int(s.moves, c.row);
+    s.moves += ',';
+    journal_detail::append_int(s.moves, c.col);
+    s.moves += ']';
     s.cells[i] = c;
     s.moved[i] = c;
   }
@@ -258,23 +331,48 @@ void JournalWriter::tick(const JournalTick& t) {
     s.links_changed = true;
   }
   for (const TraceEvent& e : t.events) {
-    s.events.push_back(trace_detail::event_to_json(e));
+    if (!s.events.empty()) s.events += ',';
+    s.events += trace_detail::event_to_json(e).dump(-1, ' ', false, Json::error_handler_t::replace);
     const std::uint64_t ns = tick_ns(e.tick, s.k);
-    const std::string name = e.robot.empty() ? e.from : e.robot;
-    s.out->write(s.log_ch, ns, ns,
-                 Json{{"timestamp", time_json(ns)}, {"level", log_level(e.type)}, {"message", describe(e)}, {"name", name},
-                      {"file", ""}, {"line", 0}}
-                     .dump(-1, ' ', false, Json::error_handler_t::replace));
+    std::string log = "{\"timestamp\":";
+    append_time(log, ns);
+    log += ",\"level\":";
+    journal_detail::append_int(log, log_level(e.type));
+    log += ",\"message\":";
+    journal_detail::append_json_string(log, describe(e));
+    log += ",\"name\":";
+    journal_detail::append_json_string(log, e.robot.empty() ? e.from : e.robot);
+    log += ",\"file\":\"\",\"line\":0}";
+    s.out->write(s.log_ch, ns, ns, log);
   }
 }
 
 void JournalWriter::round(Tick tick, const std::map<std::string, Observation>& observations,
                           const std::map<std::string, Decision>& decisions) {
-  Json obs = Json::object();
-  for (const auto& [r, o] : observations) obs[r] = journal_detail::observation_json(o);
-  Json dec = Json::object();
-  for (const auto& [r, d] : decisions) dec[r] = journal_detail::decision_json(d);
-  impl_->write_json(impl_->round_ch, tick, Json{{"tick", tick}, {"observations", std::move(obs)}, {"decisions", std::move(dec)}});
+  using journal_detail::append_json_string;
+  std::string text = "{\"tick\":";
+  journal_detail::append_int(text, tick);
+  text += ",\"observations\":{";
+  bool first = true;
+  for (const auto& [r, o] : observations) {
+    if (!first) text += ',';
+    first = false;
+    append_json_string(text, r);
+    text += ':';
+    journal_detail::append_observation_json(text, o);
+  }
+  text += "},\"decisions\":{";
+  first = true;
+  for (const auto& [r, d] : decisions) {
+    if (!first) text += ',';
+    first = false;
+    append_json_string(text, r);
+    text += ':';
+    journal_detail::append_decision_json(text, d);
+  }
+  text += "}}";
+  const std::uint64_t ns = tick_ns(tick, impl_->k);
+  impl_->out->write(impl_->round_ch, ns, ns, text);
 }
 
 bool JournalWriter::pending() const { return impl_->batch_open || impl_->out->pending(); }
