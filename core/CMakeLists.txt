@@ -60,7 +60,9 @@ add_library(mitl_core STATIC
   src/journal/journal_writer.cpp
   src/journal/mcap_reader.cpp
   src/journal/mcap_writer.cpp
+  src/runtime/agent_history.cpp
   src/runtime/in_memory_bus.cpp
+  src/runtime/replay_bus.cpp
   src/runtime/promising_agent.cpp)
 add_library(mitl::core ALIAS mitl_core)
 target_include_directories(mitl_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -6,7 +6,20 @@ mitl_install_deps
 
 echo "== build ($MITL_BUILD)"
 mitl_build "$MITL_BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMITL_WERROR=ON
+echo "== node packages for the journal check (tests/node: @mcap/core, the reference MCAP reader)"
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  # The machines come with Node; a bare Debian one gets it from Debian.
+  sudo=""; if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+  $sudo apt-get update -qq && DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends nodejs npm >/dev/null || true
+fi
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  echo "deploy/test.sh: node and npm are required: tests/integration/journal_node_test.cpp reads the run journal" \
+       "with @mcap/core (tests/node/check_journal.mjs); install them (apt-get install nodejs npm)" >&2
+  exit 1
+fi
+npm ci --no-audit --no-fund --loglevel=error --prefix "$MITL_ROOT/tests/node" >/dev/null
 echo "== ctest"
+export MITL_REQUIRE_NODE=1  # tests/integration/journal_node_test.cpp: fail, not skip, without node
 export MITL_REQUIRE_CHROMIUM=1  # tests/integration/replay_test.cpp: fail, not skip, without a browser
 ctest --test-dir "$MITL_BUILD" --output-on-failure -j "$MITL_JOBS" --timeout 600
 

@@ -29,6 +29,7 @@ struct SimOptions {
   std::string lookahead = "on";
   bool journal_sync = false;
   bool no_journal = false;
+  int journal_ms = 50;
 };
 
 int run_sim(const SimOptions& o) {
@@ -72,6 +73,7 @@ int run_sim(const SimOptions& o) {
     journal = std::move(created.value());
     JournalPolicy policy;
     policy.sync = o.journal_sync;
+    policy.interval = std::chrono::milliseconds(o.journal_ms);
     recorder.emplace(*journal, policy);
     recorder->attach(loop);
   }
@@ -100,6 +102,8 @@ Runner add_sim(CLI::App& app) {
   sub->add_option("scenario", o->scenario, "Scenario YAML file")->required();
   sub->add_option("--out", o->out, "Output directory for trace.json and the journal run.mcap")->required();
   sub->add_flag("--journal-sync", o->journal_sync, "fdatasync the journal at every flush (survives a machine crash, slower)");
+  sub->add_option("--journal-ms", o->journal_ms, "The most that recorded data waits before it reaches the journal file")
+      ->check(CLI::Range(1, 100));
   sub->add_flag("--no-journal", o->no_journal, "Write no journal (run.mcap), only trace.json: for measuring what the journal costs");
   sub->add_option("--exchange", o->exchange, "Request exchange: paper (two rounds), eager or direct (round 2 by earliest due request)")
       ->check(CLI::IsMember({"paper", "eager", "direct"}));

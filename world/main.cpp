@@ -198,6 +198,8 @@ int main(int argc, char** argv) {
     header.delay = faults.delay;
     header.lookahead = lookahead != "off";
     header.end_tick = mitl::default_end_tick(sc);
+    header.lockstep_from = lockstep_ticks;
+    header.never_joined = missing;
     header.run_json = nlohmann::ordered_json{{"transport", dds.transport}, {"domain", dds.domain},
                                              {"run_tag", bus.run_tag()}, {"lookahead", lookahead}}
                           .dump();

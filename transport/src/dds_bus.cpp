@@ -46,7 +46,7 @@ std::map<std::string, Decision> DdsBus::round(Tick tick, const std::map<std::str
 }
 void DdsBus::drive(Round first, const Advance& advance) { impl_->session->drive(std::move(first), advance); }
 void DdsBus::finish(Tick final_tick) { impl_->session->finish(final_tick); }
-std::vector<std::string> DdsBus::due() { return impl_->session->due(std::chrono::seconds(1)); }
+std::vector<std::string> DdsBus::due(Tick) { return impl_->session->due(std::chrono::seconds(1)); }
 std::vector<std::string> DdsBus::dropped() const { return impl_->session->dropped(); }
 std::uint64_t DdsBus::run_tag() const { return impl_->session->run_tag(); }
 std::optional<int> DdsBus::agent_pid(const std::string& robot) const { return impl_->session->agent_pid(robot); }

@@ -154,7 +154,7 @@ class Loop {
       if (promises_[i] && world_.live(i) && world_.cell(i) != promises_[i]->next) add(i);
     moved_.clear();
     if (mode_ == Lookahead::On && promised_count() > 0)
-      for (const std::string& name : bus_.due()) add(world_.index_of(name));
+      for (const std::string& name : bus_.due(t)) add(world_.index_of(name));
     for (const std::size_t i : ask) mark_[i] = 0;
     std::sort(ask.begin(), ask.end());
     return ask;

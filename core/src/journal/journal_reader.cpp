@@ -59,14 +59,15 @@ class Reader {
       if (!problem.empty()) return fail(where, problem);
     }
     if (!started) return fail("", "no /mitl/run message: the journal ends before the run started");
-    out_.complete = ended && f.complete;
+    // /mitl/end read: the run is all there, even if the file lost its summary after it.
+    out_.complete = ended;
     for (auto& [name, p] : out_.recording.paths) p.extend(out_.ticks);
     try {
       if (out_.complete) {
         out_.recording.verdict = evaluate_missions(out_.scenario, out_.recording.paths);
         out_.run = end_run_;
       } else {
-        out_.truncation = ended ? f.truncation : (f.complete ? "closed without /mitl/end" : f.truncation);
+        out_.truncation = f.complete ? "closed without /mitl/end" : f.truncation;
         out_.recording.truncated = true;
         out_.recording.verdict = evaluate_missions_so_far(out_.scenario, out_.recording.paths);
         start_run_["journal"] = Json{{"truncated_at_tick", out_.ticks - 1}, {"stopped", out_.truncation}};
@@ -118,6 +119,18 @@ class Reader {
     auto end_tick = j.find("end_tick");
     if (end_tick == j.end() || !end_tick->is_number_unsigned()) return "end_tick: missing or not a tick";
     h.end_tick = end_tick->get<Tick>();
+    auto lockstep = j.find("lockstep_from");
+    if (lockstep == j.end() || !lockstep->is_object()) return "lockstep_from: missing or not an object";
+    for (const auto& [r, t] : lockstep->items()) {
+      if (!t.is_number_unsigned()) return "lockstep_from." + r + ": not a tick";
+      h.lockstep_from[r] = t.get<Tick>();
+    }
+    auto never = j.find("never_joined");
+    if (never == j.end() || !never->is_array()) return "never_joined: missing or not an array";
+    for (const Json& r : *never) {
+      if (!r.is_string()) return "never_joined: not a list of robot names";
+      h.never_joined.push_back(r.get<std::string>());
+    }
     auto run = j.find("run");
     if (run == j.end() || !run->is_object()) return "run: missing or not an object";
     start_run_ = *run;
@@ -134,6 +147,10 @@ class Reader {
     for (std::size_t i = 0; i < roster->size(); ++i)
       if (!(*roster)[i].is_string() || (*roster)[i].get<std::string>() != out_.scenario.robots[i].name)
         return "roster[" + std::to_string(i) + "]: not the recorded scenario's robot " + out_.scenario.robots[i].name;
+    for (const auto& [r, t] : h.lockstep_from)
+      if (!out_.scenario.robot(r)) return "lockstep_from: " + r + " is not a robot of the scenario";
+    for (const std::string& r : h.never_joined)
+      if (!out_.scenario.robot(r)) return "never_joined: " + r + " is not a robot of the scenario";
     for (const RobotSpec& r : out_.scenario.robots) {
       TimedPath& p = out_.recording.paths[r.name];
       p.push_back(r.start);

@@ -22,11 +22,13 @@ const std::string_view kRunSchema = R"json({
     "lookahead": {"type": "boolean"},
     "ticks_per_unit": {"type": "integer", "minimum": 1},
     "end_tick": {"type": "integer", "minimum": 0},
+    "lockstep_from": {"type": "object", "additionalProperties": {"type": "integer", "minimum": 0}},
+    "never_joined": {"type": "array", "items": {"type": "string"}},
     "roster": {"type": "array", "items": {"type": "string"}},
     "run": {"type": "object"}
   },
   "required": ["format", "writer", "scenario_file", "scenario_yaml", "exchange", "agile_strategy", "faults",
-               "lookahead", "ticks_per_unit", "end_tick", "roster", "run"]
+               "lookahead", "ticks_per_unit", "end_tick", "lockstep_from", "never_joined", "roster", "run"]
 })json";
 
 const std::string_view kTicksSchema = R"json({

@@ -287,6 +287,8 @@ Result<std::unique_ptr<JournalWriter>, Diagnostic> JournalWriter::create(const s
                         {"lookahead", header.lookahead},
                         {"ticks_per_unit", scenario.ticks_per_unit},
                         {"end_tick", header.end_tick},
+                        {"lockstep_from", header.lockstep_from},
+                        {"never_joined", header.never_joined},
                         {"roster", std::move(roster)},
                         {"run", std::move(run)}});
   impl->write_map();

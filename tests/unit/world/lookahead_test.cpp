@@ -143,7 +143,7 @@ class RecordingBus final : public AgentBus {
     return inner_.round(tick, observations);
   }
   void finish(Tick t) override { inner_.finish(t); }
-  std::vector<std::string> due() override { return due_list; }
+  std::vector<std::string> due(Tick) override { return due_list; }
 
   std::map<std::string, std::vector<Tick>> asked;
   std::vector<std::string> due_list;

@@ -14,18 +14,14 @@
 #include "mitl/journal/journal_writer.hpp"
 #include "mitl/model/message.hpp"
 #include "mitl/model/scenario.hpp"
+#include "mitl/runtime/replay_bus.hpp"
 #include "mitl/trace/recording.hpp"
 #include "mitl/trace/trace.hpp"
 
 namespace mitl {
 
-/// One closed round as the journal holds it.
-struct JournalRound {
-  Tick tick = 0;
-  std::map<std::string, Observation> observations;
-  std::map<std::string, Decision> decisions;
-  friend bool operator==(const JournalRound&, const JournalRound&) = default;
-};
+/// One closed round as the journal holds it: what a resumed run replays (replay_bus.hpp).
+using JournalRound = ReplayRound;
 
 /// A journal read back.
 struct Journal {
@@ -37,7 +33,7 @@ struct Journal {
   Recording recording;
   Tick ticks = 1;                     ///< ticks covered (the paths' length)
   std::vector<JournalRound> rounds;   ///< in tick order
-  bool complete = false;              ///< `/mitl/end` read and the MCAP file closed properly
+  bool complete = false;              ///< `/mitl/end` read: the whole run is there (the file's summary may be cut)
   /// Empty when complete; else where and why the journal stops.
   std::string truncation;
   /// The "run" object: `/mitl/end`'s for a complete journal, else `/mitl/run`'s with

@@ -51,6 +51,10 @@ struct JournalHeader {
   std::map<std::string, int> delay;       ///< recipient -> extra ticks
   bool lookahead = true;                  ///< rounds only where something can change
   Tick end_tick = 0;                      ///< the run's last tick
+  /// Robot -> tick from which the loop asked it every tick (LoopOptions::lockstep_from).
+  std::map<std::string, Tick> lockstep_from;
+  /// Robots dropped before tick 0 (their agents never joined), in roster order.
+  std::vector<std::string> never_joined;
   std::string run_json = "{}";            ///< what the writer knows of "run" at the start
 };
 

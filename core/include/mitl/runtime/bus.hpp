@@ -44,8 +44,12 @@ class AgentBus {
   /// Robots that must be asked at the next round even though they are quiet (e.g. a remote
   /// agent that has heard nothing for a while and would otherwise conclude the world is gone).
   /// Asking a quiet robot changes nothing in the recording: it decides what it promised.
-  /// Called by the loop between rounds, on the thread that advances the world.
-  [[nodiscard]] virtual std::vector<std::string> due() { return {}; }
+  /// Called by the loop between rounds, on the thread that advances the world, with the tick
+  /// whose robots it is choosing (a replay answers with the robots its journal asked then).
+  [[nodiscard]] virtual std::vector<std::string> due(Tick tick) {
+    (void)tick;
+    return {};
+  }
 };
 
 /// Agent side: the stream of observations for one robot.

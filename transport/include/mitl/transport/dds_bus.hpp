@@ -92,7 +92,7 @@ class DdsBus final : public AgentBus {
   /// Robots whose agent is lost, or that were sent no observation for a second: asked at the
   /// next round although quiet (lookahead), so a lost agent is dropped at once and a quiet one
   /// never reaches its idle timeout.
-  [[nodiscard]] std::vector<std::string> due() override;
+  [[nodiscard]] std::vector<std::string> due(Tick tick) override;
 
   /// Robots dropped so far, in roster order.
   [[nodiscard]] std::vector<std::string> dropped() const;
