@@ -32,7 +32,7 @@ foreach(t agile_plan campaign central decompose exchange_bound experiment_stats 
   mitl_add_test(${t}_test unit/core/${t}_test.cpp unit LIBS mitl::core mitl::world mitl::agents)
 endforeach()
 # ---- unit: world (with the agents over InMemoryBus) ----
-foreach(t world simulation lookahead link_index journal)
+foreach(t world simulation lookahead link_index journal restart)
   mitl_add_test(${t}_test unit/world/${t}_test.cpp unit LIBS mitl::world mitl::agents)
 endforeach()
 # ---- unit: protocol (the sessions and the wire rules, no DDS) ----

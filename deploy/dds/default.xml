@@ -1,6 +1,8 @@
 <?xml version="1.0" encoding="UTF-8" ?>
-<!-- mitl-coord default Fast DDS profile: built-in transports (shared memory between processes
-     of one host, UDPv4 otherwise), participant and writer liveliness lease 2 s announced every
+<!-- mitl-coord Fast DDS profile with Fast DDS's built-in transports (shared memory between
+     processes of one host, UDPv4 otherwise; without a profile mitl's processes use UDPv4 only,
+     docs/design.md §3a: a robot SIGSTOPped inside its shared-memory port's lock stalls every
+     send of the processes that talk to it), participant and writer liveliness lease 2 s announced every
      0.5 s, so that a kill -9'd robot is declared lost after about 2 s (Fast DDS default: 20 s).
      Use: MITL_DDS_PROFILE=deploy/dds/default.xml, or DdsConfig::profile_file.
      Profile names are unique across the files in this directory so that several can be loaded

@@ -8,6 +8,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/common/Locator.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <fastrtps/types/TypesBase.h>
 #include <string_view>
@@ -156,6 +157,15 @@ ParticipantPtr ParticipantFactory::create(const std::string& name, DiscoveryRole
     auto& discovery = qos.wire_protocol().builtin.discovery_config;
     discovery.leaseDuration = detail::to_dds(config_.lease);
     discovery.leaseDuration_announcementperiod = detail::to_dds(config_.announcement);
+    // UDPv4 only, no shared memory, also on one host. Fast DDS's SHM port is guarded by an
+    // interprocess mutex in /dev/shm: a robot SIGSTOPped while one of its threads holds its own
+    // port's mutex makes every push into that port wait 1 s for it (Fast DDS's interprocess lock
+    // timeout), and all of a participant's sends share one lock (RTPSParticipantImpl::sendSync),
+    // so the world's event thread, stuck in a heartbeat to the stopped robot, held back the
+    // world's traffic to every robot: all missed the 2 s deadline. A socket has no such lock: a
+    // stopped reader's datagrams are dropped and repaired by the reliable protocol.
+    qos.transport().use_builtin_transports = false;
+    qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
   }
   dds::DomainParticipant* p = factory->create_participant(static_cast<dds::DomainId_t>(config_.domain_id), qos);
   if (!p) {
