@@ -10,7 +10,9 @@
 #include "command.hpp"
 #include "mitl/agents/make_agent.hpp"
 #include "mitl/formula/verdict.hpp"
+#include "mitl/journal/journal_reader.hpp"
 #include "mitl/journal/journal_writer.hpp"
+#include "mitl/runtime/replay_bus.hpp"
 #include "mitl/world/journal_recorder.hpp"
 #include "mitl/world/lockstep.hpp"
 #include "mitl/trace/trace.hpp"
@@ -30,64 +32,140 @@ struct SimOptions {
   bool journal_sync = false;
   bool no_journal = false;
   int journal_ms = 50;
+  std::string resume;
 };
 
-int run_sim(const SimOptions& o) {
-  Scenario sc = load_or_fail(o.scenario);
-  for (const RobotSpec& r : sc.robots)
-    if (!r.mission.empty()) (void)mission_or_fail(sc, r.name, r.mission, true);
-  if (!o.exchange.empty()) sc = with_exchange(sc, exchange_mode_from(o.exchange).value_or(ExchangeMode::Paper));
-  if (!o.agile_strategy.empty())
-    sc.agile_strategy = agile_strategy_from(o.agile_strategy).value_or(AgileStrategy::Partition);
-  std::error_code ec;
-  std::filesystem::create_directories(o.out, ec);
-  if (ec) fail("--out: cannot create directory " + o.out + ": " + ec.message());
-
+/// What one run of `mitl sim` starts from: a scenario file, or a journal to resume.
+struct Start {
+  Scenario sc;
   WorldFaults faults;
-  faults.loss = o.loss;
-  faults.seed = o.seed;
+  JournalHeader header;
+  LoopOptions loop;
+  std::vector<JournalRound> replay;   ///< --resume: the rounds to replay
+  nlohmann::ordered_json resumed;     ///< --resume: what was resumed, for "run"
+};
+
+Start from_scenario(const SimOptions& o) {
+  Start s;
+  s.sc = load_or_fail(o.scenario);
+  for (const RobotSpec& r : s.sc.robots)
+    if (!r.mission.empty()) (void)mission_or_fail(s.sc, r.name, r.mission, true);
+  if (!o.exchange.empty()) s.sc = with_exchange(s.sc, exchange_mode_from(o.exchange).value_or(ExchangeMode::Paper));
+  if (!o.agile_strategy.empty())
+    s.sc.agile_strategy = agile_strategy_from(o.agile_strategy).value_or(AgileStrategy::Partition);
+  s.faults.loss = o.loss;
+  s.faults.seed = o.seed;
+  JournalHeader& h = s.header;
+  h.writer = "mitl sim";
+  h.scenario_file = o.scenario;
+  h.scenario_yaml = read_text_file(o.scenario);
+  h.exchange = s.sc.exchange;
+  h.agile_strategy = s.sc.agile_strategy;
+  h.loss = s.faults.loss;
+  h.seed = s.faults.seed;
+  h.lookahead = o.lookahead != "off";
+  h.end_tick = default_end_tick(s.sc);
+  s.loop.lookahead = o.lookahead == "off" ? Lookahead::Off : Lookahead::On;
+  return s;
+}
+
+/// --resume DIR: the run its journal holds, to be replayed and continued. The journal that is
+/// resumed from is kept as DIR/run.prev.mcap (of two, the one that holds more ticks: a resumed
+/// run that died again while replaying wrote less than it resumed from).
+Start from_journal(const SimOptions& o) {
+  namespace fs = std::filesystem;
+  const fs::path dir(o.resume);
+  const fs::path current = dir / "run.mcap", previous = dir / "run.prev.mcap";
+  std::error_code ec;
+  std::optional<Journal> best;
+  fs::path best_path;
+  for (const fs::path& p : {current, previous}) {
+    if (!fs::exists(p, ec)) continue;
+    auto j = read_journal(p.string());
+    if (!j) {
+      if (p == current && !fs::exists(previous, ec)) fail(j.error());
+      continue;
+    }
+    if (!best || j.value().ticks > best->ticks) {
+      best = std::move(j.value());
+      best_path = p;
+    }
+  }
+  if (!best) fail("--resume " + o.resume + ": no readable journal (run.mcap) in this directory");
+  if (best->complete) throw Exit{0, "--resume " + o.resume + ": the run is complete (its journal has /mitl/end): nothing to resume"};
+  if (best_path != previous) {
+    fs::rename(best_path, previous, ec);
+    if (ec) fail("--resume: cannot keep " + best_path.string() + " as " + previous.string() + ": " + ec.message());
+  }
+  Start s;
+  s.sc = best->scenario;
+  s.faults.loss = best->header.loss;
+  s.faults.seed = best->header.seed;
+  s.faults.delay = best->header.delay;
+  s.header = best->header;
+  s.header.writer = "mitl sim";
+  s.loop.lookahead = best->header.lookahead ? Lookahead::On : Lookahead::Off;
+  s.loop.lockstep_from = best->header.lockstep_from;
+  s.resumed = {{"journal", previous.string()}, {"at_tick", best->ticks - 1}, {"rounds_replayed", best->rounds.size()}};
+  s.replay = std::move(best->rounds);
+  std::cout << "resuming the run of " << previous.string() << ": " << s.replay.size() << " rounds to replay, up to tick "
+            << best->ticks - 1 << " of " << best->header.end_tick << "\n";
+  return s;
+}
+
+int run_sim(const SimOptions& o) {
+  if (o.resume.empty() == o.scenario.empty()) fail("give a scenario file or --resume DIR (not both)");
+  const std::string out = o.resume.empty() ? o.out : o.resume;
+  if (out.empty()) fail("--out is required");
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) fail("--out: cannot create directory " + out + ": " + ec.message());
+  Start s = o.resume.empty() ? from_scenario(o) : from_journal(o);
+  const Scenario& sc = s.sc;
+
   // The clock starts where mitl-world's does once discovery is over: agents built and
   // prepared (their processes do that while they discover each other), the world not yet.
-  InMemoryBus bus = in_memory_bus_for(sc);
+  InMemoryBus agents = in_memory_bus_for(sc);
+  // Resuming: the journal's rounds are replayed through fresh agents (their catch-up: each
+  // must decide what the journal says), then the run goes on live.
+  ReplayBus bus(std::move(s.replay), agents, ReplayBus::Agents::CatchUp);
   // The journal (DIR/run.mcap) is written as the run goes: a run killed half-way leaves what
-  // it did on disk, and `mitl trace DIR` rebuilds the trace from it.
-  JournalHeader header;
-  header.writer = "mitl sim";
-  header.scenario_file = o.scenario;
-  header.scenario_yaml = read_text_file(o.scenario);
-  header.exchange = sc.exchange;
-  header.agile_strategy = sc.agile_strategy;
-  header.loss = faults.loss;
-  header.seed = faults.seed;
-  header.lookahead = o.lookahead != "off";
-  header.end_tick = default_end_tick(sc);
-  header.run_json = nlohmann::ordered_json{{"transport", "in-memory"}, {"processes", 1}, {"lookahead", o.lookahead}}.dump();
-  const std::string journal_path = (std::filesystem::path(o.out) / "run.mcap").string();
+  // it did on disk, and `mitl trace DIR` rebuilds the trace from it (`mitl sim --resume DIR`
+  // continues it).
+  const std::string lookahead = s.loop.lookahead == Lookahead::Off ? "off" : "on";
+  s.header.run_json = nlohmann::ordered_json{{"transport", "in-memory"}, {"processes", 1}, {"lookahead", lookahead}}.dump();
+  const std::string journal_path = (std::filesystem::path(out) / "run.mcap").string();
   std::unique_ptr<JournalWriter> journal;
   std::optional<JournalRecorder> recorder;
-  LoopOptions loop;
-  loop.lookahead = o.lookahead == "off" ? Lookahead::Off : Lookahead::On;
   if (!o.no_journal) {
-    auto created = JournalWriter::create(journal_path, sc, header);
+    auto created = JournalWriter::create(journal_path, sc, s.header);
     if (!created) fail("--out: " + created.error().format());
     journal = std::move(created.value());
     JournalPolicy policy;
     policy.sync = o.journal_sync;
     policy.interval = std::chrono::milliseconds(o.journal_ms);
     recorder.emplace(*journal, policy);
-    recorder->attach(loop);
+    recorder->attach(s.loop);
   }
   const auto t0 = std::chrono::steady_clock::now();
-  World world(sc, faults);
+  World world(sc, s.faults);
+  for (const std::string& r : s.header.never_joined) world.drop(r, "never joined");
   TickCallback on_tick;
   if (recorder) on_tick = [&](const World& w) { recorder->on_tick(w); };
-  const LoopStats stats = run_world(world, bus, on_tick, loop);
+  LoopStats stats;
+  try {
+    stats = run_world(world, bus, on_tick, s.loop);
+  } catch (const InvalidState& e) {
+    if (o.resume.empty()) throw;
+    fail("--resume " + o.resume + ": " + e.what());  // the journal is not this build's run
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   nlohmann::ordered_json run = {{"transport", "in-memory"}, {"processes", 1}, {"wall_s", wall},
-                                {"lookahead", o.lookahead}, {"rounds", stats.rounds}, {"agent_steps", stats.agent_steps}};
+                                {"lookahead", lookahead}, {"rounds", stats.rounds}, {"agent_steps", stats.agent_steps}};
+  if (!s.resumed.is_null()) run["resumed"] = s.resumed;
   if (recorder && !recorder->finish(world, RunInfo{run.dump()})) fail("--out: cannot write the journal " + journal_path);
-  const std::string path = (std::filesystem::path(o.out) / "trace.json").string();
+  const std::string path = (std::filesystem::path(out) / "trace.json").string();
   std::ofstream f(path);
   f << write_trace(sc, world.recording(), RunInfo{run.dump()});
   if (!f) fail("--out: cannot write " + path);
@@ -99,8 +177,8 @@ int run_sim(const SimOptions& o) {
 Runner add_sim(CLI::App& app) {
   auto o = std::make_shared<SimOptions>();
   CLI::App* sub = app.add_subcommand("sim", "Run the decentralized method in one process and write a trace");
-  sub->add_option("scenario", o->scenario, "Scenario YAML file")->required();
-  sub->add_option("--out", o->out, "Output directory for trace.json and the journal run.mcap")->required();
+  sub->add_option("scenario", o->scenario, "Scenario YAML file");
+  sub->add_option("--out", o->out, "Output directory for trace.json and the journal run.mcap");
   sub->add_flag("--journal-sync", o->journal_sync, "fdatasync the journal at every flush (survives a machine crash, slower)");
   sub->add_option("--journal-ms", o->journal_ms, "The most that recorded data waits before it reaches the journal file")
       ->check(CLI::Range(1, 100));
@@ -115,6 +193,11 @@ Runner add_sim(CLI::App& app) {
                   "on: a round only where some robot's observation leaves its promise (the default); off: a round "
                   "every tick. The trace is the same apart from \"run\"")
       ->check(CLI::IsMember({"on", "off"}));
+  // Defined last: excludes() names options that must exist already.
+  sub->add_option("--resume", o->resume,
+                  "Continue the run whose journal DIR/run.mcap was cut short (the process died): its rounds are "
+                  "replayed, then the run goes on; the trace is that of the run without the interruption")
+      ->excludes("--out", "--exchange", "--agile-strategy", "--loss", "--seed", "--lookahead");
   return [o] { return run_sim(*o); };
 }
 

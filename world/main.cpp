@@ -12,6 +12,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <memory>
 
 #include "mitl/formula/mission.hpp"
 #include "mitl/formula/verdict.hpp"
@@ -53,12 +54,14 @@ int main(int argc, char** argv) {
   int deadline_ms = 2000, wait_ms = 30000;
   bool progress = false;
   bool journal_sync = false;
+  bool no_journal = false;
   int journal_ms = 50;
   int progress_ms = 100;
   std::vector<long> progress_ticks;
   app.add_option("--scenario", scenario_path, "Scenario YAML file")->required();
   app.add_option("--out", out_dir, "Output directory for trace.json and the journal run.mcap")->required();
   app.add_flag("--journal-sync", journal_sync, "fdatasync the journal at every flush (survives a machine crash, slower)");
+  app.add_flag("--no-journal", no_journal, "Write no journal (run.mcap): for measuring what the journal costs");
   app.add_option("--journal-ms", journal_ms, "The most that recorded data waits before it reaches the journal file")
       ->check(CLI::Range(1, 100));
   app.add_option("--exchange", exchange, "paper | eager | direct")->check(CLI::IsMember({"paper", "eager", "direct"}));
@@ -204,15 +207,20 @@ int main(int argc, char** argv) {
                                              {"run_tag", bus.run_tag()}, {"lookahead", lookahead}}
                           .dump();
     const std::string journal_path = (std::filesystem::path(out_dir) / "run.mcap").string();
-    auto journal = mitl::JournalWriter::create(journal_path, sc, header);
-    if (!journal) {
-      std::cerr << "mitl-world: --out: " << journal.error().format() << "\n";
-      return 2;
+    std::unique_ptr<mitl::JournalWriter> journal;
+    std::optional<mitl::JournalRecorder> recorder;
+    if (!no_journal) {
+      auto created = mitl::JournalWriter::create(journal_path, sc, header);
+      if (!created) {
+        std::cerr << "mitl-world: --out: " << created.error().format() << "\n";
+        return 2;
+      }
+      journal = std::move(created.value());
+      mitl::JournalPolicy policy;
+      policy.interval = std::chrono::milliseconds(journal_ms);
+      policy.sync = journal_sync;
+      recorder.emplace(*journal, policy);
     }
-    mitl::JournalPolicy policy;
-    policy.interval = std::chrono::milliseconds(journal_ms);
-    policy.sync = journal_sync;
-    mitl::JournalRecorder recorder(*journal.value(), policy);
     mitl::World world(sc, faults);
     for (const auto& r : missing) world.drop(r, "never joined");
     if (!missing.empty()) {
@@ -231,7 +239,7 @@ int main(int argc, char** argv) {
     auto last_progress = std::chrono::steady_clock::time_point{};
     int last_counts = -1;
     auto on_tick = [&](const mitl::World& w) {
-      recorder.on_tick(w);
+      if (recorder) recorder->on_tick(w);
       const auto now = std::chrono::steady_clock::now();
       round_us.push_back(std::chrono::duration<double, std::micro>(now - last).count());
       last = now;
@@ -262,7 +270,7 @@ int main(int argc, char** argv) {
     mitl::LoopOptions loop;
     loop.lookahead = lookahead == "off" ? mitl::Lookahead::Off : mitl::Lookahead::On;
     loop.lockstep_from = lockstep_ticks;
-    recorder.attach(loop);
+    if (recorder) recorder->attach(loop);
     const mitl::LoopStats stats = mitl::run_world(world, bus, on_tick, loop);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double discovery = std::chrono::duration<double>(t0 - t_discovery).count();
@@ -294,7 +302,7 @@ int main(int argc, char** argv) {
                                   {"round_us_median", pct(0.5)},
                                   {"round_us_p99", pct(0.99)},
                                   {"faults", {{"loss", loss}, {"seed", seed}, {"delay", faults.delay}}}};
-    if (!recorder.finish(world, mitl::RunInfo{run.dump()})) {
+    if (recorder && !recorder->finish(world, mitl::RunInfo{run.dump()})) {
       std::cerr << "mitl-world: cannot write the journal " << journal_path << "\n";
       return 2;
     }

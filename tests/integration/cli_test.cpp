@@ -214,3 +214,63 @@ TEST(Cli, SimOnStressScenariosExitsZeroOrOneWithATrace) {
 }
 
 }  // namespace
+
+namespace {
+
+std::string slurp_text(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+/// The trace without "run" (which says the run was resumed, and its wall time).
+nlohmann::json without_run(const fs::path& trace) {
+  auto j = nlohmann::json::parse(slurp_text(trace));
+  j.erase("run");
+  return j;
+}
+
+// A `mitl sim` killed half-way leaves a journal; `mitl trace` rebuilds a checked trace from it
+// and `mitl sim --resume DIR` continues the run to the trace of the run without the kill.
+TEST(Cli, JournalOfACutRunIsTracedAndResumedToTheUninterruptedTrace) {
+  const fs::path dir = fs::temp_directory_path() / ("mitl_cli_resume_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path scenario = dir / "g.yaml";
+  ASSERT_EQ(mitl("generate --robots 16 --seed 5 --out " + scenario.string()).code, 0);
+  ASSERT_EQ(mitl("sim " + scenario.string() + " --out " + (dir / "full").string() + " --journal-ms 1").code, 0);
+  const std::string journal = slurp_text(dir / "full" / "run.mcap");
+  ASSERT_GT(journal.size(), 1000u);
+  const auto whole = without_run(dir / "full" / "trace.json");
+  int resumed = 0;
+  for (const double at : {0.2, 0.5, 0.8, 0.97}) {
+    const fs::path cut = dir / ("cut" + std::to_string(resumed));
+    fs::create_directories(cut);
+    std::ofstream(cut / "run.mcap", std::ios::binary) << journal.substr(0, static_cast<std::size_t>(at * journal.size()));
+    const Outcome t = mitl("trace " + cut.string() + " --check");
+    if (t.code == 2) {
+      EXPECT_NE(t.err.find("before the run started"), std::string::npos) << t.err;
+      continue;
+    }
+    EXPECT_TRUE(t.code == 0 || t.code == 1) << t.out << t.err;
+    EXPECT_NE(t.out.find("check: the trace obeys every rule"), std::string::npos) << t.out << t.err;
+    const Outcome r = mitl("sim --resume " + cut.string());
+    ASSERT_EQ(r.code, 0) << r.out << r.err;
+    EXPECT_NE(r.out.find("resuming the run of"), std::string::npos) << r.out;
+    EXPECT_EQ(without_run(cut / "trace.json"), whole) << "resumed from " << at << " of the journal";
+    EXPECT_TRUE(fs::exists(cut / "run.prev.mcap"));
+    // The resumed run's own journal is complete and rebuilds its trace byte for byte.
+    const Outcome again = mitl("trace " + (cut / "run.mcap").string() + " --out " + (cut / "again.json").string());
+    EXPECT_EQ(again.code, 0) << again.err;
+    EXPECT_EQ(slurp_text(cut / "again.json"), slurp_text(cut / "trace.json"));
+    ++resumed;
+  }
+  EXPECT_GE(resumed, 3);
+  // Bad input: nothing to resume, both a scenario and --resume, a complete run.
+  EXPECT_EQ(mitl("sim --resume " + (dir / "nowhere").string()).code, 2);
+  EXPECT_EQ(mitl("sim " + scenario.string() + " --resume " + (dir / "full").string()).code, 2);
+  const Outcome done = mitl("sim --resume " + (dir / "full").string());
+  EXPECT_EQ(done.code, 0);
+  EXPECT_NE(done.err.find("nothing to resume"), std::string::npos) << done.err;
+  fs::remove_all(dir);
+}
+
+}  // namespace
