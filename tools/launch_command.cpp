@@ -47,6 +47,7 @@ struct LaunchOptions {
   int domain = 0;
   std::uint64_t seed = 1;
   int deadline_ms = 2000;
+  bool no_journal = false;
 };
 
 // A parsed --fault (the grammar of core's fault_spec.hpp) and what the launcher did with it.
@@ -248,6 +249,7 @@ int run_launch(const LaunchOptions& o) {
   if (!o.exchange.empty()) world.insert(world.end(), {"--exchange", o.exchange});
   if (!o.agile_strategy.empty()) world.insert(world.end(), {"--agile-strategy", o.agile_strategy});
   world.insert(world.end(), {"--lookahead", o.lookahead});
+  if (o.no_journal) world.push_back("--no-journal");
   // mixed: the world and every second robot (R1, R3, ...) on Fast DDS, the others (R0, R2, ...)
   // on Cyclone, so that half of the world's links cross vendors and both vendors' agents run.
   auto vendor_of = [&](std::size_t robot_index) -> std::string {
@@ -518,7 +520,8 @@ Runner add_launch(CLI::App& app) {
   auto o = std::make_shared<LaunchOptions>();
   CLI::App* sub = app.add_subcommand("launch", "Run the world and one OS process per robot over DDS");
   sub->add_option("scenario", o->scenario, "Scenario YAML file")->required();
-  sub->add_option("--out", o->out, "Output directory (trace.json, logs/)")->required();
+  sub->add_option("--out", o->out, "Output directory (trace.json, the journal run.mcap, logs/)")->required();
+  sub->add_flag("--no-journal", o->no_journal, "The world writes no journal (for measuring what it costs); kill:world then leaves no trace");
   sub->add_option("--transport", o->transport,
                   "DDS implementation of every process: fastdds, cyclone, or mixed (the world and R1, R3, ... on "
                   "Fast DDS, R0, R2, ... on Cyclone)")
