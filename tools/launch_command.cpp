@@ -48,6 +48,7 @@ struct LaunchOptions {
   std::uint64_t seed = 1;
   int deadline_ms = 2000;
   bool no_journal = false;
+  int rejoin_ms = -1;  ///< -1: 10 s when a restart fault is given, else 0 (no rejoin)
 };
 
 // A parsed --fault (the grammar of core's fault_spec.hpp) and what the launcher did with it.
@@ -59,7 +60,9 @@ struct Fault {
   bool resumed = false;                            ///< stall: SIGCONT sent
   std::vector<std::pair<double, double>> windows;  ///< partition, flap: wall seconds after firing
   std::size_t started = 0, healed = 0;             ///< windows begun / ended so far
-  [[nodiscard]] bool process() const { return spec.kind == FaultKind::Kill || spec.kind == FaultKind::Stall; }
+  [[nodiscard]] bool process() const {
+    return spec.kind == FaultKind::Kill || spec.kind == FaultKind::Stall || spec.kind == FaultKind::Restart;
+  }
   [[nodiscard]] bool partitions() const { return !windows.empty(); }
 };
 
@@ -250,6 +253,10 @@ int run_launch(const LaunchOptions& o) {
   if (!o.agile_strategy.empty()) world.insert(world.end(), {"--agile-strategy", o.agile_strategy});
   world.insert(world.end(), {"--lookahead", o.lookahead});
   if (o.no_journal) world.push_back("--no-journal");
+  // A restarted robot's new process rejoins: the world waits for it (docs/design.md §3a).
+  const bool restarts = std::any_of(faults.begin(), faults.end(), [](const Fault& f) { return f.spec.kind == FaultKind::Restart; });
+  const int rejoin_ms = o.rejoin_ms >= 0 ? o.rejoin_ms : restarts ? 10000 : 0;
+  if (rejoin_ms > 0) world.insert(world.end(), {"--rejoin-ms", std::to_string(rejoin_ms)});
   // mixed: the world and every second robot (R1, R3, ...) on Fast DDS, the others (R0, R2, ...)
   // on Cyclone, so that half of the world's links cross vendors and both vendors' agents run.
   auto vendor_of = [&](std::size_t robot_index) -> std::string {
@@ -324,6 +331,15 @@ int run_launch(const LaunchOptions& o) {
     return net ? net->inside(hosts->host_of(process)->name, argv) : argv;
   };
   ProcessGroup group;
+  std::map<std::string, std::vector<std::string>> argv_of;  // each robot's command line, for restarts
+  int restarted = 0;
+  // A restart fault's new process: the same command line, a log of its own.
+  auto respawn = [&](Fault& f) {
+    f.resumed = true;
+    const std::string name = f.spec.robot + "." + std::to_string(++restarted + 1);
+    const Child& c = group.spawn(name, argv_of.at(f.spec.robot), logs + "/" + name + ".log", false);
+    std::cout << "fault: restarted " << f.spec.robot << " as a new process (pid " << c.pid << ", log " << name << ".log)\n";
+  };
   const auto t0 = Clock::now();
   Child& w = group.spawn("world", place(std::string(kWorldProcess), world), logs + "/world.log", true);
   for (std::size_t i = 0; i < sc.robots.size(); ++i) {
@@ -333,7 +349,8 @@ int run_launch(const LaunchOptions& o) {
     if (!o.exchange.empty()) argv.insert(argv.end(), {"--exchange", o.exchange});  // as the world's
     if (!o.agile_strategy.empty()) argv.insert(argv.end(), {"--agile-strategy", o.agile_strategy});
     add_dds(argv, vendor_of(i));
-    group.spawn(r.name, place(r.name, argv), logs + "/" + r.name + ".log", false);
+    argv_of[r.name] = place(r.name, argv);
+    group.spawn(r.name, argv_of[r.name], logs + "/" + r.name + ".log", false);
   }
   std::cout << "launched world (pid " << w.pid << ") and " << sc.robots.size() << " robot processes; logs in " << logs
             << std::endl;  // at once, also into a file: whoever watches the run learns its hosts and pids
@@ -410,7 +427,7 @@ int run_launch(const LaunchOptions& o) {
         f.fired = true;
         f.fired_at = Clock::now();
         if (f.process()) {
-          const bool kill = f.spec.kind == FaultKind::Kill;
+          const bool kill = f.spec.kind != FaultKind::Stall;
           group.signal(f.spec.robot, kill ? SIGKILL : SIGSTOP);
           std::cout << (tty ? "\n" : "") << "fault: " << (kill ? "killed " : "stopped ") << f.spec.robot << " at tick "
                     << tick << "\n";
@@ -426,6 +443,7 @@ int run_launch(const LaunchOptions& o) {
         group.signal(f.spec.robot, SIGCONT);
         std::cout << (tty ? "\n" : "") << "fault: resumed " << f.spec.robot << "\n";
       }
+      if (f.spec.kind == FaultKind::Restart && f.fired && !f.resumed && since(f) >= f.spec.seconds) respawn(f);
     }
     step_partitions(false);
     if (group.reap("world") && buffer.empty() && p.revents == 0) open = false;
@@ -521,6 +539,10 @@ Runner add_launch(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("launch", "Run the world and one OS process per robot over DDS");
   sub->add_option("scenario", o->scenario, "Scenario YAML file")->required();
   sub->add_option("--out", o->out, "Output directory (trace.json, the journal run.mcap, logs/)")->required();
+  sub->add_option("--rejoin-ms", o->rejoin_ms,
+                  "How long the world waits for a robot whose process is gone to rejoin as a new process (default: "
+                  "10000 with a restart fault, else 0: no rejoin, the robot is dropped)")
+      ->check(CLI::Range(0, 600000));
   sub->add_flag("--no-journal", o->no_journal, "The world writes no journal (for measuring what it costs); kill:world then leaves no trace");
   sub->add_option("--transport", o->transport,
                   "DDS implementation of every process: fastdds, cyclone, or mixed (the world and R1, R3, ... on "
@@ -533,7 +555,7 @@ Runner add_launch(CLI::App& app) {
                   "on: rounds only where some robot leaves its promise (default); off: every robot every tick")
       ->check(CLI::IsMember({"on", "off"}));
   sub->add_option("--fault", o->faults,
-                  "kill:R3@20 | stall:R1@10:5 | loss:0.3 | delay:R2:3, and with --hosts partition:HOST@T:S | "
+                  "kill:R3@20 | kill:world@30 | restart:R3@20:1 | stall:R1@10:5 | loss:0.3 | delay:R2:3, and with --hosts partition:HOST@T:S | "
                   "netloss:HOST:P | flap:HOST@T:S:N (repeatable)");
   sub->add_option("--hosts", o->hosts,
                   "Hosts file (deploy/hosts/): run every process in the network namespace of its host, made for "

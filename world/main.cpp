@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
   std::string run_id;
   bool insecure = false;
   std::vector<std::string> delays;
-  int deadline_ms = 2000, wait_ms = 30000;
+  int deadline_ms = 2000, wait_ms = 30000, rejoin_ms = 0;
   bool progress = false;
   bool journal_sync = false;
   bool no_journal = false;
@@ -88,6 +88,10 @@ int main(int argc, char** argv) {
                  "on: a round only where some robot leaves its promise (default); off: a round every tick")
       ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--deadline-ms", deadline_ms, "Per-tick deadline for decisions")->check(CLI::Range(10, 600000));
+  app.add_option("--rejoin-ms", rejoin_ms,
+                 "How long a round waits for a robot whose agent is lost or late to rejoin: a new process for it "
+                 "(same secret) is caught up and takes its place (0: no rejoin, the robot is dropped)")
+      ->check(CLI::Range(0, 600000));
   app.add_option("--wait-agents-ms", wait_ms, "How long to wait for every agent to be ready")
       ->check(CLI::Range(100, 3600000));
   app.add_flag("--progress", progress, "Print progress lines on stdout");
@@ -180,6 +184,7 @@ int main(int argc, char** argv) {
     // The secret was given to the agents too: only they can prove it. --insecure keeps
     // accepting agents that prove nothing (a wrong proof is still refused).
     opt.require_agent_run_id = !insecure;
+    opt.rejoin_window = std::chrono::milliseconds(rejoin_ms);
     mitl::transport::DdsBus bus(opt);
     const auto t_discovery = std::chrono::steady_clock::now();
     const auto missing = bus.wait_for_agents(std::chrono::milliseconds(wait_ms));
@@ -302,6 +307,13 @@ int main(int argc, char** argv) {
                                   {"round_us_median", pct(0.5)},
                                   {"round_us_p99", pct(0.99)},
                                   {"faults", {{"loss", loss}, {"seed", seed}, {"delay", faults.delay}}}};
+    if (rejoin_ms > 0) {
+      nlohmann::ordered_json rejoined = nlohmann::ordered_json::array();
+      for (const auto& r : bus.rejoins())
+        rejoined.push_back({{"robot", r.robot}, {"tick", r.tick}, {"steps", r.steps}, {"catch_up_ms", r.catch_up_ms}, {"pid", r.pid}});
+      run["rejoin_ms"] = rejoin_ms;
+      run["rejoins"] = std::move(rejoined);
+    }
     if (recorder && !recorder->finish(world, mitl::RunInfo{run.dump()})) {
       std::cerr << "mitl-world: cannot write the journal " << journal_path << "\n";
       return 2;

@@ -55,21 +55,48 @@ struct RobotSlot {
   /// Its agent said it is exiting (a status from the pinned participant): it has seen the end.
   bool exited = false;
 
+  // Rejoin (WorldSessionOptions::rejoin_window > 0).
+  static constexpr std::size_t kNotCatchingUp = static_cast<std::size_t>(-1);
+  /// Every observation its agents answered, with the answer, in order: what a replacement is
+  /// caught up with.
+  std::vector<std::pair<wire::Observation, Decision>> history;
+  /// The open round's observation to it (sent, or held back while a replacement catches up).
+  std::optional<wire::Observation> pending;
+  /// Until when the open round waits for it (set when it first holds the round up).
+  std::optional<Clock::time_point> rejoin_until;
+  /// While a replacement catches up: the index in `history` of the observation it was sent.
+  std::size_t catching_up = kNotCatchingUp;
+  Clock::time_point pinned_at{};
+  /// Agents it had: never pinned again.
+  std::vector<ParticipantId> retired;
+
   [[nodiscard]] bool ready() const { return agent.has_value(); }
   /// Its agent was there and is no more: its decision writer left or lost liveliness.
   [[nodiscard]] bool lost() const { return agent && dec_writers.gone(*agent); }
+  [[nodiscard]] bool catching() const { return catching_up != kNotCatchingUp; }
   /// Pins the agent once a claimant is matched in both directions (claims and matches arrive in
-  /// any order).
-  void try_pin() {
-    if (agent) return;
+  /// any order). With `rejoin`, a lost agent gives way to another claimant the same way (never
+  /// to one it had before). Returns true when it pinned such a replacement: it must be caught up.
+  bool try_pin(bool rejoin) {
+    const bool replacing = agent.has_value();
+    if (replacing && !(rejoin && !dropped && lost())) return false;
     for (const Claim& c : claims) {
+      if (agent && c.peer == *agent) continue;
+      if (std::find(retired.begin(), retired.end(), c.peer) != retired.end()) continue;
       if (dec_writers.has(c.peer) && obs_readers.has(c.peer)) {
+        if (replacing) retired.push_back(*agent);
         agent = c.peer;
         pid = c.pid;
         vendor = c.vendor;
-        return;
+        if (replacing) {
+          catching_up = 0;
+          decision.reset();
+          pinned_at = Clock::now();
+        }
+        return replacing;
       }
     }
+    return false;
   }
 };
 
@@ -100,13 +127,58 @@ struct WorldSession::State {
   /// The slot of wire id `robot`; nullptr (never expected from an adapter) when out of range.
   RobotSlot* slot(std::uint16_t robot) { return robot < slots.size() ? &slots[robot] : nullptr; }
 
-  /// Every robot the open round waits for has a decision or is lost. Needs `mutex`.
+  [[nodiscard]] bool rejoin() const { return options.rejoin_window.count() > 0; }
+
+  /// Every robot the open round waits for has a decision, was dropped, or is lost (with rejoin:
+  /// lost and past its rejoin window). Needs `mutex`.
   [[nodiscard]] bool round_complete() const {
     if (!round_open) return false;
+    const auto now = Clock::now();
     for (const std::size_t i : expected) {
-      if (!slots[i].decision && !slots[i].lost()) return false;
+      const RobotSlot& s = slots[i];
+      if (s.decision || s.dropped) continue;
+      if (!s.lost()) return false;
+      if (rejoin() && (!s.rejoin_until || now < *s.rejoin_until)) return false;
     }
     return true;
+  }
+
+  /// With rejoin, at the round's deadline: every robot it still waits for gets its window (once
+  /// per round), and the deadline moves to the end of the latest. Needs `mutex`.
+  void extend_for_rejoins(Clock::time_point now) {
+    if (!rejoin() || !round_open || now < round_deadline) return;
+    for (const std::size_t i : expected) {
+      RobotSlot& s = slots[i];
+      if (s.decision || s.dropped || s.rejoin_until) continue;
+      s.rejoin_until = now + options.rejoin_window;
+      round_deadline = std::max(round_deadline, *s.rejoin_until);
+      log_line("waiting up to " + std::to_string(options.rejoin_window.count()) + " ms for " + s.name + " to rejoin at tick " +
+               std::to_string(current_tick));
+    }
+  }
+
+  /// The next observation a replacement catching up must be sent: its predecessor's next one,
+  /// or, once through them, the open round's (the catch-up is then over and recorded). Needs
+  /// `mutex`; the caller writes it after unlocking.
+  std::optional<wire::Observation> catch_up_next(RobotSlot& s) {
+    if (!s.catching()) return std::nullopt;
+    if (s.catching_up < s.history.size()) return s.history[s.catching_up].first;
+    const std::size_t steps = s.history.size();
+    s.catching_up = RobotSlot::kNotCatchingUp;
+    Rejoin r;
+    r.robot = s.name;
+    r.tick = current_tick;
+    r.steps = steps;
+    r.catch_up_ms = std::chrono::duration<double, std::milli>(Clock::now() - s.pinned_at).count();
+    r.pid = s.pid.value_or(0);
+    rejoins.push_back(r);
+    log_line(s.name + " rejoined: a new agent (pid " + std::to_string(r.pid) + ") caught up with " + std::to_string(steps) +
+             " observations in " + std::to_string(static_cast<long>(r.catch_up_ms)) + " ms");
+    const bool waited = round_open && std::find(expected.begin(), expected.end(), s.id) != expected.end();
+    if (!waited || s.decision || !s.pending) return std::nullopt;
+    // It answers the open round now: give it a deadline of its own from here.
+    round_deadline = std::max(round_deadline, Clock::now() + options.tick_deadline);
+    return s.pending;
   }
 
   /// Opens the round of `tick` and publishes its observations. Everything is validated and
@@ -130,7 +202,15 @@ struct WorldSession::State {
       round_open = true;
       expected.clear();
       for (const auto& [id, sample] : out) expected.push_back(id);
-      for (RobotSlot& s : slots) s.decision.reset();
+      for (RobotSlot& s : slots) {
+        s.decision.reset();
+        s.rejoin_until.reset();
+      }
+      if (rejoin()) {
+        for (const auto& [id, sample] : out) slots[id].pending = sample;
+        // A replacement still catching up gets the round's observation after its catch-up.
+        std::erase_if(out, [&](const auto& o) { return slots[o.first].catching(); });
+      }
       round_deadline = Clock::now() + options.tick_deadline;
     }
     // Written outside the lock: a write may deliver synchronously to a reader in this process,
@@ -154,7 +234,9 @@ struct WorldSession::State {
         s.decision.reset();
         continue;
       }
+      if (s.dropped) continue;  // a replacement that diverged: dropped and told already
       s.dropped = true;
+      s.catching_up = RobotSlot::kNotCatchingUp;
       newly_dropped.push_back(s.id);
       log_line("dropped " + s.name + " at tick " + std::to_string(current_tick) +
                (s.lost() ? ": its decision writer is gone or lost liveliness"
@@ -269,6 +351,7 @@ struct WorldSession::State {
   std::mutex step_mutex;                       ///< held while a round is closed and the next opened; before `mutex`
   std::thread::id step_owner;                  ///< the thread holding step_mutex (guarded by mutex)
   std::optional<Tick> deferred_close;          ///< a round completed on step_owner's own thread
+  std::vector<Rejoin> rejoins;                 ///< guarded by mutex
   // driver thread only
   bool started = false;
   bool finished = false;
@@ -288,6 +371,8 @@ void WorldSession::on_decision(std::uint16_t robot, const ParticipantId& writer,
   RobotSlot& s = *sp;
   bool close = false;
   Tick tick = 0;
+  std::optional<wire::Observation> next;  // a replacement's next catch-up observation
+  bool tell_dropped = false;
   {
     std::lock_guard lock(m.mutex);
     if (s.dropped) return;  // it was told it is out; whatever it still sends is moot
@@ -296,6 +381,48 @@ void WorldSession::on_decision(std::uint16_t robot, const ParticipantId& writer,
                                                     writer.hex() + ", which is not " + s.name + "'s agent");
       return;
     }
+    if (s.catching()) {
+      // A replacement catching up answers its predecessor's observations, one at a time.
+      const auto& [obs, want] = s.history[s.catching_up];
+      if (sample.tick != obs.tick) {
+        log_limited("decision-tick-" + s.name, "ignored decision of " + s.name + " for tick " + std::to_string(sample.tick) +
+                                                   " while it catches up at tick " + std::to_string(obs.tick));
+        return;
+      }
+      auto d = convert(sample, Inbound{m.roster, m.options.grid, s.id, m.tag, TickRange::exactly(obs.tick)});
+      if (!d) {
+        log_limited("decision-invalid-" + s.name,
+                    "rejected decision of " + s.name + ": " + d.error().key + ": " + d.error().message);
+        return;
+      }
+      if (d.value() != want) {
+        s.dropped = true;
+        s.catching_up = RobotSlot::kNotCatchingUp;
+        tell_dropped = true;
+        tick = m.current_tick;
+        log_line("dropped " + s.name + ": its new agent decided otherwise at tick " + std::to_string(obs.tick) +
+                 " than the one it replaces (not the same agent)");
+      } else {
+        ++s.catching_up;
+        next = m.catch_up_next(s);
+      }
+      if (m.round_complete()) {
+        if (m.advance) {
+          close = true;
+          tick = m.current_tick;
+        } else {
+          m.cv.notify_all();
+        }
+      }
+    }
+  }
+  if (next && !m.wire.write_observation(s.id, *next)) log_line("could not publish a catch-up observation of " + s.name);
+  if (tell_dropped) m.send_status(s.id, tick, ObservationStatus::Dropped);
+  if (close) m.advance_from(tick);
+  if (next || tell_dropped || close) return;
+  {
+    std::lock_guard lock(m.mutex);
+    if (s.dropped || !s.agent || writer != *s.agent || s.catching()) return;
     if (!m.round_open || sample.tick != m.current_tick) {
       log_limited("decision-tick-" + s.name,
                   "ignored decision of " + s.name + " for tick " + std::to_string(sample.tick) +
@@ -314,6 +441,7 @@ void WorldSession::on_decision(std::uint16_t robot, const ParticipantId& writer,
       return;
     }
     s.decision = std::move(d.value());
+    if (m.rejoin() && s.pending) s.history.emplace_back(*s.pending, *s.decision);
     if (!m.round_complete()) return;
     // Wake the driver once per round, not once per robot: on two cores every needless wake-up
     // is a context switch on the critical path of the next decision. Under drive() nobody is
@@ -350,6 +478,8 @@ void WorldSession::on_status(std::uint16_t robot, const ParticipantId& writer, c
                                               writer.hex() + ": it does not prove it was started for this run");
     return;
   }
+  std::optional<wire::Observation> first;  // a replacement's first catch-up observation
+  {
   std::lock_guard lock(m.mutex);
   if (s.agent) {
     if (writer == *s.agent) {
@@ -358,11 +488,14 @@ void WorldSession::on_status(std::uint16_t robot, const ParticipantId& writer, c
         s.exited = true;
         m.cv.notify_all();
       }
-    } else {
+      return;
+    }
+    // With rejoin, once the agent is gone another participant may claim the robot.
+    if (!(m.rejoin() && !s.dropped && s.lost())) {
       log_limited("status-foreign-" + s.name, "ignored status on " + status_topic(s.name) + " from participant " +
                                                   writer.hex() + ": " + s.name + "'s agent is " + s.agent->hex());
+      return;
     }
-    return;
   }
   if (state != AgentState::Ready && state != AgentState::Running) return;  // no claim
   const Claim claim{writer, static_cast<int>(sample.pid),
@@ -391,18 +524,24 @@ void WorldSession::on_status(std::uint16_t robot, const ParticipantId& writer, c
       s.claims.push_back(claim);
     }
   }
-  s.try_pin();
+  if (s.try_pin(m.rejoin())) first = m.catch_up_next(s);
   m.cv.notify_all();
+  }
+  if (first && !m.wire.write_observation(s.id, *first)) log_line("could not publish a catch-up observation of " + s.name);
 }
 
 void WorldSession::on_decision_writer(std::uint16_t robot, const EndpointId& remote, int change) {
   State& m = *state_;
   RobotSlot* s = m.slot(robot);
   if (!s) return;
-  std::lock_guard lock(m.mutex);
-  s->dec_writers.matched(remote, change);
-  s->try_pin();
-  m.cv.notify_all();
+  std::optional<wire::Observation> first;
+  {
+    std::lock_guard lock(m.mutex);
+    s->dec_writers.matched(remote, change);
+    if (s->try_pin(m.rejoin())) first = m.catch_up_next(*s);
+    m.cv.notify_all();
+  }
+  if (first && !m.wire.write_observation(s->id, *first)) log_line("could not publish a catch-up observation of " + s->name);
 }
 
 void WorldSession::on_decision_writer_liveliness(std::uint16_t robot, const EndpointId& remote, int alive_change,
@@ -410,9 +549,14 @@ void WorldSession::on_decision_writer_liveliness(std::uint16_t robot, const Endp
   State& m = *state_;
   RobotSlot* s = m.slot(robot);
   if (!s) return;
-  std::lock_guard lock(m.mutex);
-  s->dec_writers.liveliness(remote, alive_change, not_alive_change);
-  m.cv.notify_all();
+  std::optional<wire::Observation> first;
+  {
+    std::lock_guard lock(m.mutex);
+    s->dec_writers.liveliness(remote, alive_change, not_alive_change);
+    if (s->try_pin(m.rejoin())) first = m.catch_up_next(*s);
+    m.cv.notify_all();
+  }
+  if (first && !m.wire.write_observation(s->id, *first)) log_line("could not publish a catch-up observation of " + s->name);
 }
 
 void WorldSession::on_observation_reader(std::uint16_t robot, const EndpointId& remote, int change) {
@@ -421,10 +565,11 @@ void WorldSession::on_observation_reader(std::uint16_t robot, const EndpointId& 
   if (!s) return;
   bool tell_dropped = false;
   Tick tick = 0;
+  std::optional<wire::Observation> first;
   {
     std::lock_guard lock(m.mutex);
     s->obs_readers.matched(remote, change);
-    s->try_pin();
+    if (s->try_pin(m.rejoin())) first = m.catch_up_next(*s);
     // A dropped agent that comes back (woken from a stall, or a healed partition: the lease
     // had expired and its reader was unmatched, so the Dropped sample never reached it) is
     // told again, so that it learns it is out and exits instead of waiting for the end.
@@ -432,6 +577,7 @@ void WorldSession::on_observation_reader(std::uint16_t robot, const EndpointId& 
     tick = m.current_tick;
     m.cv.notify_all();
   }
+  if (first && !m.wire.write_observation(s->id, *first)) log_line("could not publish a catch-up observation of " + s->name);
   if (tell_dropped) m.send_status(s->id, tick, ObservationStatus::Dropped);
 }
 
@@ -462,7 +608,12 @@ std::map<std::string, Decision> WorldSession::round(Tick tick, const std::map<st
   if (m.finished) throw InvalidState("WorldSession::round after finish()");
   m.open_round(tick, observations);
   std::unique_lock lock(m.mutex);
-  m.cv.wait_until(lock, m.round_deadline, [&] { return m.round_complete(); });
+  for (;;) {
+    if (m.cv.wait_until(lock, m.round_deadline, [&] { return m.round_complete(); })) break;
+    const auto now = Clock::now();
+    m.extend_for_rejoins(now);
+    if (now >= m.round_deadline) break;
+  }
   return m.close_round(lock);
 }
 
@@ -497,6 +648,7 @@ void WorldSession::drive(Round first, const Advance& advance) {
     const Tick tick = m.current_tick;
     const bool complete = m.cv.wait_until(lock, m.round_deadline, [&] { return m.drive_done || m.round_complete(); });
     if (m.drive_done) break;
+    if (!complete && m.current_tick == tick) m.extend_for_rejoins(Clock::now());
     if (!complete && (m.current_tick != tick || !m.round_open || Clock::now() < m.round_deadline)) continue;
     lock.unlock();
     m.advance_from(tick);
@@ -569,6 +721,11 @@ VendorCode WorldSession::agent_vendor(const std::string& robot) const {
   const std::uint16_t id = state_->roster.require_id(robot);
   std::lock_guard lock(state_->mutex);
   return state_->slots[id].agent ? state_->slots[id].vendor : VendorCode::Unknown;
+}
+
+std::vector<Rejoin> WorldSession::rejoins() const {
+  std::lock_guard lock(state_->mutex);
+  return state_->rejoins;
 }
 
 std::optional<ParticipantId> WorldSession::agent_of(const std::string& robot) const {

@@ -19,6 +19,7 @@ struct DdsBus::Impl {
     s.secret = options.secret;
     s.tick_deadline = options.tick_deadline;
     s.require_agent_proof = options.require_agent_run_id;
+    s.rejoin_window = options.rejoin_window;
     s.self = adapter->self();
     session = std::make_unique<protocol::WorldSession>(std::move(s), *adapter);
     adapter->attach(*session);
@@ -54,5 +55,6 @@ std::string DdsBus::agent_vendor(const std::string& robot) const {
   return protocol::to_string(impl_->session->agent_vendor(robot));
 }
 Vendor DdsBus::vendor() const { return impl_->options.vendor; }
+std::vector<protocol::Rejoin> DdsBus::rejoins() const { return impl_->session->rejoins(); }
 
 }  // namespace mitl::transport

@@ -10,7 +10,7 @@
 namespace mitl {
 namespace {
 
-constexpr std::array<FaultKindInfo, 7> kKinds = {{
+constexpr std::array<FaultKindInfo, 8> kKinds = {{
     {FaultKind::Loss, "loss", "PROBABILITY", true, true, false, false},
     {FaultKind::Kill, "kill", "ROBOT@TIME", false, true, true, false},
     {FaultKind::Stall, "stall", "ROBOT@TIME:SECONDS", false, true, true, false},
@@ -18,6 +18,7 @@ constexpr std::array<FaultKindInfo, 7> kKinds = {{
     {FaultKind::Partition, "partition", "HOST@TIME:SECONDS", false, true, false, true},
     {FaultKind::NetLoss, "netloss", "HOST:PROBABILITY", false, true, false, true},
     {FaultKind::Flap, "flap", "HOST@TIME:SECONDS:COUNT", false, true, false, true},
+    {FaultKind::Restart, "restart", "ROBOT@TIME:SECONDS", false, true, true, false},
 }};
 
 // A plain non-negative decimal (digits, one optional '.', digits), at most 1e9.
@@ -131,12 +132,13 @@ Result<FaultSpec, std::string> parse_fault(FaultKind kind, std::string_view valu
       return f;
     }
     case FaultKind::Kill:
-    case FaultKind::Stall: {
+    case FaultKind::Stall:
+    case FaultKind::Restart: {
       const auto at = value.find('@');
       if (at == std::string_view::npos || !robot_name(value.substr(0, at))) return R::failure(expected);
       f.robot = std::string(value.substr(0, at));
       std::string_view when = value.substr(at + 1);
-      if (kind == FaultKind::Stall) {
+      if (kind == FaultKind::Stall || kind == FaultKind::Restart) {
         const auto c = when.find(':');
         if (c == std::string_view::npos) return R::failure(expected);
         const auto s = plain_number(when.substr(c + 1));

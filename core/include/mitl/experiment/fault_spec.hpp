@@ -28,6 +28,9 @@ enum class FaultKind {
   Partition,
   NetLoss,  ///< `netloss:H:P`: packets to and from host H dropped with probability P, the whole run
   Flap,     ///< `flap:H@T:D:N`: N partitions of host H of D seconds each, D seconds apart, from time T
+  /// `restart:R@T:S`: SIGKILL robot R's process at time T and start a new one for R S wall
+  /// seconds later, which rejoins the run (the world waits for it: --rejoin-ms)
+  Restart,
 };
 
 /// How a campaign runs each of its runs: `mitl sim` (one process, in-memory bus) or
@@ -60,10 +63,10 @@ struct FaultKindInfo {
 /// One parsed fault.
 struct FaultSpec {
   FaultKind kind = FaultKind::Loss;
-  std::string robot;    ///< kill, stall, delay
+  std::string robot;    ///< kill, stall, delay, restart
   std::string host;     ///< partition, netloss, flap: a host of the hosts file
   double at = 0;        ///< kill, stall, partition, flap: time units
-  double seconds = 0;   ///< stall, partition, flap: wall seconds (of each partition, and between two)
+  double seconds = 0;   ///< stall, partition, flap, restart: wall seconds (restart: until the new process)
   double loss = 0;      ///< loss, netloss: probability in [0, 1]
   int ticks = 0;        ///< delay
   int count = 0;        ///< flap: how many partitions (1..1000); partition: 1

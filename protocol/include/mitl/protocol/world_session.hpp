@@ -53,6 +53,23 @@ struct WorldSessionOptions {
   bool require_agent_proof = false;
   /// The world's own participant: its observations carry a proof over this id.
   ParticipantId self;
+  /// Rejoin (0: off, a robot that misses a round is dropped). Otherwise a robot whose agent is
+  /// lost, or that has no decision when the round's deadline passes, is waited for this much
+  /// longer: a new participant that claims the robot (with the run's proof) once the old one is
+  /// gone is pinned in its place and caught up, by sending it every observation its
+  /// predecessor answered and checking each answer against the recorded one (agents are
+  /// deterministic: agent_history.hpp), then the open round's observation. A replacement that
+  /// answers otherwise is dropped; a robot not back within the window is dropped as without it.
+  std::chrono::milliseconds rejoin_window{0};
+};
+
+/// A robot whose agent was replaced by a new process during the run (rejoin).
+struct Rejoin {
+  std::string robot;
+  Tick tick = 0;              ///< the open round's tick when the new agent was caught up
+  std::size_t steps = 0;      ///< observations replayed to it
+  double catch_up_ms = 0;     ///< from its pinning to the end of its catch-up
+  int pid = 0;                ///< the pid its status gave
 };
 
 /// See file comment. Thread safe: the on_*() methods may be called from any thread (listener
@@ -115,6 +132,8 @@ class WorldSession final : public AgentBus {
   [[nodiscard]] VendorCode agent_vendor(const std::string& robot) const;
   /// The participant followed as `robot`'s agent; nullopt before one was pinned.
   [[nodiscard]] std::optional<ParticipantId> agent_of(const std::string& robot) const;
+  /// Every agent that rejoined and was caught up, in order.
+  [[nodiscard]] std::vector<Rejoin> rejoins() const;
 
   struct State;
 

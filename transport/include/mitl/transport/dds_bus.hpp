@@ -15,6 +15,7 @@
 #include "mitl/transport/dds_config.hpp"
 #include "mitl/protocol/run_secret.hpp"
 #include "mitl/protocol/wire_limits.hpp"
+#include "mitl/protocol/world_session.hpp"
 #include "mitl/transport/transport_error.hpp"
 #include "mitl/transport/vendor.hpp"
 
@@ -43,6 +44,8 @@ struct BusOptions {
   /// participant we did not start cannot pass for a robot's agent. Off: agents that were not
   /// told the run (no proof) are accepted too; a wrong proof never is.
   bool require_agent_run_id = false;
+  /// Rejoin window (0: off): see protocol::WorldSessionOptions::rejoin_window.
+  std::chrono::milliseconds rejoin_window{0};
 };
 
 /// World side of the relay pattern. Per robot R it writes "mitl/obs/R", reads "mitl/dec/R"
@@ -107,6 +110,8 @@ class DdsBus final : public AgentBus {
   [[nodiscard]] std::string agent_vendor(const std::string& robot) const;
   /// The vendor this bus speaks through.
   [[nodiscard]] Vendor vendor() const;
+  /// Robots whose agent was replaced by a new process and caught up (rejoin), in order.
+  [[nodiscard]] std::vector<protocol::Rejoin> rejoins() const;
 
   struct Impl;
 
