@@ -291,6 +291,30 @@ TEST_F(Launch, KilledAgileRobotOfThreeLosesOnlyWhatItCarried) {
   EXPECT_FALSE(t["verdict"]["R3"]["satisfied"].get<bool>());
 }
 
+// A robot's process that dies and comes back rejoins (issue 19): every process of the case study
+// is killed at some moment of the run and restarted, and the run is the run without it.
+TEST_P(LaunchOver, EveryRobotRestartedOnceGivesTheSingleProcessTrace) {
+  const Result s = run(kCli + " sim " + kScenario + " --out " + (dir_ / "sim-restart").string());
+  ASSERT_EQ(s.code, 0) << s.output;
+  Result r;
+  const std::string out = launch_over("restart",
+                                      "--fault restart:R0@5:0.5 --fault restart:R1@20:0.5 --fault restart:R2@35:0.5 "
+                                      "--fault restart:R3@50:0.5 --fault restart:R4@65:0.5",
+                                      r);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto sim = load(dir_ / "sim-restart" / "trace.json");
+  const auto dds = load(fs::path(out) / "trace.json");
+  ASSERT_TRUE(dds["run"].contains("rejoins")) << dds["run"].dump();
+  std::set<std::string> rejoined;
+  for (const auto& r : dds["run"]["rejoins"]) {
+    rejoined.insert(r["robot"].get<std::string>());
+    EXPECT_EQ(r["steps"].get<int>() > 0, true) << r.dump();
+  }
+  EXPECT_EQ(rejoined, (std::set<std::string>{"R0", "R1", "R2", "R3", "R4"})) << dds["run"].dump();
+  EXPECT_TRUE(dds["run"]["dropped"].empty()) << dds["run"].dump();
+  mitl::testing::expect_trace_equal_apart_from_run(sim, dds);
+}
+
 INSTANTIATE_TEST_SUITE_P(Vendors, LaunchOver, ::testing::Values("fastdds", "cyclone", "mixed"),
                          [](const auto& info) { return info.param; });
 
@@ -356,6 +380,44 @@ TEST_F(Launch, KilledWorldLeavesAJournalTheTraceIsRebuiltFrom) {
     const Result left = run("pgrep -f -- '--out " + out + "( |$)' || true");
     EXPECT_TRUE(left.output.find_first_not_of(" \n") == std::string::npos) << "left running: " << left.output;
   }
+}
+
+// Two random robots of a 16-robot launch restarted at random moments: the uninterrupted trace.
+TEST_F(Launch, SixteenRobotsWithTwoRestartedGiveTheSingleProcessTrace) {
+  const fs::path scenario = dir_ / "g16r.yaml";
+  ASSERT_EQ(run(kCli + " generate --robots 16 --seed 3 --out " + scenario.string()).code, 0);
+  const Result s = run(kCli + " sim " + scenario.string() + " --out " + (dir_ / "sim16").string());
+  ASSERT_EQ(s.code, 0) << s.output;
+  const auto sim = load(dir_ / "sim16" / "trace.json");
+  const int units = sim["robots"]["R1"]["path"]["ticks"].get<int>() / sim["ticks_per_unit"].get<int>();
+  std::mt19937 rng(7);
+  std::string faults;
+  std::set<std::string> robots;
+  while (robots.size() < 2) {
+    const std::string r = "R" + std::to_string(rng() % 17);  // R0 (agile) .. R16
+    if (!robots.insert(r).second) continue;
+    faults += " --fault restart:" + r + "@" + std::to_string(1 + rng() % static_cast<unsigned>(units / 2)) + ":0.5";
+  }
+  Result r;
+  const std::string out = launch("restart16", faults, r, scenario.string());
+  ASSERT_EQ(r.code, 0) << faults << "\n" << r.output;
+  const auto dds = load(fs::path(out) / "trace.json");
+  EXPECT_EQ(dds["run"]["rejoins"].size(), 2u) << faults << " " << dds["run"].dump();
+  mitl::testing::expect_trace_equal_apart_from_run(sim, dds);
+}
+
+// A restarted process that comes back too late is a killed one: its robot is dropped.
+TEST_F(Launch, ARestartAfterTheRejoinWindowIsAKill) {
+  Result r;
+  const std::string out = launch("late-restart", "--fault restart:R3@20:6 --rejoin-ms 1000", r);
+  EXPECT_EQ(r.code, 1) << r.output;  // R3's mission cannot hold
+  const auto t = load(fs::path(out) / "trace.json");
+  EXPECT_FALSE(t["verdict"]["R3"]["satisfied"].get<bool>());
+  for (const char* ok : {"R1", "R2", "R4"}) EXPECT_TRUE(t["verdict"][ok]["satisfied"].get<bool>()) << ok << "\n" << r.output;
+  EXPECT_TRUE(t["run"]["rejoins"].empty()) << t["run"].dump();
+  bool dropped = false;
+  for (const auto& e : t["events"]) dropped = dropped || (e["type"] == "drop" && e["robot"] == "R3");
+  EXPECT_TRUE(dropped);
 }
 
 // Partial acceptance across processes: scenarios of the soundness family in which some
