@@ -32,7 +32,7 @@ MITL_SOUNDNESS_RUNS=400 MITL_MULTI_AGILE_RUNS=30 MITL_RESTART_RUNS=60 MITL_JOURN
 
 echo "== fuzz targets (libFuzzer, short runs)"
 # wire_fuzz decodes DDS payloads as a rogue participant could send them: it needs the transport.
-CC=clang CXX=clang++ MITL_TARGETS="campaign_fuzz formula_fuzz scenario_fuzz trace_fuzz wire_fuzz" mitl_build "$MITL_ROOT/build-fuzz" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMITL_FUZZ=ON \
+CC=clang CXX=clang++ MITL_TARGETS="campaign_fuzz formula_fuzz journal_fuzz scenario_fuzz trace_fuzz wire_fuzz" mitl_build "$MITL_ROOT/build-fuzz" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMITL_FUZZ=ON \
   -DMITL_WITH_DDS=ON -DMITL_BUILD_BENCH=OFF
 ctest --test-dir "$MITL_ROOT/build-fuzz" -R '_smoke$' --output-on-failure --timeout 300
 echo "== all tests passed"

@@ -1,7 +1,7 @@
 # One libFuzzer executable per tests/fuzz/<name>_fuzz.cpp, plus a short ctest smoke run of it
 # (label "unit", so CI exercises every target for a few seconds). Only built with MITL_FUZZ=ON,
 # which instruments everything with -fsanitize=fuzzer-no-link; the targets add libFuzzer's main.
-set(MITL_FUZZ_TARGETS campaign_fuzz.cpp formula_fuzz.cpp scenario_fuzz.cpp trace_fuzz.cpp wire_fuzz.cpp)
+set(MITL_FUZZ_TARGETS campaign_fuzz.cpp formula_fuzz.cpp journal_fuzz.cpp scenario_fuzz.cpp trace_fuzz.cpp wire_fuzz.cpp)
 foreach(src ${MITL_FUZZ_TARGETS})
   get_filename_component(name ${src} NAME_WE)
   # wire_* targets decode DDS payloads: they need the transport (MITL_WITH_DDS=ON).

@@ -19,8 +19,10 @@ class Reader {
  public:
   explicit Reader(std::string path) : path_(std::move(path)) {}
 
-  Result<Journal, Diagnostic> run() {
-    auto file = mcap::read_mcap_file(path_);
+  Result<Journal, Diagnostic> run() { return run(mcap::read_mcap_file(path_)); }
+  Result<Journal, Diagnostic> run(std::string_view bytes) { return run(mcap::read_mcap(bytes, path_)); }
+
+  Result<Journal, Diagnostic> run(Result<mcap::McapFile, Diagnostic> file) {
     if (!file) return Result<Journal, Diagnostic>::failure(file.error());
     const mcap::McapFile& f = file.value();
     const mcap::Channel* run = f.channel("/mitl/run");
@@ -259,6 +261,17 @@ class Reader {
 };
 
 }  // namespace
+
+Result<Journal, Diagnostic> read_journal_bytes(std::string_view bytes, const std::string& file_name) {
+  try {
+    return Reader(file_name).run(bytes);
+  } catch (const std::exception& e) {
+    Diagnostic d;
+    d.file = file_name;
+    d.message = std::string("unreadable journal: ") + e.what();
+    return Result<Journal, Diagnostic>::failure(d);
+  }
+}
 
 Result<Journal, Diagnostic> read_journal(const std::string& path) {
   try {

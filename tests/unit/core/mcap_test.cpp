@@ -13,24 +13,17 @@
 #include "mitl/base/error.hpp"
 #include "mitl/journal/mcap_reader.hpp"
 #include "mitl/journal/mcap_writer.hpp"
+#include "support/journal_support.hpp"
 
 namespace mitl::mcap {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct TempDir {
-  fs::path path = fs::temp_directory_path() / ("mitl_mcap_test_" + std::to_string(::getpid()));
-  TempDir() { fs::create_directories(path); }
-  ~TempDir() { fs::remove_all(path); }
+using mitl::testing::slurp;
+struct TempDir : mitl::testing::TempDir {
+  TempDir() : mitl::testing::TempDir("mitl_mcap_test") {}
 };
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// Writes `flushes` chunks of messages on two channels and returns the messages written.
 std::vector<Message> write_file(const fs::path& p, int flushes, bool close) {

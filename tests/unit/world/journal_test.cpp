@@ -20,6 +20,7 @@
 #include "mitl/trace/trace_reader.hpp"
 #include "mitl/world/journal_recorder.hpp"
 #include "mitl/world/lockstep.hpp"
+#include "support/journal_support.hpp"
 #include "support/random_scenario.hpp"
 #include "support/soundness_scenario.hpp"
 
@@ -29,18 +30,10 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kRoot = MITL_SOURCE_DIR;
 
-struct TempDir {
-  fs::path path = fs::temp_directory_path() / ("mitl_journal_test_" + std::to_string(::getpid()));
-  TempDir() { fs::create_directories(path); }
-  ~TempDir() { fs::remove_all(path); }
+using testing::slurp;
+struct TempDir : testing::TempDir {
+  TempDir() : testing::TempDir("mitl_journal_test") {}
 };
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 struct Journaled {
   std::string trace;                 ///< write_trace of the run
@@ -55,17 +48,7 @@ struct Journaled {
 /// chunks to cut between.
 Journaled run_journaled(const Scenario& sc, const std::string& yaml, const fs::path& path, const WorldFaults& faults = {},
                         Lookahead lookahead = Lookahead::On, int flush_every = 7) {
-  JournalHeader h;
-  h.writer = "journal_test";
-  h.scenario_file = "test.yaml";
-  h.scenario_yaml = yaml;
-  h.exchange = sc.exchange;
-  h.agile_strategy = sc.agile_strategy;
-  h.loss = faults.loss;
-  h.seed = faults.seed;
-  h.delay = faults.delay;
-  h.lookahead = lookahead == Lookahead::On;
-  h.end_tick = default_end_tick(sc);
+  const JournalHeader h = testing::journal_header(sc, yaml, faults, "journal_test", lookahead == Lookahead::On);
   auto w = JournalWriter::create(path.string(), sc, h);
   EXPECT_TRUE(w.ok());
   Journaled out;

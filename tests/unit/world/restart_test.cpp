@@ -20,6 +20,7 @@
 #include "mitl/trace/trace.hpp"
 #include "mitl/world/journal_recorder.hpp"
 #include "mitl/world/lockstep.hpp"
+#include "support/journal_support.hpp"
 #include "support/soundness_scenario.hpp"
 
 namespace mitl {
@@ -33,10 +34,8 @@ int runs_from_env(const char* name, int fallback) {
   return v ? std::atoi(v) : fallback;
 }
 
-struct TempDir {
-  fs::path path = fs::temp_directory_path() / ("mitl_restart_test_" + std::to_string(::getpid()));
-  TempDir() { fs::create_directories(path); }
-  ~TempDir() { fs::remove_all(path); }
+struct TempDir : testing::TempDir {
+  TempDir() : testing::TempDir("mitl_restart_test") {}
 };
 
 std::string plain_run(const Scenario& sc, const WorldFaults& f) {
@@ -116,16 +115,7 @@ TEST(Restart, AFreshAgentThatDivergesIsNotTakenOn) {
 
 /// A run of `sc` with its journal at `path`, flushed every 3 ticks (many places to cut).
 std::string journaled_run(const Scenario& sc, const std::string& yaml, const WorldFaults& f, const fs::path& path) {
-  JournalHeader h;
-  h.writer = "restart_test";
-  h.scenario_file = "restart.yaml";
-  h.scenario_yaml = yaml;
-  h.exchange = sc.exchange;
-  h.agile_strategy = sc.agile_strategy;
-  h.loss = f.loss;
-  h.seed = f.seed;
-  h.delay = f.delay;
-  h.end_tick = default_end_tick(sc);
+  const JournalHeader h = testing::journal_header(sc, yaml, f, "restart_test");
   auto w = JournalWriter::create(path.string(), sc, h);
   EXPECT_TRUE(w.ok());
   JournalPolicy policy;
@@ -180,13 +170,7 @@ TEST(Restart, AWorldResumedFromAJournalCutAnywhereGivesTheUninterruptedTrace) {
     f.seed = static_cast<std::uint64_t>(seed);
     const fs::path path = dir.path / "run.mcap";
     const std::string uninterrupted = journaled_run(sc, yaml, f, path);
-    std::string bytes;
-    {
-      std::ifstream in(path, std::ios::binary);
-      std::ostringstream s;
-      s << in.rdbuf();
-      bytes = s.str();
-    }
+    const std::string bytes = testing::slurp(path);
     // The world dies at a random byte of its journal; it is resumed from what was written,
     // and now and then a robot's process dies later in the resumed run.
     const std::size_t cut = 8 + rng() % (bytes.size() - 8);

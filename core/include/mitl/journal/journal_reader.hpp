@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "mitl/base/diagnostic.hpp"
@@ -47,6 +48,8 @@ struct Journal {
 /// says (bad JSON, a missing or mistyped key, ticks out of order, a robot index off the
 /// roster). A journal cut off at its end is not a failure. Never throws.
 Result<Journal, Diagnostic> read_journal(const std::string& path);
+/// read_journal() of a journal's bytes; `file_name` goes into the diagnostics.
+Result<Journal, Diagnostic> read_journal_bytes(std::string_view bytes, const std::string& file_name);
 
 /// The trace of a journal: write_trace() of its scenario, recording and run. For a complete
 /// journal this is the trace the run wrote (trace.json), byte for byte.
