@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
   bool insecure = false;
   // Longer than the world waits for every agent (30 s): when one robot never joins, the world
   // starts without it after that wait, and the others must still be there.
-  int startup_ms = 60000, idle_ms = 10000;
+  int startup_ms = 60000, idle_ms = 10000, world_ms = 0;
   std::string sched = "batch";
   app.add_option("--scenario", scenario_path, "Scenario YAML file")->required();
   app.add_option("--robot", robot, "Robot name")->required();
@@ -65,6 +65,10 @@ int main(int argc, char** argv) {
                "secret is still required of the world)");
   app.add_option("--startup-timeout-ms", startup_ms, "How long to wait for the world")->check(CLI::Range(100, 600000));
   app.add_option("--idle-timeout-ms", idle_ms, "How long to wait between ticks")->check(CLI::Range(100, 600000));
+  app.add_option("--world-timeout-ms", world_ms,
+                 "When the world is gone, wait this long for a new one (mitl-world --resume) that proves the run's "
+                 "secret, and follow it (0: exit when the world is gone)")
+      ->check(CLI::Range(0, 600000));
   app.add_option("--sched", sched, "Scheduling policy: batch (default; never preempts the world's thread) or normal")
       ->check(CLI::IsMember({"batch", "normal"}));
   try {
@@ -125,6 +129,7 @@ int main(int argc, char** argv) {
     opt.secret = secret.secret;  // nullopt (--insecure): follow the first world heard
     opt.startup_timeout = std::chrono::milliseconds(startup_ms);
     opt.idle_timeout = std::chrono::milliseconds(idle_ms);
+    opt.world_timeout = std::chrono::milliseconds(world_ms);
     mitl::transport::DdsWorldLink link(opt);
     agent->prepare();  // while the participants discover each other, not in the first rounds
     const std::int64_t ticks = link.serve([&](const mitl::Observation& o) { return agent->step(o); });

@@ -92,8 +92,9 @@ Fault parse_fault_arg(const std::string& arg, const Scenario& sc, const HostsFil
   if (!parsed) fail("--fault " + arg + ": " + parsed.error());
   Fault f;
   f.spec = std::move(parsed).value();
-  if (f.spec.kind == FaultKind::Kill && f.spec.robot == kWorldProcess) {
+  if ((f.spec.kind == FaultKind::Kill || f.spec.kind == FaultKind::Restart) && f.spec.robot == kWorldProcess) {
     // kill:world@T: the world dies; its journal keeps the run up to then (mitl trace).
+    // restart:world@T:S: a new world resumes the run from that journal S seconds later.
     if (sc.robot(kWorldProcess)) fail("--fault " + arg + ": '" + std::string(kWorldProcess) + "' names both a robot and the world");
   } else if (!f.spec.robot.empty()) {
     if (!sc.robot(f.spec.robot)) fail("--fault " + arg + ": no robot named '" + f.spec.robot + "' in " + sc.file);
@@ -254,7 +255,12 @@ int run_launch(const LaunchOptions& o) {
   world.insert(world.end(), {"--lookahead", o.lookahead});
   if (o.no_journal) world.push_back("--no-journal");
   // A restarted robot's new process rejoins: the world waits for it (docs/design.md §3a).
-  const bool restarts = std::any_of(faults.begin(), faults.end(), [](const Fault& f) { return f.spec.kind == FaultKind::Restart; });
+  const bool restarts = std::any_of(faults.begin(), faults.end(), [](const Fault& f) {
+    return f.spec.kind == FaultKind::Restart && f.spec.robot != kWorldProcess;
+  });
+  const bool world_restarts = std::any_of(faults.begin(), faults.end(), [](const Fault& f) {
+    return f.spec.kind == FaultKind::Restart && f.spec.robot == kWorldProcess;
+  });
   const int rejoin_ms = o.rejoin_ms >= 0 ? o.rejoin_ms : restarts ? 10000 : 0;
   if (rejoin_ms > 0) world.insert(world.end(), {"--rejoin-ms", std::to_string(rejoin_ms)});
   // mixed: the world and every second robot (R1, R3, ...) on Fast DDS, the others (R0, R2, ...)
@@ -331,23 +337,38 @@ int run_launch(const LaunchOptions& o) {
     return net ? net->inside(hosts->host_of(process)->name, argv) : argv;
   };
   ProcessGroup group;
+  std::vector<std::string> world_argv;  // the world's command line, for a restart of it
+  Child* wp = nullptr;                  // the world now running (a restarted world replaces it)
+  std::string world_name = "world";
   std::map<std::string, std::vector<std::string>> argv_of;  // each robot's command line, for restarts
   int restarted = 0;
   // A restart fault's new process: the same command line, a log of its own.
   auto respawn = [&](Fault& f) {
     f.resumed = true;
+    if (f.spec.robot == kWorldProcess) {
+      // The new world resumes the run from the dead one's journal; the agents waited for it.
+      std::vector<std::string> argv = world_argv;
+      argv.insert(argv.end(), {"--resume", o.out});
+      world_name = "world." + std::to_string(++restarted + 1);
+      wp = &group.spawn(world_name, argv, logs + "/" + world_name + ".log", true);
+      std::cout << "fault: restarted the world as a new process (pid " << wp->pid << ", --resume " << o.out << ")\n";
+      return;
+    }
     const std::string name = f.spec.robot + "." + std::to_string(++restarted + 1);
     const Child& c = group.spawn(name, argv_of.at(f.spec.robot), logs + "/" + name + ".log", false);
     std::cout << "fault: restarted " << f.spec.robot << " as a new process (pid " << c.pid << ", log " << name << ".log)\n";
   };
   const auto t0 = Clock::now();
-  Child& w = group.spawn("world", place(std::string(kWorldProcess), world), logs + "/world.log", true);
+  world_argv = place(std::string(kWorldProcess), world);
+  wp = &group.spawn("world", world_argv, logs + "/world.log", true);
+  const Child& w = *wp;
   for (std::size_t i = 0; i < sc.robots.size(); ++i) {
     const RobotSpec& r = sc.robots[i];
     std::vector<std::string> argv = {executable(o, r.kind == RobotKind::Heavy ? "mitl-heavy" : "mitl-agile"),
                                      "--scenario", o.scenario, "--robot", r.name, "--domain", std::to_string(o.domain)};
     if (!o.exchange.empty()) argv.insert(argv.end(), {"--exchange", o.exchange});  // as the world's
     if (!o.agile_strategy.empty()) argv.insert(argv.end(), {"--agile-strategy", o.agile_strategy});
+    if (world_restarts) argv.insert(argv.end(), {"--world-timeout-ms", "10000"});  // wait for the resumed world
     add_dds(argv, vendor_of(i));
     argv_of[r.name] = place(r.name, argv);
     group.spawn(r.name, argv_of[r.name], logs + "/" + r.name + ".log", false);
@@ -386,13 +407,28 @@ int run_launch(const LaunchOptions& o) {
   std::string buffer, last_line;
   Tick tick = 0;
   long last_shown = -1;
+  // A world that will be restarted: its stdout closing does not end the run.
+  auto world_pending = [&] {
+    return std::any_of(faults.begin(), faults.end(), [](const Fault& f) {
+      return f.spec.kind == FaultKind::Restart && f.spec.robot == kWorldProcess && f.fired && !f.resumed;
+    });
+  };
+  const Child* reading = wp;  // the world whose stdout is read; nullptr once it closed
   for (bool open = true; open && g_launch_signal == 0;) {
-    pollfd p{w.stdout_fd, POLLIN, 0};
+    if (reading != wp) {
+      reading = wp;  // a new world: read its progress
+      buffer.clear();
+    }
+    pollfd p{reading ? reading->stdout_fd : -1, POLLIN, 0};
     if (::poll(&p, 1, 50) > 0) {
       char chunk[4096];
-      const ssize_t n = ::read(w.stdout_fd, chunk, sizeof chunk);
-      if (n <= 0) open = false;
-      else buffer.append(chunk, static_cast<std::size_t>(n));
+      const ssize_t n = ::read(p.fd, chunk, sizeof chunk);
+      if (n <= 0) {
+        if (world_pending()) reading = nullptr, wp = nullptr;
+        else open = false;
+      } else {
+        buffer.append(chunk, static_cast<std::size_t>(n));
+      }
     }
     for (std::size_t nl; (nl = buffer.find('\n')) != std::string::npos; buffer.erase(0, nl + 1)) {
       const std::string line = buffer.substr(0, nl);
@@ -428,7 +464,8 @@ int run_launch(const LaunchOptions& o) {
         f.fired_at = Clock::now();
         if (f.process()) {
           const bool kill = f.spec.kind != FaultKind::Stall;
-          group.signal(f.spec.robot, kill ? SIGKILL : SIGSTOP);
+          // The world now running (after a restart of it, the latest one).
+          group.signal(f.spec.robot == kWorldProcess ? world_name : f.spec.robot, kill ? SIGKILL : SIGSTOP);
           std::cout << (tty ? "\n" : "") << "fault: " << (kill ? "killed " : "stopped ") << f.spec.robot << " at tick "
                     << tick << "\n";
         } else {
@@ -446,7 +483,7 @@ int run_launch(const LaunchOptions& o) {
       if (f.spec.kind == FaultKind::Restart && f.fired && !f.resumed && since(f) >= f.spec.seconds) respawn(f);
     }
     step_partitions(false);
-    if (group.reap("world") && buffer.empty() && p.revents == 0) open = false;
+    if (group.reap(world_name) && buffer.empty() && p.revents == 0 && !world_pending()) open = false;
   }
   if (tty) std::cout << "\n";
   if (g_launch_signal != 0) {
@@ -476,7 +513,7 @@ int run_launch(const LaunchOptions& o) {
   }
   if (g_launch_signal != 0) return 128 + g_launch_signal;
   group.wait_all(std::chrono::seconds(10));
-  const int world_code = *group.child("world").exit_code;
+  const int world_code = *group.child(world_name).exit_code;
   std::cout << "peak RSS (MB):";
   for (const auto& [name, c] : group.children()) std::cout << " " << name << " " << c.peak_rss_kb / 1024.0;
   std::cout << "\n";

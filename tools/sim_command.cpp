@@ -69,47 +69,26 @@ Start from_scenario(const SimOptions& o) {
   return s;
 }
 
-/// --resume DIR: the run its journal holds, to be replayed and continued. The journal that is
-/// resumed from is kept as DIR/run.prev.mcap (of two, the one that holds more ticks: a resumed
-/// run that died again while replaying wrote less than it resumed from).
+/// --resume DIR: the run its journal holds, to be replayed and continued (journal_to_resume()).
 Start from_journal(const SimOptions& o) {
-  namespace fs = std::filesystem;
-  const fs::path dir(o.resume);
-  const fs::path current = dir / "run.mcap", previous = dir / "run.prev.mcap";
-  std::error_code ec;
-  std::optional<Journal> best;
-  fs::path best_path;
-  for (const fs::path& p : {current, previous}) {
-    if (!fs::exists(p, ec)) continue;
-    auto j = read_journal(p.string());
-    if (!j) {
-      if (p == current && !fs::exists(previous, ec)) fail(j.error());
-      continue;
-    }
-    if (!best || j.value().ticks > best->ticks) {
-      best = std::move(j.value());
-      best_path = p;
-    }
-  }
-  if (!best) fail("--resume " + o.resume + ": no readable journal (run.mcap) in this directory");
-  if (best->complete) throw Exit{0, "--resume " + o.resume + ": the run is complete (its journal has /mitl/end): nothing to resume"};
-  if (best_path != previous) {
-    fs::rename(best_path, previous, ec);
-    if (ec) fail("--resume: cannot keep " + best_path.string() + " as " + previous.string() + ": " + ec.message());
-  }
+  auto resumed = journal_to_resume(o.resume);
+  if (!resumed) fail(resumed.error());
+  Journal& j = resumed.value();
+  if (j.complete) throw Exit{0, "--resume " + o.resume + ": the run is complete (its journal has /mitl/end): nothing to resume"};
+  const std::string previous = (std::filesystem::path(o.resume) / "run.prev.mcap").string();
   Start s;
-  s.sc = best->scenario;
-  s.faults.loss = best->header.loss;
-  s.faults.seed = best->header.seed;
-  s.faults.delay = best->header.delay;
-  s.header = best->header;
+  s.sc = j.scenario;
+  s.faults.loss = j.header.loss;
+  s.faults.seed = j.header.seed;
+  s.faults.delay = j.header.delay;
+  s.header = j.header;
   s.header.writer = "mitl sim";
-  s.loop.lookahead = best->header.lookahead ? Lookahead::On : Lookahead::Off;
-  s.loop.lockstep_from = best->header.lockstep_from;
-  s.resumed = {{"journal", previous.string()}, {"at_tick", best->ticks - 1}, {"rounds_replayed", best->rounds.size()}};
-  s.replay = std::move(best->rounds);
-  std::cout << "resuming the run of " << previous.string() << ": " << s.replay.size() << " rounds to replay, up to tick "
-            << best->ticks - 1 << " of " << best->header.end_tick << "\n";
+  s.loop.lookahead = j.header.lookahead ? Lookahead::On : Lookahead::Off;
+  s.loop.lockstep_from = j.header.lockstep_from;
+  s.resumed = {{"journal", previous}, {"at_tick", j.ticks - 1}, {"rounds_replayed", j.rounds.size()}};
+  s.replay = std::move(j.rounds);
+  std::cout << "resuming the run of " << previous << ": " << s.replay.size() << " rounds to replay, up to tick "
+            << j.ticks - 1 << " of " << j.header.end_tick << "\n";
   return s;
 }
 

@@ -16,7 +16,9 @@
 
 #include "mitl/formula/mission.hpp"
 #include "mitl/formula/verdict.hpp"
+#include "mitl/journal/journal_reader.hpp"
 #include "mitl/journal/journal_writer.hpp"
+#include "mitl/runtime/replay_bus.hpp"
 #include "mitl/world/journal_recorder.hpp"
 #include "mitl/world/lockstep.hpp"
 #include "mitl/trace/trace.hpp"
@@ -60,6 +62,11 @@ int main(int argc, char** argv) {
   std::vector<long> progress_ticks;
   app.add_option("--scenario", scenario_path, "Scenario YAML file")->required();
   app.add_option("--out", out_dir, "Output directory for trace.json and the journal run.mcap")->required();
+  std::string resume_dir;
+  app.add_option("--resume", resume_dir,
+                 "Resume the run whose world died: rebuild the world from DIR's journal (its rounds replayed, the "
+                 "running agents not asked again) and go on with the agents that waited for it "
+                 "(mitl-heavy/mitl-agile --world-timeout-ms); the scenario, faults and lookahead are the journal's");
   app.add_flag("--journal-sync", journal_sync, "fdatasync the journal at every flush (survives a machine crash, slower)");
   app.add_flag("--no-journal", no_journal, "Write no journal (run.mcap): for measuring what the journal costs");
   app.add_option("--journal-ms", journal_ms, "The most that recorded data waits before it reaches the journal file")
@@ -171,6 +178,28 @@ int main(int argc, char** argv) {
     std::cerr << "mitl-world: --out: cannot create " << out_dir << ": " << ec.message() << "\n";
     return 2;
   }
+  // --resume: the run as the dead world's journal has it (docs/design.md §4, "Restarts and
+  // resuming"): its scenario, faults, lookahead and lockstep ticks replace the flags'.
+  std::optional<mitl::Journal> resumed;
+  if (!resume_dir.empty()) {
+    auto j = mitl::journal_to_resume(resume_dir);
+    if (!j) {
+      std::cerr << "mitl-world: --resume: " << j.error().format() << "\n";
+      return 2;
+    }
+    if (j.value().complete) {
+      std::cerr << "mitl-world: --resume " << resume_dir << ": the run is complete: nothing to resume\n";
+      return 2;
+    }
+    resumed = std::move(j.value());
+    sc = resumed->scenario;
+    faults.loss = loss = resumed->header.loss;
+    faults.seed = seed = resumed->header.seed;
+    faults.delay = resumed->header.delay;
+    lookahead = resumed->header.lookahead ? "on" : "off";
+    lockstep_ticks = resumed->header.lockstep_from;
+    std::cout << "resuming: " << resumed->rounds.size() << " rounds to replay, up to tick " << resumed->ticks - 1 << std::endl;
+  }
 
   try {
     mitl::transport::BusOptions opt;
@@ -186,8 +215,25 @@ int main(int argc, char** argv) {
     opt.require_agent_run_id = !insecure;
     opt.rejoin_window = std::chrono::milliseconds(rejoin_ms);
     mitl::transport::DdsBus bus(opt);
+    // Resuming: robots dropped before the journal ends are not waited for (their processes
+    // are gone); the replay drops them again at their ticks.
+    if (resumed) {
+      for (const mitl::TraceEvent& e : resumed->recording.events)
+        if (e.type == mitl::EventKind::Drop) bus.drop_before_start(e.robot);
+      for (const std::string& r : resumed->header.never_joined) bus.drop_before_start(r);
+    }
     const auto t_discovery = std::chrono::steady_clock::now();
-    const auto missing = bus.wait_for_agents(std::chrono::milliseconds(wait_ms));
+    auto missing = bus.wait_for_agents(std::chrono::milliseconds(wait_ms));
+    if (resumed) {
+      // An agent that did not wait for the new world is not dropped at tick 0 (the replay would
+      // not be this run's): it misses its next live round and is dropped then.
+      if (!missing.empty()) {
+        std::cerr << "mitl-world: agents that did not come back to the resumed world:";
+        for (const auto& r : missing) std::cerr << " " << r;
+        std::cerr << "\n";
+      }
+      missing = resumed->header.never_joined;
+    }
     const auto t0 = std::chrono::steady_clock::now();
     // The journal: DIR/run.mcap, written as the run goes (docs/design.md §4).
     mitl::JournalHeader header;
@@ -208,6 +254,7 @@ int main(int argc, char** argv) {
     header.end_tick = mitl::default_end_tick(sc);
     header.lockstep_from = lockstep_ticks;
     header.never_joined = missing;
+    if (resumed) header.scenario_yaml = resumed->header.scenario_yaml;
     header.run_json = nlohmann::ordered_json{{"transport", dds.transport}, {"domain", dds.domain},
                                              {"run_tag", bus.run_tag()}, {"lookahead", lookahead}}
                           .dump();
@@ -228,7 +275,7 @@ int main(int argc, char** argv) {
     }
     mitl::World world(sc, faults);
     for (const auto& r : missing) world.drop(r, "never joined");
-    if (!missing.empty()) {
+    if (!missing.empty() && !resumed) {
       std::cerr << "mitl-world: agents not ready after " << wait_ms << " ms:";
       for (const auto& r : missing) std::cerr << " " << r;
       std::cerr << " (dropped)\n";
@@ -276,7 +323,13 @@ int main(int argc, char** argv) {
     loop.lookahead = lookahead == "off" ? mitl::Lookahead::Off : mitl::Lookahead::On;
     loop.lockstep_from = lockstep_ticks;
     if (recorder) recorder->attach(loop);
-    const mitl::LoopStats stats = mitl::run_world(world, bus, on_tick, loop);
+    // Resuming, the journal's rounds are answered from the journal (the agents lived through
+    // them), then the agents are asked again.
+    std::vector<mitl::ReplayRound> replay;
+    if (resumed) replay = std::move(resumed->rounds);
+    const std::size_t replayed = replay.size();
+    mitl::ReplayBus driven(std::move(replay), bus, mitl::ReplayBus::Agents::Skip);
+    const mitl::LoopStats stats = mitl::run_world(world, driven, on_tick, loop);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double discovery = std::chrono::duration<double>(t0 - t_discovery).count();
 
@@ -307,6 +360,10 @@ int main(int argc, char** argv) {
                                   {"round_us_median", pct(0.5)},
                                   {"round_us_p99", pct(0.99)},
                                   {"faults", {{"loss", loss}, {"seed", seed}, {"delay", faults.delay}}}};
+    if (resumed)
+      run["resumed"] = {{"journal", (std::filesystem::path(resume_dir) / "run.prev.mcap").string()},
+                        {"at_tick", resumed->ticks - 1},
+                        {"rounds_replayed", replayed}};
     if (rejoin_ms > 0) {
       nlohmann::ordered_json rejoined = nlohmann::ordered_json::array();
       for (const auto& r : bus.rejoins())

@@ -4,7 +4,9 @@
 #include <condition_variable>
 #include <deque>
 #include <limits>
+#include <map>
 #include <mutex>
+#include <vector>
 
 #include "mitl/base/error.hpp"
 #include "mitl/protocol/convert.hpp"
@@ -51,6 +53,14 @@ struct AgentSession::State {
   /// from different middleware threads) has not gone: it must have been seen matched first.
   [[nodiscard]] bool world_lost() const { return world && world_seen_matched && obs_writers.gone(*world); }
 
+  /// With world_timeout: waiting for a new world since then.
+  std::optional<Clock::time_point> world_gone_at;
+  /// Worlds followed before, never followed again.
+  std::vector<ParticipantId> old_worlds;
+  /// Every observation served and the decision published for it, by tick: what a resumed world
+  /// asking a round again is answered from.
+  std::map<Tick, std::pair<Observation, std::optional<wire::Decision>>> answered;
+
   /// Both directions of every topic of ours are matched: the world's first round can reach us
   /// and our answer can reach it. Needs `mutex`.
   [[nodiscard]] bool matched_both_ways() const {
@@ -59,7 +69,8 @@ struct AgentSession::State {
 
   /// Whether a waiting driver has something to do besides taking observations. Needs `mutex`.
   [[nodiscard]] bool must_wake() const {
-    return pending_end != LinkEnd::None || world_lost() || (matched_both_ways() && !ready_sent && last_queued < 0);
+    return pending_end != LinkEnd::None || world_lost() || (matched_both_ways() && !ready_sent && last_queued < 0) ||
+           (world_gone_at && Clock::now() >= *world_gone_at + options.world_timeout);
   }
 
   /// Handles what must_wake() reported, with `lock` (on `mutex`) held: the end of the run for us
@@ -70,8 +81,22 @@ struct AgentSession::State {
       return true;
     }
     if (world_lost()) {
+      if (options.world_timeout.count() <= 0) {
+        end = LinkEnd::WorldLost;
+        log_line(options.robot + ": the world went away");
+        return true;
+      }
+      // Wait for a new world (one resumed from the journal), and follow it if it proves itself.
+      log_line(options.robot + ": the world went away; waiting up to " + std::to_string(options.world_timeout.count()) +
+               " ms for a new one");
+      old_worlds.push_back(*world);
+      world.reset();
+      world_seen_matched = false;
+      world_gone_at = Clock::now();
+    }
+    if (world_gone_at && Clock::now() >= *world_gone_at + options.world_timeout) {
       end = LinkEnd::WorldLost;
-      log_line(options.robot + ": the world went away");
+      log_line(options.robot + ": no new world within " + std::to_string(options.world_timeout.count()) + " ms");
       return true;
     }
     const bool repeat = ready_sent && last_queued < 0 && Clock::now() >= ready_at + kReadyRepeat;
@@ -88,6 +113,7 @@ struct AgentSession::State {
 
   /// `deadline`, or earlier when Ready is due again. Needs `mutex`.
   [[nodiscard]] Clock::time_point wake_by(Clock::time_point deadline) const {
+    if (world_gone_at) deadline = std::min(deadline, *world_gone_at + options.world_timeout);
     if (!ready_sent || last_queued >= 0) return deadline;
     return std::min(deadline, ready_at + kReadyRepeat);
   }
@@ -130,6 +156,11 @@ struct AgentSession::State {
       run_id = *run;  // set: an observation was accepted, which needs a run
     }
     const wire::Decision sample = convert(decision, Outbound{roster, id, run_id});
+    if (options.world_timeout.count() > 0) {
+      std::lock_guard lock(mutex);
+      auto it = answered.find(decision.tick);
+      if (it != answered.end()) it->second.second = sample;
+    }
     if (!wire.write_decision(sample)) {
       log_line("could not publish the decision of " + options.robot + " for tick " + std::to_string(decision.tick));
     }
@@ -195,13 +226,26 @@ void AgentSession::close() {
 void AgentSession::on_observation(const ParticipantId& writer, const wire::Observation& sample) {
   State& m = *state_;
   std::optional<Observation> to_serve;
+  std::optional<wire::Decision> again;  // a resumed world's repeated round, answered as before
   {
     std::lock_guard lock(m.mutex);
     if (m.pending_end != LinkEnd::None) return;
+    if (std::find(m.old_worlds.begin(), m.old_worlds.end(), writer) != m.old_worlds.end()) return;  // gone for good
     if (m.world && writer != *m.world) {
-      log_limited("obs-foreign", "rejected observation on " + m.obs_topic + " from participant " + writer.hex() +
-                                     ", which is not the world");
-      return;
+      // With world restarts, a participant that proves the run's secret as the world is its
+      // successor (resumed from the journal once the old one died), even before this agent has
+      // noticed the old one is gone (its lease may not have run out yet).
+      const bool successor = m.options.world_timeout.count() > 0 && m.options.secret &&
+                             run_proof_holds(sample.proof, *m.options.secret, ProofRole::World, writer, m.id);
+      if (!successor) {
+        log_limited("obs-foreign", "rejected observation on " + m.obs_topic + " from participant " + writer.hex() +
+                                       ", which is not the world");
+        return;
+      }
+      log_line(m.options.robot + ": following a new world (participant " + writer.hex() + ")");
+      m.old_worlds.push_back(*m.world);
+      m.world.reset();
+      m.world_seen_matched = false;
     }
     // A run tag is adopted only from an observation that passes validation: garbage that merely
     // names our robot must not decide which run we follow.
@@ -231,14 +275,34 @@ void AgentSession::on_observation(const ParticipantId& writer, const wire::Obser
     } else if (sample.status == static_cast<std::uint8_t>(ObservationStatus::Dropped)) {
       m.pending_end = LinkEnd::Dropped;
     } else if (static_cast<Tick>(sample.tick) <= m.last_queued) {
-      log_limited("obs-stale", "ignored stale observation of " + m.options.robot + " for tick " +
-                                   std::to_string(sample.tick) + " (have " + std::to_string(m.last_queued) + ")");
-      return;
+      // A world resumed from its predecessor's journal asks again the rounds the journal had not
+      // kept: answer each with the decision given then, if it is the same observation.
+      const auto known = m.answered.find(static_cast<Tick>(sample.tick));
+      const bool resumed = m.options.world_timeout.count() > 0 && (!m.world || !m.old_worlds.empty());
+      if (resumed && known != m.answered.end() && known->second.second) {
+        auto o = convert(sample, Inbound{m.roster, m.options.grid, m.id, expected_run, TickRange::exactly(sample.tick)});
+        if (o && o.value() == known->second.first) {
+          m.world = writer;
+          m.world_seen_matched = m.world_seen_matched || m.obs_writers.has(writer);
+          m.world_gone_at.reset();
+          m.last_activity = Clock::now();
+          again = *known->second.second;
+        } else {
+          log_limited("obs-resumed", "rejected observation of " + m.options.robot + " for tick " + std::to_string(sample.tick) +
+                                         ": not the one this agent answered then");
+          return;
+        }
+      } else {
+        log_limited("obs-stale", "ignored stale observation of " + m.options.robot + " for tick " +
+                                     std::to_string(sample.tick) + " (have " + std::to_string(m.last_queued) + ")");
+        return;
+      }
     } else {
       // A run starts at tick 0 once every agent is ready, so the real world's first observation
       // is tick 0: a forged later tick cannot make us follow whoever sent it. convert() rejects
       // any status other than the three.
-      const TickRange ticks = m.world ? TickRange{m.last_queued + 1, TickRange{}.max} : TickRange::exactly(0);
+      const TickRange ticks =
+          m.world || m.last_queued >= 0 ? TickRange{m.last_queued + 1, TickRange{}.max} : TickRange::exactly(0);
       auto o = convert(sample, Inbound{m.roster, m.options.grid, m.id, expected_run, ticks});
       if (!o) {
         log_limited("obs-invalid",
@@ -248,6 +312,8 @@ void AgentSession::on_observation(const ParticipantId& writer, const wire::Obser
       m.run = expected_run;
       m.world = writer;  // from now on only this participant speaks for the world
       m.world_seen_matched = m.world_seen_matched || m.obs_writers.has(writer);
+      m.world_gone_at.reset();
+      if (m.options.world_timeout.count() > 0) m.answered[o->tick] = {o.value(), std::nullopt};
       // serve() waits with the startup deadline until the first observation: wake it once so
       // that it waits by the idle deadline from now on (later ones only move that deadline).
       if (m.last_queued < 0 && m.step) m.cv.notify_all();
@@ -262,6 +328,7 @@ void AgentSession::on_observation(const ParticipantId& writer, const wire::Obser
     // serve() needs no wake-up per observation (it is not the one that answers).
     if (!to_serve) m.cv.notify_all();
   }
+  if (again && !m.wire.write_decision(*again)) log_line("could not publish the decision of " + m.options.robot + " again");
   if (to_serve) m.serve_one(*to_serve);
 }
 

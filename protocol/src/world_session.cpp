@@ -589,11 +589,11 @@ std::vector<std::string> WorldSession::wait_for_agents(std::chrono::milliseconds
   {
     std::unique_lock lock(m.mutex);
     auto all_ready = [&] {
-      return std::all_of(m.slots.begin(), m.slots.end(), [](const RobotSlot& s) { return s.ready(); });
+      return std::all_of(m.slots.begin(), m.slots.end(), [](const RobotSlot& s) { return s.ready() || s.dropped; });
     };
     m.cv.wait_for(lock, timeout, all_ready);
     for (const RobotSlot& s : m.slots) {
-      if (!s.ready()) missing.push_back(s.name);
+      if (!s.ready() && !s.dropped) missing.push_back(s.name);
     }
   }
   if (missing.empty() && !m.started) {
@@ -601,6 +601,12 @@ std::vector<std::string> WorldSession::wait_for_agents(std::chrono::milliseconds
     m.started = true;
   }
   return missing;
+}
+
+void WorldSession::drop_before_start(const std::string& robot) {
+  const std::uint16_t id = state_->roster.require_id(robot);
+  std::lock_guard lock(state_->mutex);
+  state_->slots[id].dropped = true;
 }
 
 std::map<std::string, Decision> WorldSession::round(Tick tick, const std::map<std::string, Observation>& observations) {

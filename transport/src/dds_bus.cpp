@@ -42,6 +42,7 @@ DdsBus::~DdsBus() = default;
 std::vector<std::string> DdsBus::wait_for_agents(std::chrono::milliseconds timeout) {
   return impl_->session->wait_for_agents(timeout);
 }
+void DdsBus::drop_before_start(const std::string& robot) { impl_->session->drop_before_start(robot); }
 std::map<std::string, Decision> DdsBus::round(Tick tick, const std::map<std::string, Observation>& observations) {
   return impl_->session->round(tick, observations);
 }

@@ -21,6 +21,7 @@ struct DdsWorldLink::Impl {
     s.secret = options.secret;
     s.startup_timeout = options.startup_timeout;
     s.idle_timeout = options.idle_timeout;
+    s.world_timeout = options.world_timeout;
     s.self = adapter->self();
     s.pid = static_cast<int>(::getpid());
     s.vendor = options.vendor == Vendor::FastDds ? protocol::VendorCode::FastDds : protocol::VendorCode::Cyclone;

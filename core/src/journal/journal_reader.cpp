@@ -1,7 +1,9 @@
 // Reading a run journal back (journal_reader.hpp).
 #include "mitl/journal/journal_reader.hpp"
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "../trace/trace_parse.hpp"
 #include "journal_json.hpp"
@@ -283,6 +285,44 @@ Result<Journal, Diagnostic> read_journal(const std::string& path) {
     d.message = std::string("unreadable journal: ") + e.what();
     return Result<Journal, Diagnostic>::failure(d);
   }
+}
+
+Result<Journal, Diagnostic> journal_to_resume(const std::string& dir) {
+  namespace fs = std::filesystem;
+  const fs::path current = fs::path(dir) / "run.mcap", previous = fs::path(dir) / "run.prev.mcap";
+  std::error_code ec;
+  std::optional<Journal> best;
+  fs::path best_path;
+  std::optional<Diagnostic> first_problem;
+  for (const fs::path& p : {current, previous}) {
+    if (!fs::exists(p, ec)) continue;
+    auto j = read_journal(p.string());
+    if (!j) {
+      if (!first_problem) first_problem = j.error();
+      continue;
+    }
+    if (!best || j.value().ticks > best->ticks) {
+      best = std::move(j.value());
+      best_path = p;
+    }
+  }
+  if (!best) {
+    if (first_problem) return Result<Journal, Diagnostic>::failure(*first_problem);
+    Diagnostic d;
+    d.file = current.string();
+    d.message = "no journal to resume from (neither run.mcap nor run.prev.mcap in " + dir + ")";
+    return Result<Journal, Diagnostic>::failure(d);
+  }
+  if (!best->complete && best_path != previous) {
+    fs::rename(best_path, previous, ec);
+    if (ec) {
+      Diagnostic d;
+      d.file = best_path.string();
+      d.message = "cannot keep the journal as " + previous.string() + ": " + ec.message();
+      return Result<Journal, Diagnostic>::failure(d);
+    }
+  }
+  return std::move(*best);
 }
 
 std::string journal_trace(const Journal& journal) { return write_trace(journal.scenario, journal.recording, journal.run); }

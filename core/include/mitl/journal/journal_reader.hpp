@@ -51,6 +51,13 @@ Result<Journal, Diagnostic> read_journal(const std::string& path);
 /// read_journal() of a journal's bytes; `file_name` goes into the diagnostics.
 Result<Journal, Diagnostic> read_journal_bytes(std::string_view bytes, const std::string& file_name);
 
+/// The journal a run whose files are in `dir` resumes from: of DIR/run.mcap and
+/// DIR/run.prev.mcap the readable one that holds more ticks (a resumed run that died again while
+/// it replayed wrote less than it resumed from). Unless it is complete, it is renamed to
+/// DIR/run.prev.mcap, so that the resumed run writes DIR/run.mcap anew. Failure: neither
+/// reads (the diagnostic of run.mcap's), or the rename fails.
+Result<Journal, Diagnostic> journal_to_resume(const std::string& dir);
+
 /// The trace of a journal: write_trace() of its scenario, recording and run. For a complete
 /// journal this is the trace the run wrote (trace.json), byte for byte.
 std::string journal_trace(const Journal& journal);

@@ -58,6 +58,12 @@ struct AgentSessionOptions {
   int pid = 0;
   /// The DDS implementation this agent runs on, in every status.
   VendorCode vendor = VendorCode::Unknown;
+  /// World restart (0: off, the link ends when the world is gone). Otherwise, once the world
+  /// followed is gone, wait this long for another world participant that proves the run's
+  /// secret, follow it, and answer the rounds it asks again (those this agent already answered,
+  /// because the new world resumes from its predecessor's journal, which may end a little
+  /// earlier) with the decisions it gave then, provided the observation is the same.
+  std::chrono::milliseconds world_timeout{0};
 };
 
 /// See file comment. Thread safe like WorldSession. The status goes out as: Starting from

@@ -106,8 +106,13 @@ class WorldSession final : public AgentBus {
 
   // ---- the driver ----
 
-  /// Blocks until every robot is ready or `timeout` passes, then (all ready) publishes
-  /// Control{Start}. Returns the robots not ready, in roster order.
+  /// Marks `robot` dropped before the run (a resumed world: its robot was dropped before the
+  /// journal ends): it is not waited for, asked or heard. Throws InvalidArgument for a name not
+  /// in the roster.
+  void drop_before_start(const std::string& robot);
+  /// Blocks until every robot is ready (but those dropped before the start) or `timeout`
+  /// passes, then (all ready) publishes Control{Start}. Returns the robots not ready, in roster
+  /// order.
   std::vector<std::string> wait_for_agents(std::chrono::milliseconds timeout);
   /// See AgentBus. Throws InvalidArgument for a robot not in the roster or an observation of
   /// another tick, InvalidState after finish().

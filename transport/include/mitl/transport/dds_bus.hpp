@@ -79,6 +79,8 @@ class DdsBus final : public AgentBus {
   /// are). Call it before the first round(): a volatile topic does not replay a tick an agent
   /// was not yet matched for.
   std::vector<std::string> wait_for_agents(std::chrono::milliseconds timeout);
+  /// See protocol::WorldSession::drop_before_start (a resumed world's robots dropped before).
+  void drop_before_start(const std::string& robot);
 
   /// See AgentBus::round. Throws mitl::InvalidArgument for a robot not in the roster or an
   /// observation whose tick is not `tick`, mitl::InvalidState after finish().

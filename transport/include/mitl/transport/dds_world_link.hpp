@@ -43,6 +43,8 @@ struct LinkOptions {
   /// How long next() waits for any later observation. Must exceed the world's tick deadline:
   /// the world waits that long for the slowest robot before it publishes the next tick.
   std::chrono::milliseconds idle_timeout{10000};
+  /// See protocol::AgentSessionOptions::world_timeout (0: the link ends with its world).
+  std::chrono::milliseconds world_timeout{0};
 };
 
 
