@@ -369,6 +369,10 @@ int run_launch(const LaunchOptions& o) {
     if (!o.exchange.empty()) argv.insert(argv.end(), {"--exchange", o.exchange});  // as the world's
     if (!o.agile_strategy.empty()) argv.insert(argv.end(), {"--agile-strategy", o.agile_strategy});
     if (world_restarts) argv.insert(argv.end(), {"--world-timeout-ms", "10000"});  // wait for the resumed world
+    // While the world waits for a rejoining robot (or is restarted), the others hear nothing:
+    // they must not give the world up before it gives up on that robot.
+    if (rejoin_ms > 0 || world_restarts)
+      argv.insert(argv.end(), {"--idle-timeout-ms", std::to_string(std::max(10000, rejoin_ms) + o.deadline_ms + 10000)});
     add_dds(argv, vendor_of(i));
     argv_of[r.name] = place(r.name, argv);
     group.spawn(r.name, argv_of[r.name], logs + "/" + r.name + ".log", false);

@@ -603,6 +603,21 @@ std::vector<std::string> WorldSession::wait_for_agents(std::chrono::milliseconds
   return missing;
 }
 
+void WorldSession::replayed(Tick tick, const std::map<std::string, Observation>& observations,
+                            const std::map<std::string, Decision>& decisions) {
+  State& m = *state_;
+  if (!m.rejoin()) return;
+  std::lock_guard lock(m.mutex);
+  for (const auto& [name, obs] : observations) {
+    auto d = decisions.find(name);
+    if (d == decisions.end() || obs.tick != tick) continue;
+    const std::uint16_t id = m.roster.require_id(name);
+    wire::Observation w = convert(obs, Outbound{m.roster, id, m.tag});
+    w.proof = m.slots[id].world_proof;
+    m.slots[id].history.emplace_back(std::move(w), d->second);
+  }
+}
+
 void WorldSession::drop_before_start(const std::string& robot) {
   const std::uint16_t id = state_->roster.require_id(robot);
   std::lock_guard lock(state_->mutex);

@@ -315,6 +315,28 @@ TEST_P(LaunchOver, EveryRobotRestartedOnceGivesTheSingleProcessTrace) {
   mitl::testing::expect_trace_equal_apart_from_run(sim, dds);
 }
 
+// The world's process killed three times and started again with --resume: each new world
+// rebuilds the run from its predecessor's journal (rounds replayed: lookahead off makes many),
+// the agents follow it and answer the rounds it asks again, and the run is the run without it.
+TEST_P(LaunchOver, WorldRestartedThreeTimesGivesTheSingleProcessTrace) {
+  const Result s = run(kCli + " sim " + kScenario + " --out " + (dir_ / "sim-world").string());
+  ASSERT_EQ(s.code, 0) << s.output;
+  Result r;
+  const std::string out = launch_over(
+      "world", "--lookahead off --fault restart:world@10:0.5 --fault restart:world@30:0.5 --fault restart:world@50:0.5", r);
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::size_t restarts = 0;
+  for (std::size_t p = r.output.find("restarted the world"); p != std::string::npos; p = r.output.find("restarted the world", p + 1))
+    ++restarts;
+  EXPECT_EQ(restarts, 3u) << r.output;
+  const auto sim = load(dir_ / "sim-world" / "trace.json");
+  const auto dds = load(fs::path(out) / "trace.json");
+  ASSERT_TRUE(dds["run"].contains("resumed")) << dds["run"].dump();
+  EXPECT_GT(dds["run"]["resumed"]["rounds_replayed"].get<int>(), 0) << dds["run"].dump();
+  EXPECT_TRUE(dds["run"]["dropped"].empty()) << dds["run"].dump();
+  mitl::testing::expect_trace_equal_apart_from_run(sim, dds);
+}
+
 INSTANTIATE_TEST_SUITE_P(Vendors, LaunchOver, ::testing::Values("fastdds", "cyclone", "mixed"),
                          [](const auto& info) { return info.param; });
 
@@ -382,7 +404,8 @@ TEST_F(Launch, KilledWorldLeavesAJournalTheTraceIsRebuiltFrom) {
   }
 }
 
-// Two random robots of a 16-robot launch restarted at random moments: the uninterrupted trace.
+// Two random robots and the world of a 16-robot launch restarted at random moments: the
+// uninterrupted trace.
 TEST_F(Launch, SixteenRobotsWithTwoRestartedGiveTheSingleProcessTrace) {
   const fs::path scenario = dir_ / "g16r.yaml";
   ASSERT_EQ(run(kCli + " generate --robots 16 --seed 3 --out " + scenario.string()).code, 0);
@@ -391,7 +414,7 @@ TEST_F(Launch, SixteenRobotsWithTwoRestartedGiveTheSingleProcessTrace) {
   const auto sim = load(dir_ / "sim16" / "trace.json");
   const int units = sim["robots"]["R1"]["path"]["ticks"].get<int>() / sim["ticks_per_unit"].get<int>();
   std::mt19937 rng(7);
-  std::string faults;
+  std::string faults = " --fault restart:world@" + std::to_string(1 + rng() % static_cast<unsigned>(units / 2)) + ":0.5";
   std::set<std::string> robots;
   while (robots.size() < 2) {
     const std::string r = "R" + std::to_string(rng() % 17);  // R0 (agile) .. R16
@@ -402,7 +425,10 @@ TEST_F(Launch, SixteenRobotsWithTwoRestartedGiveTheSingleProcessTrace) {
   const std::string out = launch("restart16", faults, r, scenario.string());
   ASSERT_EQ(r.code, 0) << faults << "\n" << r.output;
   const auto dds = load(fs::path(out) / "trace.json");
-  EXPECT_EQ(dds["run"]["rejoins"].size(), 2u) << faults << " " << dds["run"].dump();
+  // run.rejoins is the last world's: a rejoin before the world's restart is not in it.
+  EXPECT_GE(dds["run"]["rejoins"].size(), 1u) << faults << " " << dds["run"].dump();
+  EXPECT_TRUE(dds["run"]["dropped"].empty()) << faults << " " << dds["run"].dump();
+  EXPECT_NE(r.output.find("restarted the world"), std::string::npos) << r.output;
   mitl::testing::expect_trace_equal_apart_from_run(sim, dds);
 }
 
@@ -418,6 +444,13 @@ TEST_F(Launch, ARestartAfterTheRejoinWindowIsAKill) {
   bool dropped = false;
   for (const auto& e : t["events"]) dropped = dropped || (e["type"] == "drop" && e["robot"] == "R3");
   EXPECT_TRUE(dropped);
+  // A robot that never comes back while the world waits the whole default window for it costs
+  // nobody else their place: the others wait too (their idle timeout outlasts the window).
+  const std::string out2 = launch("no-return", "--fault kill:R3@20 --rejoin-ms 10000", r);
+  EXPECT_EQ(r.code, 1) << r.output;
+  const auto t2 = load(fs::path(out2) / "trace.json");
+  EXPECT_EQ(t2["run"]["dropped"], nlohmann::json::array({"R3"})) << t2["run"].dump();
+  for (const char* ok : {"R1", "R2", "R4"}) EXPECT_TRUE(t2["verdict"][ok]["satisfied"].get<bool>()) << ok << "\n" << r.output;
 }
 
 // Partial acceptance across processes: scenarios of the soundness family in which some

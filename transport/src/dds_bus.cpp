@@ -48,6 +48,10 @@ std::map<std::string, Decision> DdsBus::round(Tick tick, const std::map<std::str
 }
 void DdsBus::drive(Round first, const Advance& advance) { impl_->session->drive(std::move(first), advance); }
 void DdsBus::finish(Tick final_tick) { impl_->session->finish(final_tick); }
+void DdsBus::replayed(Tick tick, const std::map<std::string, Observation>& observations,
+                      const std::map<std::string, Decision>& decisions) {
+  impl_->session->replayed(tick, observations, decisions);
+}
 std::vector<std::string> DdsBus::due(Tick) { return impl_->session->due(std::chrono::seconds(1)); }
 std::vector<std::string> DdsBus::dropped() const { return impl_->session->dropped(); }
 std::uint64_t DdsBus::run_tag() const { return impl_->session->run_tag(); }

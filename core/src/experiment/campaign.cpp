@@ -401,9 +401,9 @@ Result<Campaign> load_campaign_file(const std::string& path) {
     for (const FaultValue& v : a.values)
       for (const FaultSpec& f : v.faults) {
         if (f.robot.empty()) continue;
-        // kill:world@T names the world, not a robot (mitl launch refuses a scenario with a
-        // robot called world for it).
-        if (f.kind == FaultKind::Kill && f.robot == kWorldProcess) continue;
+        // kill:world@T and restart:world@T:S name the world, not a robot (mitl launch refuses a
+        // scenario with a robot called world for them).
+        if ((f.kind == FaultKind::Kill || f.kind == FaultKind::Restart) && f.robot == kWorldProcess) continue;
         for (const CampaignScenario& s : c.scenarios)
           if (std::find(s.robots.begin(), s.robots.end(), f.robot) == s.robots.end())
             return Result<Campaign>::failure(src.diagnostic_at(

@@ -47,6 +47,7 @@ std::map<std::string, Decision> ReplayBus::round(Tick tick, const std::map<std::
                            "'s agent decided otherwise than the journal records: it is not this run's agent");
     }
   }
+  if (agents_ == Agents::Skip) live_.replayed(tick, observations, j.decisions);
   ++next_;
   return j.decisions;
 }

@@ -39,6 +39,15 @@ class AgentBus {
     std::optional<Round> next = std::move(first);
     while (next) next = advance(round(next->tick, next->observations));
   }
+  /// A round that was not held but replayed from a journal (a world resumed: replay_bus.hpp),
+  /// with the decisions the agents gave then: a bus that catches rejoining agents up with
+  /// their history must count it in. The default ignores it.
+  virtual void replayed(Tick tick, const std::map<std::string, Observation>& observations,
+                        const std::map<std::string, Decision>& decisions) {
+    (void)tick;
+    (void)observations;
+    (void)decisions;
+  }
   /// Tells every robot that the run is over (final tick). Called once.
   virtual void finish(Tick final_tick) = 0;
   /// Robots that must be asked at the next round even though they are quiet (e.g. a remote

@@ -117,6 +117,11 @@ class WorldSession final : public AgentBus {
   /// See AgentBus. Throws InvalidArgument for a robot not in the roster or an observation of
   /// another tick, InvalidState after finish().
   std::map<std::string, Decision> round(Tick tick, const std::map<std::string, Observation>& observations) override;
+  /// See AgentBus::replayed: with rejoin, the replayed observations and decisions join each
+  /// robot's history, so that a robot whose process dies after a world was resumed is caught
+  /// up from tick 0 all the same.
+  void replayed(Tick tick, const std::map<std::string, Observation>& observations,
+                const std::map<std::string, Decision>& decisions) override;
   /// See AgentBus: the thread whose on_decision() completes a round calls `advance` and
   /// publishes the next round; the driver wakes only at a deadline, a lost agent or the end.
   void drive(Round first, const Advance& advance) override;

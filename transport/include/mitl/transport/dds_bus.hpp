@@ -94,6 +94,9 @@ class DdsBus final : public AgentBus {
   /// Sends status "ended" to every robot still in the run and Control{End}, then waits up to
   /// one second for them to be acknowledged, so that they arrive before this process exits.
   void finish(Tick final_tick) override;
+  /// See AgentBus::replayed (rejoin after a resumed world).
+  void replayed(Tick tick, const std::map<std::string, Observation>& observations,
+                const std::map<std::string, Decision>& decisions) override;
   /// Robots whose agent is lost, or that were sent no observation for a second: asked at the
   /// next round although quiet (lookahead), so a lost agent is dropped at once and a quiet one
   /// never reaches its idle timeout.
