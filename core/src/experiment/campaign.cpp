@@ -243,7 +243,7 @@ class CampaignParser {
   void read_faults(const Field& faults) {
     // read_map takes an initializer list: the names of fault_kinds(), spelled out.
     const std::vector<Field> entries =
-        detail::read_map(src_, faults, {"loss", "kill", "stall", "delay", "partition", "netloss", "flap"});
+        detail::read_map(src_, faults, {"loss", "kill", "stall", "delay", "partition", "netloss", "flap", "restart"});
     fault_entries_ = entries;
     for (const Field& e : entries) {
       const FaultKindInfo* kind = find_fault_kind(e.name);

@@ -561,9 +561,10 @@ TEST(CampaignFaults, NetworkKindsAreLaunchOnlyAndNeedHosts) {
     EXPECT_FALSE(mitl::mode_supports(mitl::RunMode::Sim, k)) << info.name;
     EXPECT_EQ(mitl::find_fault_kind(info.name), &info);
   }
-  for (const FaultKind k : {FaultKind::Loss, FaultKind::Kill, FaultKind::Stall, FaultKind::Delay})
+  for (const FaultKind k : {FaultKind::Loss, FaultKind::Kill, FaultKind::Stall, FaultKind::Delay, FaultKind::Restart})
     EXPECT_FALSE(mitl::fault_kind_info(k).network);
-  EXPECT_EQ(mitl::fault_kinds().size(), 7u);
+  EXPECT_TRUE(mitl::fault_kind_info(FaultKind::Restart).targets_process);
+  EXPECT_EQ(mitl::fault_kinds().size(), 8u);
 }
 
 TEST(Campaign, NetworkFaultsWithAHostsFile) {
