@@ -310,6 +310,12 @@ struct WorldSession::State {
     State& s_;
   };
 
+  /// Publishes a catch-up observation for a replacement agent, if there is one (catch_up_next()).
+  /// Not with `mutex` held.
+  void send_catch_up(const RobotSlot& s, const std::optional<wire::Observation>& o) {
+    if (o && !wire.write_observation(s.id, *o)) log_line("could not publish a catch-up observation of " + s.name);
+  }
+
   /// Writes a status-only observation (ended/dropped) to one robot; best effort.
   void send_status(std::uint16_t id, Tick tick, ObservationStatus status) {
     wire::Observation w;
@@ -416,7 +422,7 @@ void WorldSession::on_decision(std::uint16_t robot, const ParticipantId& writer,
       }
     }
   }
-  if (next && !m.wire.write_observation(s.id, *next)) log_line("could not publish a catch-up observation of " + s.name);
+  m.send_catch_up(s, next);
   if (tell_dropped) m.send_status(s.id, tick, ObservationStatus::Dropped);
   if (close) m.advance_from(tick);
   if (next || tell_dropped || close) return;
@@ -527,7 +533,7 @@ void WorldSession::on_status(std::uint16_t robot, const ParticipantId& writer, c
   if (s.try_pin(m.rejoin())) first = m.catch_up_next(s);
   m.cv.notify_all();
   }
-  if (first && !m.wire.write_observation(s.id, *first)) log_line("could not publish a catch-up observation of " + s.name);
+  m.send_catch_up(s, first);
 }
 
 void WorldSession::on_decision_writer(std::uint16_t robot, const EndpointId& remote, int change) {
@@ -541,7 +547,7 @@ void WorldSession::on_decision_writer(std::uint16_t robot, const EndpointId& rem
     if (s->try_pin(m.rejoin())) first = m.catch_up_next(*s);
     m.cv.notify_all();
   }
-  if (first && !m.wire.write_observation(s->id, *first)) log_line("could not publish a catch-up observation of " + s->name);
+  m.send_catch_up(*s, first);
 }
 
 void WorldSession::on_decision_writer_liveliness(std::uint16_t robot, const EndpointId& remote, int alive_change,
@@ -556,7 +562,7 @@ void WorldSession::on_decision_writer_liveliness(std::uint16_t robot, const Endp
     if (s->try_pin(m.rejoin())) first = m.catch_up_next(*s);
     m.cv.notify_all();
   }
-  if (first && !m.wire.write_observation(s->id, *first)) log_line("could not publish a catch-up observation of " + s->name);
+  m.send_catch_up(*s, first);
 }
 
 void WorldSession::on_observation_reader(std::uint16_t robot, const EndpointId& remote, int change) {
@@ -577,7 +583,7 @@ void WorldSession::on_observation_reader(std::uint16_t robot, const EndpointId& 
     tick = m.current_tick;
     m.cv.notify_all();
   }
-  if (first && !m.wire.write_observation(s->id, *first)) log_line("could not publish a catch-up observation of " + s->name);
+  m.send_catch_up(*s, first);
   if (tell_dropped) m.send_status(s->id, tick, ObservationStatus::Dropped);
 }
 

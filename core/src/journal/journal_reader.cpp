@@ -264,27 +264,30 @@ class Reader {
 
 }  // namespace
 
-Result<Journal, Diagnostic> read_journal_bytes(std::string_view bytes, const std::string& file_name) {
+namespace {
+
+/// `read()`'s result, or a failure naming `file` if it throws: the reader checks what it
+/// reads, and this is the net under a check it missed.
+template <class Read>
+Result<Journal, Diagnostic> guarded(const std::string& file, Read read) {
   try {
-    return Reader(file_name).run(bytes);
+    return read();
   } catch (const std::exception& e) {
     Diagnostic d;
-    d.file = file_name;
+    d.file = file;
     d.message = std::string("unreadable journal: ") + e.what();
     return Result<Journal, Diagnostic>::failure(d);
   }
 }
 
+}  // namespace
+
+Result<Journal, Diagnostic> read_journal_bytes(std::string_view bytes, const std::string& file_name) {
+  return guarded(file_name, [&] { return Reader(file_name).run(bytes); });
+}
+
 Result<Journal, Diagnostic> read_journal(const std::string& path) {
-  try {
-    return Reader(path).run();
-  } catch (const std::exception& e) {
-    // The reader checks what it reads; this is the net under a check it missed.
-    Diagnostic d;
-    d.file = path;
-    d.message = std::string("unreadable journal: ") + e.what();
-    return Result<Journal, Diagnostic>::failure(d);
-  }
+  return guarded(path, [&] { return Reader(path).run(); });
 }
 
 Result<Journal, Diagnostic> journal_to_resume(const std::string& dir) {

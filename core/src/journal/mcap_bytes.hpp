@@ -2,6 +2,9 @@
 // Little-endian primitives of the MCAP record format (mcap.dev/spec: "Serialization"), shared by
 // the writer and the reader. Every integer is little-endian; a string or byte array is a uint32
 // length followed by its bytes; a map is a uint32 byte length followed by its entries.
+#include <zlib.h>
+
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -35,6 +38,17 @@ inline std::size_t begin_record(std::string& out, std::uint8_t opcode) {
 inline void end_record(std::string& out, std::size_t at) {
   const std::uint64_t len = out.size() - at - 8;
   for (int i = 0; i < 8; ++i) out[at + static_cast<std::size_t>(i)] = static_cast<char>((len >> (8 * i)) & 0xFF);
+}
+
+/// The CRC-32 of `bytes` (zlib's, the one MCAP uses). zlib takes uInt lengths: large buffers
+/// are fed in pieces.
+inline std::uint32_t crc32_of(std::string_view bytes, std::uint32_t crc = 0) {
+  while (!bytes.empty()) {
+    const std::size_t n = std::min<std::size_t>(bytes.size(), 1u << 30);
+    crc = static_cast<std::uint32_t>(::crc32(crc, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(n)));
+    bytes.remove_prefix(n);
+  }
+  return crc;
 }
 
 /// Reads primitives from a byte range; every read fails (nullopt) rather than run past the end.

@@ -17,16 +17,6 @@ namespace {
 
 using namespace detail;
 
-std::uint32_t crc32_of(std::string_view bytes) {
-  std::uint32_t crc = 0;
-  while (!bytes.empty()) {
-    const std::size_t n = std::min<std::size_t>(bytes.size(), 1u << 30);
-    crc = static_cast<std::uint32_t>(::crc32(crc, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(n)));
-    bytes.remove_prefix(n);
-  }
-  return crc;
-}
-
 const char* opcode_name(std::uint8_t op) {
   switch (static_cast<Opcode>(op)) {
     case Opcode::Header: return "Header";

@@ -17,16 +17,6 @@ namespace {
 
 using namespace detail;
 
-std::uint32_t crc32_of(std::string_view bytes, std::uint32_t crc = 0) {
-  // zlib takes uInt lengths: feed large buffers in pieces.
-  while (!bytes.empty()) {
-    const std::size_t n = std::min<std::size_t>(bytes.size(), 1u << 30);
-    crc = static_cast<std::uint32_t>(::crc32(crc, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(n)));
-    bytes.remove_prefix(n);
-  }
-  return crc;
-}
-
 void put_schema(std::string& out, const Schema& s) {
   const std::size_t at = begin_record(out, static_cast<std::uint8_t>(Opcode::Schema));
   put_u16(out, s.id);
