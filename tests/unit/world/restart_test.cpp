@@ -34,6 +34,12 @@ int runs_from_env(const char* name, int fallback) {
   return v ? std::atoi(v) : fallback;
 }
 
+/// The seed of the restart moments and cut points: MITL_RESTART_SEED, else `fallback`.
+std::uint64_t seed_from_env(std::uint64_t fallback) {
+  const char* v = std::getenv("MITL_RESTART_SEED");
+  return v ? std::strtoull(v, nullptr, 10) : fallback;
+}
+
 struct TempDir : testing::TempDir {
   TempDir() : testing::TempDir("mitl_restart_test") {}
 };
@@ -67,7 +73,7 @@ Scenario scenario_of(std::uint64_t seed, std::string& yaml) {
 
 TEST(Restart, AgentsRestartedAtRandomTicksLeaveTheTraceUnchanged) {
   const int runs = runs_from_env("MITL_RESTART_RUNS", 200);
-  std::mt19937_64 rng(19);
+  std::mt19937_64 rng(seed_from_env(19));
   int restarts = 0;
   for (int seed = 1; seed <= runs; ++seed) {
     std::string yaml;
@@ -160,7 +166,7 @@ std::string resumed_run(const Journal& j, const std::map<Tick, std::string>& res
 TEST(Restart, AWorldResumedFromAJournalCutAnywhereGivesTheUninterruptedTrace) {
   TempDir dir;
   const int runs = runs_from_env("MITL_RESTART_RUNS", 200);
-  std::mt19937_64 rng(23);
+  std::mt19937_64 rng(seed_from_env(23));
   int resumed = 0;
   for (int seed = 1; seed <= runs; ++seed) {
     std::string yaml;
