@@ -27,7 +27,8 @@ inline void put_str(std::string& out, std::string_view s) {
   put_u32(out, static_cast<std::uint32_t>(s.size()));
   out.append(s);
 }
-/// Starts a record: opcode and a length placeholder; returns where the length goes.
+/// Starts a record: writes the opcode and a zero length that end_record() fills in; returns the
+/// offset of that length.
 inline std::size_t begin_record(std::string& out, std::uint8_t opcode) {
   put_u8(out, opcode);
   const std::size_t at = out.size();
