@@ -1,4 +1,5 @@
 #include "cyclone_participant.hpp"
+#include "mitl/protocol/wire_limits.hpp"
 
 #include <cstdlib>
 #include <filesystem>
@@ -175,6 +176,14 @@ std::string CycloneParticipant::built_in_config() {
          "</Domain></CycloneDDS>";
 }
 
+std::string CycloneParticipant::limits_config() {
+  // MaxSampleSize: Cyclone drops a sample whose announced size is larger before it reassembles
+  // or stores any of it (q_receive.c, drop_oversize), for every topic of the domain; no sample
+  // of the protocol is larger (wire_limits.hpp), discovery's are far smaller.
+  return "<CycloneDDS><Domain Id=\"any\"><Internal><MaxSampleSize>" +
+         std::to_string(protocol::kMaxStreamSampleBytes) + "B</MaxSampleSize></Internal></Domain></CycloneDDS>";
+}
+
 std::string CycloneParticipant::peers_config(const DdsConfig& config, DiscoveryRole role) {
   std::string error;
   const auto address = parse_discovery_address(Discovery::Peers, config.discovery_address, error);
@@ -216,6 +225,7 @@ CycloneParticipant::CycloneParticipant(const DdsConfig& config, const std::strin
   // Cyclone reads a comma-separated list of files and fragments in order, later settings
   // overriding earlier ones, so the peers settings win over whatever the file says.
   if (config.discovery == Discovery::Peers) domain_configuration += "," + peers_config(config, role);
+  domain_configuration += "," + limits_config();
   const auto domain_id = static_cast<dds_domainid_t>(config.domain_id);
   try {
     domain_ = std::make_unique<DomainLease>(domain_id, std::move(domain_configuration));

@@ -48,6 +48,10 @@ class CycloneParticipant {
   /// The configuration used when neither DdsConfig::cyclone_config nor $CYCLONEDDS_URI is
   /// set: default interfaces and transports, SPDP every 100 ms, no shared memory.
   [[nodiscard]] static std::string built_in_config();
+  /// The fragment applied after every other configuration: the protocol's largest sample as
+  /// Cyclone's MaxSampleSize (wire_limits.hpp), so that an oversize sample from anyone on the
+  /// domain is dropped before it is reassembled.
+  [[nodiscard]] static std::string limits_config();
   /// The configuration fragment of Discovery::Peers (discovery.hpp) for `role`, applied after the
   /// base configuration: no multicast; Hub: participant index 0; Member: ephemeral ports and
   /// the one peer config.discovery_address at the hub's port. Throws InvalidArgument for a bad

@@ -13,8 +13,6 @@ QosPtr common(TopicKind kind, std::int32_t depth) {
   dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, to_duration(kMaxBlocking));
   dds_qset_durability(q.get(), kind == TopicKind::Stream ? DDS_DURABILITY_VOLATILE : DDS_DURABILITY_TRANSIENT_LOCAL);
   dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, depth);
-  // No resource limits, unlike the Fast DDS side: the topics are unkeyed, so a reader has one
-  // instance, which KEEP_LAST bounds; Cyclone preallocates nothing per sample anyway.
   return q;
 }
 
@@ -36,6 +34,11 @@ QosPtr writer_qos(TopicKind kind, std::chrono::milliseconds lease) {
 
 QosPtr reader_qos(TopicKind kind) {
   QosPtr q = common(kind, kStreamDepth);
+  // KEEP_ALL within resource limits, as on the Fast DDS side: a reader holds at most
+  // kStreamDepth samples of at most the protocol's size (limits_config()), and a flood that
+  // fills it is refused unacknowledged rather than pushing a robot's own sample out.
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, 0);
+  dds_qset_resource_limits(q.get(), kStreamDepth, 1, kStreamDepth);
   // No requested lease (infinite accepts any writer's): as for Fast DDS readers. Cyclone still
   // reports a writer whose own lease expires (liveliness_changed); a dead peer also unmatches
   // when its participant lease expires.

@@ -3,8 +3,20 @@
 #include <dds/ddsi/ddsi_serdata.h>
 
 #include "cyclone_string_scan.hpp"
+#include "mitl.h"
+#include "mitl/protocol/wire_limits.hpp"
 
 namespace mitl::transport::cyclone {
+namespace {
+
+/// The protocol's largest serialized sample of `type` (wire_limits.hpp).
+std::size_t payload_cap(const dds_topic_descriptor_t& type) {
+  if (&type == &mitl_wire_Status_desc) return protocol::kMaxStatusSampleBytes;
+  if (&type == &mitl_wire_Control_desc) return protocol::kMaxControlSampleBytes;
+  return protocol::kMaxStreamSampleBytes;
+}
+
+}  // namespace
 
 Take take_next(dds_entity_t reader, const dds_topic_descriptor_t& type, void* sample, dds_instance_handle_t& writer) {
   struct ddsi_serdata* data = nullptr;
@@ -12,7 +24,10 @@ Take take_next(dds_entity_t reader, const dds_topic_descriptor_t& type, void* sa
   if (dds_takecdr(reader, &data, 1, &info, DDS_ANY_STATE) <= 0 || !data) return Take::Empty;
   writer = info.publication_handle;
   Take result = Take::NoData;
-  if (info.valid_data) {
+  if (info.valid_data && ddsi_serdata_size(data) > payload_cap(type)) {
+    // Over the protocol's bound for the type: refused before it is scanned or decoded.
+    result = Take::Rejected;
+  } else if (info.valid_data) {
     // The received bytes as Cyclone keeps them (CDR header + data, native byte order), by
     // reference: no copy, however large the sample.
     ddsrt_iovec_t bytes;

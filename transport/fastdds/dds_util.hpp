@@ -14,7 +14,10 @@
 
 #include "mitl/protocol/participant_id.hpp"
 #include "mitl/protocol/log.hpp"
+#include "mitlPubSubTypes.h"
+#include "mitl/protocol/wire_limits.hpp"
 #include "participant_factory.hpp"
+#include <type_traits>
 
 namespace mitl::transport::detail {
 
@@ -61,9 +64,29 @@ inline bool& deserialize_failed() {
 /// than 0 or 1, an unknown encapsulation): a rogue participant's payload would unwind through
 /// Fast DDS's receive thread into std::terminate. Fast DDS 2.9 also ignores deserialize()'s
 /// result and hands the half-filled sample out as valid data, hence deserialize_failed().
+/// The largest payload a reader of `PubSubType` takes in (wire_limits.hpp); the generated bound
+/// for types without one of ours (the benchmark's Ping).
+template <class PubSubType>
+std::uint32_t payload_cap(std::uint32_t generated) {
+  if constexpr (std::is_same_v<PubSubType, mitl_wire::DecisionPubSubType> ||
+                std::is_same_v<PubSubType, mitl_wire::ObservationPubSubType>) {
+    return static_cast<std::uint32_t>(protocol::kMaxStreamSampleBytes);
+  } else if constexpr (std::is_same_v<PubSubType, mitl_wire::StatusPubSubType>) {
+    return static_cast<std::uint32_t>(protocol::kMaxStatusSampleBytes);
+  } else if constexpr (std::is_same_v<PubSubType, mitl_wire::ControlPubSubType>) {
+    return static_cast<std::uint32_t>(protocol::kMaxControlSampleBytes);
+  } else {
+    return generated;
+  }
+}
+
+/// Also carries the protocol's payload bound as the type size (payload_cap): readers keep
+/// their samples in a preallocated pool of that size (participant_factory.cpp), and Fast DDS
+/// refuses a larger sample, or the first fragment of one, before it reserves anything for it.
 template <class PubSubType>
 class GuardedType final : public PubSubType {
  public:
+  GuardedType() { this->m_typeSize = payload_cap<PubSubType>(this->m_typeSize); }
   bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
     bool ok = false;
     try {

@@ -46,7 +46,8 @@ void apply_common(Qos& q, TopicKind kind) {
   // Small initial pools: the defaults preallocate 100 samples per endpoint.
   q.resource_limits().allocated_samples = 4;
   q.resource_limits().extra_samples = 1;
-  // Buffers are freed after each sample, not pooled at their largest size: anyone may write 10 MB
+  // Writers: buffers are freed after each sample, not pooled at their largest size (readers are
+  // preallocated and bounded instead, reader_qos()): anyone may write 10 MB
   // samples on our topics (rejected, but received), and a pool of 32 such buffers per reader
   // took the world to 0.5-1 GB within seconds.
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
@@ -272,12 +273,24 @@ dds::DataWriterQos ParticipantFactory::writer_qos(const dds::Publisher& publishe
 dds::DataReaderQos ParticipantFactory::reader_qos(const dds::Subscriber& subscriber, TopicKind kind) const {
   dds::DataReaderQos q = subscriber.get_default_datareader_qos();
   apply_common(q, kind);
-  if (kind == TopicKind::Latched) {
-    // The writer keeps only its latest status, but anyone may write on the topic: with depth 1 a
-    // burst from a rogue writer could overwrite an agent's Ready before the listener took it.
-    q.history().depth = kStreamDepth;
-    q.resource_limits().max_samples_per_instance = kStreamDepth;
-  }
+  // KEEP_ALL within the resource limits at every reader: a flood that fills the history is
+  // refused unacknowledged (the writer repairs it) instead of pushing a robot's own sample out,
+  // as KEEP_LAST would.
+  q.history().kind = dds::KEEP_ALL_HISTORY_QOS;
+  q.history().depth = kStreamDepth;
+  q.resource_limits().max_samples_per_instance = kStreamDepth;
+  q.resource_limits().max_samples = kStreamDepth;
+  // Samples in a pool of fixed-size buffers, the size being the protocol's bound for the type
+  // (GuardedType in dds_util.hpp): Fast DDS then refuses an oversize sample, or the first
+  // fragment of one, before it reserves anything (ReaderHistory::can_change_be_added_nts), and
+  // no writer can make a reader hold more than max_samples of them. One buffer up front.
+  // Not DYNAMIC_RESERVE (this project's choice until issue 20): a reader in that mode crashed
+  // under a flood of fragmented 64 KiB samples from a second writer (a freed CacheChange_t
+  // still referenced by the reader's instance, dereferenced in ReadTakeCommand's dynamic_cast
+  // of its payload owner; 3 of 4 runs). Both preallocated modes survived every such flood
+  // (docs/design.md, "Hostile domain").
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_MEMORY_MODE;
+  q.resource_limits().allocated_samples = 1;
   // No requested lease (infinite, compatible with any writer's): a reader with a finite one
   // re-arms a liveliness timer for every sample it receives, which costs two wake-ups of the
   // participant's event thread per sample. On two cores that was a tenth of every lockstep

@@ -13,6 +13,7 @@
 
 #include "mitl/base/error.hpp"
 #include "mitl/model/scenario.hpp"
+#include "rogue/flood.hpp"
 #include "rogue/rogue.hpp"
 #include "rogue/selection.hpp"
 
@@ -45,6 +46,17 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"dec", "obs", "both"}));
   app.add_option("--only", options.only, "Write only these categories (or prefixes, e.g. raw), repeatable")
       ->delimiter(',');
+  std::string flood_target, flood_vendor = "fastdds";
+  mitl::rogue::FloodOptions flood;
+  int flood_wait_ms = 20000;
+  app.add_option("--flood", flood_target,
+                 "Flood one topic instead: dec/R, obs/R, status/R or control (valid-looking samples, full speed)");
+  app.add_option("--flood-count", flood.count, "Samples the flood writes")->check(CLI::Range(1, 100000000));
+  app.add_option("--flood-bytes", flood.bytes, "Formula length of each flooded decision/observation")
+      ->check(CLI::Range(1, 64 << 20));
+  app.add_option("--flood-vendor", flood_vendor, "Who writes the flood")->check(CLI::IsMember({"fastdds", "cyclone"}));
+  app.add_option("--flood-wait-ms", flood_wait_ms, "Wait this long for the world's first observation")
+      ->check(CLI::Range(0, 3600000));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -75,6 +87,30 @@ int main(int argc, char** argv) {
 
   std::signal(SIGTERM, on_signal);
   std::signal(SIGINT, on_signal);
+  if (!flood_target.empty()) {
+    auto target = mitl::rogue::parse_flood_target(flood_target, options.roster);
+    if (!target) {
+      std::cerr << "mitl-rogue: --flood " << flood_target << ": no such topic in " << scenario_path << "\n";
+      return 2;
+    }
+    flood.dds = options.dds;
+    flood.roster = options.roster;
+    flood.grid = options.grid;
+    flood.target = *target;
+    flood.cyclone = flood_vendor == "cyclone";
+    flood.wait = std::chrono::milliseconds(flood_wait_ms);
+    try {
+      const auto report = flood.cyclone ? mitl::rogue::flood_cyclone(flood, g_stop) : mitl::rogue::flood_fastdds(flood, g_stop);
+      std::cout << mitl::rogue::summary(flood, report) << std::endl;
+      return 0;
+    } catch (const mitl::InvalidArgument& e) {
+      std::cerr << "mitl-rogue: " << e.what() << "\n";
+      return 2;
+    } catch (const std::exception& e) {
+      std::cerr << "mitl-rogue: " << e.what() << "\n";
+      return 70;
+    }
+  }
   try {
     mitl::rogue::RogueReport report;
     {

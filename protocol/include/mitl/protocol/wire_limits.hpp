@@ -22,6 +22,20 @@ inline constexpr std::size_t kMaxLinked = 64;          ///< Observation::linked
 inline constexpr std::size_t kMaxRoster = 65535;       ///< robot ids are uint16
 inline constexpr std::size_t kMaxProofBytes = 32;      ///< Observation::proof, Status::proof (HMAC-SHA256)
 
+/// The largest serialized sample (XCDR1, encapsulation included) a reader takes in, per type:
+/// the bound a receiver can check before it has decoded (or even reassembled) anything, so that
+/// no writer on the domain can make it allocate more (docs/design.md, "Hostile domain").
+/// Observations and decisions: below one UDP datagram, so a Fast DDS writer never fragments a
+/// valid one. The field bounds above allow more in sum (64 messages of 64 requests of 4 KiB);
+/// a radio message carries a handful of requests, and the largest sample of the shipped and
+/// generated scenarios is far below this (tests/unit/protocol/wire_size_test.cpp). A writer
+/// refuses to send more (convert.hpp, sample_fits()), so an oversize sample is always foreign.
+inline constexpr std::size_t kMaxStreamSampleBytes = 60000;
+/// Status: 16 bytes of fields, a 32-byte proof and CDR padding.
+inline constexpr std::size_t kMaxStatusSampleBytes = 128;
+/// Control: three fields.
+inline constexpr std::size_t kMaxControlSampleBytes = 64;
+
 /// Grid dimensions an inbound cell must lie in: 0 <= row < rows, 0 <= col < cols.
 struct GridSize {
   int rows = 0;
