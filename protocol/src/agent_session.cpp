@@ -32,7 +32,7 @@ struct AgentSession::State {
         obs_topic("mitl/obs/" + options.robot),
         run(options.secret ? std::optional<std::uint64_t>(protocol::run_tag(*options.secret)) : std::nullopt) {
     if (options.grid.rows <= 0 || options.grid.cols <= 0) throw InvalidArgument("agent session: grid must be at least 1x1");
-    if (options.secret) proof = run_proof(*options.secret, ProofRole::Agent, options.self, id);
+    if (options.secret) proof = run_proof(*options.secret, ProofRole::Agent, options.self, id, joined(nonce, answers));
   }
 
   void write_status(AgentState state, Tick tick) {
@@ -41,9 +41,41 @@ struct AgentSession::State {
     s.pid = static_cast<std::uint32_t>(std::max(options.pid, 0));
     s.state = static_cast<std::uint8_t>(state);
     s.tick = static_cast<std::uint32_t>(std::clamp<Tick>(tick, 0, std::numeric_limits<std::uint32_t>::max()));
-    s.proof = proof;  // vouches for us to the world; empty when we were not told the run
     s.vendor = static_cast<std::uint8_t>(options.vendor);
+    s.nonce = nonce;
+    {
+      std::lock_guard lock(proof_mutex);
+      s.proof = proof;  // vouches for us to the world; empty when we were not told the run
+      s.answers = answers;
+      last_state = state;
+      last_tick = tick;
+    }
     if (!wire.write_status(s)) log_line("could not publish the status of " + options.robot);
+  }
+
+  /// A hello (ObservationStatus::Hello) from participant `writer`: if it proves the run's
+  /// secret and we are not following a live world (or, with world restarts, it comes from
+  /// another participant than the one we follow), answer its nonce. Needs `mutex`; returns
+  /// whether the status must be published again (by the caller, without `mutex`).
+  bool hello(const ParticipantId& writer, const wire::Observation& sample) {
+    if (sample.robot != id || sample.nonce.size() != kNonceBytes || sample.run_id != (run ? *run : sample.run_id)) {
+      log_limited("hello-invalid", "rejected hello on " + obs_topic + " from participant " + writer.hex() +
+                                       ": robot id " + std::to_string(sample.robot) + ", nonce of " +
+                                       std::to_string(sample.nonce.size()) + " bytes");
+      return false;
+    }
+    if (options.secret && !run_proof_holds(sample.proof, *options.secret, ProofRole::Hello, writer, id, sample.nonce)) {
+      log_limited("hello-proof", "rejected hello on " + obs_topic + " from participant " + writer.hex() +
+                                     ": it does not prove it is this run's world");
+      return false;
+    }
+    const bool following = world && !world_lost();
+    if (following && !(options.world_timeout.count() > 0 && writer != *world)) return false;  // nothing to answer
+    std::lock_guard lock(proof_mutex);
+    if (sample.nonce == answers) return false;
+    answers = sample.nonce;
+    if (options.secret) proof = run_proof(*options.secret, ProofRole::Agent, options.self, id, joined(nonce, answers));
+    return true;
   }
 
   /// The world was there and is no more (clean exit: unmatched; kill -9: liveliness lost).
@@ -177,7 +209,14 @@ struct AgentSession::State {
   std::uint16_t id;
   std::string obs_topic;
   std::optional<std::uint64_t> run;  ///< the run's tag; guarded by mutex once events flow
-  std::vector<std::uint8_t> proof;   ///< see run_proof.hpp
+  /// Drawn once per process: the world's observations prove the secret over it, so none
+  /// recorded in another run (or sent to another agent) passes here.
+  const std::vector<std::uint8_t> nonce = options.nonce.empty() ? fresh_nonce() : options.nonce;
+  std::mutex proof_mutex;            ///< guards the four below; taken alone, or after `mutex`
+  std::vector<std::uint8_t> answers; ///< the world nonce answered (from its hello); empty before
+  std::vector<std::uint8_t> proof;   ///< over (nonce, answers), see run_proof.hpp
+  AgentState last_state = AgentState::Starting;  ///< what write_status() published last
+  Tick last_tick = 0;
 
   mutable std::mutex mutex;
   std::condition_variable cv;
@@ -228,15 +267,28 @@ void AgentSession::on_observation(const ParticipantId& writer, const wire::Obser
   std::optional<Observation> to_serve;
   std::optional<wire::Decision> again;  // a resumed world's repeated round, answered as before
   {
-    std::lock_guard lock(m.mutex);
+    std::unique_lock lock(m.mutex);
     if (m.pending_end != LinkEnd::None) return;
     if (std::find(m.old_worlds.begin(), m.old_worlds.end(), writer) != m.old_worlds.end()) return;  // gone for good
+    if (sample.status == static_cast<std::uint8_t>(ObservationStatus::Hello)) {
+      if (!m.hello(writer, sample)) return;
+      AgentState state = AgentState::Starting;
+      Tick tick = 0;
+      {
+        std::lock_guard proof_lock(m.proof_mutex);
+        state = m.last_state;
+        tick = m.last_tick;
+      }
+      lock.unlock();
+      m.write_status(state, tick);  // the same status, now answering this world's nonce
+      return;
+    }
     if (m.world && writer != *m.world) {
       // With world restarts, a participant that proves the run's secret as the world is its
       // successor (resumed from the journal once the old one died), even before this agent has
       // noticed the old one is gone (its lease may not have run out yet).
       const bool successor = m.options.world_timeout.count() > 0 && m.options.secret &&
-                             run_proof_holds(sample.proof, *m.options.secret, ProofRole::World, writer, m.id);
+                             run_proof_holds(sample.proof, *m.options.secret, ProofRole::World, writer, m.id, m.nonce);
       if (!successor) {
         log_limited("obs-foreign", "rejected observation on " + m.obs_topic + " from participant " + writer.hex() +
                                        ", which is not the world");
@@ -260,7 +312,7 @@ void AgentSession::on_observation(const ParticipantId& writer, const wire::Obser
     // tag off the wire from winning the race to our first observation (or from ending our run
     // with a forged "ended" before it starts).
     if (!m.world && m.options.secret &&
-        !run_proof_holds(sample.proof, *m.options.secret, ProofRole::World, writer, m.id)) {
+        !run_proof_holds(sample.proof, *m.options.secret, ProofRole::World, writer, m.id, m.nonce)) {
       log_limited("obs-proof", "rejected observation on " + m.obs_topic + " from participant " + writer.hex() +
                                    ": it does not prove it is this run's world");
       return;

@@ -18,6 +18,9 @@ namespace {
 /// Claimants remembered per robot before one is pinned: bounds what a flood of forged statuses
 /// from fresh participants can make the world store.
 constexpr std::size_t kMaxClaims = 16;
+/// Hellos to one robot's topic at most this often: a status flood costs one hello per gap,
+/// and every hello serves whichever agent of the robot is waiting for one.
+constexpr std::chrono::milliseconds kHelloGap{20};
 
 std::string dec_topic(const std::string& robot) { return "mitl/dec/" + robot; }
 std::string status_topic(const std::string& robot) { return "mitl/status/" + robot; }
@@ -32,6 +35,7 @@ struct Claim {
   ParticipantId peer;
   int pid = 0;
   VendorCode vendor = VendorCode::Unknown;
+  std::vector<std::uint8_t> nonce;  ///< the claimant's own (Status::nonce)
 };
 
 struct RobotSlot {
@@ -48,7 +52,12 @@ struct RobotSlot {
   std::optional<int> pid;
   VendorCode vendor = VendorCode::Unknown;
   std::optional<Decision> decision;  ///< the valid decision of the open round, if any
-  std::vector<std::uint8_t> world_proof;  ///< in every observation to it (run_proof.hpp)
+  /// The pinned agent's nonce, and the proof over it that every observation to it carries
+  /// (WorldSession::State::proof_of(); empty until computed for the agent pinned now).
+  std::vector<std::uint8_t> agent_nonce;
+  std::vector<std::uint8_t> world_proof;
+  std::vector<std::uint8_t> hello_proof;  ///< of this world's hello to the robot's topic
+  std::chrono::steady_clock::time_point last_hello{};  ///< when the last hello went out
   bool dropped = false;
   /// When its last observation was published (lookahead: a quiet robot may not get one for long).
   std::chrono::steady_clock::time_point last_sent = std::chrono::steady_clock::now();
@@ -88,6 +97,8 @@ struct RobotSlot {
         agent = c.peer;
         pid = c.pid;
         vendor = c.vendor;
+        agent_nonce = c.nonce;
+        world_proof.clear();
         if (replacing) {
           catching_up = 0;
           decision.reset();
@@ -120,8 +131,42 @@ struct WorldSession::State {
     for (std::size_t i = 0; i < roster.size(); ++i) {
       slots[i].id = static_cast<std::uint16_t>(i);
       slots[i].name = roster.names()[i];
-      slots[i].world_proof = run_proof(*options.secret, ProofRole::World, options.self, slots[i].id);
+      slots[i].hello_proof = run_proof(*options.secret, ProofRole::Hello, options.self, slots[i].id, nonce);
     }
+  }
+
+  /// The proof every observation to `s` carries: over its pinned agent's nonce, so that no
+  /// observation recorded in another run, or sent to an earlier agent of the robot, proves
+  /// anything to this one. Needs `mutex` (or the round's own thread before agents run).
+  const std::vector<std::uint8_t>& proof_of(RobotSlot& s) {
+    if (s.world_proof.empty() && s.agent) {
+      s.world_proof = run_proof(*options.secret, ProofRole::World, options.self, s.id, s.agent_nonce);
+    }
+    return s.world_proof;
+  }
+
+  /// Whether `s` takes a new agent now: none pinned yet, or (rejoin) the pinned one is gone.
+  [[nodiscard]] bool open(const RobotSlot& s) const { return !s.agent || (rejoin() && !s.dropped && s.lost()); }
+
+  /// This world's hello to `s`'s topic if the slot is open and none went out in the last
+  /// kHelloGap (a flood of statuses must not turn into a flood of hellos). Needs `mutex`.
+  std::optional<wire::Observation> hello_for(RobotSlot& s) {
+    const auto now = Clock::now();
+    if (!open(s) || now < s.last_hello + kHelloGap) return std::nullopt;
+    s.last_hello = now;
+    wire::Observation w;
+    w.robot = s.id;
+    w.tick = wire_tick(current_tick < 0 ? 0 : current_tick);
+    w.status = static_cast<std::uint8_t>(ObservationStatus::Hello);
+    w.run_id = tag;
+    w.proof = s.hello_proof;
+    w.nonce = nonce;
+    return w;
+  }
+
+  /// Publishes `hello` (from hello_for()), if any. Not with `mutex` held.
+  void send_hello(const RobotSlot& s, const std::optional<wire::Observation>& hello) {
+    if (hello && !wire.write_observation(s.id, *hello)) log_line("could not publish a hello to " + s.name);
   }
 
   /// The slot of wire id `robot`; nullptr (never expected from an adapter) when out of range.
@@ -162,7 +207,11 @@ struct WorldSession::State {
   /// `mutex`; the caller writes it after unlocking.
   std::optional<wire::Observation> catch_up_next(RobotSlot& s) {
     if (!s.catching()) return std::nullopt;
-    if (s.catching_up < s.history.size()) return s.history[s.catching_up].first;
+    if (s.catching_up < s.history.size()) {
+      wire::Observation o = s.history[s.catching_up].first;
+      o.proof = proof_of(s);  // recorded with the proof for the agent it went to then
+      return o;
+    }
     const std::size_t steps = s.history.size();
     s.catching_up = RobotSlot::kNotCatchingUp;
     Rejoin r;
@@ -195,7 +244,7 @@ struct WorldSession::State {
         }
         if (slots[id].dropped) continue;
         out.emplace_back(id, convert(obs, Outbound{roster, id, tag}));
-        out.back().second.proof = slots[id].world_proof;
+        out.back().second.proof = proof_of(slots[id]);
         slots[id].last_sent = Clock::now();
       }
       current_tick = tick;
@@ -323,7 +372,7 @@ struct WorldSession::State {
     w.tick = wire_tick(tick);
     w.status = static_cast<std::uint8_t>(status);
     w.run_id = tag;
-    w.proof = slots[id].world_proof;
+    w.proof = proof_of(slots[id]);
     if (!wire.write_observation(id, w)) {
       log_line("could not tell " + slots[id].name + " its status " + std::to_string(static_cast<int>(status)));
     }
@@ -341,6 +390,9 @@ struct WorldSession::State {
   Roster roster;
   WorldWire& wire;
   std::uint64_t tag;  ///< the run's tag on the wire; options.secret is its secret
+  /// Drawn once per world process: an agent's claim must answer it (Status::answers), so no
+  /// status recorded in another run, or sent to another world of this run, makes a claim here.
+  const std::vector<std::uint8_t> nonce = options.nonce.empty() ? fresh_nonce() : options.nonce;
   std::vector<RobotSlot> slots;
 
   mutable std::mutex mutex;
@@ -469,7 +521,7 @@ void WorldSession::on_status(std::uint16_t robot, const ParticipantId& writer, c
   RobotSlot& s = *sp;
   if (sample.robot != s.id || sample.state > static_cast<std::uint8_t>(AgentState::Exiting) || sample.pid == 0 ||
       sample.pid > static_cast<std::uint32_t>(std::numeric_limits<int>::max()) ||
-      sample.proof.size() > kMaxProofBytes) {
+      sample.proof.size() > kMaxProofBytes || sample.nonce.size() > kNonceBytes || sample.answers.size() > kNonceBytes) {
     log_limited("status-invalid-" + s.name, "rejected status on " + status_topic(s.name) + " from participant " +
                                                 writer.hex() + ": robot id " + std::to_string(sample.robot) +
                                                 ", state " + std::to_string(sample.state) + ", pid " +
@@ -478,17 +530,32 @@ void WorldSession::on_status(std::uint16_t robot, const ParticipantId& writer, c
     return;
   }
   const auto state = static_cast<AgentState>(sample.state);
-  if ((m.options.require_agent_proof || !sample.proof.empty()) &&
-      !run_proof_holds(sample.proof, *m.options.secret, ProofRole::Agent, writer, s.id)) {
+  const bool proving = m.options.require_agent_proof || !sample.proof.empty();
+  if (proving && !run_proof_holds(sample.proof, *m.options.secret, ProofRole::Agent, writer, s.id,
+                                  joined(sample.nonce, sample.answers))) {
     log_limited("status-proof-" + s.name, "ignored status on " + status_topic(s.name) + " from participant " +
                                               writer.hex() + ": it does not prove it was started for this run");
     return;
   }
+  // A valid proof over another world's nonce (none yet, a predecessor's, or one recorded in
+  // another run of this secret) makes no claim here: the claimant is sent our hello instead.
+  const bool answers_us = !proving || sample.answers == m.nonce;
   std::optional<wire::Observation> first;  // a replacement's first catch-up observation
+  std::optional<wire::Observation> hello;
   {
   std::lock_guard lock(m.mutex);
+  if (s.agent && writer == *s.agent && sample.nonce != s.agent_nonce) {
+    // The pinned participant, but not the process pinned (a record of an earlier one).
+    log_limited("status-nonce-" + s.name, "ignored status on " + status_topic(s.name) + " from participant " +
+                                              writer.hex() + ": not the nonce of the agent followed");
+    return;
+  }
+  const bool from_agent = s.agent && writer == *s.agent;
+  if (!answers_us && !from_agent) {
+    hello = m.hello_for(s);
+  } else {
   if (s.agent) {
-    if (writer == *s.agent) {
+    if (from_agent) {
       s.pid = static_cast<int>(sample.pid);
       if (state == AgentState::Exiting) {
         s.exited = true;
@@ -506,7 +573,8 @@ void WorldSession::on_status(std::uint16_t robot, const ParticipantId& writer, c
   if (state != AgentState::Ready && state != AgentState::Running) return;  // no claim
   const Claim claim{writer, static_cast<int>(sample.pid),
                     sample.vendor <= static_cast<std::uint8_t>(VendorCode::Cyclone) ? static_cast<VendorCode>(sample.vendor)
-                                                                                     : VendorCode::Unknown};
+                                                                                     : VendorCode::Unknown,
+                    sample.nonce};
   auto known = std::find_if(s.claims.begin(), s.claims.end(), [&](const Claim& c) { return c.peer == writer; });
   if (known != s.claims.end()) {
     *known = claim;
@@ -533,6 +601,8 @@ void WorldSession::on_status(std::uint16_t robot, const ParticipantId& writer, c
   if (s.try_pin(m.rejoin())) first = m.catch_up_next(s);
   m.cv.notify_all();
   }
+  }
+  m.send_hello(s, hello);
   m.send_catch_up(s, first);
 }
 
@@ -572,10 +642,13 @@ void WorldSession::on_observation_reader(std::uint16_t robot, const EndpointId& 
   bool tell_dropped = false;
   Tick tick = 0;
   std::optional<wire::Observation> first;
+  std::optional<wire::Observation> hello;
   {
     std::lock_guard lock(m.mutex);
     s->obs_readers.matched(remote, change);
     if (s->try_pin(m.rejoin())) first = m.catch_up_next(*s);
+    // A new reader of an open slot may be an agent whose status came before we could reach it.
+    if (change > 0) hello = m.hello_for(*s);
     // A dropped agent that comes back (woken from a stall, or a healed partition: the lease
     // had expired and its reader was unmatched, so the Dropped sample never reached it) is
     // told again, so that it learns it is out and exits instead of waiting for the end.
@@ -583,6 +656,7 @@ void WorldSession::on_observation_reader(std::uint16_t robot, const EndpointId& 
     tick = m.current_tick;
     m.cv.notify_all();
   }
+  m.send_hello(*s, hello);
   m.send_catch_up(*s, first);
   if (tell_dropped) m.send_status(s->id, tick, ObservationStatus::Dropped);
 }
@@ -619,7 +693,7 @@ void WorldSession::replayed(Tick tick, const std::map<std::string, Observation>&
     if (d == decisions.end() || obs.tick != tick) continue;
     const std::uint16_t id = m.roster.require_id(name);
     wire::Observation w = convert(obs, Outbound{m.roster, id, m.tag});
-    w.proof = m.slots[id].world_proof;
+    w.proof = m.proof_of(m.slots[id]);
     m.slots[id].history.emplace_back(std::move(w), d->second);
   }
 }

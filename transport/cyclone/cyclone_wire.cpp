@@ -131,6 +131,7 @@ wire::Observation to_neutral(const mitl_wire_Observation& s) {
   out.status = s.status;
   out.run_id = s.run_id;
   for (const std::uint8_t b : elements(s.proof)) out.proof.push_back(b);
+  for (const std::uint8_t b : elements(s.nonce)) out.nonce.push_back(b);
   return out;
 }
 
@@ -156,6 +157,8 @@ wire::Status to_neutral(const mitl_wire_Status& s) {
   out.tick = s.tick;
   for (const std::uint8_t b : elements(s.proof)) out.proof.push_back(b);
   out.vendor = s.vendor;
+  for (const std::uint8_t b : elements(s.nonce)) out.nonce.push_back(b);
+  for (const std::uint8_t b : elements(s.answers)) out.answers.push_back(b);
   return out;
 }
 
@@ -171,6 +174,7 @@ void to_cyclone(const wire::Observation& s, CSample<mitl_wire_Observation>& out)
   o.status = s.status;
   o.run_id = s.run_id;
   copy_plain(o.proof, s.proof);
+  copy_plain(o.nonce, s.nonce);
 }
 
 void to_cyclone(const wire::Decision& s, CSample<mitl_wire_Decision>& out) {
@@ -195,6 +199,8 @@ void to_cyclone(const wire::Status& s, CSample<mitl_wire_Status>& out) {
   st.tick = s.tick;
   copy_plain(st.proof, s.proof);
   st.vendor = s.vendor;
+  copy_plain(st.nonce, s.nonce);
+  copy_plain(st.answers, s.answers);
 }
 
 void to_cyclone(const wire::Control& s, CSample<mitl_wire_Control>& out) {

@@ -87,6 +87,7 @@ wire::Observation to_neutral(const mitl_wire::Observation& s) {
   out.status = s.status();
   out.run_id = s.run_id();
   out.proof = s.proof();
+  out.nonce = s.nonce();
   return out;
 }
 
@@ -107,7 +108,7 @@ wire::Decision to_neutral(const mitl_wire::Decision& s) {
 }
 
 wire::Status to_neutral(const mitl_wire::Status& s) {
-  return {s.robot(), s.pid(), s.state(), s.tick(), s.proof(), s.vendor()};
+  return {s.robot(), s.pid(), s.state(), s.tick(), s.proof(), s.vendor(), s.nonce(), s.answers()};
 }
 
 wire::Control to_neutral(const mitl_wire::Control& s) { return {s.command(), s.tick(), s.run_id()}; }
@@ -123,6 +124,7 @@ mitl_wire::Observation to_fastdds(const wire::Observation& s) {
   out.status(s.status);
   out.run_id(s.run_id);
   out.proof(s.proof);
+  out.nonce(s.nonce);
   return out;
 }
 
@@ -155,6 +157,8 @@ mitl_wire::Status to_fastdds(const wire::Status& s) {
   out.tick(s.tick);
   out.proof(s.proof);
   out.vendor(s.vendor);
+  out.nonce(s.nonce);
+  out.answers(s.answers);
   return out;
 }
 

@@ -77,6 +77,8 @@ ParticipantId participant(std::uint8_t n) {
   p.bytes[11] = n;
   return p;
 }
+/// The nonce of the agent under test (AgentSessionOptions::nonce; a real one is fresh).
+const std::vector<std::uint8_t> kAgentNonce(kNonceBytes, 0x3C);
 const ParticipantId kWorld = participant(0xF0);
 const ParticipantId kImpostor = participant(0xEE);
 /// The participant of the agent of `robot` (kSelf for the one under test).
@@ -108,7 +110,7 @@ wire::Observation observation(std::uint32_t tick, wire::Cell cell = {1, 2}, cons
   o.cell = cell;
   o.status = static_cast<std::uint8_t>(ObservationStatus::Running);
   o.run_id = run_tag(s);
-  o.proof = run_proof(s, ProofRole::World, prover, kRobot);
+  o.proof = run_proof(s, ProofRole::World, prover, kRobot, kAgentNonce);
   return o;
 }
 /// A status-only observation (Ended, Dropped) from the world.
@@ -132,6 +134,7 @@ Decision decision(Tick tick, Cell next = {1, 3}) {
 
 AgentSessionOptions options(std::optional<RunSecret> s = kSecret, Ms startup = kPatience, Ms idle = kPatience) {
   AgentSessionOptions o;
+  o.nonce = kAgentNonce;
   o.roster = kRoster;
   o.robot = kRoster[kRobot];
   o.grid = kGrid;
@@ -255,7 +258,7 @@ TEST(AgentSessionSetup, RejectsBadOptionsAndPublishesNothingBeforeStart) {
   EXPECT_EQ(statuses[0].state, static_cast<std::uint8_t>(AgentState::Starting));
   EXPECT_EQ(statuses[0].robot, kRobot);
   EXPECT_EQ(statuses[0].pid, static_cast<std::uint32_t>(kPid));
-  EXPECT_TRUE(run_proof_holds(statuses[0].proof, kSecret, ProofRole::Agent, kSelf, kRobot));
+  EXPECT_TRUE(run_proof_holds(statuses[0].proof, kSecret, ProofRole::Agent, kSelf, kRobot, kAgentNonce));
   EXPECT_EQ(a.session.end_reason(), LinkEnd::None);
   EXPECT_EQ(a.session.run_tag(), run_tag(kSecret));
   EXPECT_FALSE(a.session.world());
@@ -298,8 +301,8 @@ TEST(AgentSessionReady, PublishedOnceAllThreeMatchesArePresentInAnyOrder) {
     EXPECT_EQ(ready.robot, kRobot);
     EXPECT_EQ(ready.pid, static_cast<std::uint32_t>(kPid));
     EXPECT_EQ(ready.tick, 0u);
-    EXPECT_TRUE(run_proof_holds(ready.proof, kSecret, ProofRole::Agent, kSelf, kRobot));
-    EXPECT_FALSE(run_proof_holds(ready.proof, kSecret, ProofRole::Agent, kImpostor, kRobot));
+    EXPECT_TRUE(run_proof_holds(ready.proof, kSecret, ProofRole::Agent, kSelf, kRobot, kAgentNonce));
+    EXPECT_FALSE(run_proof_holds(ready.proof, kSecret, ProofRole::Agent, kImpostor, kRobot, kAgentNonce));
 
     // A rematch of the decision reader does not repeat Ready.
     listener.post([&a] {
@@ -389,13 +392,13 @@ TEST(AgentSessionWorld, FirstObservationMustCarryAValidWorldProof) {
   a.see(none, kImpostor);
   a.see(observation(0, {3, 3}, kWorld), kImpostor);  // the real world's sample, replayed
   auto other_robot = observation(0, {3, 3}, kImpostor);
-  other_robot.proof = run_proof(kSecret, ProofRole::World, kImpostor, 2);
+  other_robot.proof = run_proof(kSecret, ProofRole::World, kImpostor, 2, kAgentNonce);
   a.see(other_robot, kImpostor);
   auto other_run = observation(0, {3, 3}, kImpostor);
-  other_run.proof = run_proof(kOtherSecret, ProofRole::World, kImpostor, kRobot);
+  other_run.proof = run_proof(kOtherSecret, ProofRole::World, kImpostor, kRobot, kAgentNonce);
   a.see(other_run, kImpostor);
   auto agent_role = observation(0, {3, 3}, kImpostor);
-  agent_role.proof = run_proof(kSecret, ProofRole::Agent, kImpostor, kRobot);
+  agent_role.proof = run_proof(kSecret, ProofRole::Agent, kImpostor, kRobot, kAgentNonce);
   a.see(agent_role, kImpostor);
   EXPECT_FALSE(a.session.world());
 
@@ -973,7 +976,7 @@ TEST(AgentSessionClose, PublishesExitingOnce) {
   EXPECT_EQ(statuses.back().state, static_cast<std::uint8_t>(AgentState::Exiting));
   EXPECT_EQ(statuses.back().tick, 1u);
   EXPECT_EQ(statuses.back().robot, kRobot);
-  EXPECT_TRUE(run_proof_holds(statuses.back().proof, kSecret, ProofRole::Agent, kSelf, kRobot));
+  EXPECT_TRUE(run_proof_holds(statuses.back().proof, kSecret, ProofRole::Agent, kSelf, kRobot, kAgentNonce));
 }
 
 // =============================================================================================
@@ -1165,6 +1168,55 @@ TEST(AgentSessionRun, LateJoiningAgentsArePinnedAndTheRunStarts) {
     EXPECT_EQ(f.agent_session(r).world(), kWorld);
     EXPECT_EQ(f.agent_session(r).run_tag(), f.world().run_tag());
   }
+}
+
+// Freshness (issue 20): one secret, two runs. The world's tick-0 observation to this robot as
+// recorded in run A (its proof over run A's agent's nonce), replayed in run B from the world's
+// GUID prefix, is not followed: run B's agent drew another nonce. Under the scheme before issue
+// 20 (a proof over role, participant and robot only) it was the proof B's agent expected, so a
+// session that ignored the nonce fails this test.
+TEST(AgentSessionFreshness, AnObservationRecordedInAnotherRunOfTheSecretIsNotFollowed) {
+  const std::vector<std::uint8_t> run_a(kNonceBytes, 0x11), run_b(kNonceBytes, 0x22);
+  wire::Observation recorded = observation(0);
+  recorded.proof = run_proof(kSecret, ProofRole::World, kWorld, kRobot, run_a);
+  AgentSessionOptions o = options();
+  o.nonce = run_b;
+  Agent a(o);
+  a.match_world();
+  a.see(recorded);
+  EXPECT_FALSE(a.session.world()) << "followed a world observation recorded in another run";
+  // The world of run B proves the secret over this agent's nonce: followed.
+  wire::Observation fresh = observation(0);
+  fresh.proof = run_proof(kSecret, ProofRole::World, kWorld, kRobot, run_b);
+  a.see(fresh);
+  EXPECT_EQ(a.session.world(), kWorld);
+}
+
+// Rule: a hello that proves the secret is answered (the status is published again, its proof
+// over this agent's nonce and the hello's); one that does not, or comes once a world is
+// followed, changes nothing.
+TEST(AgentSessionFreshness, AProvenHelloIsAnsweredAndAForgedOneIsNot) {
+  Agent a(options());
+  a.session.start();
+  const std::vector<std::uint8_t> world_nonce(kNonceBytes, 0x77);
+  wire::Observation hello;
+  hello.robot = kRobot;
+  hello.status = static_cast<std::uint8_t>(ObservationStatus::Hello);
+  hello.run_id = run_tag(kSecret);
+  hello.nonce = world_nonce;
+  hello.proof = run_proof(kOtherSecret, ProofRole::Hello, kWorld, kRobot, world_nonce);
+  a.see(hello);
+  ASSERT_EQ(a.wire.statuses().size(), 1u) << "a hello of another secret was answered";
+  hello.proof = run_proof(kSecret, ProofRole::Hello, kWorld, kRobot, world_nonce);
+  a.see(hello);
+  const auto statuses = a.wire.statuses();
+  ASSERT_EQ(statuses.size(), 2u);
+  EXPECT_EQ(statuses.back().answers, world_nonce);
+  EXPECT_EQ(statuses.back().nonce, kAgentNonce);
+  EXPECT_TRUE(run_proof_holds(statuses.back().proof, kSecret, ProofRole::Agent, kSelf, kRobot,
+                              joined(kAgentNonce, world_nonce)));
+  a.see(hello);  // the same nonce again: nothing new to answer
+  EXPECT_EQ(a.wire.statuses().size(), 2u);
 }
 
 }  // namespace

@@ -88,16 +88,27 @@ EndpointId endpoint(const ParticipantId& p, std::uint8_t entity) {
   return e;
 }
 
-std::vector<std::uint8_t> agent_proof(const ParticipantId& p, std::uint16_t robot, const RunSecret& s = kSecret) {
-  return run_proof(s, ProofRole::Agent, p, robot);
+/// The world's nonce in these tests (WorldSessionOptions::nonce), and the one every test agent
+/// draws (a real agent's is fresh per process).
+const std::vector<std::uint8_t> kWorldNonce(kNonceBytes, 0xA5);
+const std::vector<std::uint8_t> kAgentNonce(kNonceBytes, 0x3C);
+
+/// The proof the agent on participant `p` gives for `robot`, answering `world_nonce`.
+std::vector<std::uint8_t> agent_proof(const ParticipantId& p, std::uint16_t robot, const RunSecret& s = kSecret,
+                                      const std::vector<std::uint8_t>& world_nonce = kWorldNonce) {
+  return run_proof(s, ProofRole::Agent, p, robot, joined(kAgentNonce, world_nonce));
 }
 
-wire::Status status(std::uint16_t robot, AgentState state, std::vector<std::uint8_t> proof, std::uint32_t pid) {
+/// A status with kAgentNonce, answering `answers` (the test world's nonce by default).
+wire::Status status(std::uint16_t robot, AgentState state, std::vector<std::uint8_t> proof, std::uint32_t pid,
+                    const std::vector<std::uint8_t>& answers = kWorldNonce) {
   wire::Status s;
   s.robot = robot;
   s.pid = pid;
   s.state = static_cast<std::uint8_t>(state);
   s.proof = std::move(proof);
+  s.nonce = kAgentNonce;
+  s.answers = answers;
   return s;
 }
 
@@ -139,6 +150,7 @@ WorldSessionOptions options(Ms deadline = kLongDeadline, bool require_proof = tr
   o.tick_deadline = deadline;
   o.require_agent_proof = require_proof;
   o.self = kWorld;
+  o.nonce = kWorldNonce;
   return o;
 }
 
@@ -163,6 +175,11 @@ class RecordingWorldWire final : public WorldWire {
     Hook hook;
     {
       std::lock_guard lock(mutex_);
+      // Hellos are the claim handshake (tested on their own, hellos()), not a round's traffic.
+      if (sample.status == static_cast<std::uint8_t>(ObservationStatus::Hello)) {
+        hellos_.push_back({robot, sample});
+        return true;
+      }
       observations_.push_back({robot, sample});
       hook = hook_;
     }
@@ -194,6 +211,11 @@ class RecordingWorldWire final : public WorldWire {
   [[nodiscard]] std::vector<Sent> observations() const {
     std::lock_guard lock(mutex_);
     return observations_;
+  }
+  /// The hellos written so far (not in observations()).
+  [[nodiscard]] std::vector<Sent> hellos() const {
+    std::lock_guard lock(mutex_);
+    return hellos_;
   }
   /// What `robot` was sent, in order.
   [[nodiscard]] std::vector<wire::Observation> sent_to(std::uint16_t robot) const {
@@ -229,6 +251,7 @@ class RecordingWorldWire final : public WorldWire {
   mutable std::mutex mutex_;
   mutable std::condition_variable cv_;
   std::vector<Sent> observations_;
+  std::vector<Sent> hellos_;
   std::vector<wire::Control> controls_;
   Hook hook_;
   ControlHook control_hook_;
@@ -288,7 +311,7 @@ std::vector<std::string> keys(const std::map<std::string, Decision>& decisions) 
 }
 
 bool world_proof_holds(const wire::Observation& o, std::uint16_t robot) {
-  return run_proof_holds(o.proof, kSecret, ProofRole::World, kWorld, robot);
+  return run_proof_holds(o.proof, kSecret, ProofRole::World, kWorld, robot, kAgentNonce);
 }
 
 // =============================================================================================
@@ -1011,7 +1034,12 @@ TEST(WorldSessionFinish, SendsEndedAndEndAndReturnsOnceEveryLiveAgentSaidExiting
     EXPECT_EQ(sent.back().status, static_cast<std::uint8_t>(ObservationStatus::Ended)) << r;
     EXPECT_EQ(sent.back().tick, 7u) << r;
     EXPECT_EQ(sent.back().run_id, run_tag(kSecret)) << r;
-    EXPECT_TRUE(world_proof_holds(sent.back(), r)) << r;
+    // The proof is over the pinned agent's nonce; a robot nobody claimed gets none.
+    if (w.session.agent_of("R" + std::to_string(r))) {
+      EXPECT_TRUE(world_proof_holds(sent.back(), r)) << r;
+    } else {
+      EXPECT_TRUE(sent.back().proof.empty()) << r;
+    }
   }
   EXPECT_EQ(w.wire.sent_to(2).size(), before_r2) << "a dropped robot was told the run ended";
   const auto controls = w.wire.controls();
@@ -1069,10 +1097,14 @@ TEST(WorldSessionProof, ObservationsCarryTheWorldsProofForItsOwnParticipant) {
     EXPECT_EQ(o.run_id, run_tag(kSecret));
     EXPECT_EQ(o.run_id, w.session.run_tag());
     EXPECT_TRUE(world_proof_holds(o, robot));
-    EXPECT_FALSE(run_proof_holds(o.proof, kSecret, ProofRole::World, kImpostor, robot));
-    EXPECT_FALSE(run_proof_holds(o.proof, kSecret, ProofRole::World, kWorld, static_cast<std::uint16_t>(robot + 1)));
-    EXPECT_FALSE(run_proof_holds(o.proof, kSecret, ProofRole::Agent, kWorld, robot));
-    EXPECT_FALSE(run_proof_holds(o.proof, kOtherSecret, ProofRole::World, kWorld, robot));
+    EXPECT_FALSE(run_proof_holds(o.proof, kSecret, ProofRole::World, kImpostor, robot, kAgentNonce));
+    EXPECT_FALSE(
+        run_proof_holds(o.proof, kSecret, ProofRole::World, kWorld, static_cast<std::uint16_t>(robot + 1), kAgentNonce));
+    EXPECT_FALSE(run_proof_holds(o.proof, kSecret, ProofRole::Agent, kWorld, robot, kAgentNonce));
+    EXPECT_FALSE(run_proof_holds(o.proof, kOtherSecret, ProofRole::World, kWorld, robot, kAgentNonce));
+    // Fresh per agent: the same proof without the agent's nonce (the scheme before issue 20,
+    // the same in every run of the secret) is another one.
+    EXPECT_FALSE(run_proof_holds(o.proof, kSecret, ProofRole::World, kWorld, robot));
   }
   EXPECT_EQ(statuses.size(), 3u);
   // The observation's content is the core observation's.
@@ -1146,6 +1178,54 @@ TEST(WorldSessionClaims, AFloodOfUnmatchedClaimsCannotKeepOutTheRealAgentsRepeat
   w.match(0, agent(0));
   w.claim(0, agent(0));  // the agent's next Ready
   EXPECT_EQ(w.session.agent_of("R0"), agent(0)) << "a repeated claim, matched both ways, was not pinned";
+}
+
+// =============================================================================================
+// Freshness (issue 20): one secret, two runs. What the agent of R0 said to run A's world, replayed
+// in run B by a participant that took the agent's GUID prefix, makes no claim in B, because B's
+// world drew another nonce; under the scheme before issue 20 (a proof over role, participant and
+// robot only) the recorded proof was the one B expected, so this test fails on that scheme.
+TEST(WorldSessionFreshness, AClaimRecordedInAnotherRunOfTheSecretIsNoClaim) {
+  const std::vector<std::uint8_t> run_a(kNonceBytes, 0x11), run_b(kNonceBytes, 0x22);
+  // Run A: the real agent's claim, as recorded off the wire.
+  const wire::Status recorded =
+      status(0, AgentState::Ready, agent_proof(agent(0), 0, kSecret, run_a), pid_of(0), run_a);
+  {
+    WorldSessionOptions a = options();
+    a.nonce = run_a;
+    World w(a);
+    w.match(0, agent(0));
+    w.session.on_status(0, agent(0), recorded);
+    ASSERT_EQ(w.session.agent_of("R0"), agent(0)) << "the recorded claim is valid in its own run";
+  }
+  // Run B, same secret: the replayer (GUID prefix chosen equal to the agent's of run A).
+  WorldSessionOptions b = options();
+  b.nonce = run_b;
+  World w(b);
+  w.match(0, agent(0));
+  w.session.on_status(0, agent(0), recorded);
+  EXPECT_FALSE(w.session.agent_of("R0")) << "a claim recorded in run A pinned the replayer in run B";
+  // It is sent B's hello instead (what a real agent answers), over B's nonce.
+  const auto hellos = w.wire.hellos();
+  ASSERT_FALSE(hellos.empty());
+  EXPECT_EQ(hellos.back().sample.nonce, run_b);
+  EXPECT_TRUE(run_proof_holds(hellos.back().sample.proof, kSecret, ProofRole::Hello, kWorld, 0, run_b));
+  // Answering B's nonce needs the secret: the agent that knows it is pinned.
+  w.session.on_status(0, agent(0), status(0, AgentState::Ready, agent_proof(agent(0), 0, kSecret, run_b), pid_of(0), run_b));
+  EXPECT_EQ(w.session.agent_of("R0"), agent(0));
+}
+
+// Rule: hellos to one robot's topic are rate-limited, so a status flood is not turned into an
+// observation flood; a claim answering the world's nonce still gets through at once.
+TEST(WorldSessionFreshness, AStatusFloodCostsOneHelloPerGap) {
+  World w(options());
+  w.match(0, kImpostor);
+  for (int i = 0; i < 1000; ++i) {
+    w.session.on_status(0, kImpostor, status(0, AgentState::Ready, agent_proof(kImpostor, 0, kSecret, {}), 666, {}));
+  }
+  EXPECT_LE(w.wire.hellos().size(), 5u);
+  w.join(0);
+  EXPECT_EQ(w.session.agent_of("R0"), agent(0));
 }
 
 }  // namespace

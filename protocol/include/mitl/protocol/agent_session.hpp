@@ -64,6 +64,10 @@ struct AgentSessionOptions {
   /// because the new world resumes from its predecessor's journal, which may end a little
   /// earlier) with the decisions it gave then, provided the observation is the same.
   std::chrono::milliseconds world_timeout{0};
+  /// This agent's nonce, over which the world's observations prove the secret (run_proof.hpp).
+  /// Empty: a fresh one (fresh_nonce()), as for every real agent; tests fix it. A fixed nonce
+  /// makes recorded observations replayable.
+  std::vector<std::uint8_t> nonce;
 };
 
 /// See file comment. Thread safe like WorldSession. The status goes out as: Starting from

@@ -25,17 +25,35 @@
 namespace mitl::protocol {
 
 /// Which side a proof speaks for.
-enum class ProofRole : std::uint8_t { Agent = 1, World = 2, Tag = 3 };  ///< Tag: run_tag() only
+enum class ProofRole : std::uint8_t {
+  Agent = 1,  ///< an agent's status; context: its nonce, then the world nonce it answers
+  World = 2,  ///< the world's observations to one agent; context: that agent's nonce
+  Tag = 3,    ///< run_tag() only
+  Hello = 4,  ///< the world's hello to one robot's topic; context: the world's nonce
+};
 
-/// The proof that participant `peer` speaks as `role` for `robot` in the run of `secret`:
-/// HMAC-SHA256 keyed with the secret over role, participant and robot (32 bytes). Empty if
-/// OpenSSL fails; then no proof holds, which is the safe side.
+/// Bytes of a nonce (Status::nonce, Status::answers, Observation::nonce).
+inline constexpr std::size_t kNonceBytes = 16;
+
+/// A nonce no other process will draw: 16 bytes from the kernel's random source (getrandom).
+/// Throws EntropyError (run_secret.hpp) when there is none.
+[[nodiscard]] std::vector<std::uint8_t> fresh_nonce();
+
+/// The proof that participant `peer` speaks as `role` for `robot` in the run of `secret`,
+/// bound to `context` (the nonces that make it fresh, see ProofRole): HMAC-SHA256 keyed with
+/// the secret over role, participant, robot and context (32 bytes). Empty if OpenSSL fails;
+/// then no proof holds, which is the safe side. With an empty context it is the proof of the
+/// scheme before issue 20, the same in every run of a secret.
 [[nodiscard]] std::vector<std::uint8_t> run_proof(const RunSecret& secret, ProofRole role, const ParticipantId& peer,
-                                                  std::uint16_t robot);
+                                                  std::uint16_t robot, const std::vector<std::uint8_t>& context = {});
 
 /// Whether `proof` is the one run_proof() makes for these (constant time in its content).
 [[nodiscard]] bool run_proof_holds(const std::vector<std::uint8_t>& proof, const RunSecret& secret, ProofRole role,
-                                   const ParticipantId& peer, std::uint16_t robot);
+                                   const ParticipantId& peer, std::uint16_t robot,
+                                   const std::vector<std::uint8_t>& context = {});
+
+/// `a` followed by `b` (a context of two nonces).
+[[nodiscard]] std::vector<std::uint8_t> joined(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b);
 
 /// The tag samples of the run of `secret` carry in their run_id field: 64 bits of an HMAC keyed
 /// with the whole secret, so the tag tells runs apart without giving away any of its 128 bits.

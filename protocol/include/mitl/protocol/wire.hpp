@@ -47,6 +47,7 @@ struct Observation {
   std::uint8_t status = 0;  ///< ObservationStatus
   std::uint64_t run_id = 0; ///< the run's tag, not its secret
   std::vector<std::uint8_t> proof;
+  std::vector<std::uint8_t> nonce;  ///< Hello: the world's nonce; otherwise empty
   friend bool operator==(const Observation&, const Observation&) = default;
 };
 
@@ -93,6 +94,8 @@ struct Status {
   std::uint32_t tick = 0;
   std::vector<std::uint8_t> proof;
   std::uint8_t vendor = 0;  ///< the agent's DDS implementation (VendorCode)
+  std::vector<std::uint8_t> nonce;    ///< the agent's own, drawn once per process
+  std::vector<std::uint8_t> answers;  ///< the world nonce the proof answers; empty before a hello
   friend bool operator==(const Status&, const Status&) = default;
 };
 

@@ -31,8 +31,9 @@ inline constexpr std::size_t kMaxProofBytes = 32;      ///< Observation::proof, 
 /// generated scenarios is far below this (tests/unit/protocol/wire_size_test.cpp). A writer
 /// refuses to send more (convert.hpp, sample_fits()), so an oversize sample is always foreign.
 inline constexpr std::size_t kMaxStreamSampleBytes = 60000;
-/// Status: 16 bytes of fields, a 32-byte proof and CDR padding.
-inline constexpr std::size_t kMaxStatusSampleBytes = 128;
+/// Status: 16 bytes of fields, a 32-byte proof, two 16-byte nonces, lengths and CDR padding
+/// (100 bytes at most).
+inline constexpr std::size_t kMaxStatusSampleBytes = 160;
 /// Control: three fields.
 inline constexpr std::size_t kMaxControlSampleBytes = 64;
 
@@ -47,6 +48,7 @@ enum class ObservationStatus : std::uint8_t {
   Running = 0,  ///< a regular observation for `tick`
   Ended = 1,    ///< the run is over; no more observations follow
   Dropped = 2,  ///< the world declared this robot dropped; no more observations follow
+  Hello = 3,    ///< no round: the world's nonce, for an agent to answer (run_proof.hpp)
 };
 
 /// Status::state values (agent life cycle, topic "mitl/status/<name>").

@@ -61,6 +61,10 @@ struct WorldSessionOptions {
   /// deterministic: agent_history.hpp), then the open round's observation. A replacement that
   /// answers otherwise is dropped; a robot not back within the window is dropped as without it.
   std::chrono::milliseconds rejoin_window{0};
+  /// The world's nonce, which every agent's claim must answer (run_proof.hpp). Empty: a fresh
+  /// one (fresh_nonce()), which is what every real world uses; tests fix it to write claims
+  /// without a hello round trip. A fixed nonce makes recorded claims replayable.
+  std::vector<std::uint8_t> nonce;
 };
 
 /// A robot whose agent was replaced by a new process during the run (rejoin).
