@@ -389,7 +389,12 @@ void AgentSession::on_control(const ParticipantId& writer, const wire::Control& 
   std::lock_guard lock(m.mutex);
   // Only a validated observation makes a world and a run known; Control has nothing to
   // validate, so it is heeded only from that world, for that run.
-  if (!m.world || writer != *m.world || !m.run || sample.run_id != *m.run) return;
+  if (!m.world || writer != *m.world || !m.run || sample.run_id != *m.run) {
+    // Logged like every other rejection (rate-limited): a forged End is an attack to notice.
+    log_limited("control-foreign", "ignored control " + std::to_string(sample.command) + " on mitl/control from participant " +
+                                       writer.hex() + (m.world && writer == *m.world ? ": not this run's tag" : ": not the world followed"));
+    return;
+  }
   if (sample.command == static_cast<std::uint8_t>(ControlCommand::End) && m.pending_end == LinkEnd::None) {
     m.pending_end = LinkEnd::Ended;
     m.cv.notify_all();
