@@ -21,6 +21,8 @@ constexpr std::size_t kMaxClaims = 16;
 /// Hellos to one robot's topic at most this often: a status flood costs one hello per gap,
 /// and every hello serves whichever agent of the robot is waiting for one.
 constexpr std::chrono::milliseconds kHelloGap{20};
+/// While a robot has no live agent, its hello is repeated this often.
+constexpr std::chrono::milliseconds kHelloRepeat{100};
 
 std::string dec_topic(const std::string& robot) { return "mitl/dec/" + robot; }
 std::string status_topic(const std::string& robot) { return "mitl/status/" + robot; }
@@ -164,9 +166,36 @@ struct WorldSession::State {
     return w;
   }
 
-  /// Publishes `hello` (from hello_for()), if any. Not with `mutex` held.
-  void send_hello(const RobotSlot& s, const std::optional<wire::Observation>& hello) {
-    if (hello && !wire.write_observation(s.id, *hello)) log_line("could not publish a hello to " + s.name);
+  /// Publishes `hello` (from hello_for()), if any. Not with `mutex` held. One that could not be
+  /// written (the robot's writer does not exist yet) does not count against the rate limit.
+  void send_hello(RobotSlot& s, const std::optional<wire::Observation>& hello) {
+    if (!hello || wire.write_observation(s.id, *hello)) return;
+    std::lock_guard lock(mutex);
+    s.last_hello = {};
+  }
+
+  /// Whether some slot waits for an agent (hellos are then repeated, kHelloRepeat). Needs `mutex`.
+  [[nodiscard]] bool any_open() const {
+    return std::any_of(slots.begin(), slots.end(), [&](const RobotSlot& s) { return !s.dropped && open(s); });
+  }
+
+  /// `deadline`, or sooner when a hello is due again. Needs `mutex`.
+  [[nodiscard]] Clock::time_point wake_by(Clock::time_point deadline) const {
+    return any_open() ? std::min(deadline, Clock::now() + kHelloRepeat) : deadline;
+  }
+
+  /// Sends the hellos due to open slots: an agent may have missed the one its status earned
+  /// (statuses are latched, so it need not send another). Unlocks `lock` while writing.
+  void send_due_hellos(std::unique_lock<std::mutex>& lock) {
+    std::vector<std::pair<RobotSlot*, wire::Observation>> due;
+    for (RobotSlot& s : slots) {
+      if (s.dropped) continue;
+      if (auto h = hello_for(s)) due.emplace_back(&s, std::move(*h));
+    }
+    if (due.empty()) return;
+    lock.unlock();
+    for (auto& [s, h] : due) send_hello(*s, h);
+    lock.lock();
   }
 
   /// The slot of wire id `robot`; nullptr (never expected from an adapter) when out of range.
@@ -671,7 +700,11 @@ std::vector<std::string> WorldSession::wait_for_agents(std::chrono::milliseconds
     auto all_ready = [&] {
       return std::all_of(m.slots.begin(), m.slots.end(), [](const RobotSlot& s) { return s.ready() || s.dropped; });
     };
-    m.cv.wait_for(lock, timeout, all_ready);
+    const auto end = Clock::now() + timeout;
+    while (!all_ready() && Clock::now() < end) {
+      m.cv.wait_until(lock, m.wake_by(end), all_ready);
+      m.send_due_hellos(lock);
+    }
     for (const RobotSlot& s : m.slots) {
       if (!s.ready() && !s.dropped) missing.push_back(s.name);
     }
@@ -710,7 +743,9 @@ std::map<std::string, Decision> WorldSession::round(Tick tick, const std::map<st
   m.open_round(tick, observations);
   std::unique_lock lock(m.mutex);
   for (;;) {
-    if (m.cv.wait_until(lock, m.round_deadline, [&] { return m.round_complete(); })) break;
+    if (m.cv.wait_until(lock, m.wake_by(m.round_deadline), [&] { return m.round_complete(); })) break;
+    m.send_due_hellos(lock);
+    if (m.round_complete()) break;
     const auto now = Clock::now();
     m.extend_for_rejoins(now);
     if (now >= m.round_deadline) break;
@@ -747,8 +782,13 @@ void WorldSession::drive(Round first, const Advance& advance) {
   // thread that takes a round's last decision closes the round itself.
   while (!m.drive_done) {
     const Tick tick = m.current_tick;
-    const bool complete = m.cv.wait_until(lock, m.round_deadline, [&] { return m.drive_done || m.round_complete(); });
+    const bool complete =
+        m.cv.wait_until(lock, m.wake_by(m.round_deadline), [&] { return m.drive_done || m.round_complete(); });
     if (m.drive_done) break;
+    if (!complete) {
+      m.send_due_hellos(lock);
+      if (m.drive_done || m.round_complete()) continue;
+    }
     if (!complete && m.current_tick == tick) m.extend_for_rejoins(Clock::now());
     if (!complete && (m.current_tick != tick || !m.round_open || Clock::now() < m.round_deadline)) continue;
     lock.unlock();

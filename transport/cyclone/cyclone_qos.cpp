@@ -34,10 +34,10 @@ QosPtr writer_qos(TopicKind kind, std::chrono::milliseconds lease) {
 
 QosPtr reader_qos(TopicKind kind) {
   QosPtr q = common(kind, kStreamDepth);
-  // KEEP_ALL within resource limits, as on the Fast DDS side: a reader holds at most
-  // kStreamDepth samples of at most the protocol's size (limits_config()), and a flood that
-  // fills it is refused unacknowledged rather than pushing a robot's own sample out.
-  dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, 0);
+  // At most kStreamDepth samples of at most the protocol's size (limits_config()). KEEP_LAST,
+  // unlike the Fast DDS readers: a full KEEP_ALL Cyclone reader that is no longer taken from
+  // (its session over, a rogue still writing) stalled the process's exit in dds_delete (the
+  // rogue test over Cyclone: every process outlived the launch).
   dds_qset_resource_limits(q.get(), kStreamDepth, 1, kStreamDepth);
   // No requested lease (infinite accepts any writer's): as for Fast DDS readers. Cyclone still
   // reports a writer whose own lease expires (liveliness_changed); a dead peer also unmatches

@@ -1,5 +1,7 @@
 #include "participant_factory.hpp"
 
+#include "fastdds_log.hpp"
+
 #include <cstdlib>
 #include <filesystem>
 #include <malloc.h>
@@ -112,6 +114,7 @@ void keep_large_blocks_mmapped() {
 
 ParticipantFactory::ParticipantFactory(DdsConfig config) : config_(std::move(config)) {
   keep_large_blocks_mmapped();
+  detail::route_fastdds_log();
   if (config_.lease.count() <= 0 || config_.announcement.count() <= 0 || config_.announcement >= config_.lease) {
     throw InvalidArgument("DDS liveliness: need 0 < announcement < lease");
   }

@@ -23,6 +23,21 @@ std::atomic<bool> g_stop{false};  // lock-free, hence async-signal-safe
 
 extern "C" void on_signal(int) { g_stop.store(true); }
 
+/// Runs `body` and maps what it throws to the exit codes of the file comment (0 when it returns).
+template <class Body>
+int guarded(Body body) {
+  try {
+    body();
+    return 0;
+  } catch (const mitl::InvalidArgument& e) {
+    std::cerr << "mitl-rogue: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "mitl-rogue: " << e.what() << "\n";
+    return 70;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -99,19 +114,12 @@ int main(int argc, char** argv) {
     flood.target = *target;
     flood.cyclone = flood_vendor == "cyclone";
     flood.wait = std::chrono::milliseconds(flood_wait_ms);
-    try {
+    return guarded([&] {
       const auto report = flood.cyclone ? mitl::rogue::flood_cyclone(flood, g_stop) : mitl::rogue::flood_fastdds(flood, g_stop);
       std::cout << mitl::rogue::summary(flood, report) << std::endl;
-      return 0;
-    } catch (const mitl::InvalidArgument& e) {
-      std::cerr << "mitl-rogue: " << e.what() << "\n";
-      return 2;
-    } catch (const std::exception& e) {
-      std::cerr << "mitl-rogue: " << e.what() << "\n";
-      return 70;
-    }
+    });
   }
-  try {
+  return guarded([&] {
     mitl::rogue::RogueReport report;
     {
       mitl::rogue::Rogue rogue(options);
@@ -120,12 +128,5 @@ int main(int argc, char** argv) {
       report = rogue.run(g_stop);
     }  // participants deleted before the summary: it then also says the exit was clean
     std::cout << mitl::rogue::summary(report) << std::endl;
-    return 0;
-  } catch (const mitl::InvalidArgument& e) {
-    std::cerr << "mitl-rogue: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "mitl-rogue: " << e.what() << "\n";
-    return 70;
-  }
+  });
 }
