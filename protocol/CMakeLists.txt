@@ -11,6 +11,7 @@ add_library(mitl_protocol STATIC
   src/log.cpp
   src/roster.cpp
   src/run_proof.cpp
+  src/world_claims.cpp
   src/world_session.cpp)
 add_library(mitl::protocol ALIAS mitl_protocol)
 target_include_directories(mitl_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
