@@ -12,7 +12,8 @@ add_library(mitl_protocol STATIC
   src/roster.cpp
   src/run_proof.cpp
   src/world_claims.cpp
-  src/world_session.cpp)
+  src/world_session.cpp
+  src/wire_size.cpp)
 add_library(mitl::protocol ALIAS mitl_protocol)
 target_include_directories(mitl_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mitl_protocol PUBLIC mitl::core PRIVATE OpenSSL::Crypto)

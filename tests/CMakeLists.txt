@@ -48,7 +48,7 @@ endforeach()
 if(MITL_WITH_DDS)
   add_subdirectory(programs)
   # ---- unit: transport (DDS participants in the test process) ----
-  foreach(t guarded_type profiles)
+  foreach(t guarded_type profiles wire_size)
     mitl_add_test(transport_${t}_test unit/transport/${t}_test.cpp unit DDS LIBS mitl::transport mitl_transport_fastdds)
     target_compile_definitions(transport_${t}_test PRIVATE MITL_DDS_PROFILE_DIR="${PROJECT_SOURCE_DIR}/deploy/dds")
   endforeach()

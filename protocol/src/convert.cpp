@@ -1,5 +1,7 @@
 #include "mitl/protocol/convert.hpp"
 
+#include "mitl/protocol/wire_size.hpp"
+
 #include <algorithm>
 #include <string>
 #include <unordered_set>
@@ -38,6 +40,15 @@ void outbound_count(std::size_t n, std::size_t max, const char* what) {
   if (n > max) {
     throw InvalidArgument(std::string(what) + ": " + std::to_string(n) + " entries, the wire allows " +
                           std::to_string(max));
+  }
+}
+
+/// Throws InvalidArgument when a sample of ours is over the readers' byte bound: every reader
+/// would refuse it (wire_limits.hpp, kMaxStreamSampleBytes), so it must not go out as if sent.
+void outbound_size(std::size_t bytes, const char* what) {
+  if (bytes > kMaxStreamSampleBytes) {
+    throw InvalidArgument(std::string(what) + " of " + std::to_string(bytes) + " bytes on the wire, at most " +
+                          std::to_string(kMaxStreamSampleBytes) + " allowed");
   }
 }
 
@@ -331,6 +342,8 @@ wire::Observation convert(const Observation& observation, const Outbound& out) {
   }
   w.status = static_cast<std::uint8_t>(ObservationStatus::Running);
   w.run_id = out.run_id;
+  // The world adds its proof afterwards: count it now.
+  outbound_size(serialized_size(w) + kMaxProofBytes, "observation");
   return w;
 }
 
@@ -405,6 +418,7 @@ wire::Decision convert(const Decision& decision, const Outbound& out) {
     w.moves.reserve(decision.moves.size());
     for (const PromisedMove& m : decision.moves) w.moves.push_back({outbound_tick(m.tick), convert(m.next)});
   }
+  outbound_size(serialized_size(w), "decision");
   return w;
 }
 

@@ -6,6 +6,7 @@
 
 #include "mitl/base/error.hpp"
 #include "mitl/protocol/convert.hpp"
+#include "mitl/protocol/wire_size.hpp"
 
 namespace mitl::protocol {
 namespace {
@@ -445,6 +446,28 @@ TEST(TransportConvert, MalformedOutcomesRejected) {
   expect_rejected(convert(d, in), "reports[0].accepted");
   d.reports[0].accepted = false;
   EXPECT_TRUE(convert(d, in).ok());
+}
+
+// ---- the readers' byte bound (wire_limits.hpp, kMaxStreamSampleBytes) ----
+
+// Rule: a sample of ours that every reader would refuse is not sent as if it were fine: within
+// every field bound, but over the byte bound in sum, outbound convert() throws; one byte of
+// formula less per request and it fits.
+TEST(TransportConvert, OutboundSamplesOverTheByteBoundThrow) {
+  Observation o = sample_observation();
+  RadioMessage big = o.inbox.front();
+  big.requests.assign(kMaxRequests, Request{"R0", "R1", std::string(kMaxFormulaBytes, 'x')});
+  o.inbox = {big};
+  EXPECT_THROW((void)convert(o, Outbound{kRoster, 1, kRun}), InvalidArgument);
+  big.requests.assign(4, Request{"R0", "R1", std::string(kMaxFormulaBytes, 'x')});
+  o.inbox = {big};
+  EXPECT_NO_THROW((void)convert(o, Outbound{kRoster, 1, kRun}));
+
+  Decision d = sample_decision();
+  d.reports.assign(kMaxReports, sample_report());
+  for (AgentReport& r : d.reports) r.mission.assign(kMaxMissionBytes, 'x');
+  EXPECT_THROW((void)convert(d, Outbound{kRoster, 1, kRun}), InvalidArgument);
+  EXPECT_LE(serialized_size(convert(sample_decision(), Outbound{kRoster, 1, kRun})), kMaxStreamSampleBytes);
 }
 
 // ---- outbound misuse throws ----

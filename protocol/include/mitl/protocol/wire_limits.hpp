@@ -28,8 +28,8 @@ inline constexpr std::size_t kMaxProofBytes = 32;      ///< Observation::proof, 
 /// Observations and decisions: below one UDP datagram, so a Fast DDS writer never fragments a
 /// valid one. The field bounds above allow more in sum (64 messages of 64 requests of 4 KiB);
 /// a radio message carries a handful of requests, and the samples of the shipped scenarios are
-/// a few hundred bytes. Our writers do not check it yet: a sample of ours over it would be
-/// refused by every reader (the robot then dropped, as for a lost decision).
+/// a few hundred bytes. Outbound convert() refuses a sample of ours over it (InvalidArgument,
+/// wire_size.hpp), so an oversize sample on the wire is always someone else's.
 inline constexpr std::size_t kMaxStreamSampleBytes = 60000;
 /// Status: 16 bytes of fields, a 32-byte proof, two 16-byte nonces, lengths and CDR padding
 /// (100 bytes at most).
