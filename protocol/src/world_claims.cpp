@@ -43,6 +43,12 @@ void WorldSession::on_status(std::uint16_t robot, const ParticipantId& writer, c
   }
   const bool from_agent = s.agent && writer == *s.agent;
   if (!answers_us && !from_agent) {
+    if (!sample.answers.empty()) {
+      // A valid proof over a world nonce that is not ours: a predecessor's (the agent has not
+      // seen our hello yet), or a claim recorded in another run of this secret.
+      log_limited("status-nonce-" + s.name, "ignored claim on " + status_topic(s.name) + " from participant " +
+                                                writer.hex() + ": it answers another world's nonce (sent ours)");
+    }
     hello = m.hello_for(s);
   } else {
   if (s.agent) {

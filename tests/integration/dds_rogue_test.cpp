@@ -278,6 +278,68 @@ TEST_P(DdsRogueOver, GarbageOnEveryTopicChangesNothingAndCrashesNothing) {
 INSTANTIATE_TEST_SUITE_P(Vendors, DdsRogueOver, ::testing::Values("fastdds", "cyclone"),
                          [](const auto& info) { return info.param; });
 
+// Issue 20's replay across runs: two launches with one reused secret ($MITL_RUN_ID, which
+// `mitl launch` keeps when set). From run A, mitl-rogue records every agent's claim and the
+// world's first observation to every robot, with their GUID prefixes; in run B it replays them
+// from participants that took those prefixes. The world pins none of the replayed claims (they
+// answer run A's world nonce) and no agent follows the replayed world (its proof is over run
+// A's agent nonces): run B gives `mitl sim`'s trace. The proofs before issue 20 covered only
+// role, prefix and robot, the same in both runs, and this replay took over R1 and R2.
+class DdsReplayOver : public DdsRogue, public ::testing::WithParamInterface<std::string> {
+ protected:
+  void TearDown() override {
+    ::unsetenv("MITL_RUN_ID");
+    DdsRogue::TearDown();
+  }
+  /// `mitl launch` of the case study into dir_/name beside mitl-rogue `rogue_args`; the launch's
+  /// exit code (nullopt: it hung) and the rogue's output.
+  std::pair<std::optional<int>, std::string> run_beside(const std::string& name, std::vector<std::string> rogue_args) {
+    std::vector<std::string> argv = {kRogue, "--scenario", kScenario, "--domain", std::to_string(domain_)};
+    argv.insert(argv.end(), rogue_args.begin(), rogue_args.end());
+    Child rogue(argv, dir_ / (name + ".rogue.out"));
+    pids_[name + ".rogue"].insert(rogue.pid());
+    std::this_thread::sleep_for(1s);
+    Child launch({kCli, "launch", kScenario, "--out", (dir_ / name).string(), "--domain", std::to_string(domain_),
+                  "--transport", GetParam(), "--lookahead", "off"},
+                 dir_ / (name + ".launch.out"));
+    ProcessWatch watch(launch.pid());
+    std::optional<int> code = launch.wait(kLaunchBudget);
+    if (!code) launch.kill_group();
+    watch.stop();
+    for (const auto& [who, pids] : watch.seen()) pids_[name + "." + who] = pids;
+    rogue.signal(SIGTERM);
+    EXPECT_EQ(rogue.wait(10s), std::optional<int>(0)) << slurp(dir_ / (name + ".rogue.out"));
+    return {code, slurp(dir_ / (name + ".rogue.out"))};
+  }
+  [[nodiscard]] std::string logs(const std::string& name) const {
+    std::string all;
+    for (const std::string who : {"world", "R0", "R1", "R2", "R3", "R4"}) all += slurp(dir_ / name / "logs" / (who + ".log"));
+    return all;
+  }
+};
+
+TEST_P(DdsReplayOver, ClaimsAndObservationsRecordedInAnotherRunOfTheSecretTakeNothingOver) {
+  ASSERT_TRUE(simulate()) << slurp(dir_ / "sim.out");
+  ::setenv("MITL_RUN_ID", RunSecret::generate().hex().c_str(), 1);
+  const std::string file = (dir_ / "recorded.txt").string();
+  const auto [code_a, record_out] = run_beside("a", {"--record", file, "--duration-ms", "30000"});
+  ASSERT_EQ(code_a, std::optional<int>(0)) << slurp(dir_ / "a.launch.out");
+  ASSERT_NE(record_out.find("recorded 5 claims and 5 observations"), std::string::npos) << record_out;
+
+  const auto [code_b, replay_out] = run_beside("b", {"--replay", file, "--duration-ms", "30000"});
+  ASSERT_EQ(code_b, std::optional<int>(0)) << slurp(dir_ / "b.launch.out") << replay_out;
+  EXPECT_NE(replay_out.find("replayed 5 claims"), std::string::npos) << replay_out;
+  mitl::testing::expect_trace_equal_apart_from_run(nlohmann::json::parse(slurp(dir_ / "sim" / "trace.json")),
+                                                   nlohmann::json::parse(slurp(dir_ / "b" / "trace.json")));
+  // Both directions were tried and refused, and said so.
+  const std::string b = logs("b");
+  EXPECT_NE(b.find("it answers another world's nonce"), std::string::npos) << b.substr(0, 3000);
+  EXPECT_NE(b.find("it does not prove it is this run's world"), std::string::npos) << b.substr(0, 3000);
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, DdsReplayOver, ::testing::Values("fastdds", "cyclone", "mixed"),
+                         [](const auto& info) { return info.param; });
+
 /// The largest VmHWM (peak resident set, MB) of `pid` seen while sampling it every 100 ms until
 /// `done()` holds or the process is gone.
 template <class Done>

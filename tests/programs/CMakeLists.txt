@@ -16,6 +16,7 @@ add_executable(mitl-rogue
   rogue/flood_cyclone.cpp
   rogue/flood_fastdds.cpp
   rogue/malformed.cpp
+  rogue/replay.cpp
   rogue/report.cpp
   rogue/rogue.cpp
   rogue/selection.cpp)

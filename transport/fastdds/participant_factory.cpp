@@ -141,7 +141,8 @@ ParticipantFactory::ParticipantFactory(DdsConfig config) : config_(std::move(con
   }
 }
 
-ParticipantPtr ParticipantFactory::create(const std::string& name, DiscoveryRole role) const {
+ParticipantPtr ParticipantFactory::create(const std::string& name, DiscoveryRole role,
+                                          const std::optional<protocol::ParticipantId>& prefix) const {
   auto* factory = dds::DomainParticipantFactory::get_instance();
   // get_default_participant_qos(), not PARTICIPANT_QOS_DEFAULT: only the former carries an XML
   // default profile loaded at start-up ($FASTRTPS_DEFAULT_PROFILES_FILE). But Fast DDS 2.9.1
@@ -171,6 +172,7 @@ ParticipantPtr ParticipantFactory::create(const std::string& name, DiscoveryRole
     qos.transport().use_builtin_transports = false;
     qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
   }
+  if (prefix) std::copy(prefix->bytes.begin(), prefix->bytes.end(), qos.wire_protocol().prefix.value);
   dds::DomainParticipant* p = factory->create_participant(static_cast<dds::DomainId_t>(config_.domain_id), qos);
   if (!p) {
     throw TransportError("cannot create DDS participant '" + name + "' on domain " + std::to_string(config_.domain_id) +

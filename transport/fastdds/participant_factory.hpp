@@ -9,10 +9,12 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "mitl/protocol/log.hpp"
+#include "mitl/protocol/participant_id.hpp"
 #include "mitl/transport/dds_config.hpp"
 #include "mitl/transport/discovery.hpp"
 #include "mitl/transport/transport_error.hpp"
@@ -65,8 +67,11 @@ class ParticipantFactory {
   /// (none marked: Fast DDS defaults). Under Discovery::Server, on top of either: `role` Hub
   /// makes it the Discovery Server listening on config().discovery_address, Member a client of
   /// that server (see discovery.hpp); the profile's own discovery protocol and servers are
-  /// replaced. Throws TransportError when Fast DDS refuses (a Hub whose port is taken, say).
-  [[nodiscard]] ParticipantPtr create(const std::string& name, DiscoveryRole role = DiscoveryRole::Member) const;
+  /// replaced. `prefix`: the GUID prefix to take instead of Fast DDS's own (a plain QoS field,
+  /// which is why proofs must be fresh per run; mitl-rogue's replay uses it). Throws
+  /// TransportError when Fast DDS refuses (a Hub whose port is taken, say).
+  [[nodiscard]] ParticipantPtr create(const std::string& name, DiscoveryRole role = DiscoveryRole::Member,
+                                      const std::optional<protocol::ParticipantId>& prefix = std::nullopt) const;
 
   /// Writer QoS for `kind`, starting from the publisher's defaults (the XML default data_writer
   /// profile, if any). Always: data sharing off and DYNAMIC_RESERVE history memory, because

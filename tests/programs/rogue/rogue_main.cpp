@@ -14,6 +14,7 @@
 #include "mitl/base/error.hpp"
 #include "mitl/model/scenario.hpp"
 #include "rogue/flood.hpp"
+#include "rogue/replay.hpp"
 #include "rogue/rogue.hpp"
 #include "rogue/selection.hpp"
 
@@ -72,6 +73,10 @@ int main(int argc, char** argv) {
   app.add_option("--flood-vendor", flood_vendor, "Who writes the flood")->check(CLI::IsMember({"fastdds", "cyclone"}));
   app.add_option("--flood-wait-ms", flood_wait_ms, "Wait this long for the world's first observation")
       ->check(CLI::Range(0, 3600000));
+  std::string record_file, replay_file;
+  app.add_option("--record", record_file, "Record one run's claims and world observations into FILE (see --replay)");
+  app.add_option("--replay", replay_file, "Replay FILE's claims and observations from their recorded GUID prefixes")
+      ->excludes("--record");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -102,6 +107,14 @@ int main(int argc, char** argv) {
 
   std::signal(SIGTERM, on_signal);
   std::signal(SIGINT, on_signal);
+  if (!record_file.empty() || !replay_file.empty()) {
+    mitl::rogue::ReplayOptions replay{options.dds, options.roster, record_file.empty() ? replay_file : record_file,
+                                      std::chrono::milliseconds(duration_ms)};
+    return guarded([&] {
+      std::cout << (record_file.empty() ? mitl::rogue::replay_run(replay, g_stop) : mitl::rogue::record_run(replay, g_stop))
+                << std::endl;
+    });
+  }
   if (!flood_target.empty()) {
     auto target = mitl::rogue::parse_flood_target(flood_target, options.roster);
     if (!target) {
