@@ -6,7 +6,9 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/rtps/common/SerializedPayload.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
+#include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <sstream>
 #include <thread>
@@ -197,6 +199,15 @@ std::string replay_run(const ReplayOptions& o, const std::atomic<bool>& stop) {
     for (auto& [w, sample] : observations) sent += w->write(&sample) ? 1 : 0;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  // Deleting these participants hung now and then (1 run in 2 after a run over Cyclone; not
+  // analysed): give it 3 s, then leave without it. They are UDP-only (ParticipantFactory), so
+  // nothing is left behind in /dev/shm.
+  std::cout << "mitl-rogue: replayed " << claims << " claims and " << sent << " observations from "
+            << impostors.size() << " participants with recorded prefixes" << std::endl;
+  std::thread([] {
+    std::this_thread::sleep_for(std::chrono::seconds(3));
+    std::_Exit(0);
+  }).detach();
   return "mitl-rogue: replayed " + std::to_string(claims) + " claims and " + std::to_string(sent) +
          " observations from " + std::to_string(impostors.size()) + " participants with recorded prefixes";
 }

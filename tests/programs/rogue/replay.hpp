@@ -29,8 +29,9 @@ struct ReplayOptions {
 std::string record_run(const ReplayOptions& options, const std::atomic<bool>& stop);
 
 /// Replays options.file until options.duration has passed or `stop` is set (the observations
-/// every 20 ms, the claims once, latched). Returns the summary line. Throws InvalidArgument
-/// for a missing or malformed file.
+/// every 20 ms, the claims once, latched). Prints the summary line on stdout before it deletes
+/// its participants (and ends the process 3 s later should that hang), and returns it. Throws
+/// InvalidArgument for a missing or malformed file.
 std::string replay_run(const ReplayOptions& options, const std::atomic<bool>& stop);
 
 }  // namespace mitl::rogue

@@ -111,8 +111,11 @@ int main(int argc, char** argv) {
     mitl::rogue::ReplayOptions replay{options.dds, options.roster, record_file.empty() ? replay_file : record_file,
                                       std::chrono::milliseconds(duration_ms)};
     return guarded([&] {
-      std::cout << (record_file.empty() ? mitl::rogue::replay_run(replay, g_stop) : mitl::rogue::record_run(replay, g_stop))
-                << std::endl;
+      if (record_file.empty()) {
+        (void)mitl::rogue::replay_run(replay, g_stop);  // prints its own summary (replay.cpp)
+      } else {
+        std::cout << mitl::rogue::record_run(replay, g_stop) << std::endl;
+      }
     });
   }
   if (!flood_target.empty()) {
