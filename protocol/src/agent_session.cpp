@@ -78,6 +78,31 @@ struct AgentSession::State {
     return true;
   }
 
+  /// A world followed before: never heard again. Needs `mutex`.
+  [[nodiscard]] bool old_world(const ParticipantId& writer) const {
+    return std::find(old_worlds.begin(), old_worlds.end(), writer) != old_worlds.end();
+  }
+
+  /// Whether an observation from `writer` can count, from the writer alone (see
+  /// AgentSession::hears_observation; hellos and successors are judged by their content).
+  /// Logs the rejection. Needs `mutex`.
+  [[nodiscard]] bool hears_observation(const ParticipantId& writer) const {
+    if (!world || writer == *world || world_lost() || options.world_timeout.count() > 0) return true;
+    log_limited("obs-foreign", "rejected observation on " + obs_topic + " from participant " + writer.hex() +
+                                   ", which is not the world");
+    return false;
+  }
+
+  /// Whether control from `writer` can count: only from the world followed. Logged like every
+  /// other rejection (rate-limited): a forged End is an attack to notice. `command` names the
+  /// sample in the log when it was decoded. Needs `mutex`.
+  [[nodiscard]] bool hears_control(const ParticipantId& writer, std::optional<std::uint8_t> command) const {
+    if (world && writer == *world) return true;
+    log_limited("control-foreign", "ignored control" + (command ? " " + std::to_string(*command) : std::string()) +
+                                       " on mitl/control from participant " + writer.hex() + ": not the world followed");
+    return false;
+  }
+
   /// The world was there and is no more (clean exit: unmatched; kill -9: liveliness lost).
   /// Only the world we follow counts: before its first observation nobody does (a writer that
   /// came and went may have been anyone's), and the startup timeout bounds the wait.
@@ -269,7 +294,7 @@ void AgentSession::on_observation(const ParticipantId& writer, const wire::Obser
   {
     std::unique_lock lock(m.mutex);
     if (m.pending_end != LinkEnd::None) return;
-    if (std::find(m.old_worlds.begin(), m.old_worlds.end(), writer) != m.old_worlds.end()) return;  // gone for good
+    if (m.old_world(writer)) return;
     if (sample.status == static_cast<std::uint8_t>(ObservationStatus::Hello)) {
       if (!m.hello(writer, sample)) return;
       AgentState state = AgentState::Starting;
@@ -384,15 +409,27 @@ void AgentSession::on_observation(const ParticipantId& writer, const wire::Obser
   if (to_serve) m.serve_one(*to_serve);
 }
 
+bool AgentSession::hears_observation(const ParticipantId& writer) const {
+  State& m = *state_;
+  std::lock_guard lock(m.mutex);
+  return m.pending_end == LinkEnd::None && !m.old_world(writer) && m.hears_observation(writer);
+}
+
+bool AgentSession::hears_control(const ParticipantId& writer) const {
+  State& m = *state_;
+  std::lock_guard lock(m.mutex);
+  return m.hears_control(writer, std::nullopt);
+}
+
 void AgentSession::on_control(const ParticipantId& writer, const wire::Control& sample) {
   State& m = *state_;
   std::lock_guard lock(m.mutex);
   // Only a validated observation makes a world and a run known; Control has nothing to
   // validate, so it is heeded only from that world, for that run.
-  if (!m.world || writer != *m.world || !m.run || sample.run_id != *m.run) {
-    // Logged like every other rejection (rate-limited): a forged End is an attack to notice.
+  if (!m.hears_control(writer, sample.command)) return;
+  if (!m.run || sample.run_id != *m.run) {
     log_limited("control-foreign", "ignored control " + std::to_string(sample.command) + " on mitl/control from participant " +
-                                       writer.hex() + (m.world && writer == *m.world ? ": not this run's tag" : ": not the world followed"));
+                                       writer.hex() + ": not this run's tag");
     return;
   }
   if (sample.command == static_cast<std::uint8_t>(ControlCommand::End) && m.pending_end == LinkEnd::None) {

@@ -11,6 +11,14 @@ WorldSession::~WorldSession() = default;
 
 // ---- events ----
 
+bool WorldSession::hears_decision(std::uint16_t robot, const ParticipantId& writer) const {
+  State& m = *state_;
+  const RobotSlot* s = m.slot(robot);
+  if (!s) return false;
+  std::lock_guard lock(m.mutex);
+  return m.hears_decision(*s, writer);
+}
+
 void WorldSession::on_decision(std::uint16_t robot, const ParticipantId& writer, const wire::Decision& sample) {
   State& m = *state_;
   RobotSlot* sp = m.slot(robot);
@@ -22,12 +30,7 @@ void WorldSession::on_decision(std::uint16_t robot, const ParticipantId& writer,
   bool tell_dropped = false;
   {
     std::lock_guard lock(m.mutex);
-    if (s.dropped) return;  // it was told it is out; whatever it still sends is moot
-    if (!s.agent || writer != *s.agent) {
-      log_limited("decision-foreign-" + s.name, "rejected decision on " + dec_topic(s.name) + " from participant " +
-                                                    writer.hex() + ", which is not " + s.name + "'s agent");
-      return;
-    }
+    if (!m.hears_decision(s, writer)) return;
     if (s.catching()) {
       // A replacement catching up answers its predecessor's observations, one at a time.
       const auto& [obs, want] = s.history[s.catching_up];

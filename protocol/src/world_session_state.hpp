@@ -207,6 +207,19 @@ struct WorldSession::State {
 
   [[nodiscard]] bool rejoin() const { return options.rejoin_window.count() > 0; }
 
+  /// Whether `writer`'s decisions for `s` can count: not once `s` was dropped (it was told it
+  /// is out; whatever it still sends is moot), and only from its pinned agent (logged,
+  /// rate-limited). Needs `mutex`.
+  [[nodiscard]] bool hears_decision(const RobotSlot& s, const ParticipantId& writer) const {
+    if (s.dropped) return false;
+    if (!s.agent || writer != *s.agent) {
+      log_limited("decision-foreign-" + s.name, "rejected decision on " + dec_topic(s.name) + " from participant " +
+                                                    writer.hex() + ", which is not " + s.name + "'s agent");
+      return false;
+    }
+    return true;
+  }
+
   /// Every robot the open round waits for has a decision, was dropped, or is lost (with rejoin:
   /// lost and past its rejoin window). Needs `mutex`.
   [[nodiscard]] bool round_complete() const {

@@ -235,7 +235,12 @@ class CycloneAgentAdapter final : public AgentAdapter {
   void take_observations() {
     CSample<mitl_wire_Observation> sample;
     dds_instance_handle_t writer = 0;
-    for (Take t; (t = cyclone::take_next(obs_.entity, sample, writer)) != Take::Empty;) {
+    const cyclone::Admit admit = [&](dds_instance_handle_t handle) {
+      auto* session = session_.load();
+      const auto guid = guids_.writer(obs_.entity, handle);
+      return !session || !guid || session->hears_observation(guid->participant());
+    };
+    for (Take t; (t = cyclone::take_next(obs_.entity, sample, writer, admit)) != Take::Empty;) {
       const auto from = cyclone::sender(guids_, obs_, writer, t);
       auto* session = session_.load();
       if (from && session) session->on_observation(*from, cyclone::to_neutral(sample.get()));
@@ -245,7 +250,12 @@ class CycloneAgentAdapter final : public AgentAdapter {
   void take_control() {
     CSample<mitl_wire_Control> sample;
     dds_instance_handle_t writer = 0;
-    for (Take t; (t = cyclone::take_next(control_.entity, sample, writer)) != Take::Empty;) {
+    const cyclone::Admit admit = [&](dds_instance_handle_t handle) {
+      auto* session = session_.load();
+      const auto guid = guids_.writer(control_.entity, handle);
+      return !session || !guid || session->hears_control(guid->participant());
+    };
+    for (Take t; (t = cyclone::take_next(control_.entity, sample, writer, admit)) != Take::Empty;) {
       const auto from = cyclone::sender(guids_, control_, writer, t);
       auto* session = session_.load();
       if (from && session) session->on_control(*from, cyclone::to_neutral(sample.get()));

@@ -54,7 +54,7 @@ void require_scannable(const dds_topic_descriptor_t& type) {
 
 std::optional<protocol::ParticipantId> sender(MatchedEndpoints& guids, const CycloneEndpoint& e,
                                               dds_instance_handle_t writer, Take t) {
-  if (t == Take::NoData) return std::nullopt;
+  if (t == Take::NoData || t == Take::Unheard) return std::nullopt;  // Unheard: the session logged it
   const auto guid = guids.writer(e.entity, writer);
   if (t == Take::Rejected) {
     protocol::log_limited("cyclone-rejected-" + e.topic,

@@ -18,13 +18,16 @@ std::size_t payload_cap(const dds_topic_descriptor_t& type) {
 
 }  // namespace
 
-Take take_next(dds_entity_t reader, const dds_topic_descriptor_t& type, void* sample, dds_instance_handle_t& writer) {
+Take take_next(dds_entity_t reader, const dds_topic_descriptor_t& type, void* sample, dds_instance_handle_t& writer,
+               const Admit& admit) {
   struct ddsi_serdata* data = nullptr;
   dds_sample_info_t info;
   if (dds_takecdr(reader, &data, 1, &info, DDS_ANY_STATE) <= 0 || !data) return Take::Empty;
   writer = info.publication_handle;
   Take result = Take::NoData;
-  if (info.valid_data && ddsi_serdata_size(data) > payload_cap(type)) {
+  if (info.valid_data && admit && !admit(writer)) {
+    result = Take::Unheard;
+  } else if (info.valid_data && ddsi_serdata_size(data) > payload_cap(type)) {
     // Over the protocol's bound for the type: refused before it is scanned or decoded.
     result = Take::Rejected;
   } else if (info.valid_data) {

@@ -217,7 +217,14 @@ class CycloneWorldAdapter final : public WorldAdapter {
   void take_decisions(const Endpoint& e) {
     CSample<mitl_wire_Decision> sample;
     dds_instance_handle_t writer = 0;
-    for (Take t; (t = cyclone::take_next(e.entity, sample, writer)) != Take::Empty;) {
+    // Only the pinned agent's decisions are decoded; a writer not known yet is left to
+    // sender(), which logs it.
+    const cyclone::Admit admit = [&](dds_instance_handle_t handle) {
+      auto* session = session_.load();
+      const auto guid = guids_.writer(e.entity, handle);
+      return !session || !guid || session->hears_decision(e.robot, guid->participant());
+    };
+    for (Take t; (t = cyclone::take_next(e.entity, sample, writer, admit)) != Take::Empty;) {
       const auto from = cyclone::sender(guids_, e, writer, t);
       auto* session = session_.load();
       if (from && session) session->on_decision(e.robot, *from, cyclone::to_neutral(sample.get()));

@@ -132,7 +132,11 @@ class FastDdsAgentAdapter final : public AgentAdapter {
     mitl_wire::Observation sample;
     dds::SampleInfo info;
     while (take_one(reader, sample, info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data && session_) session_->on_observation(participant_of(info.publication_handle), to_neutral(sample));
+      // As in the world's adapter: Fast DDS decodes in take, so the writer is checked before
+      // conversion.
+      if (!info.valid_data || !session_) continue;
+      const auto from = participant_of(info.publication_handle);
+      if (session_->hears_observation(from)) session_->on_observation(from, to_neutral(sample));
     }
   }
 
@@ -140,7 +144,9 @@ class FastDdsAgentAdapter final : public AgentAdapter {
     mitl_wire::Control sample;
     dds::SampleInfo info;
     while (take_one(reader, sample, info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data && session_) session_->on_control(participant_of(info.publication_handle), to_neutral(sample));
+      if (!info.valid_data || !session_) continue;
+      const auto from = participant_of(info.publication_handle);
+      if (session_->hears_control(from)) session_->on_control(from, to_neutral(sample));
     }
   }
 

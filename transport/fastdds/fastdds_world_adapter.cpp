@@ -141,7 +141,12 @@ class FastDdsWorldAdapter final : public WorldAdapter {
     mitl_wire::Decision sample;
     dds::SampleInfo info;
     while (take_one(reader, sample, info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data && session_) session_->on_decision(robot, participant_of(info.publication_handle), to_neutral(sample));
+      // Fast DDS 2.9 decodes in take (it has no serialized take, and ignore_participant is
+      // unsupported), so the sample info is first seen here: a writer that is not the pinned
+      // agent is dropped before conversion.
+      if (!info.valid_data || !session_) continue;
+      const auto from = participant_of(info.publication_handle);
+      if (session_->hears_decision(robot, from)) session_->on_decision(robot, from, to_neutral(sample));
     }
   }
 

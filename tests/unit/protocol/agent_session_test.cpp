@@ -573,6 +573,29 @@ TEST(AgentSessionWorld, WithoutASecretTheRunTagIsAdoptedFromTheFirstValidObserva
   EXPECT_EQ(a.session.run_tag(), kTag);
 }
 
+// Rule: hears_observation() and hears_control() tell an adapter, from the writer alone and
+// before it decodes a sample, what the session would decide about that writer. Before a world
+// is followed anyone may be heard (a hello, a first observation decide by their content); once
+// one is followed, only it is, unless the agent waits for successors (world timeout), whose
+// proofs are in the sample. Control is heard only from the world followed.
+TEST(AgentSessionWorld, OnlyTheWorldFollowedIsHeardOnceItIsFollowed) {
+  Agent a(options());
+  EXPECT_TRUE(a.session.hears_observation(kImpostor)) << "nobody is followed yet";
+  EXPECT_FALSE(a.session.hears_control(kWorld)) << "control before a world is followed";
+  a.start_run();
+  EXPECT_TRUE(a.session.hears_observation(kWorld));
+  EXPECT_FALSE(a.session.hears_observation(kImpostor));
+  EXPECT_TRUE(a.session.hears_control(kWorld));
+  EXPECT_FALSE(a.session.hears_control(kImpostor));
+
+  auto waiting = options();
+  waiting.world_timeout = 1000ms;
+  Agent b(waiting);
+  b.start_run();
+  EXPECT_TRUE(b.session.hears_observation(kImpostor)) << "a successor is judged by its proof";
+  EXPECT_FALSE(b.session.hears_control(kImpostor));
+}
+
 // =============================================================================================
 // How the run ends for this robot
 

@@ -625,6 +625,28 @@ INSTANTIATE_TEST_SUITE_P(
                         }}),
     [](const ::testing::TestParamInfo<IgnoredDecision>& info) { return info.param.name; });
 
+// Rule: hears_decision() tells an adapter, from the writer alone and before it decodes a sample,
+// what on_decision() would decide about that writer: only the pinned agent of a robot that was
+// not dropped is heard; anyone else, before a pin, after a drop, or on a robot id out of range
+// is not.
+TEST(WorldSessionDecisions, OnlyThePinnedAgentOfARobotStillInTheRunIsHeard) {
+  constexpr Ms kDeadline = 100ms;
+  World w(options(kDeadline));
+  EXPECT_FALSE(w.session.hears_decision(0, agent(0))) << "heard before it was pinned";
+  w.join_all();
+  for (std::uint16_t r = 0; r < 3; ++r) {
+    EXPECT_TRUE(w.session.hears_decision(r, agent(r)));
+    EXPECT_FALSE(w.session.hears_decision(r, kImpostor));
+    EXPECT_FALSE(w.session.hears_decision(r, agent((r + 1) % 3))) << "another robot's agent";
+  }
+  EXPECT_FALSE(w.session.hears_decision(3, agent(0))) << "a robot id out of range";
+  w.answer_synchronously({0, 2});
+  (void)w.session.round(0, observations(0));
+  ASSERT_EQ(w.session.dropped(), std::vector<std::string>{"R1"});
+  EXPECT_FALSE(w.session.hears_decision(1, agent(1))) << "a dropped robot's agent";
+  EXPECT_TRUE(w.session.hears_decision(0, agent(0)));
+}
+
 // Rule: a decision that arrives while no round is open (here: the agent answers tick 0 before
 // the world opened it) is ignored; the round still waits for a decision of its own.
 TEST(WorldSessionDecisions, DecisionBeforeTheRoundOpensIsIgnored) {

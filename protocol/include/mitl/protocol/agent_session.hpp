@@ -87,6 +87,16 @@ class AgentSession final : public WorldLink {
   AgentSession& operator=(const AgentSession&) = delete;
 
   // ---- events from the adapter (any thread) ----
+  /// Whether an observation from participant `writer` can count at all, decided from the
+  /// writer alone: false while this agent follows a live world that cannot be succeeded
+  /// (no world timeout) and `writer` is another participant (the rejection logged as
+  /// on_observation() logs it), for a world followed before, and once the run ended. Otherwise
+  /// true: the sample itself (a hello, a successor's proof) decides. Adapters ask before they
+  /// decode or convert a sample; on_observation() checks again.
+  [[nodiscard]] bool hears_observation(const ParticipantId& writer) const;
+  /// Whether a control sample from `writer` can count: only the world followed is heeded (the
+  /// rejection logged as on_control() logs it).
+  [[nodiscard]] bool hears_control(const ParticipantId& writer) const;
   /// A sample on "mitl/obs/<robot>" from a writer of participant `writer`.
   void on_observation(const ParticipantId& writer, const wire::Observation& sample);
   /// A sample on "mitl/control".

@@ -96,6 +96,12 @@ class WorldSession final : public AgentBus {
 
   // ---- events from the adapter (any thread) ----
 
+  /// Whether a decision on "mitl/dec/<roster[robot]>" from participant `writer` can count at
+  /// all: false (and the rejection logged, rate-limited, as on_decision() logs it) when `writer`
+  /// is not the robot's pinned agent, false without a log when the robot was dropped. Adapters
+  /// ask from the sample's info before they decode or convert it, so a flood from anyone else
+  /// costs neither; on_decision() checks again (the pin may move in between).
+  [[nodiscard]] bool hears_decision(std::uint16_t robot, const ParticipantId& writer) const;
   /// A sample on "mitl/dec/<roster[robot]>", written by a writer of participant `writer`.
   void on_decision(std::uint16_t robot, const ParticipantId& writer, const wire::Decision& sample);
   /// A sample on "mitl/status/<roster[robot]>".
