@@ -108,12 +108,9 @@ int main(int argc, char** argv) {
     std::cerr << "mitl-" << kind << ": --robot " << robot << " is not a " << kind << " robot of " << scenario_path << "\n";
     return 2;
   }
-  if (spec->kind == mitl::RobotKind::Heavy && !spec->mission.empty()) {
-    auto m = mitl::analyze_mission(sc.value(), robot, spec->mission);
-    if (!m) {
-      std::cerr << m.error().format() << "\n";
-      return 2;
-    }
+  if (auto bad = mitl::first_invalid_formula(sc.value())) {
+    std::cerr << bad->format() << "\n";
+    return 2;
   }
   // Before the link starts Fast DDS's threads, which inherit it; best effort.
   (void)set_policy(sched == "batch" ? SCHED_BATCH : SCHED_OTHER, kind);

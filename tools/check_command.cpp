@@ -26,6 +26,7 @@ std::string ticks_origin(const Scenario& sc) {
 
 int run_check(const std::string& path) {
   const Scenario sc = load_or_fail(path);
+  if (auto bad = first_invalid_formula(sc)) fail(*bad);
   std::cout << "scenario " << sc.name << ": " << sc.grid.rows() << "x" << sc.grid.cols() << " grid, "
             << sc.regions.size() << " regions, " << sc.robots.size() << " robots, ticks_per_unit "
             << sc.ticks_per_unit << ticks_origin(sc) << "\n";
@@ -50,6 +51,14 @@ int run_check(const std::string& path) {
       std::cout << "warning: " << r.name << " has " << own_f << " own F terms, more than the exact planner's limit of "
                 << limit << ": its run comes from the anytime search (sound, not proven earliest) and the robot "
                 << "reports \"no solution (unknown)\" if none is found within the budget\n";
+  }
+  if (sc.horizon) std::cout << "horizon t=" << sc.horizon_text << " (tick " << *sc.horizon << ")\n";
+  for (std::size_t i = 0; i < sc.tasks.size(); ++i) {
+    const TaskSpec& t = sc.tasks[i];
+    std::cout << "task at t=" << t.at_text << " (tick " << t.at << ") for " << t.robot << "\n";
+    const Mission task = analyze_task(sc, i).value();
+    for (const MissionTerm& term : task.terms)
+      std::cout << "  " << to_string(term.cls) << "\t" << term_text(term) << "\n";
   }
   print_sweep_report(std::cout, sc);
   std::cout << "valid\n";

@@ -197,8 +197,7 @@ std::string discovery_address(const LaunchOptions& o, const std::string& world_i
 
 int run_launch(const LaunchOptions& o) {
   const Scenario sc = load_or_fail(o.scenario);
-  for (const RobotSpec& r : sc.robots)
-    if (!r.mission.empty()) (void)mission_or_fail(sc, r.name, r.mission, true);
+  if (auto bad = first_invalid_formula(sc)) fail(*bad);
 #ifndef MITL_HAVE_CYCLONE
   if (o.transport != "fastdds")
     fail("--transport " + o.transport + ": this build has no Cyclone DDS transport (configure with -DMITL_WITH_CYCLONE=ON)");

@@ -291,7 +291,7 @@ Result<std::string> replay_data(const TraceFile& t) {
   j["terms"] = std::move(terms);
   j["links"] = link_intervals(sc, paths, drop_tick, ticks);
   Json types = Json::array();
-  for (int k = 0; k <= static_cast<int>(EventKind::Relay); ++k) types.push_back(to_string(static_cast<EventKind>(k)));
+  for (int k = 0; k <= static_cast<int>(EventKind::Task); ++k) types.push_back(to_string(static_cast<EventKind>(k)));
   j["event_types"] = std::move(types);
   j["events"] = events_json(t, index_of);
   Json verdict = Json::object();

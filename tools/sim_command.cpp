@@ -48,8 +48,7 @@ struct Start {
 Start from_scenario(const SimOptions& o) {
   Start s;
   s.sc = load_or_fail(o.scenario);
-  for (const RobotSpec& r : s.sc.robots)
-    if (!r.mission.empty()) (void)mission_or_fail(s.sc, r.name, r.mission, true);
+  if (auto bad = first_invalid_formula(s.sc)) fail(*bad);
   if (!o.exchange.empty()) s.sc = with_exchange(s.sc, exchange_mode_from(o.exchange).value_or(ExchangeMode::Paper));
   if (!o.agile_strategy.empty())
     s.sc.agile_strategy = agile_strategy_from(o.agile_strategy).value_or(AgileStrategy::Partition);

@@ -136,12 +136,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   mitl::Scenario sc = loaded.value();
-  for (const auto& r : sc.robots)
-    if (!r.mission.empty())
-      if (auto m = mitl::analyze_mission(sc, r.name, r.mission); !m) {
-        std::cerr << m.error().format() << "\n";
-        return 2;
-      }
+  if (auto bad = mitl::first_invalid_formula(sc)) {
+    std::cerr << bad->format() << "\n";
+    return 2;
+  }
   if (!exchange.empty()) sc = mitl::with_exchange(sc, mitl::exchange_mode_from(exchange).value_or(mitl::ExchangeMode::Paper));
   if (!agile_strategy.empty())
     sc.agile_strategy = mitl::agile_strategy_from(agile_strategy).value_or(mitl::AgileStrategy::Partition);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "mitl/exchange/task_intake.hpp"
 #include "mitl/planning/replan.hpp"
 #include "mitl/planning/synth.hpp"
 
@@ -27,9 +28,24 @@ const std::string& mission_of(const Scenario& sc, const std::string& robot) {
 
 }  // namespace
 
+std::vector<TaskSpec> tasks_of(const Scenario& scenario, const std::string& robot) {
+  std::vector<TaskSpec> out;
+  for (const TaskSpec& t : scenario.tasks)
+    if (t.robot == robot) out.push_back(t);
+  return out;
+}
+
 HeavyAgent::HeavyAgent(std::shared_ptr<const SharedKnowledge> shared, const std::string& robot, std::string mission,
-                       ScanMethod scan)
-    : shared_(std::move(shared)), sc_(shared_->scenario()), name_(robot), mission_(std::move(mission)), scan_(scan) {
+                       ScanMethod scan, std::vector<TaskSpec> tasks)
+    : shared_(std::move(shared)),
+      sc_(shared_->scenario()),
+      name_(robot),
+      mission_(std::move(mission)),
+      scan_(scan),
+      tasks_(std::move(tasks)) {
+  for (const TaskSpec& t : tasks_)
+    if (t.robot != robot) throw InvalidArgument("HeavyAgent: a task of " + t.robot + " given to " + robot);
+  std::stable_sort(tasks_.begin(), tasks_.end(), [](const TaskSpec& a, const TaskSpec& b) { return a.at < b.at; });
   const RobotSpec* me = sc_.robot(robot);
   if (!me || me->kind != RobotKind::Heavy) throw InvalidArgument("HeavyAgent: " + robot + " is not a heavy robot");
   // Its bundle goes to the collector of its region (agile_plan.hpp: every robot derives the same
@@ -43,7 +59,8 @@ HeavyAgent::HeavyAgent(std::shared_ptr<const SharedKnowledge> shared, const std:
 }
 
 HeavyAgent::HeavyAgent(const Scenario& scenario, const std::string& robot, ScanMethod scan)
-    : HeavyAgent(std::make_shared<const SharedKnowledge>(scenario), robot, mission_of(scenario, robot), scan) {}
+    : HeavyAgent(std::make_shared<const SharedKnowledge>(scenario), robot, mission_of(scenario, robot), scan,
+                 tasks_of(scenario, robot)) {}
 
 void HeavyAgent::set_plan(TimedPath plan, Tick start) {
   // Held as its changes: a plan spans the run's horizon but moves once per step at most.
@@ -95,11 +112,7 @@ void HeavyAgent::start(const Observation& obs, Decision& out) {
 
 void HeavyAgent::prepare() { (void)shared_->grid_wts(sc_.robot(name_)->step_ticks); }
 
-void HeavyAgent::on_delivery(const RadioMessage& msg, const Observation& obs, Decision& out) {
-  RadioMessage ack = ack_for(msg, name_, next_seq_++);
-  ack.accepted.assign(msg.requests.size(), false);
-
-  // Parse what we can; a request that is not for us or not in the fragment is refused as such.
+UpdateInput HeavyAgent::update_input(const Observation& obs) const {
   UpdateInput in;
   in.scenario = &sc_;
   in.robot = name_;
@@ -108,6 +121,59 @@ void HeavyAgent::on_delivery(const RadioMessage& msg, const Observation& obs, De
   in.now = obs.tick;
   in.history = &history_;
   in.held = obligations_;
+  return in;
+}
+
+void HeavyAgent::queue_request(Request r) {
+  // A bundle already handed over (or on its way) is not changed under its seq: the agile robot
+  // keeps the first copy of each (sender, seq). What comes later waits for the next one.
+  if (bundle_seq_ == 0) outgoing_.push_back(std::move(r));
+  else pending_.push_back(std::move(r));
+}
+
+void HeavyAgent::on_task(const TaskSpec& task, const Observation& obs, Decision& out) {
+  auto m = analyze_mission(sc_, name_, task.mission, false);
+  if (!m) throw InvalidArgument("HeavyAgent: task of " + name_ + " is invalid: " + m.error().format());
+  UpdateInput in = update_input(obs);
+  const TaskSplit split = split_task(m.value(), in, scan_);
+  RequestOutcome own{true, RejectReason::None, ""};
+  if (!solved_) {
+    own = RequestOutcome{false, RejectReason::Conflict, "the robot's own task has no solution"};
+  } else if (!split.own.empty()) {
+    in.offered = {split.own};
+    in.refused = {std::nullopt};
+    const UpdateResult res = update_plan(in);
+    own = res.outcomes.at(0);
+    if (own.accepted) {
+      obligations_ = res.obligations;
+      if (res.plan) set_plan(res.plan->path, obs.tick);
+    }
+  }
+  AgentReport rep;
+  rep.kind = AgentReport::Kind::Task;
+  rep.accepted = own.accepted;
+  rep.requests.push_back(task.mission);
+  rep.outcomes.push_back(own);
+  auto produce = [&](const std::map<std::string, std::vector<MissionTerm>>& by_target) {
+    for (const auto& [target, terms] : by_target) {
+      Request r{name_, target, to_string(terms_formula(terms))};
+      rep.requests.push_back(r.formula);
+      rep.outcomes.push_back(RequestOutcome{true, RejectReason::None, "handed on for " + target});
+      queue_request(std::move(r));
+    }
+  };
+  produce(split.requests);
+  if (own.accepted) produce(split.meet_requests);
+  rep.mission = to_string(terms_formula(obligations_));
+  out.reports.push_back(std::move(rep));
+}
+
+void HeavyAgent::on_delivery(const RadioMessage& msg, const Observation& obs, Decision& out) {
+  RadioMessage ack = ack_for(msg, name_, next_seq_++);
+  ack.accepted.assign(msg.requests.size(), false);
+
+  // Parse what we can; a request that is not for us or not in the fragment is refused as such.
+  UpdateInput in = update_input(obs);
   in.offered.resize(msg.requests.size());
   in.refused.resize(msg.requests.size());
   for (std::size_t i = 0; i < msg.requests.size(); ++i) {
@@ -154,8 +220,16 @@ void HeavyAgent::on_delivery(const RadioMessage& msg, const Observation& obs, De
 void HeavyAgent::promise(const Observation& obs, Decision& d) const {
   // A quiet tick has an empty inbox, so only the bundle for an agile robot in range would be sent.
   const bool agile_linked = !agile_.empty() && std::find(obs.linked.begin(), obs.linked.end(), agile_) != obs.linked.end();
-  if (!started_ || (agile_linked && !bundle_acked_)) return;
+  if (!started_ || (agile_linked && (!bundle_acked_ || !pending_.empty()))) return;
   d.quiet_until = kPromiseForever;
+  // Nothing is promised past the next task's arrival: the robot must be asked then.
+  if (next_task_ < tasks_.size()) {
+    d.quiet_until = tasks_[next_task_].at - 1;
+    if (d.quiet_until <= d.tick) {
+      d.quiet_until = 0;
+      return;
+    }
+  }
   if (!solved_) return;  // it stays where it is
   // The decision at tick t is planned(t + 1): it changes at t = plan_start_ + k - 1 for each
   // change k of the plan. A long plan is promised in pieces, so a decision stays small.
@@ -166,6 +240,7 @@ void HeavyAgent::promise(const Observation& obs, Decision& d) const {
                             [](Tick t, const TimedPath::Change& c) { return t < c.tick; });
   for (; k != changes.end(); ++k) {
     const Tick t = plan_start_ + k->tick - 1;
+    if (t > d.quiet_until) break;
     if (d.moves.size() == kMaxMoves) {
       d.quiet_until = t - 1;
       break;
@@ -193,9 +268,17 @@ Decision HeavyAgent::act(const Observation& obs) {
       on_delivery(msg, obs, out);
     }
   }
+  while (next_task_ < tasks_.size() && tasks_[next_task_].at <= obs.tick) on_task(tasks_[next_task_++], obs, out);
   // Hand our requests (possibly none: the collector must still learn it can move on) to the
-  // collector of our region while in range.
+  // collector of our region while in range; requests queued after a bundle was handed over
+  // make the next bundle.
   const bool agile_linked = !agile_.empty() && std::find(obs.linked.begin(), obs.linked.end(), agile_) != obs.linked.end();
+  if (agile_linked && bundle_acked_ && !pending_.empty()) {
+    outgoing_ = std::move(pending_);
+    pending_.clear();
+    bundle_seq_ = 0;
+    bundle_acked_ = false;
+  }
   if (agile_linked && !bundle_acked_) {
     if (bundle_seq_ == 0) bundle_seq_ = next_seq_++;
     out.outbox.push_back({name_, agile_, bundle_seq_, MessageKind::Requests, outgoing_, 0, {}});

@@ -10,6 +10,7 @@ Scenario restrict_to_robot(const Scenario& scenario, const std::string& robot) {
   Scenario out = scenario;
   for (RobotSpec& r : out.robots)
     if (r.name != robot) r.mission.clear();
+  out.tasks = tasks_of(scenario, robot);
   return out;
 }
 
@@ -20,7 +21,7 @@ std::unique_ptr<Agent> make_agent(const Scenario& scenario, const std::string& r
   const RobotSpec* r = scenario.robot(robot);
   if (!r) throw InvalidArgument("make_agent: unknown robot " + robot);
   if (r->kind == RobotKind::Agile) return std::make_unique<AgileAgent>(restrict_to_robot(scenario, robot), robot);
-  return std::make_unique<HeavyAgent>(shared, robot, r->mission);
+  return std::make_unique<HeavyAgent>(shared, robot, r->mission, ScanMethod::Binary, tasks_of(scenario, robot));
 }
 
 }  // namespace

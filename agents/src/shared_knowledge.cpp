@@ -4,6 +4,7 @@ namespace mitl {
 
 SharedKnowledge::SharedKnowledge(const Scenario& scenario) : sc_(scenario) {
   for (RobotSpec& r : sc_.robots) r.mission.clear();
+  sc_.tasks.clear();  // each heavy agent is given its own
   if (sc_.agile() != nullptr) plan_ = mitl::agile_plan(sc_);
 }
 

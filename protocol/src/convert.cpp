@@ -266,7 +266,7 @@ wire::Report convert(const AgentReport& report) {
 
 Result<AgentReport> convert(const wire::Report& wire) {
   if (wire.kind < static_cast<std::uint8_t>(AgentReport::Kind::Plan) ||
-      wire.kind > static_cast<std::uint8_t>(AgentReport::Kind::NoSolution)) {
+      wire.kind > static_cast<std::uint8_t>(AgentReport::Kind::Task)) {
     return reject<AgentReport>("kind", "unknown report kind " + std::to_string(wire.kind));
   }
   if (wire.mission.size() > kMaxMissionBytes) {
@@ -317,6 +317,16 @@ Result<AgentReport> convert(const wire::Report& wire) {
     return reject<AgentReport>("accepted", r.accepted
                                                ? "replan says accepted (switched to a new run), but no outcome is accepted"
                                                : "replan says not accepted, but some outcome is accepted");
+  }
+  // A task's `accepted` says its own part was taken (outcomes[0]); what it produced for
+  // others (outcomes[1..]) is handed on, never refused.
+  if (r.kind == AgentReport::Kind::Task) {
+    if (r.outcomes.empty()) return reject<AgentReport>("requests", "a task report names its task first");
+    if (r.accepted != r.outcomes[0].accepted)
+      return reject<AgentReport>("accepted", "task report's accepted differs from its own part's outcome");
+    for (std::size_t i = 1; i < r.outcomes.size(); ++i)
+      if (!r.outcomes[i].accepted)
+        return reject<AgentReport>(indexed("outcomes", i), "a request a task produced is handed on, not refused");
   }
   return r;
 }

@@ -8,14 +8,16 @@
 namespace mitl::protocol {
 namespace {
 
+// Never destroyed: middleware threads (Fast DDS's log thread, draining its queue while its
+// singleton is torn down) may still log during static destruction at exit.
 std::mutex& sink_mutex() {
-  static std::mutex m;
-  return m;
+  static auto* m = new std::mutex();
+  return *m;
 }
 
 LogSink& sink() {
-  static LogSink s;
-  return s;
+  static auto* s = new LogSink();
+  return *s;
 }
 
 }  // namespace
@@ -39,13 +41,14 @@ void log_line(std::string_view line) {
 }
 
 void log_limited(std::string_view key, std::string_view line) {
-  static std::mutex m;
-  static std::map<std::string, std::uint64_t, std::less<>> counts;
+  // Never destroyed, as the sink above.
+  static auto* m = new std::mutex();
+  static auto* counts = new std::map<std::string, std::uint64_t, std::less<>>();
   std::uint64_t n = 0;
   {
-    std::lock_guard lock(m);
-    auto it = counts.find(key);
-    if (it == counts.end()) it = counts.emplace(std::string(key), 0).first;
+    std::lock_guard lock(*m);
+    auto it = counts->find(key);
+    if (it == counts->end()) it = counts->emplace(std::string(key), 0).first;
     n = ++it->second;
   }
   if (n <= 10) {

@@ -22,8 +22,9 @@ EventKind report_type(AgentReport::Kind k) {
     case AgentReport::Kind::Plan: return EventKind::Plan;
     case AgentReport::Kind::Replan: return EventKind::Replan;
     case AgentReport::Kind::NoSolution: return EventKind::NoSolution;
+    case AgentReport::Kind::Task: return EventKind::Task;
   }
-  return EventKind::NoSolution;  // unreachable: the wire admits only the three kinds
+  return EventKind::NoSolution;  // unreachable: the wire admits only these kinds
 }
 
 /// Why a move from `from` to `to` between tick t and t + 1 is refused; empty when it is legal.

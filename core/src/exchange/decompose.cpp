@@ -8,17 +8,6 @@
 namespace mitl {
 namespace {
 
-// The term with only robot j's atom (a request ϕi,j), same operator and interval.
-MissionTerm restrict_to(const MissionTerm& t, const MissionAtom& atom, TermKind kind, Interval iv, Tick lo) {
-  MissionTerm out = t;
-  out.kind = kind;
-  out.interval = iv;
-  out.lo = lo;
-  out.atoms = {atom};
-  out.cls = TermClass::Own;  // own for its target robot
-  return out;
-}
-
 // a + k time units, or nullopt on overflow.
 std::optional<TimeValue> add_units(const TimeValue& a, std::int64_t k) {
   std::int64_t unit = 1;
@@ -49,6 +38,49 @@ struct Synth {
 };
 
 }  // namespace
+
+MissionTerm request_term(const MissionTerm& t, const MissionAtom& atom, TermKind kind, Interval iv, Tick lo) {
+  MissionTerm out = t;
+  out.kind = kind;
+  out.interval = iv;
+  out.lo = lo;
+  out.atoms = {atom};
+  out.cls = TermClass::Own;  // own for its target robot
+  return out;
+}
+
+std::int64_t meet_candidates(const MissionTerm& base, std::int64_t cap) {
+  std::int64_t n = 0;
+  while (n < cap) {
+    auto next = add_units(base.interval.lo, n + 1);
+    if (!next || !(*next <= base.interval.hi)) break;
+    ++n;
+  }
+  return n;
+}
+
+MissionTerm meet_candidate(const MissionTerm& base, std::int64_t k, int ticks_per_unit) {
+  MissionTerm c = base;
+  c.interval.lo = *add_units(base.interval.lo, k);
+  c.lo = *c.interval.lo.to_ticks(ticks_per_unit);
+  return c;
+}
+
+std::int64_t first_feasible(std::int64_t n, ScanMethod method, const std::function<bool(std::int64_t)>& feasible) {
+  if (method == ScanMethod::Linear) {
+    for (std::int64_t k = 0; k <= n; ++k)
+      if (feasible(k)) return k;
+    return -1;
+  }
+  if (!feasible(n)) return -1;
+  std::int64_t lo = 0, hi = n;  // invariant: hi feasible, everything below lo infeasible
+  while (lo < hi) {
+    const std::int64_t mid = lo + (hi - lo) / 2;
+    if (feasible(mid)) hi = mid;
+    else lo = mid + 1;
+  }
+  return hi;
+}
 
 Formula term_formula(const MissionTerm& t) {
   std::vector<Formula> atoms;
@@ -90,14 +122,14 @@ Result<Decomposition, NoSolution> decompose(const Scenario& sc, const Mission& m
         d.independent.push_back(t);
         break;
       case TermClass::Collab:
-        for (const auto& a : t.atoms) d.requests[a.robot].push_back(restrict_to(t, a, t.kind, t.interval, t.lo));
+        for (const auto& a : t.atoms) d.requests[a.robot].push_back(request_term(t, a, t.kind, t.interval, t.lo));
         break;
       case TermClass::Meet: {
         // Promise: Ri stays on its cell over the window (G[a,b] for a G-meet; G[a',b] for an
         // F-meet, a' found below). Others only need to be there (G) or come by (F) meanwhile.
-        d.independent.push_back(restrict_to(t, t.own_atom(), TermKind::Always, t.interval, t.lo));
+        d.independent.push_back(request_term(t, t.own_atom(), TermKind::Always, t.interval, t.lo));
         for (std::size_t k = 1; k < t.atoms.size(); ++k)
-          d.requests[t.atoms[k].robot].push_back(restrict_to(t, t.atoms[k], t.kind, t.interval, t.lo));
+          d.requests[t.atoms[k].robot].push_back(request_term(t, t.atoms[k], t.kind, t.interval, t.lo));
         if (t.kind == TermKind::Eventually) {
           const std::string& partner = t.atoms.at(1).robot;
           f_meets.push_back({d.independent.size() - 1, partner, d.requests[partner].size() - 1});
@@ -123,7 +155,6 @@ Result<Decomposition, NoSolution> decompose(const Scenario& sc, const Mission& m
     // Candidates a' = a + k, k = 0..n with a + n <= b. For b = inf the candidates stop where
     // feasibility can no longer change: past every other term's last finite tick plus a trip
     // across the region, the promise G[a',inf) only asks to reach c and stay.
-    std::int64_t n = 0;
     std::int64_t cap = std::numeric_limits<std::int64_t>::max();
     if (base.hi >= kTickInfinity) {
       Tick last = 0;
@@ -131,33 +162,12 @@ Result<Decomposition, NoSolution> decompose(const Scenario& sc, const Mission& m
       const Tick beyond = last + static_cast<Tick>(wts.size() + 1) * wts.step_ticks() - base.lo;
       cap = std::max<Tick>(0, (beyond + sc.ticks_per_unit - 1) / sc.ticks_per_unit);
     }
-    while (n < cap) {
-      auto next = add_units(base.interval.lo, n + 1);
-      if (!next || !(*next <= base.interval.hi)) break;
-      ++n;
-    }
-    auto candidate = [&](std::int64_t k) {
-      MissionTerm c = base;
-      c.interval.lo = *add_units(base.interval.lo, k);
-      c.lo = *c.interval.lo.to_ticks(sc.ticks_per_unit);
-      return c;
-    };
+    const std::int64_t n = meet_candidates(base, cap);
+    auto candidate = [&](std::int64_t k) { return meet_candidate(base, k, sc.ticks_per_unit); };
     // An undecided candidate (out of budget) counts as infeasible: a' only grows, which keeps
     // the promise satisfiable by whatever plan is found in the end.
-    auto feasible = [&](std::int64_t k) { return synth.run(current(slot, candidate(k)), false).ok(); };
-    std::int64_t found = -1;
-    if (method == ScanMethod::Linear) {
-      for (std::int64_t k = 0; k <= n && found < 0; ++k)
-        if (feasible(k)) found = k;
-    } else if (feasible(n)) {
-      std::int64_t lo = 0, hi = n;  // invariant: hi feasible, everything below lo infeasible
-      while (lo < hi) {
-        const std::int64_t mid = lo + (hi - lo) / 2;
-        if (feasible(mid)) hi = mid;
-        else lo = mid + 1;
-      }
-      found = hi;
-    }
+    const std::int64_t found =
+        first_feasible(n, method, [&](std::int64_t k) { return synth.run(current(slot, candidate(k)), false).ok(); });
     if (found < 0) {
       // Not even the weakest promise G[b,b] fits: the final synthesis below names the conflict.
       d.independent[slot] = candidate(n);

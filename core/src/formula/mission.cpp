@@ -138,23 +138,25 @@ Result<Mission> classify_mission(const Formula& resolved, std::string_view robot
   return m;
 }
 
-Result<Mission> analyze_mission(const Scenario& sc, std::string_view robot, std::string_view text, bool from_scenario) {
+namespace {
+
+/// Parse + resolve + classify, diagnostics located at `key` (at `where` in the scenario file
+/// when set, else on the command line).
+Result<Mission> analyze_at(const Scenario& sc, std::string_view robot, std::string_view text, const std::string& key,
+                           const SourceLocation* where) {
   auto locate = [&](Diagnostic d) {
     if (d.source_line.empty()) d.source_line = std::string(text);
     if (d.caret_length == 0) d.caret_length = 1;
-    if (from_scenario) {
+    if (where != nullptr) {
       d.file = sc.file;
-      if (const RobotSpec* r = sc.robot(robot)) {
-        // The caret is relative to the formula; the column points into the YAML line.
-        d.line = r->mission_location.line;
-        d.column = r->mission_location.column + d.caret_begin;
-      }
-      d.key = "robots." + std::string(robot) + ".mission";
+      // The caret is relative to the formula; the column points into the YAML line.
+      d.line = where->line;
+      d.column = where->column + d.caret_begin;
     } else {
       d.line = 0;
       d.column = d.caret_begin + 1;
-      d.key = "--mission";
     }
+    d.key = key;
     return Result<Mission>::failure(std::move(d));
   };
   auto parsed = parse_formula(text);
@@ -167,6 +169,32 @@ Result<Mission> analyze_mission(const Scenario& sc, std::string_view robot, std:
   auto mission = classify_mission(resolved.value(), robot, sc);
   if (!mission) return locate(mission.error());
   return mission;
+}
+
+}  // namespace
+
+Result<Mission> analyze_mission(const Scenario& sc, std::string_view robot, std::string_view text, bool from_scenario) {
+  if (!from_scenario) return analyze_at(sc, robot, text, "--mission", nullptr);
+  const RobotSpec* r = sc.robot(robot);
+  SourceLocation unknown;
+  return analyze_at(sc, robot, text, "robots." + std::string(robot) + ".mission", r ? &r->mission_location : &unknown);
+}
+
+Result<Mission> analyze_task(const Scenario& sc, std::size_t index) {
+  if (index >= sc.tasks.size()) throw InvalidArgument("analyze_task: no task " + std::to_string(index));
+  const TaskSpec& t = sc.tasks[index];
+  return analyze_at(sc, t.robot, t.mission, "tasks[" + std::to_string(t.index) + "].mission", &t.mission_location);
+}
+
+std::optional<Diagnostic> first_invalid_formula(const Scenario& sc) {
+  for (const RobotSpec& r : sc.robots)
+    if (r.kind == RobotKind::Heavy && !r.mission.empty())
+      if (auto m = analyze_mission(sc, r.name, r.mission); !m) return m.error();
+  std::vector<std::size_t> by_file(sc.tasks.size());
+  for (std::size_t i = 0; i < sc.tasks.size(); ++i) by_file[sc.tasks[i].index] = i;
+  for (std::size_t i : by_file)
+    if (auto m = analyze_task(sc, i); !m) return m.error();
+  return std::nullopt;
 }
 
 Result<std::vector<TimedTerm>, Infeasible> timed_terms(const std::vector<MissionTerm>& terms, const Wts& wts) {

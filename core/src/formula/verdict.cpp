@@ -22,6 +22,15 @@ Tick default_end_tick(const Scenario& scenario) {
     // rest on the last position, which persists (docs/design.md §2).
     for (const MissionTerm& t : m->terms) last = std::max(last, t.interval.unbounded() ? t.lo : t.hi);
   }
+  // Online tasks: their windows as the missions' (a task that arrives after its window is
+  // refused, but the run still reaches its arrival), and the horizon.
+  for (std::size_t i = 0; i < scenario.tasks.size(); ++i) {
+    auto m = analyze_task(scenario, i);
+    if (!m) throw InvalidArgument("task " + std::to_string(scenario.tasks[i].index) + ": " + m.error().format());
+    last = std::max(last, scenario.tasks[i].at);
+    for (const MissionTerm& t : m->terms) last = std::max(last, t.interval.unbounded() ? t.lo : t.hi);
+  }
+  if (scenario.horizon) last = std::max(last, *scenario.horizon);
   return last + step;
 }
 

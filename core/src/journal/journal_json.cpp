@@ -47,7 +47,10 @@ void message_to(std::string& out, const RadioMessage& m) {
 
 void report_to(std::string& out, const AgentReport& r) {
   out += "{\"kind\":";
-  out += r.kind == AgentReport::Kind::Plan ? "\"plan\"" : r.kind == AgentReport::Kind::Replan ? "\"replan\"" : "\"no_solution\"";
+  out += r.kind == AgentReport::Kind::Plan     ? "\"plan\""
+         : r.kind == AgentReport::Kind::Replan ? "\"replan\""
+         : r.kind == AgentReport::Kind::Task   ? "\"task\""
+                                               : "\"no_solution\"";
   out += r.accepted ? ",\"accepted\":true,\"mission\":" : ",\"accepted\":false,\"mission\":";
   append_json_string(out, r.mission);
   out += ",\"requests\":[";
@@ -283,7 +286,8 @@ std::optional<Decision> decision_from(const Json& j, const std::string& key, std
       if (kind == "plan") a.kind = AgentReport::Kind::Plan;
       else if (kind == "replan") a.kind = AgentReport::Kind::Replan;
       else if (kind == "no_solution") a.kind = AgentReport::Kind::NoSolution;
-      else if (in.ok()) in.bad(k + ".kind", "is not plan, replan or no_solution");
+      else if (kind == "task") a.kind = AgentReport::Kind::Task;
+      else if (in.ok()) in.bad(k + ".kind", "is not plan, replan, no_solution or task");
       a.accepted = in.boolean(r, "accepted", k);
       a.mission = in.string(r, "mission", k);
       a.requests = in.strings(r, "requests", k);

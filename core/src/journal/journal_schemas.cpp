@@ -71,7 +71,7 @@ const std::string_view kRoundSchema = R"json({
       "tick": {"type": "integer"}, "next": {"$ref": "#/$defs/cell"},
       "outbox": {"type": "array", "items": {"$ref": "#/$defs/message"}},
       "reports": {"type": "array", "items": {"type": "object", "properties": {
-        "kind": {"enum": ["plan", "replan", "no_solution"]}, "accepted": {"type": "boolean"}, "mission": {"type": "string"},
+        "kind": {"enum": ["plan", "replan", "no_solution", "task"]}, "accepted": {"type": "boolean"}, "mission": {"type": "string"},
         "requests": {"type": "array", "items": {"type": "string"}},
         "outcomes": {"type": "array", "items": {"type": "object", "properties": {
           "accepted": {"type": "boolean"}, "reason": {"type": "integer", "minimum": 0, "maximum": 5}, "detail": {"type": "string"}},

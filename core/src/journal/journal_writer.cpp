@@ -111,6 +111,9 @@ std::string describe(const TraceEvent& e) {
     case EventKind::Plan:
     case EventKind::Replan:
     case EventKind::NoSolution: return s + e.robot + (e.ok ? " follows " : " ") + e.mission;
+    case EventKind::Task:
+      return s + e.robot + " is given " + (e.requests.empty() ? std::string("?") : e.requests[0]) +
+             (e.ok ? ": taken, follows " + e.mission : ": own part refused");
     case EventKind::Drop:
     case EventKind::InvalidMove: return s + e.robot + " (" + e.reason + ")";
   }

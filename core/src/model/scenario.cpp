@@ -112,6 +112,9 @@ using detail::LoadFailure;
 using detail::YamlSource;
 
 constexpr long long kMaxTicks = 1'000'000;
+/// The latest tick a task or the horizon may name (the formula layer's windows fit far more; a
+/// run this long is already hours of simulation).
+constexpr long long kMaxTimeTicks = 1'000'000'000;
 constexpr double kMaxRadius = 1000;
 // Flow collections nested deeper than this are never a scenario; refusing them before yaml-cpp
 // sees them keeps its recursive parser far from the stack limit.
@@ -146,7 +149,8 @@ class Loader {
       src_.fail_at(root.mark(), "", "a scenario must be a mapping with keys name, map, robots, ...");
     const std::vector<Field> top = detail::read_map(
         src_, root,
-        {"name", "ticks_per_unit", "exchange", "agile_strategy", "map", "regions", "cells", "sensing", "robots"});
+        {"name", "ticks_per_unit", "exchange", "agile_strategy", "map", "regions", "cells", "sensing", "robots", "tasks",
+         "horizon"});
 
     s_.file = src_.file();
     const Field& name = detail::require_entry(src_, top, "name", root);
@@ -176,6 +180,7 @@ class Loader {
     read_robots(detail::require_entry(src_, top, "robots", root));
     check_agile_regions(detail::require_entry(src_, top, "robots", root));
     finish_timing();
+    read_online(top);
     return std::move(s_);
   }
 
@@ -424,6 +429,83 @@ class Loader {
       const auto [line, col] = src_.content_start(mission->mark());
       r.mission_location = SourceLocation{line, col};
     }
+  }
+
+  /// A time in time units as written (a non-negative decimal, e.g. 200 or 13.5) in ticks: it
+  /// must fall on the tick grid (ticks_per_unit is final by now), as mission windows must.
+  Tick read_time_ticks(const Field& f) const {
+    const std::string what = "must be a non-negative number of time units, e.g. 200 or 13.5";
+    if (f.is_null() || !f.node.IsScalar()) src_.fail(f, what);
+    const std::string text = f.node.Scalar();
+    std::size_t digits = 0, dot = std::string::npos;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+      if (text[i] == '.' && dot == std::string::npos && i > 0) dot = i;
+      else if (text[i] >= '0' && text[i] <= '9') ++digits;
+      else src_.fail(f, what + " (got '" + text + "')");
+    }
+    const std::size_t decimals = dot == std::string::npos ? 0 : text.size() - dot - 1;
+    if (digits == 0 || dot + 1 == text.size()) src_.fail(f, what + " (got '" + text + "')");
+    if (decimals > 6) src_.fail(f, "at most 6 decimals (got '" + text + "')");
+    const long long tpu = s_.ticks_per_unit;
+    long long whole = 0, fraction = 0, unit = 1;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+      if (text[i] == '.') continue;
+      const bool after = dot != std::string::npos && i > dot;
+      if (!after && whole > kMaxTimeTicks / tpu)
+        src_.fail(f, "is too large: at most " + std::to_string(kMaxTimeTicks / tpu) + " time units");
+      (after ? fraction : whole) = (after ? fraction : whole) * 10 + (text[i] - '0');
+      if (after) unit *= 10;
+    }
+    // whole <= 10^9 / tpu + 9 and unit <= 10^6: every product below fits in 64 bits.
+    if ((fraction * tpu) % unit != 0)
+      src_.fail(f, text + " time units is not on the tick grid (" + std::to_string(tpu) + " ticks per time unit)");
+    const long long ticks = whole * tpu + fraction * tpu / unit;
+    if (ticks > kMaxTimeTicks)
+      src_.fail(f, "is too large: at most " + std::to_string(kMaxTimeTicks / tpu) + " time units");
+    return ticks;
+  }
+
+  /// `tasks:` and `horizon:` (docs/scenario.md, "Online tasks"), read once the timing is final.
+  void read_online(const std::vector<Field>& top) {
+    const Field* horizon = detail::find_entry(top, "horizon");
+    if (horizon != nullptr) {
+      s_.horizon = read_time_ticks(*horizon);
+      s_.horizon_text = detail::read_string(src_, *horizon);
+      if (*s_.horizon == 0) src_.fail(*horizon, "must be positive");
+    }
+    const Field* tasks = detail::find_entry(top, "tasks");
+    if (tasks == nullptr) return;
+    if (tasks->is_null() || !tasks->node.IsSequence())
+      src_.fail(*tasks, "must be a list of tasks, each {at: T, robot: R, mission: \"...\"}");
+    if (horizon == nullptr)
+      src_.fail_at(tasks->key_mark, "horizon", "missing key 'horizon': it is required with tasks (the run's end, in time units)");
+    const YAML::Node& seq = tasks->node;
+    for (std::size_t i = 0; i < seq.size(); ++i) {
+      const YAML::Node item = seq[i];
+      const Field it{item, tasks->path + "[" + std::to_string(i) + "]", tasks->name,
+                     item.Mark().line >= 0 ? item.Mark() : tasks->mark()};
+      if (!item.IsMap()) src_.fail(it, "a task must be a mapping {at: T, robot: R, mission: \"...\"}");
+      const std::vector<Field> keys = detail::read_map(src_, it, {"at", "robot", "mission"});
+      TaskSpec t;
+      t.index = i;
+      const Field& at = detail::require_entry(src_, keys, "at", it);
+      t.at = read_time_ticks(at);
+      t.at_text = detail::read_string(src_, at);
+      if (t.at > *s_.horizon)
+        src_.fail(at, "task arrives at " + t.at_text + ", after the horizon " + s_.horizon_text);
+      const Field& robot = detail::require_entry(src_, keys, "robot", it);
+      t.robot = detail::read_string(src_, robot);
+      const RobotSpec* r = s_.robot(t.robot);
+      if (r == nullptr) src_.fail(robot, "unknown robot '" + t.robot + "'");
+      if (r->kind != RobotKind::Heavy) src_.fail(robot, t.robot + " is an agile robot; tasks go to heavy robots");
+      const Field& mission = detail::require_entry(src_, keys, "mission", it);
+      t.mission = detail::read_string(src_, mission);
+      if (t.mission.empty()) src_.fail(mission, "must be a non-empty formula");
+      const auto [line, col] = src_.content_start(mission.mark());
+      t.mission_location = SourceLocation{line, col};
+      s_.tasks.push_back(std::move(t));
+    }
+    std::stable_sort(s_.tasks.begin(), s_.tasks.end(), [](const TaskSpec& a, const TaskSpec& b) { return a.at < b.at; });
   }
 
   /// ticks_per_unit, when not given and an agile robot exists, is the paper's Eq. (8) ratio

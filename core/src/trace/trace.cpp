@@ -18,7 +18,7 @@ constexpr std::pair<EventKind, const char*> kEventNames[] = {
     {EventKind::Plan, "plan"},           {EventKind::Replan, "replan"},
     {EventKind::NoSolution, "no_solution"},
     {EventKind::Drop, "drop"},           {EventKind::InvalidMove, "invalid_move"},
-    {EventKind::Relay, "relay"},
+    {EventKind::Relay, "relay"},         {EventKind::Task, "task"},
 };
 }  // namespace
 
@@ -96,12 +96,12 @@ Json event_json(const TraceEvent& e) {
     j["to"] = e.to;
     j["seq"] = e.seq;
     j["reason"] = e.reason;
-  } else if (t == EventKind::Plan || t == EventKind::Replan || t == EventKind::NoSolution) {
+  } else if (t == EventKind::Plan || t == EventKind::Replan || t == EventKind::NoSolution || t == EventKind::Task) {
     j["robot"] = e.robot;
     j["accepted"] = e.ok;
     j["mission"] = e.mission;
     j["requests"] = e.requests;
-    if (t == EventKind::Replan) j["outcomes"] = outcomes_json(e);
+    if (t == EventKind::Replan || t == EventKind::Task) j["outcomes"] = outcomes_json(e);
   } else if (t == EventKind::Drop || t == EventKind::InvalidMove) {
     j["robot"] = e.robot;
     j["reason"] = e.reason;

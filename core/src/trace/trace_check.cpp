@@ -149,7 +149,29 @@ class Checker {
         out_.at(t + 1, r->name, "moves although its move at tick " + std::to_string(t) + " was refused");
     } else if (e.type == EventKind::Replan && !p_.replans_without_outcomes.count(index)) {
       replans.check_outcomes(e, index);
+    } else if (e.type == EventKind::Task) {
+      check_task(e, index);
     }
+  }
+
+  /// A task event (AgentReport::Kind::Task): the task first, its own part's outcome deciding
+  /// `accepted`, and every request it produced handed on.
+  void check_task(const TraceEvent& e, std::size_t index) {
+    const std::string label = "task (events[" + std::to_string(index) + "])";
+    if (e.requests.empty() || e.outcomes.size() != e.requests.size()) {
+      out_.at(e.tick, e.robot, label + " has " + std::to_string(e.outcomes.size()) + " outcome(s) for " +
+                                   std::to_string(e.requests.size()) + " entries (the task, then what it produced)");
+      return;
+    }
+    const RequestOutcome& own = e.outcomes[0];
+    if (own.accepted != (own.reason == RejectReason::None))
+      out_.at(e.tick, e.robot, label + " outcomes[0]: accepted " + (own.accepted ? "true" : "false") + " with reason '" +
+                                   to_string(own.reason) + "'");
+    if (e.ok != own.accepted) out_.at(e.tick, e.robot, label + " says accepted " + (e.ok ? "true" : "false") +
+                                                           ", its own part's outcome the opposite");
+    for (std::size_t q = 1; q < e.outcomes.size(); ++q)
+      if (!e.outcomes[q].accepted)
+        out_.at(e.tick, e.robot, label + " outcomes[" + std::to_string(q) + "]: a produced request is refused");
   }
 
   void check_events(ReplanChecker& replans) {

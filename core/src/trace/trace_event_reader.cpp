@@ -85,12 +85,13 @@ class EventReader {
         break;
       case EventKind::Plan:
       case EventKind::Replan:
+      case EventKind::Task:
       case EventKind::NoSolution: {
         text("robot", ev.robot);
         if (auto ok = f_.boolean(want("accepted"), join(key_, "accepted"))) ev.ok = *ok;
         text("mission", ev.mission);
         const bool requests_ok = requests();
-        if (*kind == EventKind::Replan) {
+        if (*kind == EventKind::Replan || *kind == EventKind::Task) {
           const Json* outcomes = want("outcomes");
           // A replan written before outcomes were recorded has none; that is not a problem.
           has_outcomes = outcomes != nullptr;

@@ -13,6 +13,8 @@
 #include <string>
 
 #include "mitl/exchange/sweep.hpp"
+#include "mitl/formula/mission.hpp"
+#include "mitl/formula/verdict.hpp"
 
 namespace {
 
@@ -207,6 +209,75 @@ TEST(ScenarioSmall, ChebyshevNoFly) {
   EXPECT_EQ(s.robot("R1")->mission_location.line, 20);  // continuation line of the flow map
 }
 
+/// The map and roster of the online-task tests, up to the heavy robots.
+constexpr const char* kOnlineHead = R"yaml(name: online
+ticks_per_unit: 2
+map: |
+  ....
+  ....
+regions:
+  A: {rows: [0, 1], cols: [0, 1]}
+  B: {rows: [0, 1], cols: [2, 3]}
+robots:
+  R0: {kind: agile, start: [0, 0], sensing_radius: 2, hatch: 1}
+)yaml";
+
+// Online tasks (docs/scenario.md): arrivals in ticks on the tick grid, kept in arrival order
+// (file order among equal arrivals) with their place in the file; the horizon in ticks; a
+// task's formula analyzes as its robot's, located at tasks[i].mission; the run's default end
+// covers the horizon and every task window.
+TEST(ScenarioTasks, LoadInArrivalOrderWithTicksAndLocations) {
+  const std::string text = std::string(kOnlineHead) + R"yaml(  R1: {kind: heavy, start: [0, 0], region: A, sensing_radius: 1, mission: "F[1,2] R1@(0,1)"}
+  R2: {kind: heavy, start: [1, 3], region: B, sensing_radius: 1}
+horizon: 40.5
+tasks:
+  - {at: 12, robot: R2, mission: "F[20,30] R2@(0,3)"}
+  - {at: 3.5, robot: R1, mission: "G[10,11] R1@(1,1) & F[44,50] R2@(1,2)"}
+  - {at: 12, robot: R1, mission: "F[13,14] R1@(0,0)"}
+)yaml";
+  auto loaded = mitl::load_scenario(text, "online.yaml");
+  ASSERT_TRUE(loaded) << loaded.error().format();
+  const mitl::Scenario& s = loaded.value();
+  ASSERT_EQ(s.horizon, std::optional<mitl::Tick>(81));
+  EXPECT_EQ(s.horizon_text, "40.5");
+  ASSERT_EQ(s.tasks.size(), 3u);
+  EXPECT_EQ(s.tasks[0].at, 7);
+  EXPECT_EQ(s.tasks[0].at_text, "3.5");
+  EXPECT_EQ(s.tasks[0].robot, "R1");
+  EXPECT_EQ(s.tasks[0].index, 1u);
+  EXPECT_EQ(s.tasks[1].index, 0u);
+  EXPECT_EQ(s.tasks[2].index, 2u);
+  EXPECT_EQ(s.tasks[1].at, 24);
+  EXPECT_EQ(s.tasks[0].mission_location.line, 16);
+  auto first = mitl::analyze_task(s, 0);
+  ASSERT_TRUE(first) << first.error().format();
+  ASSERT_EQ(first->terms.size(), 2u);
+  EXPECT_EQ(first->terms[0].cls, mitl::TermClass::Own);
+  EXPECT_EQ(first->terms[1].cls, mitl::TermClass::Collab);
+  EXPECT_FALSE(mitl::first_invalid_formula(s).has_value());
+  // The latest window end is tick 100 (F[44,50] at 2 ticks per unit), plus R1's step of 2.
+  EXPECT_EQ(mitl::default_end_tick(s), 102);
+}
+
+// A task's formula is checked as a mission is, and the diagnostic names the task by its place
+// in the file and points into its line.
+TEST(ScenarioTasks, AnInvalidTaskFormulaNamesItsKeyAndLine) {
+  const std::string text = std::string(kOnlineHead) + R"yaml(  R1: {kind: heavy, start: [0, 0], region: A, sensing_radius: 1}
+  R2: {kind: heavy, start: [1, 3], region: B, sensing_radius: 1}
+horizon: 40
+tasks:
+  - {at: 12, robot: R2, mission: "F[20,30] R2@(0,3)"}
+  - {at: 3, robot: R1, mission: "F[10,11] R1@(1,1) | F[4,5] R1@(0,0)"}
+)yaml";
+  auto loaded = mitl::load_scenario(text, "online.yaml");
+  ASSERT_TRUE(loaded) << loaded.error().format();
+  const auto bad = mitl::first_invalid_formula(loaded.value());
+  ASSERT_TRUE(bad.has_value());
+  EXPECT_EQ(bad->key, "tasks[1].mission");
+  EXPECT_EQ(bad->line, 16);
+  EXPECT_EQ(bad->file, "online.yaml");
+}
+
 // --- bad input -------------------------------------------------------------------------------
 
 struct BadCase {
@@ -248,6 +319,15 @@ const std::map<std::string, BadCase>& bad_cases() {
       {"string_for_int", {"robots.R0.hatch", 11, 62, "must be an integer"}},
       {"quoted_int", {"ticks_per_unit", 2, 17, "got the string \"11\""}},
       {"agile_regions_overlap", {"robots.R3.regions[1]", 14, 78, "already in agile robot R0's regions"}},
+      {"task_unknown_robot", {"tasks[0].robot", 17, 20, "unknown robot 'R9'"}},
+      {"task_for_agile_robot", {"tasks[0].robot", 17, 20, "tasks go to heavy robots"}},
+      {"task_off_tick_grid", {"tasks[0].at", 17, 10, "not on the tick grid (2 ticks per time unit)"}},
+      {"task_after_horizon", {"tasks[1].at", 18, 10, "after the horizon 20"}},
+      {"tasks_without_horizon", {"horizon", 15, 1, "required with tasks"}},
+      {"task_missing_mission", {"tasks[0].mission", 17, 5, "missing required key 'mission'"}},
+      {"tasks_not_a_list", {"tasks", 16, 8, "must be a list of tasks"}},
+      {"horizon_zero", {"horizon", 15, 10, "must be positive"}},
+      {"task_negative_time", {"tasks[0].at", 17, 10, "non-negative number of time units"}},
       {"agile_regions_unknown", {"robots.R3.regions[1]", 14, 78, "unknown region 'C'"}},
       {"agile_regions_twice", {"robots.R3.regions[1]", 14, 78, "region B is listed twice"}},
       {"agile_regions_missing", {"robots.R3.regions", 15, 74, "region B has a heavy robot but is in no agile robot's regions"}},

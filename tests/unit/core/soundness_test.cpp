@@ -12,6 +12,7 @@
 #include <string>
 #include <utility>
 
+#include "support/in_process_run.hpp"
 #include "support/replan_invariant.hpp"
 #include "support/soundness_scenario.hpp"
 #include "mitl/exchange/decompose.hpp"
@@ -51,9 +52,6 @@ TEST(Soundness, EveryRequestAcceptedImpliesEveryMissionHolds) {
     auto loaded = load_scenario(yaml, "soundness.yaml");
     ASSERT_TRUE(loaded.ok()) << "seed " << seed << ": " << loaded.error().format() << "\n" << yaml;
     const Scenario& sc = loaded.value();
-    // The requests each robot issues, from its own mission alone.
-    std::set<std::pair<std::string, std::string>> expected;  // (target, formula)
-    bool every_plan = true;
     for (const RobotSpec& r : sc.robots) {
       if (r.kind != RobotKind::Heavy || r.mission.empty()) continue;
       auto m = analyze_mission(sc, r.name, r.mission);
@@ -61,25 +59,18 @@ TEST(Soundness, EveryRequestAcceptedImpliesEveryMissionHolds) {
       int fs = 0;
       for (const MissionTerm& t : m->terms) fs += t.kind == TermKind::Eventually && t.cls == TermClass::Own;
       if (fs > 20) ++tally.many_f;
-      auto d = decompose(sc, m.value());
-      if (!d) {
-        every_plan = false;
-        continue;
-      }
-      for (const auto& [target, terms] : d->requests) expected.insert({target, to_string(terms_formula(terms))});
     }
-    Recording rec;
-    std::string trace;
+    // The requests each robot issues, from its own mission alone.
+    bool every_plan = true;
+    const std::set<std::pair<std::string, std::string>> expected = testing::mission_requests(sc, every_plan);
+    testing::InProcessRun run;
     try {
-      World world(sc);
-      InMemoryBus bus = in_memory_bus_for(sc);
-      run_world(world, bus);
-      rec = world.recording();
-      trace = write_trace(sc, rec, RunInfo{});
+      run = testing::run_in_process(sc);
     } catch (const std::exception& e) {
       FAIL() << "seed " << seed << " threw: " << e.what() << "\n" << yaml;
     }
-    const TraceProblems problems = check_trace(trace);
+    const Recording& rec = run.rec;
+    const TraceProblems problems = check_trace(run.trace);
     ASSERT_TRUE(problems.problems.empty()) << "seed " << seed << ": " << problems.problems.front() << "\n" << yaml;
     ++tally.runs;
 

@@ -188,6 +188,35 @@ TEST(TransportConvert, ReportRoundTripEveryKind) {
   }
 }
 
+// A task report (AgentReport::Kind::Task) names its task first, with its own part's outcome
+// deciding `accepted`; what it produced for others is handed on, never refused.
+TEST(TransportConvert, TaskReportsRoundTripAndMustNameTheirTaskFirst) {
+  AgentReport r;
+  r.kind = AgentReport::Kind::Task;
+  r.accepted = false;
+  r.mission = "G[7,10] R1@(1,3)";
+  r.requests = {"G[60,62] R1@W1.30 & F[90,100] R3@W3.10", "F[90,100] R3@(11,12)"};
+  r.outcomes = {{false, RejectReason::Conflict, "G[67,70] R1@(1,15) & G[60,62] R1@(3,2)"},
+                {true, RejectReason::None, "handed on for R3"}};
+  auto back = convert(convert(r));
+  ASSERT_TRUE(back.ok()) << back.error().key << ": " << back.error().message;
+  EXPECT_EQ(back.value(), r);
+
+  wire::Report w = convert(r);
+  w.accepted = true;
+  EXPECT_FALSE(convert(w).ok()) << "accepted differs from the own part's outcome";
+  w = convert(r);
+  w.outcomes[1].accepted = false;
+  w.outcomes[1].reason = static_cast<std::uint8_t>(RejectReason::Conflict);
+  auto refused = convert(w);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.error().key, "outcomes[1]");
+  w = convert(r);
+  w.requests.clear();
+  w.outcomes.clear();
+  EXPECT_FALSE(convert(w).ok()) << "a task report without its task";
+}
+
 TEST(TransportConvert, OutcomeRoundTripEveryReason) {
   for (auto reason : {RejectReason::None, RejectReason::Past, RejectReason::Conflict, RejectReason::Budget,
                       RejectReason::NotForMe, RejectReason::OutsideFragment}) {
@@ -359,7 +388,7 @@ TEST(TransportConvert, MalformedReportsRejected) {
   const auto decision = [] { return convert(sample_decision(), Outbound{kRoster, 1, kRun}); };
   const Inbound in = inbound(1, TickRange::exactly(42));
   wire::Decision d = decision();
-  for (std::uint8_t kind : {0, 4, 255}) {
+  for (std::uint8_t kind : {0, 5, 255}) {
     d.reports[1].kind = kind;
     expect_rejected(convert(d, in), "reports[1].kind");
   }

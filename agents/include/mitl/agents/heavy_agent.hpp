@@ -19,8 +19,12 @@
 #include "mitl/exchange/decompose.hpp"
 #include "mitl/formula/mission.hpp"
 #include "mitl/model/wts.hpp"
+#include "mitl/planning/replan.hpp"
 
 namespace mitl {
+
+/// The online tasks `scenario` gives `robot`, arrival order.
+std::vector<TaskSpec> tasks_of(const Scenario& scenario, const std::string& robot);
 
 class HeavyAgent : public PromisingAgent {
  public:
@@ -28,10 +32,13 @@ class HeavyAgent : public PromisingAgent {
   /// other agents of the process). Throws InvalidArgument when `robot` is not a heavy robot of
   /// the scenario; its first step throws InvalidArgument when the mission does not analyze
   /// (callers validate missions first, e.g. with `mitl check`).
+  /// `tasks` are the online tasks the robot is given during the run (its own, arrival order;
+  /// docs/design.md "Online tasks"): each is taken up at the first tick at or after its
+  /// arrival, and the robot promises nothing past a task's arrival.
   HeavyAgent(std::shared_ptr<const SharedKnowledge> shared, const std::string& robot, std::string mission,
-             ScanMethod scan = ScanMethod::Binary);
-  /// The same with knowledge of its own: `scenario`'s map and roster, and the mission the
-  /// scenario gives `robot`.
+             ScanMethod scan = ScanMethod::Binary, std::vector<TaskSpec> tasks = {});
+  /// The same with knowledge of its own: `scenario`'s map and roster, and the mission and
+  /// tasks the scenario gives `robot`.
   HeavyAgent(const Scenario& scenario, const std::string& robot, ScanMethod scan = ScanMethod::Binary);
 
   [[nodiscard]] const std::string& name() const override { return name_; }
@@ -53,6 +60,14 @@ class HeavyAgent : public PromisingAgent {
   void set_plan(TimedPath plan, Tick start);
   void start(const Observation& obs, Decision& out);
   void on_delivery(const RadioMessage& msg, const Observation& obs, Decision& out);
+  /// Alg. 1 on an online task (task_intake.hpp): its own part joins the obligations only if
+  /// the recorded past and a new plan satisfy everything held and it; its requests for others
+  /// go with the next bundle.
+  void on_task(const TaskSpec& task, const Observation& obs, Decision& out);
+  /// What an update at `obs.tick` starts from: the whole free grid, the past, the obligations.
+  [[nodiscard]] UpdateInput update_input(const Observation& obs) const;
+  /// Queues a request for the collector: in the bundle not yet handed over, else in the next.
+  void queue_request(Request r);
   [[nodiscard]] Cell planned(Tick t) const;
 
   std::shared_ptr<const SharedKnowledge> shared_;
@@ -68,7 +83,10 @@ class HeavyAgent : public PromisingAgent {
   TimedPath plan_;                        ///< plan_[k] is the cell at tick plan_start_ + k
   Tick plan_start_ = 0;
   TimedPath history_;                     ///< own cell at every tick observed so far
-  std::vector<Request> outgoing_;
+  std::vector<Request> outgoing_;          ///< the bundle being handed over (or to be)
+  std::vector<Request> pending_;           ///< requests for the bundle after it (online tasks)
+  std::vector<TaskSpec> tasks_;            ///< its online tasks, arrival order
+  std::size_t next_task_ = 0;              ///< the first not taken up yet
   std::uint32_t next_seq_ = 1;
   std::uint32_t bundle_seq_ = 0;          ///< seq of the request bundle for the agile robot
   bool bundle_acked_ = false;

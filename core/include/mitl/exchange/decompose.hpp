@@ -3,6 +3,8 @@
 /// Task decomposition (Sec. IV-1/2, Alg. 1, Eq. 4-6): a mission φi becomes an independent task
 /// ϕi (own terms plus a promise per meet term) that Ri can satisfy alone inside its region,
 /// and requests ϕi,j for the other robots.
+#include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -55,6 +57,19 @@ struct DecomposeStats {
 /// the synthesis times are appended to it.
 Result<Decomposition, NoSolution> decompose(const Scenario& scenario, const Mission& mission,
                                             ScanMethod method = ScanMethod::Binary, DecomposeStats* stats = nullptr);
+
+/// The request ϕi,j of term `t` for the robot of `atom`: `t` with only that atom, operator
+/// `kind`, interval `iv` (tick `lo` its start); own for its target robot.
+MissionTerm request_term(const MissionTerm& t, const MissionAtom& atom, TermKind kind, Interval iv, Tick lo);
+
+/// The promise starts a' = a + k (k = 0..n, time units) of an F-meet whose promise is `base`
+/// (G[a,b] on the owner's atom): n, the largest k with a + k <= b and k <= cap.
+std::int64_t meet_candidates(const MissionTerm& base, std::int64_t cap);
+/// `base` with its window starting at a + k (time units), its tick start `lo` recomputed.
+MissionTerm meet_candidate(const MissionTerm& base, std::int64_t k, int ticks_per_unit);
+/// The smallest k in 0..n for which `feasible(k)` holds, feasibility being monotone in k, by
+/// `method`; -1 when not even k = n is feasible.
+std::int64_t first_feasible(std::int64_t n, ScanMethod method, const std::function<bool(std::int64_t)>& feasible);
 
 /// ϕi as a formula (cells as (row,col)), e.g. "G[7,10] R1@(1,3) & G[50,55] R1@(1,5)".
 Formula independent_formula(const Decomposition& d);

@@ -66,6 +66,16 @@ Result<Mission> classify_mission(const Formula& resolved, std::string_view robot
 Result<Mission> analyze_mission(const Scenario& scenario, std::string_view robot, std::string_view text,
                                 bool from_scenario = true);
 
+/// analyze_mission() for the online task scenario.tasks[index] (arrival order) as its robot's:
+/// diagnostics name the key tasks[<i>].mission, i its place in the file, and the formula's line. Throws
+/// InvalidArgument for an index out of range.
+Result<Mission> analyze_task(const Scenario& scenario, std::size_t index);
+
+/// The first mission (robots in file order) or online task (file order) of `scenario` that does
+/// not analyze, as its Diagnostic; nullopt when every one does. Every command that runs a
+/// scenario checks this first (exit 2).
+std::optional<Diagnostic> first_invalid_formula(const Scenario& scenario);
+
 /// The terms (all of them must be Own, else InvalidArgument) as synthesis terms over `wts`.
 /// A term whose cell is not a state of `wts` (e.g. outside the allowed region) makes the set
 /// infeasible: the failure lists those terms.

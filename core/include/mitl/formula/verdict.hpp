@@ -31,8 +31,8 @@ struct RobotVerdict {
 };
 
 /// The default last tick of a run: the largest window end (in ticks) over the missions of all
-/// heavy robots plus the largest heavy step. Throws InvalidArgument when a mission does not
-/// pass analyze_mission().
+/// heavy robots and the online tasks, every task's arrival and the horizon, plus the largest
+/// heavy step. Throws InvalidArgument when a mission or task does not analyze.
 Tick default_end_tick(const Scenario& scenario);
 /// Monitors every heavy robot's mission (robots without one are skipped) on `paths`. Terms are
 /// the top-level conjuncts as written; a robot is satisfied when all its terms are. Throws

@@ -100,6 +100,11 @@ struct AgentReport {
     Plan = 1,        ///< initial synthesis of the independent task (accepted = feasible)
     Replan = 2,      ///< update after a delivery (accepted = switched to the new run)
     NoSolution = 3,  ///< the independent task is infeasible; `mission` lists the conflict
+    /// An online task arrived (docs/design.md "Online tasks"): requests[0] is the task as
+    /// given and outcomes[0] what became of its own part (accepted = switched to a run that
+    /// includes it); requests[1..] are the requests it produced for others, each with outcome
+    /// accepted (handed on to the agile robot); `mission` the formula now followed.
+    Task = 4,
   };
   Kind kind = Kind::Plan;
   bool accepted = false;

@@ -59,6 +59,18 @@ struct RobotSpec {
   SourceLocation mission_location;  ///< where the mission string starts in the file
 };
 
+/// A task that arrives during the run (docs/scenario.md, "Online tasks"): at tick `at` heavy
+/// robot `robot` is given the conjunct `mission`, as if by an operator standing by it. The
+/// formula is kept as text, like a mission, and checked by analyze_task() (mission.hpp).
+struct TaskSpec {
+  Tick at = 0;                      ///< the arrival, in ticks (on the tick grid)
+  std::string at_text;              ///< the arrival as written, in time units
+  std::string robot;                ///< a heavy robot
+  std::string mission;              ///< formula text in the language of docs/formula.md
+  SourceLocation mission_location;  ///< where the formula string starts in the file
+  std::size_t index = 0;            ///< its place in the file's `tasks:` list (tasks[index])
+};
+
 /// A loaded, validated scenario. Robots are kept in file order.
 struct Scenario {
   std::string name;
@@ -72,6 +84,12 @@ struct Scenario {
   ExchangeMode exchange = ExchangeMode::Paper;
   AgileStrategy agile_strategy = AgileStrategy::Partition;
   std::vector<RobotSpec> robots;
+  /// Online tasks in arrival order (stable: file order among equal arrivals).
+  std::vector<TaskSpec> tasks;
+  /// The run lasts at least until this tick (key `horizon`, time units; required with tasks):
+  /// with it the agile robots keep exchanging until then. nullopt: no horizon given.
+  std::optional<Tick> horizon;
+  std::string horizon_text;  ///< `horizon` as written, in time units
 
   [[nodiscard]] const RobotSpec* robot(std::string_view name) const;
   [[nodiscard]] const Region* region(std::string_view name) const;

@@ -28,6 +28,7 @@ enum class EventKind {
   Drop,            ///< "drop": the world dropped a robot
   InvalidMove,     ///< "invalid_move": a move the world refused
   Relay,           ///< "relay": an agile robot handed requests to another agile robot
+  Task,            ///< "task": an online task reached its robot (AgentReport::Kind::Task)
 };
 
 /// The kind's name in traces ("collect", "invalid_message", ...).
@@ -42,6 +43,8 @@ enum class EventKind {
 ///  invalid_message: from, to, seq, reason (refused: wrong sender field, unknown recipient);
 ///  plan / replan / no_solution: robot, ok (written "accepted"), mission, requests;
 ///  replan also: outcomes, one per entry of requests in the same order (what became of each);
+///  task: as replan; requests[0] the task, outcomes[0] its own part, requests[1..] the requests
+///  it produced for others (AgentReport::Kind::Task);
 ///  drop: robot, reason; invalid_move: robot, reason.
 struct TraceEvent {
   Tick tick = 0;

@@ -1,0 +1,197 @@
+// Online tasks (docs/design.md "Online tasks"): tasks given to heavy robots during the run.
+// The property, on random scenarios of the soundness family with random tasks arriving before,
+// during and after their windows and the exchange: the run never throws and its trace passes
+// check_trace(); every obligation a robot ever took on (its plan, every accepted request, every
+// accepted task's own part) holds on the final run, judged by the Monitor, so no task ever
+// breaks what was accepted before; and when every request (the missions' and the tasks') and
+// every task's own part was accepted, every mission and every task holds.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <iostream>
+#include <map>
+#include <random>
+#include <set>
+#include <sstream>
+#include <string>
+#include <utility>
+
+#include "support/in_process_run.hpp"
+#include "support/soundness_scenario.hpp"
+#include "mitl/formula/formula_parser.hpp"
+#include "mitl/formula/mission.hpp"
+#include "mitl/formula/monitor.hpp"
+#include "mitl/formula/verdict.hpp"
+#include "mitl/trace/trace.hpp"
+#include "mitl/world/lockstep.hpp"
+
+namespace mitl {
+namespace {
+
+int runs_from_env(int fallback) {
+  const char* v = std::getenv("MITL_ONLINE_RUNS");
+  return v ? std::max(1, std::atoi(v)) : fallback;
+}
+
+std::uint64_t first_seed() {
+  const char* v = std::getenv("MITL_ONLINE_SEED");
+  return v ? std::strtoull(v, nullptr, 10) : 1;
+}
+
+/// The free cells of `robot`'s region.
+std::vector<Cell> region_cells(const Scenario& sc, const RobotSpec& r) {
+  std::vector<Cell> out;
+  const Region* w = sc.region(r.region);
+  for (int row = w->row_lo; row <= w->row_hi; ++row)
+    for (int col = w->col_lo; col <= w->col_hi; ++col)
+      if (sc.grid.is_free(Cell{row, col})) out.push_back(Cell{row, col});
+  return out;
+}
+
+/// `base` (a scenario of the soundness family) with a horizon and 1-4 random tasks: own F and G
+/// terms in the robot's region, collab terms for another robot, now and then a meet; arrivals
+/// and windows spread from before the exchange to past the missions' last window.
+std::string with_tasks(const std::string& base, const Scenario& sc, std::uint64_t seed) {
+  std::mt19937_64 rng(seed * 7919 + 17);
+  auto uni = [&](long lo, long hi) { return lo + static_cast<long>(rng() % static_cast<std::uint64_t>(hi - lo + 1)); };
+  std::vector<const RobotSpec*> heavy;
+  for (const RobotSpec& r : sc.robots)
+    if (r.kind == RobotKind::Heavy) heavy.push_back(&r);
+  const long end = default_end_tick(sc) / sc.ticks_per_unit + 1;
+  std::ostringstream y;
+  long horizon = 0;
+  const int n = static_cast<int>(uni(1, 4));
+  std::ostringstream tasks;
+  for (int i = 0; i < n; ++i) {
+    const RobotSpec& r = *heavy[static_cast<std::size_t>(uni(0, static_cast<long>(heavy.size()) - 1))];
+    const long at = uni(0, end + 10);
+    auto cell_of = [&](const RobotSpec& who) {
+      const auto cells = region_cells(sc, who);
+      const Cell c = cells[static_cast<std::size_t>(uni(0, static_cast<long>(cells.size()) - 1))];
+      return "(" + std::to_string(c.row) + "," + std::to_string(c.col) + ")";
+    };
+    auto window = [&](long from) {
+      const long a = std::max<long>(0, from + uni(-8, 25));
+      return "[" + std::to_string(a) + "," + std::to_string(a + uni(0, 12)) + "]";
+    };
+    std::string mission;
+    const int terms = static_cast<int>(uni(1, 3));
+    for (int k = 0; k < terms; ++k) {
+      if (!mission.empty()) mission += " & ";
+      const long kind = uni(0, 9);
+      const RobotSpec& other = *heavy[static_cast<std::size_t>(uni(0, static_cast<long>(heavy.size()) - 1))];
+      if (kind < 6 || other.name == r.name) {
+        mission += std::string(uni(0, 1) ? "F" : "G") + window(at) + " " + r.name + "@" + cell_of(r);
+      } else if (kind < 9) {
+        mission += std::string(uni(0, 1) ? "F" : "G") + window(at + 20) + " " + other.name + "@" + cell_of(other);
+      } else {
+        const std::string c = cell_of(r);
+        mission += std::string(uni(0, 1) ? "F" : "G") + window(at + 20) + " (" + r.name + "@" + c + " & " + other.name +
+                   "@" + c + ")";
+      }
+    }
+    horizon = std::max(horizon, at);
+    tasks << "  - {at: " << at << ", robot: " << r.name << ", mission: \"" << mission << "\"}\n";
+  }
+  y << base << "horizon: " << horizon + uni(0, 40) + 1 << "\ntasks:\n" << tasks.str();
+  return y.str();
+}
+
+/// Whether the formula `text` (cells as written, e.g. "(1,2)" or named) holds on `paths`.
+bool holds(const Scenario& sc, const std::map<std::string, TimedPath>& paths, const std::string& text) {
+  auto parsed = parse_formula(text);
+  if (!parsed) throw InvalidArgument("does not parse: " + text);
+  auto resolved = resolve_cells(parsed.value(), sc);
+  if (!resolved) throw InvalidArgument("does not resolve: " + text);
+  return Monitor(paths, sc.ticks_per_unit).holds(resolved.value(), 0);
+}
+
+struct Tally {
+  int skipped = 0, runs = 0, tasks = 0, own_accepted = 0, own_refused = 0, produced = 0, premise = 0, premise_with_tasks = 0;
+};
+
+TEST(OnlineTasks, NothingAcceptedIsEverBrokenAndEverythingAcceptedHolds) {
+  const int runs = runs_from_env(1500);
+  Tally tally;
+  for (std::uint64_t seed = first_seed(); seed < first_seed() + static_cast<std::uint64_t>(runs); ++seed) {
+    const std::string base = testing::soundness_scenario_yaml(seed);
+    auto base_sc = load_scenario(base, "online.yaml");
+    ASSERT_TRUE(base_sc.ok()) << base_sc.error().format();
+    const std::string yaml = with_tasks(base, base_sc.value(), seed);
+    auto loaded = load_scenario(yaml, "online.yaml");
+    ASSERT_TRUE(loaded.ok()) << "seed " << seed << ": " << loaded.error().format() << "\n" << yaml;
+    const Scenario& sc = loaded.value();
+    if (auto bad = first_invalid_formula(sc)) {
+      // A random task outside the fragment (e.g. a meet on a cell the partner cannot share) is
+      // refused by the loader's checks; that is covered elsewhere.
+      ++tally.skipped;
+      continue;
+    }
+    // The requests each robot's mission issues (decompose()); the tasks' come from their events.
+    bool every_plan = true;
+    std::set<std::pair<std::string, std::string>> expected = testing::mission_requests(sc, every_plan);
+    testing::InProcessRun run;
+    try {
+      run = testing::run_in_process(sc);
+    } catch (const std::exception& e) {
+      FAIL() << "seed " << seed << " threw: " << e.what() << "\n" << yaml;
+    }
+    const Recording& rec = run.rec;
+    const TraceProblems problems = check_trace(run.trace);
+    ASSERT_TRUE(problems.problems.empty()) << "seed " << seed << ": " << problems.problems.front() << "\n" << yaml;
+    ++tally.runs;
+
+    std::set<std::pair<std::string, std::string>> accepted;
+    bool every_task_own = true;
+    int task_events = 0;
+    for (const TraceEvent& e : rec.events) {
+      if (e.type == EventKind::NoSolution) every_plan = false;
+      // Everything a robot held at any time, held to the end: nothing accepted is broken later.
+      if (e.ok && (e.type == EventKind::Plan || e.type == EventKind::Replan || e.type == EventKind::Task) &&
+          !e.mission.empty()) {
+        EXPECT_TRUE(holds(sc, rec.paths, e.mission))
+            << "seed " << seed << ": " << e.robot << " accepted " << e.mission << " at tick " << e.tick
+            << " and the final run breaks it\n"
+            << yaml;
+      }
+      if (e.type == EventKind::Replan)
+        for (std::size_t i = 0; i < e.requests.size(); ++i)
+          if (e.outcomes[i].accepted) accepted.insert({e.robot, e.requests[i]});
+      if (e.type == EventKind::Task) {
+        ++task_events;
+        ++tally.tasks;
+        (e.ok ? tally.own_accepted : tally.own_refused) += 1;
+        every_task_own = every_task_own && e.ok;
+        for (std::size_t i = 1; i < e.requests.size(); ++i) {
+          ++tally.produced;
+          // The target is the robot the request constrains: its atoms name only it.
+          for (const RobotSpec& r : sc.robots)
+            if (e.requests[i].find(r.name + "@") != std::string::npos) expected.insert({r.name, e.requests[i]});
+        }
+      }
+    }
+    EXPECT_EQ(task_events, static_cast<int>(sc.tasks.size())) << "seed " << seed << ": a task never reached its robot";
+    const bool premise = every_plan && every_task_own &&
+                         std::includes(accepted.begin(), accepted.end(), expected.begin(), expected.end());
+    if (!premise) continue;
+    ++tally.premise;
+    if (task_events > 0) ++tally.premise_with_tasks;
+    for (const auto& [robot, v] : rec.verdict)
+      EXPECT_TRUE(v.satisfied) << "seed " << seed << ": everything accepted but " << robot << "'s mission fails\n" << yaml;
+    for (const TaskSpec& t : sc.tasks)
+      EXPECT_TRUE(holds(sc, rec.paths, t.mission))
+          << "seed " << seed << ": everything accepted but the task " << t.mission << " of " << t.robot << " fails\n"
+          << yaml;
+  }
+  std::cout << "[ online ] " << tally.runs << " runs (" << tally.skipped << " scenarios skipped: a task outside the fragment), " << tally.tasks << " tasks: own part accepted "
+            << tally.own_accepted << ", refused " << tally.own_refused << "; " << tally.produced
+            << " requests produced; everything accepted in " << tally.premise << " runs (" << tally.premise_with_tasks
+            << " with tasks)\n";
+  EXPECT_LT(tally.skipped, runs / 10);
+  EXPECT_GT(tally.own_accepted, tally.tasks / 5);
+  EXPECT_GT(tally.own_refused, 0);
+  EXPECT_GT(tally.premise_with_tasks, runs / 50);
+}
+
+}  // namespace
+}  // namespace mitl
