@@ -73,6 +73,26 @@ void AgileAgent::start_sweep(Cell from) {
   mode_ = Mode::Sweep;
 }
 
+bool AgileAgent::continues() const {
+  // Continual exchange (docs/design.md "Online tasks"): with a horizon, rounds follow each other
+  // until it, as long as a region of the chain has a heavy robot to collect from. Not with a
+  // partition meeting: the relays happen once (one meeting cell and deadline per run).
+  if (!sc_.horizon || now_ >= *sc_.horizon || ctx_->plan.meets()) return false;
+  for (std::size_t i = 0; i < sc_.regions.size(); ++i)
+    if (ctx_->chain[i] && !owner(static_cast<int>(i)).empty()) return true;
+  return false;
+}
+
+void AgileAgent::begin_round1() {
+  round_ = 1;
+  for (std::size_t i = 0; i < sc_.regions.size(); ++i) {
+    visited_[i] = !ctx_->chain[i];
+    reopened_[i] = false;
+  }
+  collected_.clear();
+  region_ = -1;
+}
+
 void AgileAgent::begin_round2() {
   round_ = 2;
   for (std::size_t i = 0; i < sc_.regions.size(); ++i) visited_[i] = !ctx_->deliver[i];
@@ -123,6 +143,10 @@ void AgileAgent::next_region(Cell from) {
                      : closest_region(sc_.regions, visited_, from,
                                       SweepParams{me_->sensing_radius, me_->hatch, me_->flies, sc_.metric});
     if (region_ >= 0) break;
+    if (round_ == 2 && continues()) {
+      begin_round1();
+      continue;
+    }
     if (round_ == 2) {
       mode_ = Mode::Done;
       route_.clear();

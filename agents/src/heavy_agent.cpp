@@ -46,6 +46,7 @@ HeavyAgent::HeavyAgent(std::shared_ptr<const SharedKnowledge> shared, const std:
   for (const TaskSpec& t : tasks_)
     if (t.robot != robot) throw InvalidArgument("HeavyAgent: a task of " + t.robot + " given to " + robot);
   std::stable_sort(tasks_.begin(), tasks_.end(), [](const TaskSpec& a, const TaskSpec& b) { return a.at < b.at; });
+  continual_ = sc_.horizon.has_value();
   const RobotSpec* me = sc_.robot(robot);
   if (!me || me->kind != RobotKind::Heavy) throw InvalidArgument("HeavyAgent: " + robot + " is not a heavy robot");
   // Its bundle goes to the collector of its region (agile_plan.hpp: every robot derives the same
@@ -273,7 +274,9 @@ Decision HeavyAgent::act(const Observation& obs) {
   // collector of our region while in range; requests queued after a bundle was handed over
   // make the next bundle.
   const bool agile_linked = !agile_.empty() && std::find(obs.linked.begin(), obs.linked.end(), agile_) != obs.linked.end();
-  if (agile_linked && bundle_acked_ && !pending_.empty()) {
+  const bool again = continual_ && !was_linked_;  // a new visit of the collector
+  was_linked_ = agile_linked;
+  if (agile_linked && bundle_acked_ && (again || !pending_.empty())) {
     outgoing_ = std::move(pending_);
     pending_.clear();
     bundle_seq_ = 0;

@@ -110,16 +110,22 @@ struct Tally {
   int skipped = 0, runs = 0, tasks = 0, own_accepted = 0, own_refused = 0, produced = 0, premise = 0, premise_with_tasks = 0;
 };
 
-TEST(OnlineTasks, NothingAcceptedIsEverBrokenAndEverythingAcceptedHolds) {
-  const int runs = runs_from_env(1500);
+/// The property over `runs` scenarios of the family `o`, from the first seed on.
+Tally check_family(const testing::SoundnessOptions& o, int runs) {
   Tally tally;
   for (std::uint64_t seed = first_seed(); seed < first_seed() + static_cast<std::uint64_t>(runs); ++seed) {
-    const std::string base = testing::soundness_scenario_yaml(seed);
+    const std::string base = testing::soundness_scenario_yaml(seed, o);
     auto base_sc = load_scenario(base, "online.yaml");
-    ASSERT_TRUE(base_sc.ok()) << base_sc.error().format();
+    if (!base_sc.ok()) {
+      ADD_FAILURE() << base_sc.error().format();
+      return tally;
+    }
     const std::string yaml = with_tasks(base, base_sc.value(), seed);
     auto loaded = load_scenario(yaml, "online.yaml");
-    ASSERT_TRUE(loaded.ok()) << "seed " << seed << ": " << loaded.error().format() << "\n" << yaml;
+    if (!loaded.ok()) {
+      ADD_FAILURE() << "seed " << seed << ": " << loaded.error().format() << "\n" << yaml;
+      return tally;
+    }
     const Scenario& sc = loaded.value();
     if (auto bad = first_invalid_formula(sc)) {
       // A random task outside the fragment (e.g. a meet on a cell the partner cannot share) is
@@ -134,11 +140,15 @@ TEST(OnlineTasks, NothingAcceptedIsEverBrokenAndEverythingAcceptedHolds) {
     try {
       run = testing::run_in_process(sc);
     } catch (const std::exception& e) {
-      FAIL() << "seed " << seed << " threw: " << e.what() << "\n" << yaml;
+      ADD_FAILURE() << "seed " << seed << " threw: " << e.what() << "\n" << yaml;
+      return tally;
     }
     const Recording& rec = run.rec;
     const TraceProblems problems = check_trace(run.trace);
-    ASSERT_TRUE(problems.problems.empty()) << "seed " << seed << ": " << problems.problems.front() << "\n" << yaml;
+    if (!problems.problems.empty()) {
+      ADD_FAILURE() << "seed " << seed << ": " << problems.problems.front() << "\n" << yaml;
+      return tally;
+    }
     ++tally.runs;
 
     std::set<std::pair<std::string, std::string>> accepted;
@@ -183,14 +193,40 @@ TEST(OnlineTasks, NothingAcceptedIsEverBrokenAndEverythingAcceptedHolds) {
           << "seed " << seed << ": everything accepted but the task " << t.mission << " of " << t.robot << " fails\n"
           << yaml;
   }
-  std::cout << "[ online ] " << tally.runs << " runs (" << tally.skipped << " scenarios skipped: a task outside the fragment), " << tally.tasks << " tasks: own part accepted "
+  std::cout << "[ online " << (o.agiles == 1 ? std::string("1 agile") : std::to_string(o.agiles) + " agile, " + o.strategy + ", " + o.exchange) << " ] " << tally.runs << " runs (" << tally.skipped << " scenarios skipped: a task outside the fragment), " << tally.tasks << " tasks: own part accepted "
             << tally.own_accepted << ", refused " << tally.own_refused << "; " << tally.produced
             << " requests produced; everything accepted in " << tally.premise << " runs (" << tally.premise_with_tasks
             << " with tasks)\n";
+  return tally;
+}
+
+void expect_meaningful(const Tally& tally, int runs) {
   EXPECT_LT(tally.skipped, runs / 10);
   EXPECT_GT(tally.own_accepted, tally.tasks / 5);
   EXPECT_GT(tally.own_refused, 0);
   EXPECT_GT(tally.premise_with_tasks, runs / 50);
+}
+
+TEST(OnlineTasks, NothingAcceptedIsEverBrokenAndEverythingAcceptedHolds) {
+  const int runs = runs_from_env(1500);
+  expect_meaningful(check_family({}, runs), runs);
+}
+
+// The same with two or three agile robots under both strategies and every exchange policy:
+// staggered robots keep making rounds until the horizon; partition robots, whose relays happen
+// once, make their two rounds (docs/design.md "Online tasks").
+TEST(OnlineTasks, SeveralAgileRobotsBreakNothingEither) {
+  const int runs = std::max(1, runs_from_env(1500) / 5);
+  for (const char* strategy : {"staggered", "partition"})
+    for (const char* exchange : {"paper", "eager", "direct"}) {
+      testing::SoundnessOptions o;
+      o.agiles = 2 + static_cast<int>(std::string(exchange) == "eager");
+      o.strategy = strategy;
+      o.exchange = exchange;
+      const Tally t = check_family(o, runs);
+      EXPECT_EQ(t.runs + t.skipped, runs);
+      EXPECT_GT(t.own_accepted, 0);
+    }
 }
 
 }  // namespace

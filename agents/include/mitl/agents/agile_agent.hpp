@@ -55,6 +55,10 @@ class AgileAgent : public PromisingAgent {
   [[nodiscard]] RadioMessage requests_to(const std::string& recipient, const InFlight& bundle) const;
   [[nodiscard]] bool needs(const std::string& heavy) const;  ///< exchange still due this round
   void next_region(Cell from);
+  /// With a horizon not yet reached: another collect round follows the delivery round.
+  [[nodiscard]] bool continues() const;
+  /// A new collect round over the chain (continual exchange).
+  void begin_round1();
   /// Round 2 from `from`: the regions it delivers to count as unvisited.
   void begin_round2();
   /// At or on the way to the meeting cell: relays to the agile robots in range, and whether it

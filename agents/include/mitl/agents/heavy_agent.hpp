@@ -87,6 +87,10 @@ class HeavyAgent : public PromisingAgent {
   std::vector<Request> pending_;           ///< requests for the bundle after it (online tasks)
   std::vector<TaskSpec> tasks_;            ///< its online tasks, arrival order
   std::size_t next_task_ = 0;              ///< the first not taken up yet
+  /// Continual exchange (the scenario has a horizon): a new bundle, possibly empty, each time
+  /// its collector comes into range again, so every collect round hears from it.
+  bool continual_ = false;
+  bool was_linked_ = false;                ///< its collector was in range at the previous tick
   std::uint32_t next_seq_ = 1;
   std::uint32_t bundle_seq_ = 0;          ///< seq of the request bundle for the agile robot
   bool bundle_acked_ = false;
