@@ -27,7 +27,7 @@ echo "== unit tests under AddressSanitizer + UndefinedBehaviorSanitizer"
 mitl_build "$MITL_ROOT/build-asan" -DCMAKE_BUILD_TYPE=Debug -DMITL_SANITIZE=ON -DMITL_WITH_DDS=OFF -DMITL_BUILD_BENCH=OFF
 # The soundness property runs 5000 scenarios in the release build above, 400 under the sanitizers;
 # the multi-agile property 100 per family above, 30 under them (it took 4 min at 100).
-MITL_SOUNDNESS_RUNS=400 MITL_MULTI_AGILE_RUNS=30 MITL_RESTART_RUNS=60 MITL_JOURNAL_RUNS=15 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+MITL_SOUNDNESS_RUNS=400 MITL_ONLINE_RUNS=150 MITL_MULTI_AGILE_RUNS=30 MITL_RESTART_RUNS=60 MITL_JOURNAL_RUNS=15 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest -E '_smoke$' --test-dir "$MITL_ROOT/build-asan" -L unit --output-on-failure -j "$MITL_JOBS" --timeout 900
 
 echo "== fuzz targets (libFuzzer, short runs)"

@@ -7,6 +7,8 @@
 
 #include "mitl/exchange/scenario_sweep.hpp"
 #include "mitl/exchange/sweep.hpp"
+#include "mitl/formula/mission.hpp"
+#include "mitl/formula/monitor.hpp"
 #include "mitl/experiment/run_metrics.hpp"
 #include "sweep_report.hpp"
 
@@ -45,6 +47,13 @@ int print_run_summary(std::ostream& out, const Scenario& sc, const Recording& re
         for (const auto& r : e.requests) out << "  [" << r << "]";
         out << "\n";
       }
+    } else if (e.type == EventKind::Task && !e.requests.empty() && e.outcomes.size() == e.requests.size()) {
+      const RequestOutcome& own = e.outcomes[0];
+      out << e.robot << " given task [" << e.requests[0] << "] at " << when(e.tick) << ": own part "
+          << (own.accepted ? "taken" : std::string("refused (") + to_string(own.reason) +
+                                           (own.detail.empty() ? "" : ": " + own.detail) + ")");
+      if (e.requests.size() > 1) out << "; " << e.requests.size() - 1 << " request(s) for others handed on";
+      out << "\n";
     } else if (e.type == EventKind::Drop) {
       out << e.robot << " dropped at " << when(e.tick) << ": " << e.reason << "\n";
     } else if (e.type == EventKind::NoSolution) {
@@ -60,13 +69,22 @@ int print_run_summary(std::ostream& out, const Scenario& sc, const Recording& re
     // The bounds only (the exact evasion checks are `mitl check`'s business); the fastest heavy
     // robot decides Eq. 8.
     const ScenarioSweep sw = scenario_sweep(sc, false).value();
-    out << "exchange finished at " << when(last_event) << "; worst-case bound " << when(sw.t_worst)
-        << (last_event <= sw.t_worst ? " (within)" : " (EXCEEDED)")
-        << (sw.agile_count == 1 ? " [R0 as implemented: re-sweeps and exchange waits included]\n"
-                                : " [the agile robots as implemented: re-sweeps, exchange waits and meeting included]\n");
-    out << "  the paper's t_total (Lemma IV-5) = " << when(sw.t_total)
-        << (last_event <= sw.t_total ? " (within)" : " (beyond)")
-        << ": one sweep per region, no waits; not a guarantee for this implementation\n";
+    if (sw.latency_bound) {
+      // Continual exchange: rounds go on until the horizon, so the two-round bounds say nothing.
+      out << "exchange continual until the horizon t=" << sc.horizon_text << "; last exchange event at "
+          << when(last_event) << "\n";
+    } else {
+      out << "exchange finished at " << when(last_event) << "; worst-case bound " << when(sw.t_worst)
+          << (last_event <= sw.t_worst ? " (within)" : " (EXCEEDED)")
+          << (sw.agile_count == 1 ? " [R0 as implemented: re-sweeps and exchange waits included]\n"
+                                  : " [the agile robots as implemented: re-sweeps, exchange waits and meeting included]\n");
+      out << "  the paper's t_total (Lemma IV-5) = " << when(sw.t_total)
+          << (last_event <= sw.t_total ? " (within)" : " (beyond)")
+          << ": one sweep per region, no waits; not a guarantee for this implementation\n";
+    }
+    if (sw.latency_bound)
+      out << "  delivery latency bound (continual exchange until the horizon): " << static_cast<double>(*sw.latency_bound) / k
+          << " time units (" << *sw.latency_bound << " ticks) from a task producing a request to its delivery\n";
     for (const AgileDetection& d : sw.detection)
       if (!d.eq8_holds)
         out << "  Eq. 8 does not hold at the fastest heavy robot's speed: " << d.robot
@@ -81,11 +99,27 @@ int print_run_summary(std::ostream& out, const Scenario& sc, const Recording& re
       if (!t.satisfied) out << "  [" << (t.undecided ? "undecided" : "violated") << ": " << t.term << "]";
     out << "\n";
   }
+  // Each task judged by the Monitor on the recorded run, as a mission is (a task whose own part
+  // was refused may still hold, or not).
+  bool tasks_hold = true;
+  if (!sc.tasks.empty() && !rec.truncated) {
+    const Monitor monitor(rec.paths, sc.ticks_per_unit);
+    for (std::size_t i = 0; i < sc.tasks.size(); ++i) {
+      const auto m = analyze_task(sc, i);
+      if (!m) continue;  // validated before the run
+      const bool ok = monitor.holds(m->formula, 0);
+      tasks_hold = tasks_hold && ok;
+      out << "task at t=" << sc.tasks[i].at_text << " for " << sc.tasks[i].robot << ": " << (ok ? "holds" : "VIOLATED")
+          << "  [" << sc.tasks[i].mission << "]\n";
+    }
+  }
   if (rec.truncated && !rec.paths.empty())
     out << "the run was cut short at tick " << rec.paths.begin()->second.ticks() - 1
         << ": a term whose window had not closed is undecided\n";
   out << "verdict: "
-      << (all ? "all missions hold" : undecided && rec.truncated ? "not every mission was decided before the run ended"
+      << (all ? (tasks_hold ? (sc.tasks.empty() ? "all missions hold" : "all missions and tasks hold")
+                            : "all missions hold, some task does not")
+              : undecided && rec.truncated ? "not every mission was decided before the run ended"
                                                                   : "some mission does not hold")
       << "\n";
   out << "trace: " << trace_path << "  (" << std::setprecision(3) << wall_s << " s wall)\n";

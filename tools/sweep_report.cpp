@@ -179,6 +179,14 @@ void print_sweep_report(std::ostream& out, const Scenario& sc) {
       out << "note: " << who << "the exact check proves detection at this ratio all the same\n";
     }
   }
+  if (sw->latency_bound) {
+    out << "  delivery latency bound " << *sw->latency_bound << " ticks = " << static_cast<double>(*sw->latency_bound) / k
+        << " time units (continual exchange until the horizon: 2 x worst case; a request a task produces at t is "
+           "delivered by t + bound when detection holds and t + worst case is before the horizon)\n";
+  } else if (sc.horizon) {
+    out << "  no delivery latency bound: the partition meeting happens once, so these agile robots make two rounds "
+           "(docs/design.md \"Online tasks\")\n";
+  }
 }
 
 }  // namespace mitl::cli

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "mitl/exchange/sweep.hpp"
 #include "mitl/exchange/task_intake.hpp"
 #include "mitl/planning/replan.hpp"
 #include "mitl/planning/synth.hpp"
@@ -67,6 +68,42 @@ void HeavyAgent::set_plan(TimedPath plan, Tick start) {
   // Held as its changes: a plan spans the run's horizon but moves once per step at most.
   plan_ = std::move(plan);
   plan_start_ = start;
+  if (continual_) return_home();
+}
+
+void HeavyAgent::return_home() {
+  // Continual exchange: the collector looks for the robot in its region, round after round.
+  // A run that ends elsewhere (a request or task asked for a cell outside) goes back once
+  // every obligation's window is over; with an unbounded window nothing is free to move.
+  Tick last = plan_start_;
+  for (const MissionTerm& t : obligations_) {
+    if (t.interval.unbounded()) return;
+    last = std::max(last, t.hi);
+  }
+  const RobotSpec& me = *sc_.robot(name_);
+  const Region& home = *sc_.region(me.region);
+  const Cell end = plan_.back();
+  if (home.contains(end)) return;
+  const std::vector<int> dist = free_distances(sc_.grid, end);
+  std::optional<Cell> target;
+  int best = -1;
+  for (int r = home.row_lo; r <= home.row_hi; ++r)
+    for (int c = home.col_lo; c <= home.col_hi; ++c) {
+      const int d = dist[static_cast<std::size_t>(sc_.grid.index(Cell{r, c}))];
+      if (d >= 0 && (best < 0 || d < best)) {
+        best = d;
+        target = Cell{r, c};
+      }
+    }
+  if (!target) return;  // its region cannot be reached from there
+  const Tick step = me.step_ticks;
+  // The first move lands on a step boundary after both the plan's end and the last window.
+  Tick t = std::max(last, plan_start_ + plan_.ticks() - 1) + 1;
+  t = (t + step - 1) / step * step;
+  for (const Cell& c : travel(sc_.grid, end, *target, false)) {
+    plan_.append(t - plan_start_, c);
+    t += step;
+  }
 }
 
 Cell HeavyAgent::planned(Tick t) const {

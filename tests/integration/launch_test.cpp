@@ -234,6 +234,31 @@ TEST_P(LaunchOver, ThreeAgileRobotsGiveTheSingleProcessTrace) {
   EXPECT_EQ(relayed.size(), 6u) << "every agile robot hands every other one its relay";
 }
 
+// Online tasks (issue 21): every heavy process takes its tasks up at their arrival and the agile
+// robot keeps making rounds until the horizon; over every vendor the trace is the single
+// process's, with every task taken, every request it produced delivered, and everything held.
+TEST_P(LaunchOver, OnlineTasksGiveTheSingleProcessTrace) {
+  const std::string online = std::string(MITL_SOURCE_DIR) + "/deploy/scenarios/case_study_online.yaml";
+  nlohmann::json a, b;
+  ASSERT_NO_FATAL_FAILURE(sim_then_launch("online", online, "", a, b));
+  mitl::testing::expect_trace_equal_apart_from_run(a, b);
+  int tasks = 0;
+  std::set<std::string> produced, delivered;
+  for (const auto& e : b["events"]) {
+    if (e["type"] == "task") {
+      ++tasks;
+      EXPECT_TRUE(e["accepted"].get<bool>()) << e.dump();
+      for (std::size_t i = 1; i < e["requests"].size(); ++i) produced.insert(e["requests"][i].get<std::string>());
+    }
+    if (e["type"] == "deliver")
+      for (const auto& q : e["requests"]) delivered.insert(q.get<std::string>());
+  }
+  EXPECT_EQ(tasks, 4);
+  EXPECT_EQ(produced.size(), 3u);
+  for (const std::string& q : produced) EXPECT_TRUE(delivered.count(q)) << q << " was never delivered";
+  for (const auto& [robot, v] : b["verdict"].items()) EXPECT_TRUE(v["satisfied"].get<bool>()) << robot;
+}
+
 // `--exchange` overrides the scenario's policy in every process, not only in the world: each
 // policy gives `mitl sim --exchange`'s trace, and eager's and direct's differ from paper's
 // (eager delivers in round 1).

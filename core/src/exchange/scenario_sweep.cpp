@@ -32,6 +32,7 @@ std::optional<ScenarioSweep> scenario_sweep(const Scenario& sc, bool exact) {
   const ExchangeBounds eb = exchange_bounds(sc, plan, out.heavy_step);
   out.t_worst = eb.t_worst;
   out.t_total = eb.t_total;
+  if (sc.horizon && !plan.meets()) out.latency_bound = 2 * eb.t_worst;
   const std::vector<const RobotSpec*> agiles = sc.agiles();
   out.agile_count = static_cast<int>(agiles.size());
 

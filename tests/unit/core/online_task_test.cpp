@@ -21,6 +21,7 @@
 #include "mitl/formula/formula_parser.hpp"
 #include "mitl/formula/mission.hpp"
 #include "mitl/formula/monitor.hpp"
+#include "mitl/exchange/scenario_sweep.hpp"
 #include "mitl/formula/verdict.hpp"
 #include "mitl/trace/trace.hpp"
 #include "mitl/world/lockstep.hpp"
@@ -93,7 +94,11 @@ std::string with_tasks(const std::string& base, const Scenario& sc, std::uint64_
     horizon = std::max(horizon, at);
     tasks << "  - {at: " << at << ", robot: " << r.name << ", mission: \"" << mission << "\"}\n";
   }
-  y << base << "horizon: " << horizon + uni(0, 40) + 1 << "\ntasks:\n" << tasks.str();
+  // Half the runs end soon after the last arrival; the others last long enough for the
+  // continual exchange to deliver what the tasks produced (up to three round pairs more).
+  const std::optional<ScenarioSweep> sw = scenario_sweep(sc, false);
+  const long pair = sw ? sw->t_worst / sc.ticks_per_unit + 1 : 0;
+  y << base << "horizon: " << horizon + (uni(0, 1) ? uni(0, 40) : uni(pair, 3 * pair)) + 1 << "\ntasks:\n" << tasks.str();
   return y.str();
 }
 
@@ -107,6 +112,7 @@ bool holds(const Scenario& sc, const std::map<std::string, TimedPath>& paths, co
 }
 
 struct Tally {
+  int latency_checked = 0;  ///< produced requests whose delivery the latency bound covers
   int skipped = 0, runs = 0, tasks = 0, own_accepted = 0, own_refused = 0, produced = 0, premise = 0, premise_with_tasks = 0;
 };
 
@@ -181,6 +187,25 @@ Tally check_family(const testing::SoundnessOptions& o, int runs) {
       }
     }
     EXPECT_EQ(task_events, static_cast<int>(sc.tasks.size())) << "seed " << seed << ": a task never reached its robot";
+    // The printed latency bound: a request a task produces at t is delivered by t + bound
+    // when detection holds and the round pair that collects it starts before the horizon.
+    const std::optional<ScenarioSweep> sw = scenario_sweep(sc);
+    if (sw && sw->latency_bound && (sw->exact_all_hold || sw->eq8_all_hold)) {
+      for (const TraceEvent& e : rec.events) {
+        if (e.type != EventKind::Task || e.tick + sw->t_worst >= *sc.horizon) continue;
+        for (std::size_t i = 1; i < e.requests.size(); ++i) {
+          bool delivered = false;
+          for (const TraceEvent& d : rec.events)
+            if (d.type == EventKind::Deliver && d.tick >= e.tick && d.tick <= e.tick + *sw->latency_bound &&
+                std::find(d.requests.begin(), d.requests.end(), e.requests[i]) != d.requests.end())
+              delivered = true;
+          ++tally.latency_checked;
+          EXPECT_TRUE(delivered) << "seed " << seed << ": " << e.requests[i] << " produced at tick " << e.tick
+                                 << " not delivered within the bound " << *sw->latency_bound << "\n"
+                                 << yaml;
+        }
+      }
+    }
     const bool premise = every_plan && every_task_own &&
                          std::includes(accepted.begin(), accepted.end(), expected.begin(), expected.end());
     if (!premise) continue;
@@ -195,13 +220,14 @@ Tally check_family(const testing::SoundnessOptions& o, int runs) {
   }
   std::cout << "[ online " << (o.agiles == 1 ? std::string("1 agile") : std::to_string(o.agiles) + " agile, " + o.strategy + ", " + o.exchange) << " ] " << tally.runs << " runs (" << tally.skipped << " scenarios skipped: a task outside the fragment), " << tally.tasks << " tasks: own part accepted "
             << tally.own_accepted << ", refused " << tally.own_refused << "; " << tally.produced
-            << " requests produced; everything accepted in " << tally.premise << " runs (" << tally.premise_with_tasks
+            << " requests produced (" << tally.latency_checked << " within reach of the latency bound)" << "; everything accepted in " << tally.premise << " runs (" << tally.premise_with_tasks
             << " with tasks)\n";
   return tally;
 }
 
 void expect_meaningful(const Tally& tally, int runs) {
   EXPECT_LT(tally.skipped, runs / 10);
+  EXPECT_GT(tally.latency_checked, runs / 10);
   EXPECT_GT(tally.own_accepted, tally.tasks / 5);
   EXPECT_GT(tally.own_refused, 0);
   EXPECT_GT(tally.premise_with_tasks, runs / 50);

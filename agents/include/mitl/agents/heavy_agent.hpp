@@ -58,6 +58,9 @@ class HeavyAgent : public PromisingAgent {
   void promise(const Observation& obs, Decision& d) const override;
   /// Sets the plan followed from tick `start`, and where its cell changes.
   void set_plan(TimedPath plan, Tick start);
+  /// With continual exchange: extends the plan back into the robot's region after its last
+  /// window, when it ends outside.
+  void return_home();
   void start(const Observation& obs, Decision& out);
   void on_delivery(const RadioMessage& msg, const Observation& obs, Decision& out);
   /// Alg. 1 on an online task (task_intake.hpp): its own part joins the obligations only if

@@ -55,6 +55,14 @@ struct ScenarioSweep {
   /// Lemma IV-5 generalised to the scenario's agile robots and strategy (ExchangeBounds::
   /// t_total); bounds.t_total for one agile robot.
   Tick t_total = 0;
+  /// Continual exchange (a scenario with a horizon, docs/design.md "Online tasks"): a request
+  /// a task produces at tick t is delivered by t + latency_bound when every agile robot
+  /// finds the heavy robots it sweeps (the speed condition) and t + t_worst is before the
+  /// horizon: a round pair (collect, deliver) lasts at most t_worst from anywhere, the one
+  /// under way at t may have passed the robot already, and the next one collects and delivers
+  /// it; so 2 t_worst. nullopt without a horizon, or with a partition meeting (its relays
+  /// happen once: no continual exchange).
+  std::optional<Tick> latency_bound;
   /// Number of agile robots; params, agile_step, bounds, exact and at_actual are the first one's.
   int agile_count = 1;
   /// Eq. 8 and the exact check for every agile robot, in scenario order (the first one's
