@@ -6,6 +6,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "mitl/formula/mission.hpp"
+#include "mitl/formula/monitor.hpp"
 #include "trace_json.hpp"
 
 namespace mitl {
@@ -200,6 +202,60 @@ Json verdict_json(const std::map<std::string, RobotVerdict>& verdict) {
 
 }  // namespace trace_detail
 
+namespace {
+
+/// The scenario's online tasks with what became of them (docs/trace.md "Tasks"): per task its
+/// arrival, its own part's outcome and, per request it produced, the ticks it was collected and
+/// delivered (the first collect / deliver event carrying it at or after the task; null when
+/// none); `holds`: the task's formula on the recorded run, by the Monitor.
+Json tasks_json(const Scenario& sc, const Recording& rec) {
+  Json out = Json::array();
+  std::vector<bool> used(rec.events.size(), false);  // task events already matched
+  std::optional<Monitor> monitor;
+  if (!rec.paths.empty() && !rec.truncated) monitor.emplace(rec.paths, sc.ticks_per_unit);
+  for (std::size_t i = 0; i < sc.tasks.size(); ++i) {
+    const TaskSpec& t = sc.tasks[i];
+    Json j;
+    j["at"] = t.at;
+    j["robot"] = t.robot;
+    j["mission"] = t.mission;
+    const TraceEvent* ev = nullptr;
+    for (std::size_t k = 0; k < rec.events.size() && !ev; ++k) {
+      const TraceEvent& e = rec.events[k];
+      if (!used[k] && e.type == EventKind::Task && e.robot == t.robot && e.tick >= t.at && !e.requests.empty() &&
+          e.requests[0] == t.mission) {
+        used[k] = true;
+        ev = &e;
+      }
+    }
+    j["taken_at"] = ev ? Json(ev->tick) : Json(nullptr);
+    j["accepted"] = ev != nullptr && ev->ok;
+    Json requests = Json::array();
+    if (ev) {
+      for (std::size_t q = 1; q < ev->requests.size(); ++q) {
+        auto first = [&](EventKind kind) -> Json {
+          for (const TraceEvent& e : rec.events)
+            if (e.type == kind && e.tick >= ev->tick &&
+                std::find(e.requests.begin(), e.requests.end(), ev->requests[q]) != e.requests.end())
+              return e.tick;
+          return nullptr;
+        };
+        requests.push_back(Json{{"request", ev->requests[q]}, {"collected", first(EventKind::Collect)},
+                                {"delivered", first(EventKind::Deliver)}});
+      }
+    }
+    j["requests"] = std::move(requests);
+    if (monitor) {
+      const auto m = analyze_task(sc, i);
+      if (m) j["holds"] = monitor->holds(m->formula, 0);
+    }
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string write_trace(const Scenario& sc, const Recording& rec, const RunInfo& run) {
   Json j;
   j["format"] = "mitl-trace/1";
@@ -229,6 +285,8 @@ std::string write_trace(const Scenario& sc, const Recording& rec, const RunInfo&
   for (const TraceEvent& e : rec.events) events.push_back(event_json(e));
   j["events"] = std::move(events);
   j["verdict"] = trace_detail::verdict_json(rec.verdict);
+  if (sc.horizon) j["horizon"] = *sc.horizon;
+  if (!sc.tasks.empty()) j["tasks"] = tasks_json(sc, rec);
   j["run"] = run_json(run);
   // Invalid UTF-8 (e.g. a reason string off the wire) is replaced, which keeps the writer total.
   std::string out;

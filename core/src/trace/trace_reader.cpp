@@ -40,7 +40,7 @@ int nesting(std::string_view text) {
 
 const std::vector<std::string> kTopLevel = {"format",  "scenario", "ticks_per_unit", "map",
                                             "regions", "cells",    "sensing",        "exchange", "agile_strategy", "truncated",
-                                            "robots",  "events",   "verdict",        "run"};
+                                            "robots",  "events",   "verdict",        "run",      "horizon",        "tasks"};
 
 class Reader {
  public:
