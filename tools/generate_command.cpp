@@ -21,6 +21,7 @@ struct GenerateOptions {
   std::string strategy = "partition";
   bool collab_given = false;
   bool strategy_given = false;
+  std::string tasks;  ///< "poisson:RATE"
   std::string out = "-";
 };
 
@@ -46,6 +47,15 @@ int run_generate(GenerateOptions o) {
   if (o.strategy_given) o.gen.strategy = agile_strategy_from(o.strategy).value_or(AgileStrategy::Partition);
   if (o.gen.style == GeneratorStyle::Paper && o.collab_given)
     fail("--collab: only for --style family (the paper style draws its collaborative terms at random)");
+  if (!o.tasks.empty()) {
+    static const std::regex form(R"(poisson:([0-9]+(\.[0-9]+)?))");
+    std::smatch m;
+    if (!std::regex_match(o.tasks, m, form))
+      fail("--tasks: '" + o.tasks + "' is not poisson:RATE (tasks per time unit, e.g. poisson:0.05)");
+    o.gen.task_rate = std::stod(m[1].str());
+    if (!(o.gen.task_rate > 0) || o.gen.task_rate > 100) fail("--tasks: the rate must be in (0, 100], got " + m[1].str());
+    if (o.gen.style == GeneratorStyle::Paper) fail("--tasks: only for --style family");
+  }
   const Result<GeneratedScenario> g = generate_scenario(o.gen);
   // The generator names the option at fault (without its dashes).
   if (!g) fail("--" + g.error().key + ": " + g.error().message);
@@ -64,6 +74,7 @@ int run_generate(GenerateOptions o) {
                                  : std::string())
             << "), ticks_per_unit " << g->ticks_per_unit << ", exchange bound "
             << g->exchange_bound << " ticks, run of " << g->end_tick << " ticks"
+            << (o.gen.task_rate > 0 ? ", " + std::to_string(g->tasks) + " online tasks" : std::string())
             << (o.out == "-" ? "" : ": " + o.out) << "\n";
   return 0;
 }
@@ -115,6 +126,9 @@ Runner add_generate(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--name", o->gen.name,
                   "Scenario name (default generated-<robots>-s<seed>, paper style paper-<robots>-<size>-s<seed>)");
+  sub->add_option("--tasks", o->tasks,
+                  "Online tasks: poisson:RATE adds tasks arriving at RATE per time unit (own F terms, and collab F "
+                  "terms after the delivery-latency bound), with a horizon");
   sub->add_option("--out", o->out, "Output YAML file, - for stdout")->capture_default_str();
   return [o, sub] {
     o->collab_given = sub->count("--collab") > 0;

@@ -182,6 +182,48 @@ TEST(ScenarioGenerator, MissionsAskTheNextRobotAfterTheExchangeBound) {
   }
 }
 
+// --tasks poisson:RATE: the file without tasks plus a horizon and tasks, drawn from a stream of
+// their own; every task loads and analyzes, arrives within the missions' span, every second one
+// asks the next robot after the delivery-latency bound; a run of it breaks nothing and keeps
+// every mission (the exchange delivers what the tasks produce).
+TEST(ScenarioGenerator, TasksAreAddedWithoutChangingTheRestOfTheFile) {
+  GeneratorOptions o;
+  o.robots = 6;
+  o.seed = 11;
+  const auto plain = generate_scenario(o);
+  o.task_rate = 0.2;
+  const auto online = generate_scenario(o);
+  ASSERT_TRUE(plain.ok() && online.ok());
+  ASSERT_GT(online->tasks, 2);
+  const std::string& a = plain->yaml;
+  const std::string& b = online->yaml;
+  // The first line (the command) names --tasks; the rest of the plain file is a prefix.
+  const std::string body = a.substr(a.find('\n'));
+  EXPECT_NE(b.find("--tasks poisson:0.2"), std::string::npos);
+  ASSERT_EQ(b.substr(b.find('\n'), body.size()), body);
+  auto loaded = load_scenario(b, "online.yaml");
+  ASSERT_TRUE(loaded.ok()) << loaded.error().format();
+  const Scenario& sc = loaded.value();
+  ASSERT_EQ(static_cast<int>(sc.tasks.size()), online->tasks);
+  EXPECT_FALSE(first_invalid_formula(sc).has_value());
+  const auto sw = scenario_sweep(sc, false);
+  ASSERT_TRUE(sw && sw->latency_bound);
+  int collab = 0;
+  for (std::size_t i = 0; i < sc.tasks.size(); ++i) {
+    const Mission m = analyze_task(sc, i).value();
+    for (const MissionTerm& t : m.terms)
+      if (t.cls == TermClass::Collab) {
+        ++collab;
+        EXPECT_GT(t.lo, sc.tasks[i].at + *sw->latency_bound);
+      }
+  }
+  EXPECT_EQ(collab, online->tasks / 2);
+  World world(sc);
+  InMemoryBus bus = in_memory_bus_for(sc);
+  run_world(world, bus);
+  for (const auto& [robot, v] : world.recording().verdict) EXPECT_TRUE(v.satisfied) << robot;
+}
+
 TEST(ScenarioGenerator, SameSeedSameBytesOtherSeedOtherScenario) {
   const GeneratorOptions o = options(16, 0.2, 7);
   const std::string a = generate(o).yaml;

@@ -103,6 +103,13 @@ struct GeneratorOptions {
   int agiles = 1;
   /// Written as `agile_strategy` when set or when agiles > 1 (then nullopt means partition).
   std::optional<AgileStrategy> strategy;
+  /// Online tasks (family style): arrivals of a Poisson process of this rate (tasks per time
+  /// unit, 0: none, at most 100) over the missions' span, each for a random heavy robot: an own
+  /// F term in its region a region's crossing after the arrival and, for every other task, a
+  /// collab F term for the next robot whose window opens after the delivery-latency bound
+  /// (ScenarioSweep::latency_bound). Adds `horizon:` (the last window's end) and `tasks:`. Drawn
+  /// from a stream of their own: the rest of the file is the same as without them.
+  double task_rate = 0;
 };
 
 /// A generated scenario: its YAML text (load_scenario() accepts it) and figures about it.
@@ -114,6 +121,7 @@ struct GeneratedScenario {
   int ticks_per_unit = 0;   ///< derived from Eq. 8 by the loader
   Tick exchange_bound = 0;  ///< the bound of options.bound, in ticks
   Tick end_tick = 0;        ///< default_end_tick() of the scenario (verdict.hpp)
+  int tasks = 0;            ///< online tasks generated (options.task_rate)
 };
 
 /// Generates the scenario of the file comment; the same options give the same bytes. Failures
