@@ -196,8 +196,12 @@ std::string discovery_address(const LaunchOptions& o, const std::string& world_i
 }
 
 int run_launch(const LaunchOptions& o) {
-  const Scenario sc = load_or_fail(o.scenario);
+  Scenario sc = load_or_fail(o.scenario);
   if (auto bad = first_invalid_formula(sc)) fail(*bad);
+  // Every process gets the overrides as flags; the summary must judge the run by them too (the
+  // bounds of the strategy and policy the robots followed, as `mitl sim` prints them).
+  if (!o.exchange.empty()) sc.exchange = exchange_mode_from(o.exchange).value_or(sc.exchange);
+  if (!o.agile_strategy.empty()) sc.agile_strategy = agile_strategy_from(o.agile_strategy).value_or(sc.agile_strategy);
 #ifndef MITL_HAVE_CYCLONE
   if (o.transport != "fastdds")
     fail("--transport " + o.transport + ": this build has no Cyclone DDS transport (configure with -DMITL_WITH_CYCLONE=ON)");
