@@ -167,6 +167,7 @@ Json events_json(const TraceFile& t, const std::map<std::string, int>& index_of)
       case EventKind::InvalidMessage: row.insert(row.end(), {robot(e.from), robot(e.to), e.seq, e.reason}); break;
       case EventKind::Plan:
       case EventKind::Replan:
+      case EventKind::Task:
       case EventKind::NoSolution: {
         const auto taken = std::count_if(e.outcomes.begin(), e.outcomes.end(), [](const RequestOutcome& o) { return o.accepted; });
         row.insert(row.end(), {Json(robot(e.robot)), Json(e.ok ? 1 : 0), Json(e.mission), Json(taken), Json(e.requests.size())});

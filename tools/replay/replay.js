@@ -558,6 +558,8 @@
       case 'plan': return name(e[2]) + ' planned: ' + e[4];
       case 'no_solution': return name(e[2]) + ': no solution (' + e[4] + ')';
       case 'replan': return name(e[2]) + ' replanned: ' + e[5] + ' of ' + e[6] + ' request' + (e[6] === 1 ? '' : 's') + ' accepted';
+      // A task's row: the task first, then the requests it produced (all handed on).
+      case 'task': return name(e[2]) + ' given a task: own part ' + (e[3] ? 'taken' : 'refused') + ', ' + (e[6] - 1) + ' request' + (e[6] === 2 ? '' : 's') + ' for others';
       case 'drop': return name(e[2]) + ' dropped (' + e[3] + ')';
       case 'invalid_move': return name(e[2]) + ': move refused (' + e[3] + ')';
       default: return type;
