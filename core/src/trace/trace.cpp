@@ -202,7 +202,7 @@ Json verdict_json(const std::map<std::string, RobotVerdict>& verdict) {
 
 }  // namespace trace_detail
 
-namespace {
+namespace trace_detail {
 
 /// The scenario's online tasks with what became of them (docs/trace.md "Tasks"): per task its
 /// arrival, its own part's outcome and, per request it produced, the ticks it was collected and
@@ -254,7 +254,7 @@ Json tasks_json(const Scenario& sc, const Recording& rec) {
   return out;
 }
 
-}  // namespace
+}  // namespace trace_detail
 
 std::string write_trace(const Scenario& sc, const Recording& rec, const RunInfo& run) {
   Json j;
@@ -286,7 +286,7 @@ std::string write_trace(const Scenario& sc, const Recording& rec, const RunInfo&
   j["events"] = std::move(events);
   j["verdict"] = trace_detail::verdict_json(rec.verdict);
   if (sc.horizon) j["horizon"] = *sc.horizon;
-  if (!sc.tasks.empty()) j["tasks"] = tasks_json(sc, rec);
+  if (!sc.tasks.empty()) j["tasks"] = trace_detail::tasks_json(sc, rec);
   j["run"] = run_json(run);
   // Invalid UTF-8 (e.g. a reason string off the wire) is replaced, which keeps the writer total.
   std::string out;

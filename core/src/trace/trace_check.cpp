@@ -12,6 +12,7 @@
 #include "mitl/formula/mission.hpp"
 #include "mitl/model/link.hpp"
 #include "replan_checker.hpp"
+#include "trace_json.hpp"
 #include "trace_parse.hpp"
 
 namespace mitl {
@@ -46,6 +47,7 @@ class Checker {
     check_events(replans);
     replans.check_against_acks();
     check_verdict();
+    check_tasks();
   }
 
  private:
@@ -172,6 +174,34 @@ class Checker {
     for (std::size_t q = 1; q < e.outcomes.size(); ++q)
       if (!e.outcomes[q].accepted)
         out_.at(e.tick, e.robot, label + " outcomes[" + std::to_string(q) + "]: a produced request is refused");
+  }
+
+  /// The "tasks" section against the events and paths it is derived from (trace_detail::
+  /// tasks_json), and each task against the scenario: a heavy robot, a formula that analyzes.
+  void check_tasks() {
+    if (p_.tasks.empty() || !p_.model_ok) return;
+    for (std::size_t i = 0; i < sc_.tasks.size(); ++i) {
+      const TaskSpec& t = sc_.tasks[i];
+      const RobotSpec* r = sc_.robot(t.robot);
+      if (!r || r->kind != RobotKind::Heavy) {
+        out_.add("tasks[" + std::to_string(i) + "]: " + t.robot + " is not a heavy robot of the trace");
+        return;
+      }
+      if (auto m = analyze_mission(sc_, t.robot, t.mission, false); !m) {
+        out_.add("tasks[" + std::to_string(i) + "]: the task does not analyze: " + m.error().message);
+        return;
+      }
+    }
+    const Json want = tasks_json(sc_, rec_);
+    for (std::size_t i = 0; i < p_.tasks.size() && i < want.size(); ++i)
+      for (const char* key : {"taken_at", "accepted", "requests", "holds"}) {
+        const Json* got = Fields::member(p_.tasks[i], key);
+        const bool has = want[i].contains(key);
+        if (!has && !got) continue;
+        if (!has || !got || *got != want[i][key])
+          out_.add("tasks[" + std::to_string(i) + "]." + key + ": the trace says " + (got ? got->dump() : "nothing") +
+                   ", its events and paths say " + (has ? want[i][key].dump() : "nothing"));
+      }
   }
 
   void check_events(ReplanChecker& replans) {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "mitl/formula/verdict.hpp"
+#include "mitl/model/scenario.hpp"
 #include "mitl/trace/recording.hpp"
 
 namespace mitl::trace_detail {
@@ -14,5 +15,8 @@ namespace mitl::trace_detail {
 nlohmann::ordered_json event_to_json(const TraceEvent& e);
 /// The trace's "verdict" object; an undecided robot or term has "satisfied": null.
 nlohmann::ordered_json verdict_json(const std::map<std::string, RobotVerdict>& verdict);
+/// The trace's "tasks" array (docs/trace.md "Tasks"), derived from `sc`'s tasks and `rec`'s
+/// events and paths; check_trace() derives it again and compares.
+nlohmann::ordered_json tasks_json(const Scenario& sc, const Recording& rec);
 
 }  // namespace mitl::trace_detail

@@ -29,6 +29,10 @@ struct ParsedTrace {
   std::set<std::size_t> replans_without_outcomes;
   bool verdict_ok = false;  ///< "verdict" is an object
   std::set<std::string> verdict_unreadable;  ///< robots whose verdict entry did not read
+  /// "tasks" as written, one entry per task whose at, robot and mission read (those are in
+  /// file.scenario.tasks, same order); tasks_ok: the array and every entry read.
+  std::vector<Json> tasks;
+  bool tasks_ok = false;
 };
 
 /// Reads as much of `text` as it can; never throws.

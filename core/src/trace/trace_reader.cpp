@@ -69,11 +69,47 @@ class Reader {
     if (const Json* events = f_.array(Fields::member(j, "events"), "events")) read_events(*events, f_, out_);
     truncated_ = out_.file.recording.truncated;
     verdict(Fields::member(j, "verdict"));
+    if (const Json* h = Fields::member(j, "horizon")) {
+      if (auto v = f_.integer(h, "horizon", 1, std::numeric_limits<std::int64_t>::max())) sc().horizon = *v;
+    }
+    if (const Json* ts = Fields::member(j, "tasks")) tasks(*ts);
     if (const Json* run = f_.object(Fields::member(j, "run"), "run")) out_.file.run.json = run->dump();
   }
 
  private:
   Scenario& sc() { return out_.file.scenario; }
+
+  /// "tasks": each entry's at, robot and mission become the scenario's tasks; the entry is kept
+  /// for check_trace() to compare with what the events say.
+  void tasks(const Json& v) {
+    const Json* list = f_.array(&v, "tasks");
+    if (!list) return;
+    bool all = true;
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      const std::string key = index("tasks", i);
+      const Json* e = f_.object(&(*list)[i], key);
+      if (!e) {
+        all = false;
+        continue;
+      }
+      f_.unknown_keys(*e, key, {"at", "robot", "mission", "taken_at", "accepted", "requests", "holds"}, "a task");
+      const auto at = f_.integer(Fields::member(*e, "at"), key + ".at", 0, std::numeric_limits<std::int64_t>::max());
+      const auto robot = f_.string(Fields::member(*e, "robot"), key + ".robot");
+      const auto mission = f_.string(Fields::member(*e, "mission"), key + ".mission");
+      if (!at || !robot || !mission) {
+        all = false;
+        continue;
+      }
+      TaskSpec t;
+      t.at = *at;
+      t.robot = *robot;
+      t.mission = *mission;
+      t.index = sc().tasks.size();
+      sc().tasks.push_back(std::move(t));
+      out_.tasks.push_back(*e);
+    }
+    out_.tasks_ok = all;
+  }
 
   void header(const Json& j) {
     const Json* fmt = Fields::member(j, "format");

@@ -443,6 +443,32 @@ TEST(TraceOutcomes, AckMustAgreeWithTheOutcomes) {
   EXPECT_FALSE(mentions(p, {"its ack"})) << dump(p);
 }
 
+// The "tasks" section (docs/trace.md "Tasks") is derived again from the events and paths: a
+// trace of the online case study checks clean, and a section that disagrees with them (a
+// delivery tick, a task's verdict, a task for a robot the trace does not have) is a problem.
+TEST(Trace, TasksSectionIsCheckedAgainstTheEventsAndPaths) {
+  auto s = mitl::load_scenario_file(std::string(MITL_SOURCE_DIR) + "/deploy/scenarios/case_study_online.yaml");
+  ASSERT_TRUE(s) << s.error().format();
+  World w(s.value());
+  auto bus = mitl::in_memory_bus_for(s.value());
+  mitl::run_world(w, bus);
+  const std::string text = mitl::write_trace(s.value(), w.recording(), {});
+  const auto clean = mitl::check_trace(text);
+  EXPECT_TRUE(clean.problems.empty()) << dump(clean);
+  Json j = Json::parse(text);
+  ASSERT_EQ(j["tasks"].size(), 4u);
+  EXPECT_EQ(j["horizon"], 2750);
+  Json late = j;
+  late["tasks"][0]["requests"][0]["delivered"] = 999;
+  EXPECT_TRUE(mentions(mitl::check_trace(late.dump()), {"tasks[0].requests"}));
+  Json wrong = j;
+  wrong["tasks"][1]["holds"] = false;
+  EXPECT_TRUE(mentions(mitl::check_trace(wrong.dump()), {"tasks[1].holds"}));
+  Json stranger = j;
+  stranger["tasks"][2]["robot"] = "R0";
+  EXPECT_TRUE(mentions(mitl::check_trace(stranger.dump()), {"tasks[2]: R0 is not a heavy robot"}));
+}
+
 TEST(Trace, WorldRunOfAScenarioFileChecksClean) {
   auto s = mitl::load_scenario_file(std::string(MITL_SOURCE_DIR) + "/deploy/scenarios/two_robots_small.yaml");
   ASSERT_TRUE(s) << s.error().format();
