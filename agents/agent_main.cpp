@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
   bool insecure = false;
   // Longer than the world waits for every agent (30 s): when one robot never joins, the world
   // starts without it after that wait, and the others must still be there.
-  int startup_ms = 60000, idle_ms = 10000, world_ms = 0;
+  int startup_ms = 60000, idle_ms = 30000, world_ms = 10000;
   std::string sched = "batch";
   app.add_option("--scenario", scenario_path, "Scenario YAML file")->required();
   app.add_option("--robot", robot, "Robot name")->required();
@@ -64,11 +64,16 @@ int main(int argc, char** argv) {
                "Allow running without a secret: then follow the first world heard, whoever runs it (a given "
                "secret is still required of the world)");
   app.add_option("--startup-timeout-ms", startup_ms, "How long to wait for the world")->check(CLI::Range(100, 600000));
-  app.add_option("--idle-timeout-ms", idle_ms, "How long to wait between ticks")->check(CLI::Range(100, 600000));
+  // Above the world's default rejoin window (10 s) and deadline: while the world waits for a robot
+  // that rejoins, the other robots hear nothing and must not give the run up.
+  app.add_option("--idle-timeout-ms", idle_ms, "How long to wait between ticks")
+      ->check(CLI::Range(100, 600000))
+      ->capture_default_str();
   app.add_option("--world-timeout-ms", world_ms,
                  "When the world is gone, wait this long for a new one (mitl-world --resume) that proves the run's "
                  "secret, and follow it (0: exit when the world is gone)")
-      ->check(CLI::Range(0, 600000));
+      ->check(CLI::Range(0, 600000))
+      ->capture_default_str();
   app.add_option("--sched", sched, "Scheduling policy: batch (default; never preempts the world's thread) or normal")
       ->check(CLI::IsMember({"batch", "normal"}));
   try {

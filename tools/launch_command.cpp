@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -48,6 +49,7 @@ struct LaunchOptions {
   std::uint64_t seed = 1;
   int deadline_ms = 2000;
   bool no_journal = false;
+  int progress_ms = 100;  ///< the world's --progress-ms
   int rejoin_ms = -1;  ///< -1: 10 s when a restart fault is given, else 0 (no rejoin)
 };
 
@@ -126,6 +128,32 @@ std::string executable(const LaunchOptions& o, const std::string& name) {
   for (const auto& c : candidates)
     if (::access(c.c_str(), X_OK) == 0) return fs::weakly_canonical(c).string();
   fail("launch: cannot find the executable " + name + " (give --bin-dir or set MITL_BIN_DIR)");
+}
+
+// What a killed world's journal holds against what the world had reported done: the last round
+// reported 100 ms or more before the kill must be in it (docs/design.md §4, "The journal"), and
+// the rounds it lacks are the last `lag` ms of the run. Exact with --progress-ms 0 (a line per
+// round); with throttled lines both figures are bounds from the rounds that were reported.
+void print_journal_lag(std::ostream& out, const std::vector<Fault>& faults,
+                       const std::vector<std::pair<Tick, long long>>& done_at, Tick covered) {
+  const auto kill = std::find_if(faults.begin(), faults.end(), [](const Fault& f) {
+    return f.spec.kind == FaultKind::Kill && f.spec.robot == kWorldProcess && f.fired;
+  });
+  if (kill == faults.end() || done_at.empty()) return;
+  const long long killed_us =
+      std::chrono::duration_cast<std::chrono::microseconds>(kill->fired_at.time_since_epoch()).count();
+  Tick due = -1;            // the last round done 100 ms before the kill
+  long long first_lost = -1;  // when the first round the journal lacks was done
+  for (const auto& [t, at] : done_at) {
+    if (at <= killed_us - 100000) due = std::max(due, t);
+    if (t >= covered && first_lost < 0) first_lost = at;
+  }
+  out << "journal at the kill: " << covered << " ticks; ";
+  if (due >= 0) out << "tick " << due << " was done 100 ms before the kill, " << (due < covered ? "covered" : "NOT covered");
+  else out << "no round was done 100 ms before the kill";
+  if (first_lost >= 0) out << "; lacks the rounds of the last " << std::fixed << std::setprecision(1) << (killed_us - first_lost) / 1000.0 << " ms";
+  else out << "; lacks no reported round";
+  out << "\n";
 }
 
 // key=value of a progress line ("progress tick=12 end=781 ...").
@@ -260,7 +288,8 @@ int run_launch(const LaunchOptions& o) {
   }
   std::vector<std::string> world = {executable(o, "mitl-world"), "--scenario", o.scenario, "--out", o.out,
                                     "--domain", std::to_string(o.domain), "--deadline-ms", std::to_string(o.deadline_ms),
-                                    "--seed", std::to_string(o.seed), "--progress"};
+                                    "--seed", std::to_string(o.seed), "--progress",
+                                    "--progress-ms", std::to_string(o.progress_ms)};
   if (!o.exchange.empty()) world.insert(world.end(), {"--exchange", o.exchange});
   if (!o.agile_strategy.empty()) world.insert(world.end(), {"--agile-strategy", o.agile_strategy});
   world.insert(world.end(), {"--lookahead", o.lookahead});
@@ -273,7 +302,7 @@ int run_launch(const LaunchOptions& o) {
     return f.spec.kind == FaultKind::Restart && f.spec.robot == kWorldProcess;
   });
   const int rejoin_ms = o.rejoin_ms >= 0 ? o.rejoin_ms : restarts ? 10000 : 0;
-  if (rejoin_ms > 0) world.insert(world.end(), {"--rejoin-ms", std::to_string(rejoin_ms)});
+  world.insert(world.end(), {"--rejoin-ms", std::to_string(rejoin_ms)});  // explicit: mitl-world's default is 10 s
   // mixed: the world and every second robot (R1, R3, ...) on Fast DDS, the others (R0, R2, ...)
   // on Cyclone, so that half of the world's links cross vendors and both vendors' agents run.
   auto vendor_of = [&](std::size_t robot_index) -> std::string {
@@ -379,11 +408,13 @@ int run_launch(const LaunchOptions& o) {
                                      "--scenario", o.scenario, "--robot", r.name, "--domain", std::to_string(o.domain)};
     if (!o.exchange.empty()) argv.insert(argv.end(), {"--exchange", o.exchange});  // as the world's
     if (!o.agile_strategy.empty()) argv.insert(argv.end(), {"--agile-strategy", o.agile_strategy});
-    if (world_restarts) argv.insert(argv.end(), {"--world-timeout-ms", "10000"});  // wait for the resumed world
+    // Wait for a resumed world only when one is planned: a killed world is not coming back, and
+    // the agents' default (10 s) would keep them 10 s after it.
+    argv.insert(argv.end(), {"--world-timeout-ms", world_restarts ? "10000" : "0"});
     // While the world waits for a rejoining robot (or is restarted), the others hear nothing:
     // they must not give the world up before it gives up on that robot.
-    if (rejoin_ms > 0 || world_restarts)
-      argv.insert(argv.end(), {"--idle-timeout-ms", std::to_string(std::max(10000, rejoin_ms) + o.deadline_ms + 10000)});
+    const int idle = rejoin_ms > 0 || world_restarts ? std::max(10000, rejoin_ms) + o.deadline_ms + 10000 : 10000;
+    argv.insert(argv.end(), {"--idle-timeout-ms", std::to_string(idle)});
     add_dds(argv, vendor_of(i));
     argv_of[r.name] = place(r.name, argv);
     group.spawn(r.name, argv_of[r.name], logs + "/" + r.name + ".log", false);
@@ -421,6 +452,9 @@ int run_launch(const LaunchOptions& o) {
   };
   std::string buffer, last_line;
   Tick tick = 0;
+  // The rounds the world reported done, with when (its monotonic clock, microseconds): what a
+  // journal left by a killed world is measured against.
+  std::vector<std::pair<Tick, long long>> done_at;
   long last_shown = -1;
   // A world that will be restarted: its stdout closing does not end the run.
   auto world_pending = [&] {
@@ -462,6 +496,7 @@ int run_launch(const LaunchOptions& o) {
         continue;
       }
       tick = std::stoll(field(line, "tick"));
+      if (const std::string c = field(line, "clock_us"); !c.empty()) done_at.emplace_back(tick, std::stoll(c));
       const long end = std::stol(field(line, "end"));
       std::ostringstream s;
       s << "tick " << tick << "/" << end << "  t=" << field(line, "time") << "  robots alive " << field(line, "alive")
@@ -573,6 +608,7 @@ int run_launch(const LaunchOptions& o) {
     std::ofstream(trace, std::ios::binary) << journal_trace(j.value());
     std::cout << "the world was killed: " << trace << " rebuilt from " << journal << " ("
               << (j.value().complete ? std::string("complete") : "ticks 0.." + std::to_string(j.value().ticks - 1)) << ")\n";
+    print_journal_lag(std::cout, faults, done_at, j.value().ticks);
     const int code = print_run_summary(std::cout, sc, read_recording(trace), trace, wall);
     return code;
   }
@@ -591,6 +627,11 @@ Runner add_launch(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("launch", "Run the world and one OS process per robot over DDS");
   sub->add_option("scenario", o->scenario, "Scenario YAML file")->required();
   sub->add_option("--out", o->out, "Output directory (trace.json, the journal run.mcap, logs/)")->required();
+  sub->add_option("--progress-ms", o->progress_ms,
+                  "The world reports its progress at most once per this many ms (0: every round; a world kill then "
+                  "measures the journal's lag round by round)")
+      ->check(CLI::Range(0, 60000))
+      ->capture_default_str();
   sub->add_option("--rejoin-ms", o->rejoin_ms,
                   "How long the world waits for a robot whose process is gone to rejoin as a new process (default: "
                   "10000 with a restart fault, else 0: no rejoin, the robot is dropped)")

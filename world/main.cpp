@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
   std::string run_id;
   bool insecure = false;
   std::vector<std::string> delays;
-  int deadline_ms = 2000, wait_ms = 30000, rejoin_ms = 0;
+  int deadline_ms = 2000, wait_ms = 30000, rejoin_ms = 10000;
   bool progress = false;
   bool journal_sync = false;
   bool no_journal = false;
@@ -98,7 +98,8 @@ int main(int argc, char** argv) {
   app.add_option("--rejoin-ms", rejoin_ms,
                  "How long a round waits for a robot whose agent is lost or late to rejoin: a new process for it "
                  "(same secret) is caught up and takes its place (0: no rejoin, the robot is dropped)")
-      ->check(CLI::Range(0, 600000));
+      ->check(CLI::Range(0, 600000))
+      ->capture_default_str();
   app.add_option("--wait-agents-ms", wait_ms, "How long to wait for every agent to be ready")
       ->check(CLI::Range(100, 3600000));
   app.add_flag("--progress", progress, "Print progress lines on stdout");
@@ -314,7 +315,12 @@ int main(int argc, char** argv) {
         last_counts = collected + delivered + accepted;
         std::cout << "progress tick=" << w.tick() << " end=" << w.end_tick() << " time=" << static_cast<double>(w.tick()) / sc.ticks_per_unit
                   << " alive=" << w.alive().size() << "/" << sc.robots.size() << " collected=" << collected
-                  << " delivered=" << delivered << " accepted=" << accepted << std::endl;
+                  << " delivered=" << delivered << " accepted=" << accepted
+                  // When the round was done, on the host's monotonic clock (steady_clock, the
+                  // clock every process on the host shares): a launcher that kills the world
+                  // measures by it how far the journal lagged behind the rounds.
+                  << " clock_us=" << std::chrono::duration_cast<std::chrono::microseconds>(now.time_since_epoch()).count()
+                  << std::endl;
       }
     };
     mitl::LoopOptions loop;

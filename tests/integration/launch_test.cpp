@@ -376,7 +376,8 @@ TEST_F(Launch, BadFaultSpecIsBadInput) {
 
 // The world is the single point of failure of a run, but not of its record: killed at random
 // moments of a 16-robot launch, it leaves a journal from which the launch rebuilds a trace that
-// obeys every rule, covers a prefix of the run, and whose decided verdicts are the full run's.
+// obeys every rule, covers a prefix of the run that holds every round done 100 ms before the
+// kill, and whose decided verdicts are the full run's.
 // MITL_WORLD_KILLS sets how many moments (default 5; the closing note of issue 19 used 20).
 TEST_F(Launch, KilledWorldLeavesAJournalTheTraceIsRebuiltFrom) {
   const fs::path scenario = dir_ / "g16.yaml";
@@ -392,10 +393,21 @@ TEST_F(Launch, KilledWorldLeavesAJournalTheTraceIsRebuiltFrom) {
     const int at = 1 + static_cast<int>(rng() % static_cast<unsigned>(ticks / k - 1));  // time units
     Result r;
     const std::string out =
-        launch("kill-world-" + std::to_string(n), "--fault kill:world@" + std::to_string(at), r, scenario.string());
+        launch("kill-world-" + std::to_string(n),
+               "--lookahead off --progress-ms 0 --fault kill:world@" + std::to_string(at), r, scenario.string());
     ASSERT_TRUE(r.code == 0 || r.code == 1) << r.output;
     ASSERT_NE(r.output.find("fault: killed world at tick"), std::string::npos) << r.output;
     ASSERT_NE(r.output.find("rebuilt from"), std::string::npos) << r.output;
+    // A round a line each (--progress-ms 0): the launcher measures the journal against them.
+    // Every round done 100 ms before the kill is in the journal, so what it lacks is younger.
+    const auto lag = r.output.find("journal at the kill: ");
+    ASSERT_NE(lag, std::string::npos) << r.output;
+    const std::string line = r.output.substr(lag, r.output.find('\n', lag) - lag);
+    std::cout << "kill at t=" << at << ": " << line << "\n";
+    EXPECT_EQ(line.find("NOT covered"), std::string::npos) << line;
+    if (const auto last = line.find("lacks the rounds of the last "); last != std::string::npos) {
+      EXPECT_LE(std::stod(line.substr(last + 29)), 100.0) << line;
+    }
     const std::string text = slurp_file(fs::path(out) / "trace.json");
     const auto problems = mitl::check_trace(text);
     EXPECT_TRUE(problems.problems.empty()) << "kill at " << at << ": " << problems.problems.front();
