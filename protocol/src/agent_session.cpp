@@ -35,6 +35,8 @@ struct AgentSession::State {
     if (options.secret) proof = run_proof(*options.secret, ProofRole::Agent, options.self, id, joined(nonce, answers));
   }
 
+  /// `state` is remembered as the one to publish again on a hello, except Flooded (a notice,
+  /// not a state).
   void write_status(AgentState state, Tick tick) {
     wire::Status s;
     s.robot = id;
@@ -47,8 +49,12 @@ struct AgentSession::State {
       std::lock_guard lock(proof_mutex);
       s.proof = proof;  // vouches for us to the world; empty when we were not told the run
       s.answers = answers;
-      last_state = state;
-      last_tick = tick;
+      if (state != AgentState::Flooded) {
+        last_state = state;
+        last_tick = tick;
+      } else {
+        s.tick = static_cast<std::uint32_t>(std::clamp<Tick>(last_tick, 0, std::numeric_limits<std::uint32_t>::max()));
+      }
     }
     if (!wire.write_status(s)) log_line("could not publish the status of " + options.robot);
   }
@@ -92,6 +98,17 @@ struct AgentSession::State {
                                    ", which is not the world");
     return false;
   }
+
+  /// After a foreign sample on our observation topic: whether to tell the world now (a
+  /// Flooded status at most every kFloodNoticeMs, only while we follow a world). Needs `mutex`.
+  bool flood_notice_due() {
+    if (!world || world_lost()) return false;
+    const auto now = Clock::now();
+    if (now - last_flood_notice < std::chrono::milliseconds(kFloodNoticeMs)) return false;
+    last_flood_notice = now;
+    return true;
+  }
+  Clock::time_point last_flood_notice{};
 
   /// Whether control from `writer` can count: only from the world followed. Logged like every
   /// other rejection (rate-limited): a forged End is an attack to notice. `command` names the
@@ -317,6 +334,9 @@ void AgentSession::on_observation(const ParticipantId& writer, const wire::Obser
       if (!successor) {
         log_limited("obs-foreign", "rejected observation on " + m.obs_topic + " from participant " + writer.hex() +
                                        ", which is not the world");
+        const bool notice = m.flood_notice_due();
+        lock.unlock();
+        if (notice) m.write_status(AgentState::Flooded, 0);
         return;
       }
       log_line(m.options.robot + ": following a new world (participant " + writer.hex() + ")");
@@ -411,8 +431,15 @@ void AgentSession::on_observation(const ParticipantId& writer, const wire::Obser
 
 bool AgentSession::hears_observation(const ParticipantId& writer) const {
   State& m = *state_;
-  std::lock_guard lock(m.mutex);
-  return m.pending_end == LinkEnd::None && !m.old_world(writer) && m.hears_observation(writer);
+  bool heard = false, notice = false;
+  {
+    std::lock_guard lock(m.mutex);
+    heard = m.pending_end == LinkEnd::None && !m.old_world(writer) && m.hears_observation(writer);
+    notice = !heard && m.pending_end == LinkEnd::None && m.flood_notice_due();
+  }
+  // Published without the lock, as every write (an in-process reader may call back into us).
+  if (notice) m.write_status(AgentState::Flooded, 0);
+  return heard;
 }
 
 bool AgentSession::hears_control(const ParticipantId& writer) const {

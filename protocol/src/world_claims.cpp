@@ -10,7 +10,7 @@ void WorldSession::on_status(std::uint16_t robot, const ParticipantId& writer, c
   RobotSlot* sp = m.slot(robot);
   if (!sp) return;
   RobotSlot& s = *sp;
-  if (sample.robot != s.id || sample.state > static_cast<std::uint8_t>(AgentState::Exiting) || sample.pid == 0 ||
+  if (sample.robot != s.id || sample.state > static_cast<std::uint8_t>(AgentState::Flooded) || sample.pid == 0 ||
       sample.pid > static_cast<std::uint32_t>(std::numeric_limits<int>::max()) ||
       sample.proof.size() > kMaxProofBytes || sample.nonce.size() > kNonceBytes || sample.answers.size() > kNonceBytes) {
     log_limited("status-invalid-" + s.name, "rejected status on " + status_topic(s.name) + " from participant " +
@@ -54,6 +54,14 @@ void WorldSession::on_status(std::uint16_t robot, const ParticipantId& writer, c
   if (s.agent) {
     if (from_agent) {
       s.pid = static_cast<int>(sample.pid);
+      if (state == AgentState::Flooded) {
+        // Its observation topic is flooded: the world cannot see that topic's other writers,
+        // the agent can. Counted as a flood of its own decision topic (extend_for_floods).
+        s.foreign_at = Clock::now();
+        log_limited("flooded-" + s.name, s.name + "'s agent reports samples from others on mitl/obs/" + s.name +
+                                             ": its deadline counts from the last report");
+        return;
+      }
       if (state == AgentState::Exiting) {
         s.exited = true;
         m.cv.notify_all();

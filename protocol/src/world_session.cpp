@@ -164,6 +164,7 @@ std::map<std::string, Decision> WorldSession::round(Tick tick, const std::map<st
     if (m.round_complete()) break;
     const auto now = Clock::now();
     m.extend_for_rejoins(now);
+    m.extend_for_floods(now);
     if (now >= m.round_deadline) break;
   }
   return m.close_round(lock);
@@ -205,7 +206,10 @@ void WorldSession::drive(Round first, const Advance& advance) {
       m.send_due_hellos(lock);
       if (m.drive_done || m.round_complete()) continue;
     }
-    if (!complete && m.current_tick == tick) m.extend_for_rejoins(Clock::now());
+    if (!complete && m.current_tick == tick) {
+      m.extend_for_rejoins(Clock::now());
+      m.extend_for_floods(Clock::now());
+    }
     if (!complete && (m.current_tick != tick || !m.round_open || Clock::now() < m.round_deadline)) continue;
     lock.unlock();
     m.advance_from(tick);

@@ -68,6 +68,9 @@ struct RobotSlot {
   std::chrono::steady_clock::time_point last_sent = std::chrono::steady_clock::now();
   /// Its agent said it is exiting (a status from the pinned participant): it has seen the end.
   bool exited = false;
+  /// When a sample from anyone but its pinned agent last came on its decision topic. Set by
+  /// hears_decision(), which is a query for the adapters and therefore const: bookkeeping only.
+  mutable std::chrono::steady_clock::time_point foreign_at{};
 
   // Rejoin (WorldSessionOptions::rejoin_window > 0).
   static constexpr std::size_t kNotCatchingUp = static_cast<std::size_t>(-1);
@@ -213,6 +216,7 @@ struct WorldSession::State {
   [[nodiscard]] bool hears_decision(const RobotSlot& s, const ParticipantId& writer) const {
     if (s.dropped) return false;
     if (!s.agent || writer != *s.agent) {
+      s.foreign_at = Clock::now();
       log_limited("decision-foreign-" + s.name, "rejected decision on " + dec_topic(s.name) + " from participant " +
                                                     writer.hex() + ", which is not " + s.name + "'s agent");
       return false;
@@ -245,6 +249,30 @@ struct WorldSession::State {
       round_deadline = std::max(round_deadline, *s.rejoin_until);
       log_line("waiting up to " + std::to_string(options.rejoin_window.count()) + " ms for " + s.name + " to rejoin at tick " +
                std::to_string(current_tick));
+    }
+  }
+
+  /// At the round's deadline: the deadline counts no time in which others flood a robot's
+  /// decision topic. A flood fills the world's reader of that topic (KEEP_ALL, bounded by
+  /// wire_limits.hpp) faster than it is taken on a starved machine, and the robot's own
+  /// reliable writer then waits for room: its decision is late through no fault of its own.
+  /// Each robot still awaited that was flooded during the round gets tick_deadline from the
+  /// latest foreign sample, up to kFloodHold deadlines per round in all, so a flood that never
+  /// stops slows the run but cannot stop it. Needs `mutex`.
+  static constexpr int kFloodHold = 5;
+  void extend_for_floods(Clock::time_point now) {
+    if (!round_open || now < round_deadline) return;
+    const Clock::time_point cap = round_opened + kFloodHold * options.tick_deadline;
+    for (const std::size_t i : expected) {
+      const RobotSlot& s = slots[i];
+      if (s.decision || s.dropped || s.lost() || s.foreign_at < round_opened) continue;
+      const Clock::time_point until = std::min(cap, s.foreign_at + options.tick_deadline);
+      if (until <= round_deadline) continue;
+      round_deadline = until;
+      log_limited("flood-wait-" + s.name, "waiting longer for " + s.name + "'s decision at tick " +
+                                              std::to_string(current_tick) + ": others write on " + dec_topic(s.name) +
+                                              " (the deadline counts from their last sample, up to " +
+                                              std::to_string(kFloodHold * options.tick_deadline.count()) + " ms a round)");
     }
   }
 
@@ -306,7 +334,8 @@ struct WorldSession::State {
         // A replacement still catching up gets the round's observation after its catch-up.
         std::erase_if(out, [&](const auto& o) { return slots[o.first].catching(); });
       }
-      round_deadline = Clock::now() + options.tick_deadline;
+      round_opened = Clock::now();
+      round_deadline = round_opened + options.tick_deadline;
     }
     // Written outside the lock: a write may deliver synchronously to a reader in this process,
     // whose callback takes the lock.
@@ -448,6 +477,7 @@ struct WorldSession::State {
   Tick current_tick = -1;
   std::vector<std::size_t> expected;   ///< slots the open round waits for
   Clock::time_point round_deadline{};  ///< when the open round gives up on missing decisions
+  Clock::time_point round_opened{};    ///< when the open round was opened
   // drive(), guarded by mutex.
   const AgentBus::Advance* advance = nullptr;  ///< installed while drive() runs
   bool drive_done = false;                     ///< advance returned nullopt or threw

@@ -32,13 +32,14 @@ median() { sort -n | awk '{v[NR]=$1} END {if (NR==0) print "-"; else print v[int
 
 floods=("none 0 0" "dec/R1 5000 65536" "dec/R1 20000 4096" "obs/R2 5000 65536" "obs/R2 20000 4096"
         "status/R1 20000 0" "control 20000 0")
-printf "%-9s %-20s %5s %5s %9s %9s %s\n" transport flood runs ok wall_s rss_MB failures
+# held: runs in which the world waited past the deadline for a flooded robot (design.md, "Hostile domain")
+printf "%-9s %-20s %5s %5s %5s %9s %9s %s\n" transport flood runs ok held wall_s rss_MB failures
 failed=0
 for transport in fastdds cyclone mixed; do
   for f in "${floods[@]}"; do
     set -- $f
     topic=$1 count=$2 bytes=$3
-    ok=0; walls=(); rsss=(); why=""
+    ok=0; held=0; walls=(); rsss=(); why=""
     for ((i = 0; i < RUNS; i++)); do
       out=$WORK/run; rm -rf "$out"
       if [ "$topic" != none ]; then
@@ -53,6 +54,7 @@ for transport in fastdds cyclone mixed; do
       rc=$?
       end=$(date +%s.%N)
       [ "$topic" != none ] && wait $rogue
+      grep -q "waiting longer" "$out/logs/world.log" 2>/dev/null && held=$((held + 1))
       rss=$(sed -n 's/.*world \([0-9.]*\).*/\1/p' "$WORK/launch.out" | tail -1)
       if [ $rc -eq 0 ] && ! grep -q "dropped" "$out/logs/world.log" 2>/dev/null && same_trace "$WORK/sim/trace.json" "$out/trace.json"; then
         ok=$((ok + 1))
@@ -65,7 +67,7 @@ for transport in fastdds cyclone mixed; do
       DOMAIN=$((DOMAIN == 79 ? 71 : DOMAIN + 1))
     done
     [ $ok -ne "$RUNS" ] && failed=1
-    printf "%-9s %-20s %5d %5d %9s %9s %s\n" "$transport" "$topic ${count}x${bytes}" "$RUNS" "$ok" \
+    printf "%-9s %-20s %5d %5d %5d %9s %9s %s\n" "$transport" "$topic ${count}x${bytes}" "$RUNS" "$ok" "$held" \
       "$(printf '%s\n' "${walls[@]}" | median)" "$(printf '%s\n' "${rsss[@]}" | median)" "$why"
   done
 done

@@ -596,6 +596,31 @@ TEST(AgentSessionWorld, OnlyTheWorldFollowedIsHeardOnceItIsFollowed) {
   EXPECT_FALSE(b.session.hears_control(kImpostor));
 }
 
+// Rule: an agent that rejects samples from others on its observation topic while it follows a
+// world tells the world so (status Flooded, at most one per kFloodNoticeMs): the world cannot
+// see that topic's other writers, and must not count a flood against the robot's deadline. A
+// Flooded notice is not a state: a hello is answered with the state before it.
+TEST(AgentSessionFlood, ForeignObservationsAreReportedAsFloodedAtMostEveryNoticePeriod) {
+  Agent a(options());
+  auto count = [&] {
+    const auto st = a.wire.states();
+    return std::count(st.begin(), st.end(), AgentState::Flooded);
+  };
+  (void)a.session.hears_observation(kImpostor);
+  EXPECT_EQ(count(), 0) << "nobody is followed yet: nothing is foreign";
+  a.start_run();
+  for (int i = 0; i < 50; ++i) EXPECT_FALSE(a.session.hears_observation(kImpostor));
+  EXPECT_EQ(count(), 1) << "one notice for a burst";
+  std::this_thread::sleep_for(std::chrono::milliseconds(kFloodNoticeMs + 20));
+  a.see(observation(1), kImpostor);  // decoded and rejected by the session itself
+  EXPECT_EQ(count(), 2);
+  const wire::Status last = a.wire.statuses().back();
+  EXPECT_EQ(last.state, static_cast<std::uint8_t>(AgentState::Flooded));
+  EXPECT_FALSE(last.proof.empty()) << "a notice proves the agent like every status";
+  EXPECT_TRUE(a.session.hears_observation(kWorld));
+  EXPECT_EQ(count(), 2) << "the world's own samples are no flood";
+}
+
 // =============================================================================================
 // How the run ends for this robot
 

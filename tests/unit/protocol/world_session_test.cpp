@@ -625,6 +625,106 @@ INSTANTIATE_TEST_SUITE_P(
                         }}),
     [](const ::testing::TestParamInfo<IgnoredDecision>& info) { return info.param.name; });
 
+// Rule: the deadline counts no time in which others flood a robot's decision topic. A robot
+// whose topic gets foreign samples during the round is waited for tick_deadline from the last
+// of them, so its decision, held back behind the flood, still counts; a flood that never stops
+// holds a round at most kFloodHold (5) deadlines, and the robot is then dropped.
+TEST(WorldSessionFlood, ARobotFloodedByOthersIsWaitedForUntilTheFloodEnds) {
+  constexpr Ms kDeadline = 100ms;
+  World w(options(kDeadline));
+  w.join_all();
+  std::thread flood;
+  w.wire.set_hook([&](std::uint16_t robot, const wire::Observation& o) {
+    if (o.status != static_cast<std::uint8_t>(ObservationStatus::Running)) return;
+    if (robot != 0) {
+      w.decide(robot, o.tick);
+      return;
+    }
+    // 250 ms of foreign samples, then R0's own decision: 2.5 deadlines after the round opened.
+    flood = std::thread([&w, tick = o.tick] {
+      const auto start = Clock::now();
+      while (since(start) < 250ms) {
+        w.session.on_decision(0, kImpostor, decision(0, tick));
+        std::this_thread::sleep_for(10ms);
+      }
+      w.decide(0, tick);
+    });
+  });
+  const auto start = Clock::now();
+  const auto result = w.session.round(3, observations(3));
+  flood.join();
+  EXPECT_GE(since(start), 240ms);
+  EXPECT_EQ(keys(result), (std::vector<std::string>{"R0", "R1", "R2"})) << "R0 was dropped for another's flood";
+  EXPECT_TRUE(w.session.dropped().empty());
+}
+
+// Rule: a flood of a robot's observation topic, which the world cannot see, counts the same
+// once the robot's pinned agent reports it (status Flooded); a Flooded status from anyone else
+// holds nothing up.
+TEST(WorldSessionFlood, AFloodedReportFromThePinnedAgentHoldsItsDeadlineAnImpostorsDoesNot) {
+  constexpr Ms kDeadline = 100ms;
+  for (const bool real : {true, false}) {
+    World w(options(kDeadline));
+    w.join_all();
+    std::thread notices;
+    w.wire.set_hook([&](std::uint16_t robot, const wire::Observation& o) {
+      if (o.status != static_cast<std::uint8_t>(ObservationStatus::Running)) return;
+      if (robot != 0) {
+        w.decide(robot, o.tick);
+        return;
+      }
+      // Notices for 250 ms (every 50 ms), then R0's decision.
+      notices = std::thread([&w, real, tick = o.tick] {
+        const auto start = Clock::now();
+        while (since(start) < 250ms) {
+          w.claim(0, real ? agent(0) : kImpostor, AgentState::Flooded);
+          std::this_thread::sleep_for(50ms);
+        }
+        w.decide(0, tick);
+      });
+    });
+    const auto result = w.session.round(3, observations(3));
+    notices.join();
+    if (real) {
+      EXPECT_EQ(keys(result), (std::vector<std::string>{"R0", "R1", "R2"}));
+      EXPECT_TRUE(w.session.dropped().empty());
+    } else {
+      EXPECT_EQ(keys(result), (std::vector<std::string>{"R1", "R2"})) << "an impostor's notice held the round up";
+      EXPECT_EQ(w.session.dropped(), std::vector<std::string>{"R0"});
+    }
+  }
+}
+
+TEST(WorldSessionFlood, AFloodThatNeverStopsHoldsTheRoundAtMostFiveDeadlines) {
+  constexpr Ms kDeadline = 60ms;
+  World w(options(kDeadline));
+  w.join_all();
+  std::atomic<bool> stop{false};
+  std::thread flood;
+  w.wire.set_hook([&](std::uint16_t robot, const wire::Observation& o) {
+    if (o.status != static_cast<std::uint8_t>(ObservationStatus::Running)) return;
+    if (robot != 0) {
+      w.decide(robot, o.tick);
+      return;
+    }
+    flood = std::thread([&w, &stop, tick = o.tick] {
+      while (!stop) {
+        w.session.on_decision(0, kImpostor, decision(0, tick));
+        std::this_thread::sleep_for(5ms);
+      }
+    });
+  });
+  const auto start = Clock::now();
+  const auto result = w.session.round(3, observations(3));
+  const auto took = since(start);
+  stop = true;
+  flood.join();
+  EXPECT_GE(took, 5 * kDeadline - 5ms);
+  EXPECT_LT(took, 5 * kDeadline + 200ms);
+  EXPECT_EQ(keys(result), (std::vector<std::string>{"R1", "R2"}));
+  EXPECT_EQ(w.session.dropped(), std::vector<std::string>{"R0"});
+}
+
 // Rule: hears_decision() tells an adapter, from the writer alone and before it decodes a sample,
 // what on_decision() would decide about that writer: only the pinned agent of a robot that was
 // not dropped is heard; anyone else, before a pin, after a drop, or on a robot id out of range

@@ -57,7 +57,14 @@ enum class AgentState : std::uint8_t {
   Ready = 1,     ///< matched the world's observation writer: tick 0 will not be lost
   Running = 2,   ///< has replied to at least one observation
   Exiting = 3,   ///< leaving cleanly
+  /// Still running, but others write on its observation topic (at most one every
+  /// kFloodNoticeMs): its next decision may be late through no fault of its own, and the
+  /// world does not count the flood against its deadline (docs/design.md "Hostile domain").
+  Flooded = 4,
 };
+
+/// The least time between two Flooded statuses of one agent.
+inline constexpr int kFloodNoticeMs = 100;
 
 /// Control::command values (topic "mitl/control").
 enum class ControlCommand : std::uint8_t {
