@@ -5,11 +5,14 @@
 # (transport, flood). Each run must end with exit 0, no robot dropped and the trace equal to
 # `mitl sim`'s; the table gives median wall time of the launch against an unflooded run and the
 # world's peak RSS.
-#   tests/stress/flood_matrix.sh [BUILD_DIR] [RUNS] [FLOOD_VENDOR]   (defaults: build 5 cyclone)
+#   tests/stress/flood_matrix.sh [BUILD_DIR] [RUNS] [FLOOD_VENDOR] [TRANSPORTS] [FLOODS]
+#   (defaults: build 5 cyclone "fastdds cyclone mixed" all; FLOODS: topics to keep, e.g. "none obs/R2")
 set -u
 BUILD=${1:-build}
 RUNS=${2:-5}
 VENDOR=${3:-cyclone}
+TRANSPORTS=${4:-fastdds cyclone mixed}
+ONLY=${5:-}
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 MITL=$ROOT/$BUILD/tools/mitl
 ROGUE=$ROOT/$BUILD/tests/programs/mitl-rogue
@@ -35,10 +38,11 @@ floods=("none 0 0" "dec/R1 5000 65536" "dec/R1 20000 4096" "obs/R2 5000 65536" "
 # held: runs in which the world waited past the deadline for a flooded robot (design.md, "Hostile domain")
 printf "%-9s %-20s %5s %5s %5s %9s %9s %s\n" transport flood runs ok held wall_s rss_MB failures
 failed=0
-for transport in fastdds cyclone mixed; do
+for transport in $TRANSPORTS; do
   for f in "${floods[@]}"; do
     set -- $f
     topic=$1 count=$2 bytes=$3
+    if [ -n "$ONLY" ] && [[ " $ONLY " != *" $topic "* ]]; then continue; fi
     ok=0; held=0; walls=(); rsss=(); why=""
     for ((i = 0; i < RUNS; i++)); do
       out=$WORK/run; rm -rf "$out"

@@ -110,16 +110,19 @@ inline void log_malformed(eprosima::fastdds::dds::DataReader& reader, const epro
 }
 
 /// take_next_sample() into a fresh `sample` (no field of an earlier sample survives a failed
-/// deserialization), skipping and logging samples whose payload did not deserialize.
-template <class Sample>
+/// deserialization), skipping and logging samples whose payload did not deserialize; each of
+/// those is also shown to `malformed` (with its sample info), when given.
+template <class Sample, class OnMalformed = std::nullptr_t>
 eprosima::fastrtps::types::ReturnCode_t take_one(eprosima::fastdds::dds::DataReader& reader, Sample& sample,
-                                                 eprosima::fastdds::dds::SampleInfo& info) {
+                                                 eprosima::fastdds::dds::SampleInfo& info,
+                                                 const OnMalformed& malformed = nullptr) {
   for (;;) {
     sample = Sample{};
     deserialize_failed() = false;
     const auto rc = reader.take_next_sample(&sample, &info);
     if (rc != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK || !deserialize_failed()) return rc;
     log_malformed(reader, info);
+    if constexpr (!std::is_same_v<OnMalformed, std::nullptr_t>) malformed(info);
   }
 }
 

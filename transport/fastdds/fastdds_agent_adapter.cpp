@@ -131,7 +131,12 @@ class FastDdsAgentAdapter final : public AgentAdapter {
   void take_observations(dds::DataReader& reader) {
     mitl_wire::Observation sample;
     dds::SampleInfo info;
-    while (take_one(reader, sample, info) == ReturnCode_t::RETCODE_OK) {
+    // Garbage on our topic is a flood like any foreign sample: hears_observation() tells the
+    // world (a Flooded status) when it is not the world's.
+    const auto malformed = [&](const dds::SampleInfo& bad) {
+      if (session_) (void)session_->hears_observation(participant_of(bad.publication_handle));
+    };
+    while (take_one(reader, sample, info, malformed) == ReturnCode_t::RETCODE_OK) {
       // As in the world's adapter: Fast DDS decodes in take, so the writer is checked before
       // conversion.
       if (!info.valid_data || !session_) continue;

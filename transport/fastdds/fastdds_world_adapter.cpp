@@ -140,7 +140,12 @@ class FastDdsWorldAdapter final : public WorldAdapter {
   void take_decisions(std::uint16_t robot, dds::DataReader& reader) {
     mitl_wire::Decision sample;
     dds::SampleInfo info;
-    while (take_one(reader, sample, info) == ReturnCode_t::RETCODE_OK) {
+    // A sample that does not decode is garbage on the robot's topic: it counts as a flood of
+    // it (WorldSession::hears_decision marks it), so that it does not spend the robot's deadline.
+    const auto malformed = [&](const dds::SampleInfo& bad) {
+      if (session_) (void)session_->hears_decision(robot, participant_of(bad.publication_handle));
+    };
+    while (take_one(reader, sample, info, malformed) == ReturnCode_t::RETCODE_OK) {
       // Fast DDS 2.9 decodes in take (it has no serialized take, and ignore_participant is
       // unsupported), so the sample info is first seen here: a writer that is not the pinned
       // agent is dropped before conversion.
