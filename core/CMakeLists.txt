@@ -17,6 +17,7 @@ add_library(mitl_core STATIC
   src/model/link.cpp
   src/model/region.cpp
   src/model/scenario.cpp
+  src/model/scenario_tasks.cpp
   src/model/scenario_generator.cpp
   src/model/timed_path.cpp
   src/model/wts.cpp

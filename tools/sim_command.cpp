@@ -1,4 +1,5 @@
 // `mitl sim`: the whole decentralized method in one process over the in-memory bus.
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -33,7 +34,44 @@ struct SimOptions {
   bool no_journal = false;
   int journal_ms = 50;
   std::string resume;
+  std::string tasks_from;
 };
+
+/// --tasks-from TRACE: the tasks a run had, its scenario's and those given live (`mitl task`),
+/// read from its trace's "tasks" section: `sc` with them in place of its own. The trace must be
+/// of this scenario: every task of the file is among them.
+Scenario with_trace_tasks(Scenario sc, const std::string& trace_path) {
+  const std::string text = read_text_file(trace_path);
+  const auto j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) fail("--tasks-from " + trace_path + ": not a JSON trace");
+  std::vector<TaskSpec> tasks;
+  if (auto it = j.find("tasks"); it != j.end()) {
+    if (!it->is_array()) fail("--tasks-from " + trace_path + ": tasks: not an array");
+    for (std::size_t i = 0; i < it->size(); ++i) {
+      const auto& t = (*it)[i];
+      const std::string key = "--tasks-from " + trace_path + ": tasks[" + std::to_string(i) + "]";
+      if (!t.is_object() || !t.contains("at") || !t["at"].is_number_unsigned() || !t.contains("robot") ||
+          !t["robot"].is_string() || !t.contains("mission") || !t["mission"].is_string())
+        fail(key + ": needs at (a tick), robot and mission (strings)");
+      TaskSpec s;
+      s.at = t["at"].get<Tick>();
+      s.robot = t["robot"].get<std::string>();
+      s.mission = t["mission"].get<std::string>();
+      tasks.push_back(std::move(s));
+    }
+  }
+  for (const TaskSpec& own : sc.tasks) {
+    const bool there = std::any_of(tasks.begin(), tasks.end(), [&](const TaskSpec& t) {
+      return t.at == own.at && t.robot == own.robot && t.mission == own.mission;
+    });
+    if (!there)
+      fail("--tasks-from " + trace_path + ": the trace is not of this scenario: it lacks tasks[" + std::to_string(own.index) +
+           "] (" + own.robot + " at " + own.at_text + ")");
+  }
+  auto replaced = with_tasks(std::move(sc), std::move(tasks));
+  if (!replaced) fail("--tasks-from " + trace_path + ": " + replaced.error());
+  return std::move(replaced.value());
+}
 
 /// What one run of `mitl sim` starts from: a scenario file, or a journal to resume.
 struct Start {
@@ -49,6 +87,11 @@ Start from_scenario(const SimOptions& o) {
   Start s;
   s.sc = load_or_fail(o.scenario);
   if (auto bad = first_invalid_formula(s.sc)) fail(*bad);
+  if (!o.tasks_from.empty()) {
+    s.sc = with_trace_tasks(std::move(s.sc), o.tasks_from);
+    if (auto bad = first_invalid_formula(s.sc)) fail("--tasks-from " + o.tasks_from + ": " + bad->message);
+    s.header.tasks = s.sc.tasks;
+  }
   if (!o.exchange.empty()) s.sc = with_exchange(s.sc, exchange_mode_from(o.exchange).value_or(ExchangeMode::Paper));
   if (!o.agile_strategy.empty())
     s.sc.agile_strategy = agile_strategy_from(o.agile_strategy).value_or(AgileStrategy::Partition);
@@ -167,6 +210,10 @@ Runner add_sim(CLI::App& app) {
       ->check(CLI::IsMember({"partition", "staggered"}));
   sub->add_option("--loss", o->loss, "Fraction of radio messages the world drops")->check(CLI::Range(0.0, 1.0));
   sub->add_option("--seed", o->seed, "Seed of the loss fault");
+  sub->add_option("--tasks-from", o->tasks_from,
+                  "Run the tasks of this trace (its scenario's and those given live with `mitl task`) instead of "
+                  "the scenario's: a launch with live tasks is reproduced in one process")
+      ->check(CLI::ExistingFile);
   sub->add_option("--lookahead", o->lookahead,
                   "on: a round only where some robot's observation leaves its promise (the default); off: a round "
                   "every tick. The trace is the same apart from \"run\"")
@@ -175,7 +222,7 @@ Runner add_sim(CLI::App& app) {
   sub->add_option("--resume", o->resume,
                   "Continue the run whose journal DIR/run.mcap was cut short (the process died): its rounds are "
                   "replayed, then the run goes on; the trace is that of the run without the interruption")
-      ->excludes("--out", "--exchange", "--agile-strategy", "--loss", "--seed", "--lookahead");
+      ->excludes("--out", "--exchange", "--agile-strategy", "--loss", "--seed", "--lookahead", "--tasks-from");
   return [o] { return run_sim(*o); };
 }
 

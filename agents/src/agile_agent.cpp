@@ -279,7 +279,7 @@ void AgileAgent::promise(const Observation& obs, Decision& d) const {
   Tick t = obs.tick + 1;
   // One quiet observation, its tick and cell updated: copying the linked names every tick
   // would cost more than the step itself.
-  Observation quiet{t, cell, obs.linked, {}};
+  Observation quiet{t, cell, obs.linked, {}, {}};
   for (; t <= obs.tick + kHorizon; ++t) {
     quiet.tick = t;
     quiet.cell = cell;

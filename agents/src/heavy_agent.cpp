@@ -171,7 +171,18 @@ void HeavyAgent::queue_request(Request r) {
 
 void HeavyAgent::on_task(const TaskSpec& task, const Observation& obs, Decision& out) {
   auto m = analyze_mission(sc_, name_, task.mission, false);
-  if (!m) throw InvalidArgument("HeavyAgent: task of " + name_ + " is invalid: " + m.error().format());
+  if (!m) {
+    // The world checks a live task before it hands it over, and a scenario's tasks are checked
+    // before a run starts; one that still does not analyze here is refused, not fatal.
+    AgentReport rep;
+    rep.kind = AgentReport::Kind::Task;
+    rep.accepted = false;
+    rep.requests.push_back(task.mission);
+    rep.outcomes.push_back(RequestOutcome{false, RejectReason::OutsideFragment, m.error().message});
+    rep.mission = to_string(terms_formula(obligations_));
+    out.reports.push_back(std::move(rep));
+    return;
+  }
   UpdateInput in = update_input(obs);
   const TaskSplit split = split_task(m.value(), in, scan_);
   RequestOutcome own{true, RejectReason::None, ""};
@@ -305,6 +316,19 @@ Decision HeavyAgent::act(const Observation& obs) {
     } else {
       on_delivery(msg, obs, out);
     }
+  }
+  // Tasks an operator gave it now (World::give_task) join its list after every task of this
+  // arrival or earlier, where the world keeps them too: the same order as in a scenario that
+  // has them (mitl sim --tasks-from).
+  for (const std::string& mission : obs.tasks) {
+    TaskSpec t;
+    t.at = obs.tick;
+    t.robot = name_;
+    t.mission = mission;
+    t.index = tasks_.size();
+    const auto place = std::upper_bound(tasks_.begin() + static_cast<std::ptrdiff_t>(next_task_), tasks_.end(), obs.tick,
+                                        [](Tick at, const TaskSpec& s) { return at < s.at; });
+    tasks_.insert(place, std::move(t));
   }
   while (next_task_ < tasks_.size() && tasks_[next_task_].at <= obs.tick) on_task(tasks_[next_task_++], obs, out);
   // Hand our requests (possibly none: the collector must still learn it can move on) to the

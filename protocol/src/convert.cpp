@@ -336,6 +336,9 @@ Result<AgentReport> convert(const wire::Report& wire) {
 wire::Observation convert(const Observation& observation, const Outbound& out) {
   outbound_count(observation.linked.size(), kMaxLinked, "observation linked robots");
   outbound_count(observation.inbox.size(), kMaxMessages, "observation inbox");
+  outbound_count(observation.tasks.size(), kMaxTasks, "observation tasks");
+  for (const std::string& t : observation.tasks)
+    if (t.size() > kMaxFormulaBytes) throw InvalidArgument("a task of " + std::to_string(t.size()) + " bytes, at most " + std::to_string(kMaxFormulaBytes));
   wire::Observation w;
   w.robot = out.robot;
   w.tick = outbound_tick(observation.tick);
@@ -352,6 +355,7 @@ wire::Observation convert(const Observation& observation, const Outbound& out) {
   }
   w.status = static_cast<std::uint8_t>(ObservationStatus::Running);
   w.run_id = out.run_id;
+  w.tasks = observation.tasks;
   // The world adds its proof afterwards: count it now.
   outbound_size(serialized_size(w) + kMaxProofBytes, "observation");
   return w;
@@ -371,6 +375,15 @@ Result<Observation> convert(const wire::Observation& wire, const Inbound& in) {
   if (wire.inbox.size() > kMaxMessages) {
     return reject<Observation>("inbox", std::to_string(wire.inbox.size()) + " messages, at most " +
                                             std::to_string(kMaxMessages) + " allowed");
+  }
+  if (wire.tasks.size() > kMaxTasks) {
+    return reject<Observation>("tasks", std::to_string(wire.tasks.size()) + " tasks, at most " +
+                                            std::to_string(kMaxTasks) + " allowed");
+  }
+  for (std::size_t i = 0; i < wire.tasks.size(); ++i) {
+    if (wire.tasks[i].size() > kMaxFormulaBytes || wire.tasks[i].find('\0') != std::string::npos ||
+        wire.tasks[i].find_first_not_of(" \t\r\n") == std::string::npos)
+      return reject<Observation>(indexed("tasks", i), "not a formula of at most " + std::to_string(kMaxFormulaBytes) + " bytes");
   }
   // Whether the proof holds is the link's business (it knows the secret and the writer); its
   // size is checked here like every other bound.
@@ -399,6 +412,7 @@ Result<Observation> convert(const wire::Observation& wire, const Inbound& in) {
     if (!m) return nest<Observation>(indexed("inbox", i), m);
     o.inbox.push_back(std::move(m.value()));
   }
+  o.tasks = wire.tasks;
   return o;
 }
 

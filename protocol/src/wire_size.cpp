@@ -65,6 +65,7 @@ std::size_t serialized_size(const wire::Observation& o) {
   c.primitive(8);
   c.octets(o.proof.size());
   c.octets(o.nonce.size());
+  c.sequence(o.tasks, [](CdrSize& s, const std::string& t) { s.string(t); });
   return c.total();
 }
 

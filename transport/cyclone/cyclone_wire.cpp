@@ -132,6 +132,7 @@ wire::Observation to_neutral(const mitl_wire_Observation& s) {
   out.run_id = s.run_id;
   for (const std::uint8_t b : elements(s.proof)) out.proof.push_back(b);
   for (const std::uint8_t b : elements(s.nonce)) out.nonce.push_back(b);
+  for (const char* t : elements(s.tasks)) out.tasks.push_back(text(t));
   return out;
 }
 
@@ -175,6 +176,8 @@ void to_cyclone(const wire::Observation& s, CSample<mitl_wire_Observation>& out)
   o.run_id = s.run_id;
   copy_plain(o.proof, s.proof);
   copy_plain(o.nonce, s.nonce);
+  auto* t = allocate(o.tasks, s.tasks.size());
+  for (std::size_t i = 0; i < s.tasks.size(); ++i) t[i] = dup(s.tasks[i]);
 }
 
 void to_cyclone(const wire::Decision& s, CSample<mitl_wire_Decision>& out) {

@@ -88,6 +88,7 @@ wire::Observation to_neutral(const mitl_wire::Observation& s) {
   out.run_id = s.run_id();
   out.proof = s.proof();
   out.nonce = s.nonce();
+  out.tasks = s.tasks();
   return out;
 }
 
@@ -125,6 +126,7 @@ mitl_wire::Observation to_fastdds(const wire::Observation& s) {
   out.run_id(s.run_id);
   out.proof(s.proof);
   out.nonce(s.nonce);
+  out.tasks(s.tasks);
   return out;
 }
 

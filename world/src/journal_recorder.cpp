@@ -73,6 +73,9 @@ void JournalRecorder::on_tick(const World& world) {
   t.moves = world.last_moves();
   t.events = fresh;
   t.links = changed ? &pairs_ : nullptr;
+  const auto& given = world.given();
+  t.given = std::span<const GivenTask>(given.data() + seen_given_, given.size() - seen_given_);
+  seen_given_ = given.size();
   std::lock_guard<std::mutex> lock(mutex_);
   writer_.tick(t);
   if (policy_.flush_ticks > 0 && t.tick % policy_.flush_ticks == 0 && !failed_ && !writer_.flush(policy_.sync)) failed_ = true;

@@ -40,7 +40,8 @@ using DueQueue = std::priority_queue<Due, std::vector<Due>, std::greater<>>;
 class Loop {
  public:
   Loop(World& world, AgentBus& bus, const TickCallback& on_tick, const LoopOptions& options)
-      : world_(world), bus_(bus), on_tick_(on_tick), on_round_(options.on_round), mode_(options.lookahead), promises_(world.size()),
+      : world_(world), bus_(bus), on_tick_(on_tick), on_round_(options.on_round), give_tasks_(options.give_tasks),
+        mode_(options.lookahead), promises_(world.size()),
         linked_(world.size()), lockstep_from_(world.size(), std::numeric_limits<Tick>::max()),
         mark_(world.size(), 0) {
     for (const auto& [name, t] : options.lockstep_from) lockstep_from_[world.index_of(name)] = t;
@@ -54,6 +55,7 @@ class Loop {
   std::optional<AgentBus::Round> next_round() {
     while (!world_.finished()) {
       const Tick t = world_.tick();
+      if (give_tasks_) give_tasks_(world_);
       std::vector<std::size_t> ask = to_ask(t);
       if (!ask.empty()) {
         AgentBus::Round round{t, {}};
@@ -148,6 +150,7 @@ class Loop {
       if (current(e)) add(e.robot);
     }
     for (const std::size_t i : world_.mail()) add(i);
+    for (const std::size_t i : world_.tasked()) add(i);
     for (const std::size_t i : world_.take_link_changes())
       if (promises_[i] && world_.live(i) && world_.linked(i) != promises_[i]->linked) add(i);
     for (const std::size_t i : moved_)
@@ -202,6 +205,7 @@ class Loop {
   AgentBus& bus_;
   const TickCallback& on_tick_;
   const RoundCallback& on_round_;
+  const std::function<void(World&)>& give_tasks_;
   std::map<std::string, Observation> sent_;       ///< the open round's observations (for on_round_)
   Lookahead mode_;
   std::vector<std::optional<Promise>> promises_;

@@ -9,6 +9,7 @@
 #include "mitl/formula/formula_parser.hpp"
 #include "mitl/formula/mission.hpp"
 #include "mitl/formula/monitor.hpp"
+#include "mitl/formula/verdict.hpp"
 
 namespace mitl {
 namespace {
@@ -115,7 +116,40 @@ Observation World::observation(std::size_t i) const {
   if (std::binary_search(mail_.begin(), mail_.end(), i))
     for (const Pending& p : pending_)
       if (p.deliver_at == tick_ && p.msg.recipient == sc_.robots[i].name) o.inbox.push_back(p.msg);
+  if (std::binary_search(tasked_.begin(), tasked_.end(), i))
+    for (std::size_t k = given_now_; k < given_.size(); ++k)
+      if (given_[k].robot == i) o.tasks.push_back(given_[k].mission);
   return o;
+}
+
+Result<std::size_t, std::string> World::give_task(const std::string& robot, const std::string& mission) {
+  using R = Result<std::size_t, std::string>;
+  const auto r = roster_.find(robot);
+  if (r == roster_.end()) return R::failure("unknown robot '" + robot + "'");
+  const std::size_t i = r->second;
+  if (sc_.robots[i].kind != RobotKind::Heavy) return R::failure(robot + " is an agile robot; tasks go to heavy robots");
+  if (!live_[i]) return R::failure(robot + " is no longer in the run");
+  if (!sc_.horizon) return R::failure("the scenario has no horizon: tasks need one (the agile robots exchange until it)");
+  if (tick_ > *sc_.horizon)
+    return R::failure("the run is past its horizon (tick " + std::to_string(*sc_.horizon) + ")");
+  if (mission.find_first_not_of(" \t\r\n") == std::string::npos) return R::failure("the formula is empty");
+  // Checked on a scenario that has the task, as `mitl sim --tasks-from` will have it.
+  Scenario with = sc_;
+  TaskSpec t;
+  t.at = tick_;
+  t.at_text = ticks_as_time(tick_, sc_.ticks_per_unit);
+  t.robot = robot;
+  t.mission = mission;
+  t.index = sc_.tasks.size();
+  const std::size_t k = insert_task(with.tasks, std::move(t));
+  if (auto m = analyze_task(with, k); !m) return R::failure(m.error().message);
+  if (const Tick end = default_end_tick(with); end > end_tick_)
+    return R::failure("its windows end after the run does (it would need tick " + std::to_string(end) + ", the run ends at " +
+                      std::to_string(end_tick_) + ")");
+  sc_.tasks = std::move(with.tasks);
+  given_.push_back(GivenTask{tick_, i, mission});
+  if (!std::binary_search(tasked_.begin(), tasked_.end(), i)) tasked_.insert(std::upper_bound(tasked_.begin(), tasked_.end(), i), i);
+  return k;
 }
 
 std::vector<std::size_t> World::take_link_changes() {
@@ -256,6 +290,8 @@ void World::advance(std::span<const Act> acts) {
   // were dropped. A path records the ticks where the cell changes; its length is synced when
   // the recording is read.
   tick_ = t + 1;
+  given_now_ = given_.size();
+  tasked_.clear();
   for (const auto& [i, c] : moves) {
     pos_[i] = c;
     path_of_[i]->append(tick_, c);

@@ -227,7 +227,16 @@ void append_observation_json(std::string& out, const Observation& o) {
     if (i) out += ',';
     message_to(out, o.inbox[i]);
   }
-  out += "]}";
+  out += ']';
+  if (!o.tasks.empty()) {  // live tasks (World::give_task); absent in every other journal
+    out += ",\"tasks\":[";
+    for (std::size_t i = 0; i < o.tasks.size(); ++i) {
+      if (i) out += ',';
+      append_json_string(out, o.tasks[i]);
+    }
+    out += ']';
+  }
+  out += '}';
 }
 
 void append_decision_json(std::string& out, const Decision& d) {
@@ -267,6 +276,7 @@ std::optional<Observation> observation_from(const Json& j, const std::string& ke
   o.cell = in.cell(j, "cell", key);
   o.linked = in.strings(j, "linked", key);
   o.inbox = messages_from(j, "inbox", key, in);
+  if (j.contains("tasks")) o.tasks = in.strings(j, "tasks", key);
   if (!in.ok()) return std::nullopt;
   return o;
 }

@@ -143,6 +143,26 @@ class Reader {
     auto loaded = load_scenario(h.scenario_yaml, h.scenario_file);
     if (!loaded) return "scenario_yaml: the recorded scenario does not load: " + loaded.error().format();
     out_.scenario = std::move(loaded.value());
+    if (auto tasks = j.find("tasks"); tasks != j.end()) {
+      if (!tasks->is_array()) return "tasks: not an array";
+      std::vector<TaskSpec> list;
+      for (std::size_t i = 0; i < tasks->size(); ++i) {
+        const Json& t = (*tasks)[i];
+        auto at = t.find("at"), robot = t.find("robot"), mission = t.find("mission");
+        if (!t.is_object() || at == t.end() || !at->is_number_unsigned() || robot == t.end() || !robot->is_string() ||
+            mission == t.end() || !mission->is_string())
+          return "tasks[" + std::to_string(i) + "]: needs a tick at, a string robot and a string mission";
+        TaskSpec s;
+        s.at = at->get<Tick>();
+        s.robot = robot->get<std::string>();
+        s.mission = mission->get<std::string>();
+        list.push_back(std::move(s));
+      }
+      auto replaced = with_tasks(std::move(out_.scenario), std::move(list));
+      if (!replaced) return replaced.error();
+      out_.scenario = std::move(replaced.value());
+      h.tasks = out_.scenario.tasks;
+    }
     out_.scenario.exchange = h.exchange;
     out_.scenario.agile_strategy = h.agile_strategy;
     auto roster = j.find("roster");
@@ -204,6 +224,29 @@ class Reader {
       if (e.tick < previous || e.tick > b) return "events: tick " + std::to_string(e.tick) + " out of order or after " + std::to_string(b);
       previous = e.tick;
       out_.recording.events.push_back(std::move(e));
+    }
+    // Live tasks, inserted as the world inserted them (World::give_task).
+    if (auto given = j.find("given"); given != j.end()) {
+      if (!given->is_array()) return "given: not an array";
+      for (std::size_t n = 0; n < given->size(); ++n) {
+        const Json& g = (*given)[n];
+        const std::string key = "given[" + std::to_string(n) + "]";
+        if (!g.is_array() || g.size() != 3 || !g[0].is_number_unsigned() || !g[1].is_number_unsigned() || !g[2].is_string())
+          return key + ": not [tick, robot, mission]";
+        const Tick at = g[0].get<Tick>();
+        const auto i = g[1].get<std::size_t>();
+        if (at + 1 < a || at > b) return key + ": tick " + std::to_string(at) + " outside " + std::to_string(a - 1) + ".." + std::to_string(b);
+        if (i >= out_.scenario.robots.size() || out_.scenario.robots[i].kind != RobotKind::Heavy)
+          return key + ": robot index " + std::to_string(i) + " is not a heavy robot of the roster";
+        TaskSpec t;
+        t.at = at;
+        t.at_text = ticks_as_time(at, out_.scenario.ticks_per_unit);
+        t.robot = out_.scenario.robots[i].name;
+        t.mission = g[2].get<std::string>();
+        t.index = out_.scenario.tasks.size();
+        insert_task(out_.scenario.tasks, std::move(t));
+        out_.given.push_back(GivenTask{at, i, g[2].get<std::string>()});
+      }
     }
     out_.ticks = b + 1;
     return "";

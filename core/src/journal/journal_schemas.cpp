@@ -24,6 +24,9 @@ const std::string_view kRunSchema = R"json({
     "end_tick": {"type": "integer", "minimum": 0},
     "lockstep_from": {"type": "object", "additionalProperties": {"type": "integer", "minimum": 0}},
     "never_joined": {"type": "array", "items": {"type": "string"}},
+    "tasks": {"type": "array", "items": {"type": "object", "properties": {
+      "at": {"type": "integer", "minimum": 0}, "robot": {"type": "string"}, "mission": {"type": "string"}},
+      "required": ["at", "robot", "mission"]}},
     "roster": {"type": "array", "items": {"type": "string"}},
     "run": {"type": "object"}
   },
@@ -40,7 +43,8 @@ const std::string_view kTicksSchema = R"json({
     "to": {"type": "integer", "minimum": 1},
     "moves": {"type": "array", "items": {"type": "array", "items": {"type": "integer"}, "minItems": 4, "maxItems": 4}},
     "events": {"type": "array", "items": {"type": "object", "properties": {"tick": {"type": "integer"}, "type": {"type": "string"}},
-                                          "required": ["tick", "type"]}}
+                                          "required": ["tick", "type"]}},
+    "given": {"type": "array", "items": {"type": "array", "items": {"type": ["integer", "string"]}, "minItems": 3, "maxItems": 3}}
   },
   "required": ["from", "to", "moves", "events"]
 })json";
@@ -65,7 +69,8 @@ const std::string_view kRoundSchema = R"json({
     "observations": {"type": "object", "additionalProperties": {"type": "object", "properties": {
       "tick": {"type": "integer"}, "cell": {"$ref": "#/$defs/cell"},
       "linked": {"type": "array", "items": {"type": "string"}},
-      "inbox": {"type": "array", "items": {"$ref": "#/$defs/message"}}},
+      "inbox": {"type": "array", "items": {"$ref": "#/$defs/message"}},
+      "tasks": {"type": "array", "items": {"type": "string"}}},
       "required": ["tick", "cell", "linked", "inbox"]}},
     "decisions": {"type": "object", "additionalProperties": {"type": "object", "properties": {
       "tick": {"type": "integer"}, "next": {"$ref": "#/$defs/cell"},

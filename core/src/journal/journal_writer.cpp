@@ -142,6 +142,7 @@ struct JournalWriter::Impl {
   Tick batch_from = 1, last_tick = 0;
   std::string moves;   // "[tick,robot,row,col]" entries, comma-separated
   std::string events;  // trace event objects, comma-separated
+  std::string given;   // "[tick,robot,mission]" live tasks, comma-separated
   bool batch_open = false;
   // The scene: robots that moved in the current time unit, and the links last written.
   Tick frame = 0;                       // the time unit of the ticks gathered in `moved`
@@ -202,11 +203,18 @@ struct JournalWriter::Impl {
     text += moves;
     text += "],\"events\":[";
     text += events;
-    text += "]}";
+    text += ']';
+    if (!given.empty()) {
+      text += ",\"given\":[";
+      text += given;
+      text += ']';
+    }
+    text += '}';
     const std::uint64_t ns = tick_ns(last_tick, k);
     out->write(ticks_ch, ns, ns, text);
     moves.clear();
     events.clear();
+    given.clear();
     batch_open = false;
     batch_from = last_tick + 1;
   }
@@ -279,8 +287,7 @@ Result<std::unique_ptr<JournalWriter>, Diagnostic> JournalWriter::create(const s
   for (const RobotSpec& r : scenario.robots) roster.push_back(r.name);
   Json run = Json::parse(header.run_json, nullptr, false);
   if (run.is_discarded() || !run.is_object()) run = Json::object();
-  impl->write_json(impl->run_ch, 0,
-                   Json{{"format", kJournalFormat},
+  Json head{{"format", kJournalFormat},
                         {"writer", header.writer},
                         {"scenario_file", header.scenario_file},
                         {"scenario_yaml", header.scenario_yaml},
@@ -293,7 +300,13 @@ Result<std::unique_ptr<JournalWriter>, Diagnostic> JournalWriter::create(const s
                         {"lockstep_from", header.lockstep_from},
                         {"never_joined", header.never_joined},
                         {"roster", std::move(roster)},
-                        {"run", std::move(run)}});
+                        {"run", std::move(run)}};
+  if (header.tasks) {
+    Json tasks = Json::array();
+    for (const TaskSpec& t : *header.tasks) tasks.push_back(Json{{"at", t.at}, {"robot", t.robot}, {"mission", t.mission}});
+    head["tasks"] = std::move(tasks);
+  }
+  impl->write_json(impl->run_ch, 0, head);
   impl->write_map();
   std::unique_ptr<JournalWriter> out(new JournalWriter(std::move(impl)));
   if (!out->flush()) {
@@ -334,6 +347,17 @@ void JournalWriter::tick(const JournalTick& t) {
   if (t.links != nullptr && *t.links != s.links) {
     s.links = *t.links;
     s.links_changed = true;
+  }
+  for (const GivenTask& g : t.given) {
+    if (g.robot >= s.cells.size()) throw InvalidArgument("JournalWriter::tick: roster position out of range");
+    if (!s.given.empty()) s.given += ',';
+    s.given += '[';
+    journal_detail::append_int(s.given, g.at);
+    s.given += ',';
+    journal_detail::append_int(s.given, static_cast<std::int64_t>(g.robot));
+    s.given += ',';
+    journal_detail::append_json_string(s.given, g.mission);
+    s.given += ']';
   }
   for (const TraceEvent& e : t.events) {
     if (!s.events.empty()) s.events += ',';

@@ -6,7 +6,7 @@ namespace mitl {
 
 Decision PromisingAgent::step(const Observation& obs) {
   for (Tick t = last_tick_ + 1; last_tick_ >= 0 && t < obs.tick; ++t) {
-    const Decision d = act(Observation{t, last_next_, last_linked_, {}});
+    const Decision d = act(Observation{t, last_next_, last_linked_, {}, {}});
     if (!d.outbox.empty() || !d.reports.empty())
       throw InvalidState(name() + ": the world skipped tick " + std::to_string(t) + ", at which it had promised nothing");
     last_next_ = d.next;

@@ -24,7 +24,9 @@
 #include "mitl/exchange/scenario_sweep.hpp"
 #include "mitl/formula/verdict.hpp"
 #include "mitl/trace/trace.hpp"
+#include "mitl/agents/make_agent.hpp"
 #include "mitl/world/lockstep.hpp"
+#include "mitl/world/world.hpp"
 
 namespace mitl {
 namespace {
@@ -253,6 +255,89 @@ TEST(OnlineTasks, SeveralAgileRobotsBreakNothingEither) {
       EXPECT_EQ(t.runs + t.skipped, runs);
       EXPECT_GT(t.own_accepted, 0);
     }
+}
+
+// Live injection (World::give_task through LoopOptions::give_tasks, what `mitl task` feeds over
+// DDS): a run whose agents know no task, given the scenario's tasks by an operator at their
+// arrival ticks, has the trace of the run whose scenario has them. This is what makes `mitl sim
+// --tasks-from` reproduce a launch with live tasks. Both lookahead modes: a promise made in
+// ignorance of a coming task is broken by the world, which asks the robot at the arrival.
+TEST(LiveTasks, TasksGivenDuringTheRunGiveTheTraceOfTheScenarioThatHasThem) {
+  const int runs = std::max(1, runs_from_env(1500) / 5);
+  int compared = 0, given = 0;
+  for (std::uint64_t seed = first_seed(); seed < first_seed() + static_cast<std::uint64_t>(runs); ++seed) {
+    const std::string base = testing::soundness_scenario_yaml(seed, {});
+    auto base_sc = load_scenario(base, "live.yaml");
+    ASSERT_TRUE(base_sc.ok()) << base_sc.error().format();
+    auto loaded = load_scenario(with_tasks(base, base_sc.value(), seed), "live.yaml");
+    ASSERT_TRUE(loaded.ok()) << loaded.error().format();
+    const Scenario& sc = loaded.value();
+    if (first_invalid_formula(sc)) continue;
+    const testing::InProcessRun want = testing::run_in_process(sc);
+    // The same scenario without its tasks: only the operator knows them.
+    auto bare = mitl::with_tasks(sc, {});
+    ASSERT_TRUE(bare.ok()) << bare.error();
+    for (const Lookahead mode : {Lookahead::On, Lookahead::Off}) {
+      World world(bare.value(), {}, default_end_tick(sc));
+      InMemoryBus bus = in_memory_bus_for(bare.value());
+      LoopOptions loop;
+      loop.lookahead = mode;
+      std::size_t next = 0;
+      loop.give_tasks = [&](World& w) {
+        for (; next < sc.tasks.size() && sc.tasks[next].at == w.tick(); ++next) {
+          const auto r = w.give_task(sc.tasks[next].robot, sc.tasks[next].mission);
+          EXPECT_TRUE(r.ok()) << "seed " << seed << ": " << (r.ok() ? "" : r.error());
+          ++given;
+        }
+      };
+      run_world(world, bus, {}, loop);
+      EXPECT_EQ(next, sc.tasks.size()) << "seed " << seed << ": a task was never given";
+      const std::string got = write_trace(world.scenario(), world.recording(), RunInfo{});
+      EXPECT_EQ(got, want.trace) << "seed " << seed << (mode == Lookahead::On ? " (lookahead on)" : " (lookahead off)");
+      ++compared;
+    }
+  }
+  std::cout << "[ live tasks ] " << compared << " runs compared, " << given << " tasks given live\n";
+  EXPECT_GT(compared, runs);
+}
+
+// Rule: the world takes a live task only where the same task in the scenario would be valid,
+// and says why not: an unknown or agile robot, a robot no longer in the run, no horizon or one
+// passed, a formula that does not analyze, windows past the run's end.
+TEST(LiveTasks, TheWorldRefusesWhatAScenarioCouldNotHold) {
+  const std::string base = testing::soundness_scenario_yaml(3, {});
+  auto sc = load_scenario(base + "horizon: 40\n", "live.yaml");
+  ASSERT_TRUE(sc.ok()) << sc.error().format();
+  const Scenario& s = sc.value();
+  const RobotSpec* heavy = nullptr;
+  const RobotSpec* agile = s.agile();
+  for (const RobotSpec& r : s.robots)
+    if (r.kind == RobotKind::Heavy && !heavy) heavy = &r;
+  ASSERT_TRUE(heavy && agile);
+  const Cell c = region_cells(s, *heavy).front();
+  const std::string here = heavy->name + "@(" + std::to_string(c.row) + "," + std::to_string(c.col) + ")";
+  World w(s);
+  auto why = [&](const std::string& robot, const std::string& mission) {
+    const auto r = w.give_task(robot, mission);
+    return r.ok() ? std::string("taken") : r.error();
+  };
+  EXPECT_NE(why("R99", "F[1,2] " + here).find("unknown robot"), std::string::npos);
+  EXPECT_NE(why(agile->name, "F[1,2] " + here).find("agile"), std::string::npos);
+  EXPECT_NE(why(heavy->name, "").find("empty"), std::string::npos);
+  EXPECT_NE(why(heavy->name, "F[1,2"), "taken") << "a formula that does not parse";
+  const long past_end = w.end_tick() / s.ticks_per_unit + 5;
+  EXPECT_NE(why(heavy->name, "F[" + std::to_string(past_end) + "," + std::to_string(past_end + 1) + "] " + here).find("after the run"),
+            std::string::npos);
+  EXPECT_EQ(why(heavy->name, "F[1,2] " + here), "taken");
+  EXPECT_EQ(w.scenario().tasks.size(), 1u);
+  EXPECT_EQ(w.tasked(), std::vector<std::size_t>{w.index_of(heavy->name)});
+  EXPECT_EQ(w.observation(w.index_of(heavy->name)).tasks, std::vector<std::string>{"F[1,2] " + here});
+  w.drop(heavy->name, "test");
+  EXPECT_NE(why(heavy->name, "F[1,2] " + here).find("no longer"), std::string::npos);
+  World none(load_scenario(base, "live.yaml").value());
+  const auto r = none.give_task(heavy->name, "F[1,2] " + here);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("no horizon"), std::string::npos) << r.error();
 }
 
 }  // namespace

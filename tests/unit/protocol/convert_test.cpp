@@ -115,6 +115,34 @@ TEST(TransportConvert, ObservationRoundTrip) {
   EXPECT_EQ(back.value(), o);
 }
 
+// Rule: an observation carries the live tasks of its tick (at most kMaxTasks formulas, each a
+// non-empty formula of at most kMaxFormulaBytes without NUL); anything else is rejected on the
+// way in and refused on the way out.
+TEST(TransportConvert, ObservationTasksRoundTripAndAreBounded) {
+  Observation o = sample_observation();
+  o.tasks = {"F[20,22] R1@(1,1)", "G[30,31] R1@(0,1)"};
+  wire::Observation w = convert(o, Outbound{kRoster, 1, kRun});
+  EXPECT_EQ(w.tasks, o.tasks);
+  auto back = convert(w, inbound(1));
+  ASSERT_TRUE(back.ok()) << back.error().key << ": " << back.error().message;
+  EXPECT_EQ(back.value(), o);
+  for (const std::string& bad : {std::string(kMaxFormulaBytes + 1, 'F'), std::string(" \t"), std::string("F[1,2]\0 x", 10)}) {
+    wire::Observation v = w;
+    v.tasks = {bad};
+    auto r = convert(v, inbound(1));
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().key, "tasks[0]");
+  }
+  wire::Observation many = w;
+  many.tasks.assign(kMaxTasks + 1, "F[1,2] R1@(1,1)");
+  auto r = convert(many, inbound(1));
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().key, "tasks");
+  Observation out = o;
+  out.tasks.assign(kMaxTasks + 1, "F[1,2] R1@(1,1)");
+  EXPECT_THROW((void)convert(out, Outbound{kRoster, 1, kRun}), InvalidArgument);
+}
+
 TEST(TransportConvert, EmptyObservationRoundTrip) {
   Observation o;
   auto back = convert(convert(o, Outbound{kRoster, 0, kRun}), inbound(0));

@@ -191,18 +191,18 @@ TEST(Lookahead, AgentsStepThroughSkippedTicksAsIfTheyHadBeenQuiet) {
     auto every = make_agent(sc.value(), robot);
     auto gaps = make_agent(sc.value(), robot);
     const Cell start = sc.value().robot(robot)->start;
-    Observation o{0, start, {}, {}};
+    Observation o{0, start, {}, {}, {}};
     Decision d_every = every->step(o);
     Decision d_gaps = gaps->step(o);
     ASSERT_EQ(d_every, d_gaps);
     Cell cell = d_every.next;
     for (Tick t = 1; t < 300; ++t) {
-      const Decision e = every->step(Observation{t, cell, {}, {}});
+      const Decision e = every->step(Observation{t, cell, {}, {}, {}});
       if (t <= d_gaps.quiet_until && t % 50 != 0) {
         EXPECT_TRUE(e.outbox.empty() && e.reports.empty()) << robot << " tick " << t;
         EXPECT_EQ(e.next, d_gaps.promised_next(t)) << robot << " broke its promise at tick " << t;
       } else {
-        d_gaps = gaps->step(Observation{t, cell, {}, {}});
+        d_gaps = gaps->step(Observation{t, cell, {}, {}, {}});
         EXPECT_EQ(d_gaps, e) << robot << " tick " << t << ": after a gap";
       }
       cell = e.next;

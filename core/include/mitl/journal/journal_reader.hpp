@@ -34,6 +34,8 @@ struct Journal {
   Recording recording;
   Tick ticks = 1;                     ///< ticks covered (the paths' length)
   std::vector<JournalRound> rounds;   ///< in tick order
+  /// The live tasks the run was given, in order (also inserted into `scenario.tasks`).
+  std::vector<GivenTask> given;
   bool complete = false;              ///< `/mitl/end` read: the whole run is there (the file's summary may be cut)
   /// Empty when complete; else where and why the journal stops.
   std::string truncation;

@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <utility>
@@ -55,6 +56,9 @@ struct JournalHeader {
   std::map<std::string, Tick> lockstep_from;
   /// Robots dropped before tick 0 (their agents never joined), in roster order.
   std::vector<std::string> never_joined;
+  /// The run's online tasks when they are not the scenario file's (`mitl sim --tasks-from`):
+  /// they replace the file's (with_tasks(), scenario.hpp). nullopt: the file's.
+  std::optional<std::vector<TaskSpec>> tasks;
   std::string run_json = "{}";            ///< what the writer knows of "run" at the start
 };
 
@@ -68,6 +72,9 @@ struct JournalTick {
   /// The link graph at `tick` as (a, b) roster positions with a < b, when it changed at this
   /// tick; nullptr when it did not. Used for the `/scene` links only.
   const std::vector<std::pair<std::size_t, std::size_t>>* links = nullptr;
+  /// Live tasks given at `tick - 1` (World::given()), in the order given: a reader inserts them
+  /// into the scenario's tasks (insert_task) as the world did.
+  std::span<const GivenTask> given;
 };
 
 /// Appends a run to a journal file. Nothing reaches the file before flush(): the caller

@@ -56,6 +56,9 @@ struct Observation {
   Cell cell;                          ///< the robot's own cell at `tick`
   std::vector<std::string> linked;    ///< robots it can talk to at `tick` (sorted)
   std::vector<RadioMessage> inbox;    ///< messages delivered at `tick`
+  /// Formulas of the tasks an operator gave the robot at `tick` (live injection, World::
+  /// give_task), in arrival order. A scenario's own tasks are not sent: every agent reads them.
+  std::vector<std::string> tasks;
   friend bool operator==(const Observation&, const Observation&) = default;
 };
 

@@ -107,6 +107,30 @@ Result<Scenario> load_scenario(std::string_view yaml_text, std::string_view file
 /// Reads the file and calls load_scenario(); a missing/unreadable file is a Diagnostic.
 Result<Scenario> load_scenario_file(const std::string& path);
 
+/// `scenario` with its online tasks replaced by `tasks` (kept in arrival order, stably; each
+/// `index` set to its place in `tasks`): the run `mitl sim --tasks-from` makes of a trace's
+/// tasks (scenario's and live ones), and what a journal that recorded them reads back. The
+/// error names `tasks[i]` and says what is wrong: an unknown or agile robot, an empty formula,
+/// an arrival after the horizon, tasks without a horizon. Formulas are analyzed separately
+/// (first_invalid_formula(), mission.hpp).
+Result<Scenario, std::string> with_tasks(Scenario scenario, std::vector<TaskSpec> tasks);
+
+/// A task given during the run (live, World::give_task): when, to whom, what.
+struct GivenTask {
+  Tick at = 0;
+  std::size_t robot = 0;  ///< roster position
+  std::string mission;
+};
+
+/// Inserts a task given during the run (live) into `tasks` (arrival order) after every task
+/// arriving at or before it, and returns its place: where the world keeps it, the agent takes
+/// it up, and a journal reader puts it back, so that all three agree.
+std::size_t insert_task(std::vector<TaskSpec>& tasks, TaskSpec task);
+
+/// A tick as time units for messages: "13.64" for tick 150 at 11 ticks per unit (at most
+/// four decimals, trailing zeros dropped).
+std::string ticks_as_time(Tick tick, int ticks_per_unit);
+
 /// Eq. (8) of the paper (Lemma IV-4) as published: the agile robot's step t0 and a heavy robot's
 /// step t_i must satisfy t0 <= (2 r0 - h_a) t_i / (2 N_x + h_a), i.e.
 ///     heavy_step / agile_step >= (2 N_x + h_a) / (2 r0 - h_a),

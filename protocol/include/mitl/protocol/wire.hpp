@@ -48,6 +48,7 @@ struct Observation {
   std::uint64_t run_id = 0; ///< the run's tag, not its secret
   std::vector<std::uint8_t> proof;
   std::vector<std::uint8_t> nonce;  ///< Hello: the world's nonce; otherwise empty
+  std::vector<std::string> tasks;   ///< live tasks given to the robot at `tick`
   friend bool operator==(const Observation&, const Observation&) = default;
 };
 

@@ -19,6 +19,7 @@ inline constexpr std::size_t kMaxOutcomes = 64;        ///< WireReport::outcomes
 /// mission's bound.
 inline constexpr std::size_t kMaxDetailBytes = 16384;
 inline constexpr std::size_t kMaxLinked = 64;          ///< Observation::linked
+inline constexpr std::size_t kMaxTasks = 8;            ///< Observation::tasks (each at most kMaxFormulaBytes)
 inline constexpr std::size_t kMaxRoster = 65535;       ///< robot ids are uint16
 inline constexpr std::size_t kMaxProofBytes = 32;      ///< Observation::proof, Status::proof (HMAC-SHA256)
 

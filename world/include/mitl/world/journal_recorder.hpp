@@ -64,6 +64,7 @@ class JournalRecorder {
   bool failed_ = false;
   std::thread thread_;
   std::size_t seen_events_ = 0;
+  std::size_t seen_given_ = 0;
   // The link graph as the journal last saw it: partners per robot, and the pairs (a < b).
   std::vector<std::vector<std::size_t>> partners_;  // sorted, as World::linked()
   std::vector<std::pair<std::size_t, std::size_t>> pairs_;

@@ -38,6 +38,9 @@ struct LoopOptions {
   std::map<std::string, Tick> lockstep_from;
   /// Sees every round (e.g. the journal, journal_recorder.hpp); may be empty.
   RoundCallback on_round;
+  /// Called once per tick, before the loop decides whom to ask: where live tasks enter
+  /// (World::give_task). A robot given one is asked at that tick. May be empty.
+  std::function<void(World&)> give_tasks;
 };
 
 /// What the loop did, for the trace's "run" object.

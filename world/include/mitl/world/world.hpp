@@ -13,6 +13,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "mitl/base/result.hpp"
 #include "mitl/model/link.hpp"
 #include "mitl/model/message.hpp"
 #include "mitl/model/scenario.hpp"
@@ -92,6 +93,19 @@ class World {
   /// equivalent decisions. Throws InvalidArgument for an out-of-order or unknown position.
   void advance(std::span<const Act> acts);
 
+  /// An operator's task for `robot`, arriving at tick() (live injection, docs/design.md "Online
+  /// tasks"). Taken only as a scenario's task at that tick would be valid: a live heavy robot,
+  /// a scenario with a horizon not yet passed, a formula that analyzes as the robot's task, and
+  /// windows that end within the run (a task may not lengthen it: `mitl sim --tasks-from` must
+  /// give the same run). Kept in scenario().tasks after every task arriving at or before tick()
+  /// (so the trace lists it where a scenario's task of that arrival would be), and handed to the
+  /// robot with its observation of tick(). Returns its place in scenario().tasks, or why not.
+  Result<std::size_t, std::string> give_task(const std::string& robot, const std::string& mission);
+  /// Robots (roster positions, ascending) given a task at tick(): they must be asked now.
+  [[nodiscard]] const std::vector<std::size_t>& tasked() const { return tasked_; }
+  /// Every live task taken so far, in the order given (what a journal records of them).
+  [[nodiscard]] const std::vector<GivenTask>& given() const { return given_; }
+
   /// Drops a robot now (e.g. its process died); idempotent.
   void drop(const std::string& robot, const std::string& reason);
 
@@ -138,6 +152,9 @@ class World {
   std::vector<TimedPath*> path_of_;              // roster position -> rec_.paths entry
   mutable Recording rec_;                        // paths hold changes; lengths synced lazily
   mutable Tick synced_ = -1;                     // tick_ at which the path lengths were synced
+  std::vector<GivenTask> given_;    // every live task, in order; those of tick_ from given_now_
+  std::size_t given_now_ = 0;
+  std::vector<std::size_t> tasked_;  // robots given one at tick_, ascending, unique
 };
 
 }  // namespace mitl
