@@ -151,6 +151,33 @@ TEST(Cli, SimPaperCaseStudyHolds) {
 }
 
 
+// Rule: `mitl sim S --tasks-from TRACE` runs the trace's tasks (the scenario's and any given
+// live) in place of the scenario's: from the trace of a run of S, the same trace; a trace that
+// lacks a task of S, or given to a scenario without a horizon, is bad input naming the flag.
+TEST(Cli, SimTasksFromATraceGivesItsTrace) {
+  const fs::path out = fs::temp_directory_path() / ("mitl_sim_tasks_" + std::to_string(::getpid()));
+  const std::string online = kRoot + "/deploy/scenarios/case_study_online.yaml";
+  ASSERT_EQ(mitl("sim " + online + " --out " + (out / "a").string()).code, 0);
+  const Outcome b = mitl("sim " + online + " --out " + (out / "b").string() + " --tasks-from " + (out / "a" / "trace.json").string());
+  ASSERT_EQ(b.code, 0) << b.out << b.err;
+  auto load = [](const fs::path& p) {
+    auto j = nlohmann::json::parse(std::ifstream(p));
+    j.erase("run");
+    return j;
+  };
+  EXPECT_EQ(load(out / "a" / "trace.json"), load(out / "b" / "trace.json"));
+  // A trace without the scenario's tasks (the paper's run): not a trace of this scenario.
+  ASSERT_EQ(mitl("sim " + kPaper + " --out " + (out / "p").string()).code, 0);
+  const Outcome lacks = mitl("sim " + online + " --out " + (out / "c").string() + " --tasks-from " + (out / "p" / "trace.json").string());
+  EXPECT_EQ(lacks.code, 2);
+  EXPECT_NE(lacks.err.find("--tasks-from"), std::string::npos) << lacks.err;
+  EXPECT_NE(lacks.err.find("lacks tasks[0]"), std::string::npos) << lacks.err;
+  const Outcome no_horizon = mitl("sim " + kPaper + " --out " + (out / "d").string() + " --tasks-from " + (out / "a" / "trace.json").string());
+  EXPECT_EQ(no_horizon.code, 2);
+  EXPECT_NE(no_horizon.err.find("horizon"), std::string::npos) << no_horizon.err;
+  fs::remove_all(out);
+}
+
 /// A 5x5 region where R1 must visit all 24 other cells by tick `deadline` (24 moves needed).
 std::string tour_scenario(int deadline) {
   std::string terms;

@@ -217,6 +217,61 @@ TEST(Journal, RandomScenariosCutAtRandomRebuildPrefixes) {
   }
 }
 
+// Rule: live tasks (World::give_task) are journaled in the order given, in their tick's batch
+// and in the observation that carried each: a complete journal rebuilds the trace, tasks
+// section included, byte for byte, and its rounds hand the tasks to their robots again.
+TEST(Journal, LiveTasksAreJournaledAndComeBackInOrder) {
+  TempDir dir;
+  const std::string online = slurp(fs::path(kRoot) / "deploy/scenarios/case_study_online.yaml");
+  const Scenario with = load(online);
+  ASSERT_EQ(with.tasks.size(), 4u);
+  // The file without its tasks: an operator gives them instead, at their arrivals.
+  const std::string yaml = online.substr(0, online.find("\ntasks:")) + "\n";
+  const Scenario bare = load(yaml);
+  ASSERT_TRUE(bare.tasks.empty());
+  JournalHeader h = testing::journal_header(bare, yaml, {}, "journal_test");
+  h.end_tick = default_end_tick(with);
+  const fs::path path = dir.path / "live.mcap";
+  std::string trace;
+  {
+    auto w = JournalWriter::create(path.string(), bare, h);
+    ASSERT_TRUE(w.ok());
+    JournalRecorder recorder(*w.value(), JournalPolicy{});
+    LoopOptions loop;
+    recorder.attach(loop);
+    std::size_t next = 0;
+    loop.give_tasks = [&](World& world) {
+      for (; next < with.tasks.size() && with.tasks[next].at == world.tick(); ++next)
+        ASSERT_TRUE(world.give_task(with.tasks[next].robot, with.tasks[next].mission).ok());
+    };
+    World world(bare, {}, h.end_tick);
+    InMemoryBus bus = in_memory_bus_for(bare);
+    run_world(world, bus, [&](const World& wd) { recorder.on_tick(wd); }, loop);
+    EXPECT_EQ(next, with.tasks.size());
+    trace = write_trace(world.scenario(), world.recording(), RunInfo{"{}"});
+    ASSERT_TRUE(recorder.finish(world, RunInfo{"{}"}));
+  }
+  auto j = read_journal(path.string());
+  ASSERT_TRUE(j.ok()) << j.error().format();
+  EXPECT_EQ(journal_trace(j.value()), trace);
+  ASSERT_EQ(j.value().given.size(), 4u);
+  std::size_t carried = 0;
+  for (const JournalRound& r : j.value().rounds)
+    for (const auto& [robot, o] : r.observations)
+      for (const std::string& t : o.tasks) {
+        ++carried;
+        EXPECT_TRUE(std::any_of(with.tasks.begin(), with.tasks.end(), [&](const TaskSpec& s) {
+          return s.robot == robot && s.mission == t && s.at == r.tick;
+        })) << robot << " at " << r.tick << ": " << t;
+      }
+  EXPECT_EQ(carried, 4u);
+  // The same run from the scenario that has the tasks: the same trace.
+  World plain(with);
+  InMemoryBus bus = in_memory_bus_for(with);
+  run_world(plain, bus);
+  EXPECT_EQ(write_trace(with, plain.recording(), RunInfo{"{}"}), trace);
+}
+
 TEST(Journal, DamagedOrForeignFilesAreErrorsNamingTheFile) {
   TempDir dir;
   const fs::path p = dir.path / "x.mcap";
