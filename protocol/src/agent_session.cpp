@@ -134,6 +134,8 @@ struct AgentSession::State {
   /// Every observation served and the decision published for it, by tick: what a resumed world
   /// asking a round again is answered from.
   std::map<Tick, std::pair<Observation, std::optional<wire::Decision>>> answered;
+  /// The last decision published: what a repeat of its tick's observation is answered with.
+  std::optional<wire::Decision> last_published;
 
   /// Both directions of every topic of ours are matched: the world's first round can reach us
   /// and our answer can reach it. Needs `mutex`.
@@ -234,6 +236,10 @@ struct AgentSession::State {
       std::lock_guard lock(mutex);
       auto it = answered.find(decision.tick);
       if (it != answered.end()) it->second.second = sample;
+    }
+    {
+      std::lock_guard lock(mutex);
+      last_published = sample;
     }
     if (!wire.write_decision(sample)) {
       log_line("could not publish the decision of " + options.robot + " for tick " + std::to_string(decision.tick));
@@ -389,6 +395,12 @@ void AgentSession::on_observation(const ParticipantId& writer, const wire::Obser
                                          ": not the one this agent answered then");
           return;
         }
+      } else if (m.world && writer == *m.world && m.last_published && m.last_published->tick == sample.tick &&
+                 static_cast<Tick>(sample.tick) == m.last_queued &&
+                 convert(sample, Inbound{m.roster, m.options.grid, m.id, expected_run, TickRange::exactly(sample.tick)})) {
+        // The world asks again for the tick we answered last (WorldSession::State::resend_due):
+        // our decision did not reach it. The same decision again; the world keeps the first.
+        again = *m.last_published;
       } else {
         log_limited("obs-stale", "ignored stale observation of " + m.options.robot + " for tick " +
                                      std::to_string(sample.tick) + " (have " + std::to_string(m.last_queued) + ")");

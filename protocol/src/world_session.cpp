@@ -161,6 +161,7 @@ std::map<std::string, Decision> WorldSession::round(Tick tick, const std::map<st
   for (;;) {
     if (m.cv.wait_until(lock, m.wake_by(m.round_deadline), [&] { return m.round_complete(); })) break;
     m.send_due_hellos(lock);
+    m.resend_due(lock);
     if (m.round_complete()) break;
     const auto now = Clock::now();
     m.extend_for_rejoins(now);
@@ -204,6 +205,7 @@ void WorldSession::drive(Round first, const Advance& advance) {
     if (m.drive_done) break;
     if (!complete) {
       m.send_due_hellos(lock);
+      if (m.current_tick == tick) m.resend_due(lock);
       if (m.drive_done || m.round_complete()) continue;
     }
     if (!complete && m.current_tick == tick) {

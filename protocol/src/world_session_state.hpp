@@ -26,6 +26,9 @@ constexpr std::size_t kMaxClaims = 16;
 constexpr std::chrono::milliseconds kHelloGap{20};
 /// While a robot has no live agent, its hello is repeated this often.
 constexpr std::chrono::milliseconds kHelloRepeat{100};
+/// How long a round waits for a robot's decision before it publishes the robot's observation
+/// again (resend_due()).
+constexpr std::chrono::milliseconds kObservationRepeat{250};
 
 inline std::string dec_topic(const std::string& robot) { return "mitl/dec/" + robot; }
 inline std::string status_topic(const std::string& robot) { return "mitl/status/" + robot; }
@@ -188,7 +191,31 @@ struct WorldSession::State {
 
   /// `deadline`, or sooner when a hello is due again. Needs `mutex`.
   [[nodiscard]] Clock::time_point wake_by(Clock::time_point deadline) const {
-    return any_open() ? std::min(deadline, Clock::now() + kHelloRepeat) : deadline;
+    if (any_open()) deadline = std::min(deadline, Clock::now() + kHelloRepeat);
+    if (round_open) deadline = std::min(deadline, Clock::now() + kObservationRepeat);
+    return deadline;
+  }
+
+  /// Publishes again the open round's observation to every robot it still waits for whose
+  /// last observation is kObservationRepeat old; the agent answers a repeat of the tick it
+  /// answered by publishing its decision again (AgentSession). Why: a decision can be lost
+  /// without the agent's writer knowing. Under a flood of its decision topic on a starved
+  /// machine (issue 20, session 13: 6 of 10 runs), R1's decision never reached the world even
+  /// after the flood had ended; a world that asks again gets it. Needs `mutex`; unlocks to write.
+  void resend_due(std::unique_lock<std::mutex>& lock) {
+    if (!round_open) return;
+    const auto now = Clock::now();
+    std::vector<std::pair<std::uint16_t, wire::Observation>> due;
+    for (const std::size_t i : expected) {
+      RobotSlot& s = slots[i];
+      if (s.decision || s.dropped || s.lost() || s.catching() || !s.pending || now - s.last_sent < kObservationRepeat) continue;
+      s.last_sent = now;
+      due.emplace_back(s.id, *s.pending);
+    }
+    if (due.empty()) return;
+    lock.unlock();
+    for (const auto& [id, sample] : due) (void)wire.write_observation(id, sample);
+    lock.lock();
   }
 
   /// Sends the hellos due to open slots: an agent may have missed the one its status earned
@@ -329,8 +356,9 @@ struct WorldSession::State {
         s.decision.reset();
         s.rejoin_until.reset();
       }
+      // Kept for resend_due() and, with rejoin, for a replacement's catch-up.
+      for (const auto& [id, sample] : out) slots[id].pending = sample;
       if (rejoin()) {
-        for (const auto& [id, sample] : out) slots[id].pending = sample;
         // A replacement still catching up gets the round's observation after its catch-up.
         std::erase_if(out, [&](const auto& o) { return slots[o.first].catching(); });
       }

@@ -517,6 +517,27 @@ TEST(AgentSessionWorld, DuplicateAndStaleTicksAreIgnored) {
   EXPECT_EQ(o->tick, 3);
 }
 
+// Rule: the world repeating the observation of the tick we answered last (its answer did not
+// reach it) gets the same decision again; a repeat from anyone else, or of an older tick, gets
+// nothing.
+TEST(AgentSessionWorld, ARepeatOfTheLastAnsweredTickIsAnsweredAgain) {
+  Agent a(options());
+  a.start_run();
+  a.session.reply(decision(0));
+  ASSERT_EQ(a.wire.decisions().size(), 1u);
+  a.see(observation(0));
+  ASSERT_EQ(a.wire.decisions().size(), 2u);
+  EXPECT_EQ(a.wire.decisions()[1], a.wire.decisions()[0]);
+  a.see(observation(0), kImpostor);
+  EXPECT_EQ(a.wire.decisions().size(), 2u) << "a repeat from an impostor was answered";
+  a.see(observation(1));
+  auto o = a.session.next();
+  ASSERT_TRUE(o);
+  EXPECT_EQ(o->tick, 1);
+  a.see(observation(0));
+  EXPECT_EQ(a.wire.decisions().size(), 2u) << "an older tick was answered again";
+}
+
 // Rule (no secret): the run tag is adopted from the first observation that passes validation, and
 // its sender becomes the world: garbage naming the robot (cell off the grid) or a final status
 // sent before any running observation decides nothing; afterwards samples of the other tag, or

@@ -641,6 +641,8 @@ TEST(WorldSessionFlood, ARobotFloodedByOthersIsWaitedForUntilTheFloodEnds) {
       return;
     }
     // 250 ms of foreign samples, then R0's own decision: 2.5 deadlines after the round opened.
+    // (Only on the first sending: the world repeats the observation to a late robot.)
+    if (flood.joinable()) return;
     flood = std::thread([&w, tick = o.tick] {
       const auto start = Clock::now();
       while (since(start) < 250ms) {
@@ -673,7 +675,8 @@ TEST(WorldSessionFlood, AFloodedReportFromThePinnedAgentHoldsItsDeadlineAnImpost
         w.decide(robot, o.tick);
         return;
       }
-      // Notices for 250 ms (every 50 ms), then R0's decision.
+      // Notices for 250 ms (every 50 ms), then R0's decision (first sending only).
+      if (notices.joinable()) return;
       notices = std::thread([&w, real, tick = o.tick] {
         const auto start = Clock::now();
         while (since(start) < 250ms) {
@@ -707,6 +710,7 @@ TEST(WorldSessionFlood, AFloodThatNeverStopsHoldsTheRoundAtMostFiveDeadlines) {
       w.decide(robot, o.tick);
       return;
     }
+    if (flood.joinable()) return;  // a repeat of the observation
     flood = std::thread([&w, &stop, tick = o.tick] {
       while (!stop) {
         w.session.on_decision(0, kImpostor, decision(0, tick));
@@ -723,6 +727,32 @@ TEST(WorldSessionFlood, AFloodThatNeverStopsHoldsTheRoundAtMostFiveDeadlines) {
   EXPECT_LT(took, 5 * kDeadline + 200ms);
   EXPECT_EQ(keys(result), (std::vector<std::string>{"R1", "R2"}));
   EXPECT_EQ(w.session.dropped(), std::vector<std::string>{"R0"});
+}
+
+// Rule: a robot whose decision has not come kObservationRepeat (250 ms) after its observation
+// is sent that observation again, every 250 ms, until it answers or the deadline passes: a
+// decision lost on the way is asked for again (the agent answers a repeat with the same one).
+TEST(WorldSessionRound, ALateRobotIsAskedAgainAndItsAnswerToTheRepeatCounts) {
+  constexpr Ms kDeadline = 2000ms;
+  World w(options(kDeadline));
+  w.join_all();
+  std::atomic<int> seen_by_r0{0};
+  w.wire.set_hook([&](std::uint16_t robot, const wire::Observation& o) {
+    if (o.status != static_cast<std::uint8_t>(ObservationStatus::Running)) return;
+    if (robot != 0) {
+      w.decide(robot, o.tick);
+      return;
+    }
+    // R0's first answer is lost; it answers the second sending of the same observation.
+    if (++seen_by_r0 == 2) w.decide(0, o.tick);
+  });
+  const auto start = Clock::now();
+  const auto result = w.session.round(3, observations(3));
+  EXPECT_GE(since(start), 240ms);
+  EXPECT_LT(since(start), 1500ms) << "the round waited for the deadline";
+  EXPECT_EQ(keys(result), (std::vector<std::string>{"R0", "R1", "R2"}));
+  EXPECT_EQ(seen_by_r0.load(), 2);
+  EXPECT_TRUE(w.session.dropped().empty());
 }
 
 // Rule: hears_decision() tells an adapter, from the writer alone and before it decodes a sample,
