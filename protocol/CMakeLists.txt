@@ -11,6 +11,7 @@ add_library(mitl_protocol STATIC
   src/log.cpp
   src/roster.cpp
   src/run_proof.cpp
+  src/task_desk.cpp
   src/world_claims.cpp
   src/world_session.cpp
   src/wire_size.cpp)

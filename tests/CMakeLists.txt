@@ -36,7 +36,7 @@ foreach(t world simulation lookahead link_index journal restart)
   mitl_add_test(${t}_test unit/world/${t}_test.cpp unit LIBS mitl::world mitl::agents)
 endforeach()
 # ---- unit: protocol (the sessions and the wire rules, no DDS) ----
-foreach(t convert run_secret world_session agent_session)
+foreach(t convert run_secret world_session agent_session task_desk)
   mitl_add_test(protocol_${t}_test unit/protocol/${t}_test.cpp unit LIBS mitl::protocol)
 endforeach()
 

@@ -30,6 +30,12 @@ enum class ProofRole : std::uint8_t {
   World = 2,  ///< the world's observations to one agent; context: that agent's nonce
   Tag = 3,    ///< run_tag() only
   Hello = 4,  ///< the world's hello to one robot's topic; context: the world's nonce
+  /// An operator's task order (task_desk.hpp); context: the operator's nonce, the world's
+  /// nonce it answers, the order's seq and formula.
+  Operator = 5,
+  /// The world's reply to an operator; context: the operator's nonce, the world's nonce, seq,
+  /// outcome, tick and reason.
+  Desk = 6,
 };
 
 /// Bytes of a nonce (Status::nonce, Status::answers, Observation::nonce).

@@ -52,6 +52,39 @@ struct Observation {
   friend bool operator==(const Observation&, const Observation&) = default;
 };
 
+/// An operator -> the world, topic "mitl/task": a task for a heavy robot (task_desk.hpp).
+struct TaskOrder {
+  std::uint64_t run_id = 0;           ///< the run's tag
+  std::uint16_t robot = 0;
+  std::uint32_t seq = 0;              ///< the operator's number for this order, from 1
+  std::string mission;                ///< at most kMaxFormulaBytes
+  std::vector<std::uint8_t> nonce;    ///< the operator's (fresh per process)
+  std::vector<std::uint8_t> answers;  ///< the world's nonce it answers; empty: asks for it
+  std::vector<std::uint8_t> proof;    ///< ProofRole::Operator; empty when asking
+  friend bool operator==(const TaskOrder&, const TaskOrder&) = default;
+};
+
+/// What the world says to an operator (TaskReply::outcome).
+enum class TaskOutcome : std::uint8_t {
+  Challenge = 0,  ///< here is my nonce: prove your order over it
+  Taken = 1,      ///< the task arrives at `tick`
+  Refused = 2,    ///< not taken, `reason` says why
+};
+
+/// The world -> operators, topic "mitl/task_reply".
+struct TaskReply {
+  std::uint64_t run_id = 0;
+  std::uint16_t robot = 0;
+  std::uint32_t seq = 0;
+  std::uint8_t outcome = 0;           ///< TaskOutcome
+  std::uint32_t tick = 0;             ///< Taken: the arrival
+  std::string reason;                 ///< Refused: why (at most kMaxDetailBytes)
+  std::vector<std::uint8_t> nonce;    ///< the world's
+  std::vector<std::uint8_t> answers;  ///< the operator's nonce
+  std::vector<std::uint8_t> proof;    ///< ProofRole::Desk over the world's participant
+  friend bool operator==(const TaskReply&, const TaskReply&) = default;
+};
+
 struct Outcome {
   bool accepted = false;
   std::uint8_t reason = 0;  ///< mitl::RejectReason
