@@ -39,6 +39,35 @@ struct Synth {
 
 }  // namespace
 
+std::vector<FMeetSlot> split_terms(const std::vector<MissionTerm>& terms, std::vector<MissionTerm>& own,
+                                   std::map<std::string, std::vector<MissionTerm>>& requests,
+                                   std::map<std::string, std::vector<MissionTerm>>& meet_requests) {
+  std::vector<FMeetSlot> f_meets;
+  for (const MissionTerm& t : terms) {
+    switch (t.cls) {
+      case TermClass::Own:
+        own.push_back(t);
+        break;
+      case TermClass::Collab:
+        for (const auto& a : t.atoms) requests[a.robot].push_back(request_term(t, a, t.kind, t.interval, t.lo));
+        break;
+      case TermClass::Meet:
+        // Promise: the owner stays on its cell over the window (G[a,b] for a G-meet; G[a',b]
+        // for an F-meet, a' found by pass 2). The others only need to be there (G) or come by
+        // (F) meanwhile. An F-meet gets its slot in `own` right away, so ϕi keeps the term order.
+        own.push_back(request_term(t, t.own_atom(), TermKind::Always, t.interval, t.lo));
+        for (std::size_t k = 1; k < t.atoms.size(); ++k)
+          meet_requests[t.atoms[k].robot].push_back(request_term(t, t.atoms[k], t.kind, t.interval, t.lo));
+        if (t.kind == TermKind::Eventually) {
+          const std::string& partner = t.atoms.at(1).robot;
+          f_meets.push_back({own.size() - 1, partner, meet_requests[partner].size() - 1});
+        }
+        break;
+    }
+  }
+  return f_meets;
+}
+
 MissionTerm request_term(const MissionTerm& t, const MissionAtom& atom, TermKind kind, Interval iv, Tick lo) {
   MissionTerm out = t;
   out.kind = kind;
@@ -110,38 +139,11 @@ Result<Decomposition, NoSolution> decompose(const Scenario& sc, const Mission& m
   d.robot = mission.robot;
   // Pass 1 (Eq. 4-5): own terms, collab requests, G-meet promises and requests; F-meets get a
   // slot of their own right away so ϕi keeps the mission's term order.
-  struct FMeet {
-    std::size_t slot;     // index into d.independent of the promise to refine
-    std::string partner;  // the other robot
-    std::size_t request;  // index into d.requests[partner] of its F request
-  };
-  std::vector<FMeet> f_meets;
-  for (const MissionTerm& t : mission.terms) {
-    switch (t.cls) {
-      case TermClass::Own:
-        d.independent.push_back(t);
-        break;
-      case TermClass::Collab:
-        for (const auto& a : t.atoms) d.requests[a.robot].push_back(request_term(t, a, t.kind, t.interval, t.lo));
-        break;
-      case TermClass::Meet: {
-        // Promise: Ri stays on its cell over the window (G[a,b] for a G-meet; G[a',b] for an
-        // F-meet, a' found below). Others only need to be there (G) or come by (F) meanwhile.
-        d.independent.push_back(request_term(t, t.own_atom(), TermKind::Always, t.interval, t.lo));
-        for (std::size_t k = 1; k < t.atoms.size(); ++k)
-          d.requests[t.atoms[k].robot].push_back(request_term(t, t.atoms[k], t.kind, t.interval, t.lo));
-        if (t.kind == TermKind::Eventually) {
-          const std::string& partner = t.atoms.at(1).robot;
-          f_meets.push_back({d.independent.size() - 1, partner, d.requests[partner].size() - 1});
-        }
-        break;
-      }
-    }
-  }
+  const std::vector<FMeetSlot> f_meets = split_terms(mission.terms, d.independent, d.requests, d.requests);
   // Pass 2 (Eq. 6): refine each F-meet's promise start a' in mission order. Only promises
   // refined so far and the own terms take part; later F-meets are not yet in ϕi.
   std::vector<bool> active(d.independent.size(), true);
-  for (const FMeet& m : f_meets) active[m.slot] = false;
+  for (const FMeetSlot& m : f_meets) active[m.slot] = false;
   auto current = [&](std::size_t slot, const MissionTerm& candidate) {
     std::vector<MissionTerm> terms;
     for (std::size_t i = 0; i < d.independent.size(); ++i)
@@ -149,7 +151,7 @@ Result<Decomposition, NoSolution> decompose(const Scenario& sc, const Mission& m
       else if (active[i]) terms.push_back(d.independent[i]);
     return terms;
   };
-  for (const FMeet& meet : f_meets) {
+  for (const FMeetSlot& meet : f_meets) {
     const std::size_t slot = meet.slot;
     const MissionTerm base = d.independent[slot];
     // Candidates a' = a + k, k = 0..n with a + n <= b. For b = inf the candidates stop where

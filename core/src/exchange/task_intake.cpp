@@ -8,35 +8,11 @@ namespace mitl {
 TaskSplit split_task(const Mission& task, const UpdateInput& ctx, ScanMethod method) {
   const Scenario& sc = *ctx.scenario;
   TaskSplit out;
-  struct FMeet {
-    std::size_t slot;     // index into out.own of the promise to refine
-    std::string partner;
-    std::size_t request;  // index into out.meet_requests[partner]
-  };
-  std::vector<FMeet> f_meets;
-  for (const MissionTerm& t : task.terms) {
-    switch (t.cls) {
-      case TermClass::Own:
-        out.own.push_back(t);
-        break;
-      case TermClass::Collab:
-        for (const auto& a : t.atoms) out.requests[a.robot].push_back(request_term(t, a, t.kind, t.interval, t.lo));
-        break;
-      case TermClass::Meet:
-        out.own.push_back(request_term(t, t.own_atom(), TermKind::Always, t.interval, t.lo));
-        for (std::size_t k = 1; k < t.atoms.size(); ++k)
-          out.meet_requests[t.atoms[k].robot].push_back(request_term(t, t.atoms[k], t.kind, t.interval, t.lo));
-        if (t.kind == TermKind::Eventually) {
-          const std::string& partner = t.atoms.at(1).robot;
-          f_meets.push_back({out.own.size() - 1, partner, out.meet_requests[partner].size() - 1});
-        }
-        break;
-    }
-  }
+  const std::vector<FMeetSlot> f_meets = split_terms(task.terms, out.own, out.requests, out.meet_requests);
   // Each F-meet's a' in term order, as decompose() does, but feasibility is "plannable from the
   // recorded past together with everything held": the task must not break what was accepted.
   std::vector<bool> active(out.own.size(), true);
-  for (const FMeet& m : f_meets) active[m.slot] = false;
+  for (const FMeetSlot& m : f_meets) active[m.slot] = false;
   auto with = [&](std::size_t slot, const MissionTerm& candidate) {
     std::vector<MissionTerm> terms = ctx.held;
     for (std::size_t i = 0; i < out.own.size(); ++i)
@@ -44,7 +20,7 @@ TaskSplit split_task(const Mission& task, const UpdateInput& ctx, ScanMethod met
       else if (active[i]) terms.push_back(out.own[i]);
     return terms;
   };
-  for (const FMeet& meet : f_meets) {
+  for (const FMeetSlot& meet : f_meets) {
     const MissionTerm base = out.own[meet.slot];
     std::int64_t cap = std::numeric_limits<std::int64_t>::max();
     if (base.hi >= kTickInfinity) {

@@ -62,6 +62,23 @@ Result<Decomposition, NoSolution> decompose(const Scenario& scenario, const Miss
 /// `kind`, interval `iv` (tick `lo` its start); own for its target robot.
 MissionTerm request_term(const MissionTerm& t, const MissionAtom& atom, TermKind kind, Interval iv, Tick lo);
 
+/// An F-meet found by split_terms(), for pass 2 to refine: its promise is own[slot], its
+/// partner's F request meet_requests[partner][request].
+struct FMeetSlot {
+  std::size_t slot = 0;
+  std::string partner;
+  std::size_t request = 0;
+};
+
+/// Pass 1 of Alg. 1 (Eq. 4-5) over `terms`, in their order: own terms and every meet's promise
+/// (G over the meeting cell on the owner's atom, for an F-meet to be refined) go to `own`;
+/// collab terms' requests to `requests`; the partners' parts of meet terms to `meet_requests`
+/// (decompose() passes `requests` twice: it does not tell them apart; an online task does,
+/// split_task()). Returns the F-meets in term order.
+std::vector<FMeetSlot> split_terms(const std::vector<MissionTerm>& terms, std::vector<MissionTerm>& own,
+                                   std::map<std::string, std::vector<MissionTerm>>& requests,
+                                   std::map<std::string, std::vector<MissionTerm>>& meet_requests);
+
 /// The promise starts a' = a + k (k = 0..n, time units) of an F-meet whose promise is `base`
 /// (G[a,b] on the owner's atom): n, the largest k with a + k <= b and k <= cap.
 std::int64_t meet_candidates(const MissionTerm& base, std::int64_t cap);
