@@ -23,6 +23,7 @@ add_executable(mitl
   trace_command.cpp
   trace_reader.cpp)
 target_link_libraries(mitl PRIVATE mitl::agents mitl::world mitl::protocol CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(mitl PRIVATE MITL_VERSION="${PROJECT_VERSION}")
 include(replay/assets.cmake)
 if(MITL_WITH_CYCLONE)
   target_compile_definitions(mitl PRIVATE MITL_HAVE_CYCLONE=1)

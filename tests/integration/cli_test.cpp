@@ -116,6 +116,32 @@ TEST(Cli, BadFlagsAreExitTwo) {
   EXPECT_EQ(mitl("").code, 2);
 }
 
+// Rule (issue 24): the habits people expect of a command line: --version; a misspelt
+// subcommand or flag is bad input (exit 2) that names it and suggests the nearest; every
+// option's default shows in --help; a directory given as a scenario says so.
+TEST(Cli, VersionSuggestionsDefaultsAndDirectories) {
+  const Outcome v = mitl("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.out.find("mitl-coord 0."), std::string::npos) << v.out;
+  const Outcome chek = mitl("chek " + kPaper);
+  EXPECT_EQ(chek.code, 2);
+  EXPECT_NE(chek.err.find("unknown subcommand 'chek' (did you mean 'check'?)"), std::string::npos) << chek.err;
+  const Outcome flag = mitl("sim " + kPaper + " --out /tmp/never --lookahed off");
+  EXPECT_EQ(flag.code, 2);
+  EXPECT_NE(flag.err.find("unknown flag --lookahed (did you mean --lookahead?)"), std::string::npos) << flag.err;
+  const Outcome far = mitl("sim " + kPaper + " --out /tmp/never --zzzzzzzzzz");
+  EXPECT_EQ(far.code, 2);
+  EXPECT_NE(far.err.find("unknown flag --zzzzzzzzzz"), std::string::npos) << far.err;
+  EXPECT_EQ(far.err.find("did you mean"), std::string::npos) << far.err;
+  const Outcome help = mitl("sim --help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.out.find("in [1 - 100]=50"), std::string::npos) << "--journal-ms's default\n" << help.out;
+  EXPECT_NE(help.out.find("=on"), std::string::npos) << "--lookahead's default\n" << help.out;
+  const Outcome dir = mitl("check " + kRoot + "/deploy/scenarios");
+  EXPECT_EQ(dir.code, 2);
+  EXPECT_NE(dir.err.find("is a directory"), std::string::npos) << dir.err;
+}
+
 TEST(Cli, DecomposeJsonIsTableI) {
   const Outcome r = mitl("decompose " + kPaper + " --json");
   ASSERT_EQ(r.code, 0) << r.err;

@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -592,6 +593,14 @@ Result<Scenario> load_scenario(std::string_view yaml_text, std::string_view file
 }
 
 Result<Scenario> load_scenario_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    // An ifstream opens a directory and reads nothing: it would be "the scenario is empty".
+    Diagnostic d;
+    d.file = path;
+    d.message = "is a directory, not a scenario file (the shipped ones are in deploy/scenarios/)";
+    return Result<Scenario>::failure(std::move(d));
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     Diagnostic d;
