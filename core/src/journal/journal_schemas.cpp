@@ -44,7 +44,8 @@ const std::string_view kTicksSchema = R"json({
     "moves": {"type": "array", "items": {"type": "array", "items": {"type": "integer"}, "minItems": 4, "maxItems": 4}},
     "events": {"type": "array", "items": {"type": "object", "properties": {"tick": {"type": "integer"}, "type": {"type": "string"}},
                                           "required": ["tick", "type"]}},
-    "given": {"type": "array", "items": {"type": "array", "items": {"type": ["integer", "string"]}, "minItems": 3, "maxItems": 3}}
+    "given": {"type": "array", "items": {"type": "array", "items": [{"type": "integer", "minimum": 0}, {"type": "integer", "minimum": 0},
+              {"type": "string"}], "minItems": 3, "additionalItems": false}}
   },
   "required": ["from", "to", "moves", "events"]
 })json";
