@@ -76,6 +76,18 @@ TaskOperatorOptions operator_options(const RunSecret& secret = kSecret, Particip
   return TaskOperatorOptions{kRoster, secret, self, kOperatorNonce, 20ms};
 }
 
+/// A desk and an operator wired to each other, as over DDS.
+struct Wired {
+  Wired() {
+    ow.desk = &desk;
+    dw.operators.push_back(&op);
+  }
+  DeskWire dw;
+  TaskDesk desk{desk_options(), dw};
+  OperatorToDesk ow;
+  TaskOperator op{operator_options(), ow};
+};
+
 /// The loop's side: answers every proven order with tick 42 (or the refusal given).
 struct Loop {
   explicit Loop(TaskDesk& d, std::optional<std::string> refuse = std::nullopt) : desk(d) {
@@ -102,12 +114,8 @@ struct Loop {
 // Rule: an operator with the run's secret asks, proves its order over the world's nonce, and is
 // told the tick its task arrives at; the loop sees the order once, with its robot and formula.
 TEST(TaskDesk, AProvenOrderIsTakenOnceAndItsTickReported) {
-  DeskWire dw;
-  TaskDesk desk(desk_options(), dw);
-  OperatorToDesk ow;
-  ow.desk = &desk;
-  TaskOperator op(operator_options(), ow);
-  dw.operators.push_back(&op);
+  Wired w;
+  auto& [dw, desk, ow, op] = w;
   Tick got = -1;
   {
     Loop loop(desk);
@@ -130,12 +138,8 @@ TEST(TaskDesk, AProvenOrderIsTakenOnceAndItsTickReported) {
 }
 
 TEST(TaskDesk, TheWorldsRefusalReachesTheOperator) {
-  DeskWire dw;
-  TaskDesk desk(desk_options(), dw);
-  OperatorToDesk ow;
-  ow.desk = &desk;
-  TaskOperator op(operator_options(), ow);
-  dw.operators.push_back(&op);
+  Wired w;
+  auto& [dw, desk, ow, op] = w;
   Loop loop(desk, std::string("R1 is no longer in the run"));
   auto r = op.give("R1", "F[20,22] R1@(1,1)", 2000ms);
   ASSERT_FALSE(r.ok());

@@ -278,6 +278,16 @@ struct World {
   void join_all() {
     for (std::uint16_t r = 0; r < kRoster.size(); ++r) join(r);
   }
+  /// Every robot but R0 answers its running observations at once; on R0's first one, `r0(tick)`
+  /// runs on `thread` (the caller joins it). Repeats of R0's observation (the world asks a late
+  /// robot again) start nothing.
+  void others_answer_and_r0_runs(std::thread& thread, std::function<void(Tick)> r0) {
+    wire.set_hook([this, &thread, r0 = std::move(r0)](std::uint16_t robot, const wire::Observation& o) {
+      if (o.status != static_cast<std::uint8_t>(ObservationStatus::Running)) return;
+      if (robot != 0) return decide(robot, o.tick);
+      if (!thread.joinable()) thread = std::thread(r0, static_cast<Tick>(o.tick));
+    });
+  }
   /// The real agent of `robot` decides for `tick`.
   void decide(std::uint16_t robot, Tick tick) { session.on_decision(robot, agent(robot), decision(robot, tick)); }
   /// From now on, the real agents of `robots` answer each running observation at once, on the
@@ -634,23 +644,14 @@ TEST(WorldSessionFlood, ARobotFloodedByOthersIsWaitedForUntilTheFloodEnds) {
   World w(options(kDeadline));
   w.join_all();
   std::thread flood;
-  w.wire.set_hook([&](std::uint16_t robot, const wire::Observation& o) {
-    if (o.status != static_cast<std::uint8_t>(ObservationStatus::Running)) return;
-    if (robot != 0) {
-      w.decide(robot, o.tick);
-      return;
+  // 250 ms of foreign samples, then R0's own decision: 2.5 deadlines after the round opened.
+  w.others_answer_and_r0_runs(flood, [&w](Tick tick) {
+    const auto start = Clock::now();
+    while (since(start) < 250ms) {
+      w.session.on_decision(0, kImpostor, decision(0, tick));
+      std::this_thread::sleep_for(10ms);
     }
-    // 250 ms of foreign samples, then R0's own decision: 2.5 deadlines after the round opened.
-    // (Only on the first sending: the world repeats the observation to a late robot.)
-    if (flood.joinable()) return;
-    flood = std::thread([&w, tick = o.tick] {
-      const auto start = Clock::now();
-      while (since(start) < 250ms) {
-        w.session.on_decision(0, kImpostor, decision(0, tick));
-        std::this_thread::sleep_for(10ms);
-      }
-      w.decide(0, tick);
-    });
+    w.decide(0, tick);
   });
   const auto start = Clock::now();
   const auto result = w.session.round(3, observations(3));
@@ -669,22 +670,14 @@ TEST(WorldSessionFlood, AFloodedReportFromThePinnedAgentHoldsItsDeadlineAnImpost
     World w(options(kDeadline));
     w.join_all();
     std::thread notices;
-    w.wire.set_hook([&](std::uint16_t robot, const wire::Observation& o) {
-      if (o.status != static_cast<std::uint8_t>(ObservationStatus::Running)) return;
-      if (robot != 0) {
-        w.decide(robot, o.tick);
-        return;
+    // Notices for 250 ms (every 50 ms), then R0's decision.
+    w.others_answer_and_r0_runs(notices, [&w, real](Tick tick) {
+      const auto start = Clock::now();
+      while (since(start) < 250ms) {
+        w.claim(0, real ? agent(0) : kImpostor, AgentState::Flooded);
+        std::this_thread::sleep_for(50ms);
       }
-      // Notices for 250 ms (every 50 ms), then R0's decision (first sending only).
-      if (notices.joinable()) return;
-      notices = std::thread([&w, real, tick = o.tick] {
-        const auto start = Clock::now();
-        while (since(start) < 250ms) {
-          w.claim(0, real ? agent(0) : kImpostor, AgentState::Flooded);
-          std::this_thread::sleep_for(50ms);
-        }
-        w.decide(0, tick);
-      });
+      w.decide(0, tick);
     });
     const auto result = w.session.round(3, observations(3));
     notices.join();
@@ -704,19 +697,11 @@ TEST(WorldSessionFlood, AFloodThatNeverStopsHoldsTheRoundAtMostFiveDeadlines) {
   w.join_all();
   std::atomic<bool> stop{false};
   std::thread flood;
-  w.wire.set_hook([&](std::uint16_t robot, const wire::Observation& o) {
-    if (o.status != static_cast<std::uint8_t>(ObservationStatus::Running)) return;
-    if (robot != 0) {
-      w.decide(robot, o.tick);
-      return;
+  w.others_answer_and_r0_runs(flood, [&w, &stop](Tick tick) {
+    while (!stop) {
+      w.session.on_decision(0, kImpostor, decision(0, tick));
+      std::this_thread::sleep_for(5ms);
     }
-    if (flood.joinable()) return;  // a repeat of the observation
-    flood = std::thread([&w, &stop, tick = o.tick] {
-      while (!stop) {
-        w.session.on_decision(0, kImpostor, decision(0, tick));
-        std::this_thread::sleep_for(5ms);
-      }
-    });
   });
   const auto start = Clock::now();
   const auto result = w.session.round(3, observations(3));
