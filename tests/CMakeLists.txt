@@ -61,7 +61,7 @@ if(MITL_WITH_DDS)
       MITL_DDS_ROGUE="$<TARGET_FILE:mitl-rogue>"
       MITL_DDS_WORLD="$<TARGET_FILE:mitl-world>"
       MITL_DDS_PROFILE_DIR="${PROJECT_SOURCE_DIR}/deploy/dds")
-    add_dependencies(${t}_test mitl_dds_echo_agent mitl-rogue mitl-world mitl-heavy mitl-agile)
+    add_dependencies(${t}_test mitl_dds_echo_agent mitl-rogue mitl-world mitl-heavy mitl-agile mitl-operator)
   endforeach()
   # ---- integration: discovery without multicast (--discovery server | peers, deploy/dds files) ----
   mitl_add_test(discovery_test integration/discovery_test.cpp integration DDS LIBS mitl_transport_fastdds)

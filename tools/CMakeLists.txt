@@ -20,6 +20,7 @@ add_executable(mitl
   sim_command.cpp
   svg_writer.cpp
   sweep_report.cpp
+  task_command.cpp
   trace_command.cpp
   trace_reader.cpp)
 target_link_libraries(mitl PRIVATE mitl::agents mitl::world mitl::protocol CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -36,6 +36,7 @@ Runner add_trace(CLI::App& app);
 Runner add_replay(CLI::App& app);
 Runner add_generate(CLI::App& app);
 Runner add_experiment(CLI::App& app);
+Runner add_task(CLI::App& app);  ///< runs mitl-operator (live tasks over DDS)
 Runner add_planning_run(CLI::App& app);  ///< hidden: one run of a planning campaign (planning_study.hpp)
 
 }  // namespace mitl::cli

@@ -54,6 +54,7 @@ std::string misspelt(CLI::App& app, int argc, char** argv) {
     const std::string n = nearest(first, subs);
     return "mitl: unknown subcommand '" + first + "'" + (n.empty() ? "" : " (did you mean '" + n + "'?)");
   }
+  if (sub->get_prefix_command()) return {};  // its arguments are another program's
   std::vector<std::string> flags;
   for (const CLI::Option* o : sub->get_options())
     for (const std::string& l : o->get_lnames()) flags.push_back("--" + l);
@@ -93,6 +94,7 @@ int main(int argc, char** argv) {
   add(&mitl::cli::add_replay);
   add(&mitl::cli::add_generate);
   add(&mitl::cli::add_experiment);
+  add(&mitl::cli::add_task);
   add(&mitl::cli::add_planning_run);
   if (const std::string bad = misspelt(app, argc, argv); !bad.empty()) {
     std::cerr << bad << "\n" << "Run with --help for usage.\n";

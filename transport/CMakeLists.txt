@@ -14,6 +14,7 @@ set_target_properties(mitl_transport_discovery PROPERTIES POSITION_INDEPENDENT_C
 add_library(mitl_transport_fastdds STATIC
   fastdds/fastdds_agent_adapter.cpp
   fastdds/fastdds_log.cpp
+  fastdds/fastdds_operator.cpp
   fastdds/fastdds_wire.cpp
   fastdds/fastdds_world_adapter.cpp
   fastdds/participant_factory.cpp)

@@ -327,6 +327,15 @@ int main(int argc, char** argv) {
     loop.lookahead = lookahead == "off" ? mitl::Lookahead::Off : mitl::Lookahead::On;
     loop.lockstep_from = lockstep_ticks;
     if (recorder) recorder->attach(loop);
+    // Live tasks (`mitl task`): the orders proven since the last tick, each given to the world
+    // now and answered with what became of it.
+    loop.give_tasks = [&](mitl::World& w) {
+      for (const auto& order : bus.take_task_orders()) {
+        const auto taken = w.give_task(order.robot, order.mission);
+        bus.answer_task_order(order, taken.ok() ? mitl::Result<mitl::Tick, std::string>(w.tick())
+                                                : mitl::Result<mitl::Tick, std::string>::failure(taken.error()));
+      }
+    };
     // Resuming, the journal's rounds are answered from the journal (the agents lived through
     // them), then the agents are asked again.
     std::vector<mitl::ReplayRound> replay;
@@ -381,7 +390,7 @@ int main(int argc, char** argv) {
     }
     const std::string path = (std::filesystem::path(out_dir) / "trace.json").string();
     std::ofstream f(path);
-    f << mitl::write_trace(sc, world.recording(), mitl::RunInfo{run.dump()});
+    f << mitl::write_trace(world.scenario(), world.recording(), mitl::RunInfo{run.dump()});  // with live tasks
     if (!f) {
       std::cerr << "mitl-world: cannot write " << path << "\n";
       return 2;

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -257,6 +258,48 @@ TEST_P(LaunchOver, OnlineTasksGiveTheSingleProcessTrace) {
   EXPECT_EQ(produced.size(), 3u);
   for (const std::string& q : produced) EXPECT_TRUE(delivered.count(q)) << q << " was never delivered";
   for (const auto& [robot, v] : b["verdict"].items()) EXPECT_TRUE(v["satisfied"].get<bool>()) << robot;
+}
+
+// Live tasks over DDS (issue 21): while a launch of the online case study without its tasks
+// runs, `mitl task` (mitl-operator, proving the run's secret) gives R4 and R2 a task each; the
+// world takes them at the next tick and says which; `mitl sim --tasks-from` of the launch's
+// trace then gives the launch's trace. R3 is stalled for 4 s at t = 5 (with rejoin, so it is
+// waited for) to keep the run alive while the operator discovers the world.
+TEST_P(LaunchOver, TasksGivenLiveWithMitlTaskAreReproducedBySimTasksFrom) {
+  const std::string online = slurp_file(fs::path(MITL_SOURCE_DIR) / "deploy/scenarios/case_study_online.yaml");
+  const fs::path bare = dir_ / "bare.yaml";
+  std::ofstream(bare) << online.substr(0, online.find("\ntasks:")) << "\n";
+  int domain = 100 + static_cast<int>((::getpid() * 3 + 11) % 120);
+  for (int i = 0; i < 120 && !new_port_segments({}, domain).empty(); ++i) domain = 100 + (domain - 100 + 1) % 120;
+  domains_.push_back(domain);
+  const fs::path out = dir_ / "live";
+  dirs_.push_back(out);
+  const std::string secret = "0123456789abcdef0123456789abcdef";
+  Result launched;
+  std::thread t([&] {
+    launched = run("MITL_RUN_ID=" + secret + " " + kCli + " launch " + bare.string() + " --out " + out.string() +
+                   " --domain " + std::to_string(domain) + " --transport " + GetParam() +
+                   " --fault stall:R3@5:4 --rejoin-ms 10000");
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const std::string task = "MITL_RUN_ID=" + secret + " " + kCli + " task " + bare.string() + " --domain " + std::to_string(domain) +
+                           " --timeout-ms 20000 --robot ";
+  const Result a = run(task + "R4 'F[60,70] R4@W4.30 & F[100,115] R2@W2.12'");
+  const Result b = run(task + "R2 'G[80,82] R2@W2.40'");
+  const Result rogue = run("MITL_RUN_ID=ffffffffffffffffffffffffffffffff " + kCli + " task " + bare.string() + " --domain " +
+                           std::to_string(domain) + " --timeout-ms 1500 --robot R1 'G[150,152] R1@W1.5'");
+  t.join();
+  ASSERT_EQ(launched.code, 0) << launched.output;
+  EXPECT_EQ(a.code, 0) << a.output;
+  EXPECT_NE(a.output.find("taken: R4 gets it at tick"), std::string::npos) << a.output;
+  EXPECT_EQ(b.code, 0) << b.output;
+  EXPECT_EQ(rogue.code, 5) << "an operator with another secret was answered: " << rogue.output;
+  const auto dds = load(out / "trace.json");
+  ASSERT_EQ(dds["tasks"].size(), 2u) << dds["tasks"].dump();
+  const Result s = run(kCli + " sim " + bare.string() + " --tasks-from " + (out / "trace.json").string() + " --out " +
+                       (dir_ / "sim-live").string());
+  ASSERT_EQ(s.code, 0) << s.output;
+  mitl::testing::expect_trace_equal_apart_from_run(load(dir_ / "sim-live" / "trace.json"), dds);
 }
 
 // `--exchange` overrides the scenario's policy in every process, not only in the world: each

@@ -15,5 +15,8 @@ inline std::string dec_topic(const std::string& robot) { return "mitl/dec/" + ro
 inline std::string status_topic(const std::string& robot) { return "mitl/status/" + robot; }
 /// World -> everyone: start and end of the run.
 inline const char* const kControlTopic = "mitl/control";
+/// Operators -> world, and back: live tasks (protocol/task_desk.hpp).
+inline const char* const kTaskTopic = "mitl/task";
+inline const char* const kTaskReplyTopic = "mitl/task_reply";
 
 }  // namespace mitl::transport::cyclone

@@ -213,4 +213,54 @@ void to_cyclone(const wire::Control& s, CSample<mitl_wire_Control>& out) {
   c.run_id = s.run_id;
 }
 
+wire::TaskOrder to_neutral(const mitl_wire_TaskOrder& s) {
+  wire::TaskOrder out;
+  out.run_id = s.run_id;
+  out.robot = s.robot;
+  out.seq = s.seq;
+  out.mission = text(s.mission);
+  for (const std::uint8_t b : elements(s.nonce)) out.nonce.push_back(b);
+  for (const std::uint8_t b : elements(s.answers)) out.answers.push_back(b);
+  for (const std::uint8_t b : elements(s.proof)) out.proof.push_back(b);
+  return out;
+}
+
+wire::TaskReply to_neutral(const mitl_wire_TaskReply& s) {
+  wire::TaskReply out;
+  out.run_id = s.run_id;
+  out.robot = s.robot;
+  out.seq = s.seq;
+  out.outcome = s.outcome;
+  out.tick = s.tick;
+  out.reason = text(s.reason);
+  for (const std::uint8_t b : elements(s.nonce)) out.nonce.push_back(b);
+  for (const std::uint8_t b : elements(s.answers)) out.answers.push_back(b);
+  for (const std::uint8_t b : elements(s.proof)) out.proof.push_back(b);
+  return out;
+}
+
+void to_cyclone(const wire::TaskOrder& s, CSample<mitl_wire_TaskOrder>& out) {
+  mitl_wire_TaskOrder& o = out.get();
+  o.run_id = s.run_id;
+  o.robot = s.robot;
+  o.seq = s.seq;
+  o.mission = dup(s.mission);
+  copy_plain(o.nonce, s.nonce);
+  copy_plain(o.answers, s.answers);
+  copy_plain(o.proof, s.proof);
+}
+
+void to_cyclone(const wire::TaskReply& s, CSample<mitl_wire_TaskReply>& out) {
+  mitl_wire_TaskReply& r = out.get();
+  r.run_id = s.run_id;
+  r.robot = s.robot;
+  r.seq = s.seq;
+  r.outcome = s.outcome;
+  r.tick = s.tick;
+  r.reason = dup(s.reason);
+  copy_plain(r.nonce, s.nonce);
+  copy_plain(r.answers, s.answers);
+  copy_plain(r.proof, s.proof);
+}
+
 }  // namespace mitl::transport::cyclone

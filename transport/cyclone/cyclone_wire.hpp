@@ -27,6 +27,10 @@ template <>
 inline const dds_topic_descriptor_t& descriptor<mitl_wire_Status>() { return mitl_wire_Status_desc; }
 template <>
 inline const dds_topic_descriptor_t& descriptor<mitl_wire_Control>() { return mitl_wire_Control_desc; }
+template <>
+inline const dds_topic_descriptor_t& descriptor<mitl_wire_TaskOrder>() { return mitl_wire_TaskOrder_desc; }
+template <>
+inline const dds_topic_descriptor_t& descriptor<mitl_wire_TaskReply>() { return mitl_wire_TaskReply_desc; }
 
 /// A generated C sample that owns what its pointers point to: strings and sequence buffers
 /// allocated by Cyclone (dds_alloc, or its deserializer), freed through T's descriptor.
@@ -57,6 +61,8 @@ class CSample {
 [[nodiscard]] protocol::wire::Decision to_neutral(const mitl_wire_Decision& sample);
 [[nodiscard]] protocol::wire::Status to_neutral(const mitl_wire_Status& sample);
 [[nodiscard]] protocol::wire::Control to_neutral(const mitl_wire_Control& sample);
+[[nodiscard]] protocol::wire::TaskOrder to_neutral(const mitl_wire_TaskOrder& sample);
+[[nodiscard]] protocol::wire::TaskReply to_neutral(const mitl_wire_TaskReply& sample);
 
 /// Fills the zeroed `out` from `sample`. Strings are C strings on the wire: protocol/convert
 /// refuses outbound text with a NUL, which would be cut there.
@@ -64,5 +70,7 @@ void to_cyclone(const protocol::wire::Observation& sample, CSample<mitl_wire_Obs
 void to_cyclone(const protocol::wire::Decision& sample, CSample<mitl_wire_Decision>& out);
 void to_cyclone(const protocol::wire::Status& sample, CSample<mitl_wire_Status>& out);
 void to_cyclone(const protocol::wire::Control& sample, CSample<mitl_wire_Control>& out);
+void to_cyclone(const protocol::wire::TaskOrder& sample, CSample<mitl_wire_TaskOrder>& out);
+void to_cyclone(const protocol::wire::TaskReply& sample, CSample<mitl_wire_TaskReply>& out);
 
 }  // namespace mitl::transport::cyclone

@@ -88,6 +88,29 @@ class CycloneWorldAdapter final : public WorldAdapter {
     return dds_write(obs_writers_[robot], &c.get()) == DDS_RETCODE_OK;
   }
 
+  void attach_desk(protocol::TaskDesk& desk) override {
+    cyclone::require_scannable(mitl_wire_TaskOrder_desc);
+    desk_.store(&desk);
+    const dds_entity_t pp = participant_.entity();
+    const cyclone::QosPtr stream_w = cyclone::writer_qos(TopicKind::Stream, lease_);
+    const cyclone::QosPtr stream_r = cyclone::reader_qos(TopicKind::Stream);
+    Endpoint& orders = add_endpoint(Role::Tasks, 0, cyclone::kTaskTopic);
+    cyclone::ListenerPtr l(dds_create_listener(&orders));
+    dds_lset_data_available(l.get(), &CycloneWorldAdapter::orders_available);
+    orders.entity = cyclone::make_reader(pp, participant_.topic(orders.topic, mitl_wire_TaskOrder_desc), stream_r.get(),
+                                         l.get(), "world");
+    task_reply_writer_ = cyclone::make_writer(pp, participant_.topic(cyclone::kTaskReplyTopic, mitl_wire_TaskReply_desc),
+                                              stream_w.get(), nullptr, "world");
+    arm(orders);
+  }
+
+  bool write_task_reply(const protocol::wire::TaskReply& sample) override {
+    if (task_reply_writer_ <= 0) return false;
+    CSample<mitl_wire_TaskReply> c;
+    cyclone::to_cyclone(sample, c);
+    return dds_write(task_reply_writer_, &c.get()) == DDS_RETCODE_OK;
+  }
+
   bool write_control(const protocol::wire::Control& sample) override {
     if (control_writer_ <= 0) return false;
     CSample<mitl_wire_Control> c;
@@ -100,13 +123,15 @@ class CycloneWorldAdapter final : public WorldAdapter {
     // into the session from here on; then every entity with the participant.
     for (const auto& e : endpoints_) cyclone::detach_listener(e->entity);
     session_.store(nullptr);
+    desk_.store(nullptr);
     obs_writers_.clear();
     control_writer_ = 0;
+    task_reply_writer_ = 0;
     participant_.close();
   }
 
  private:
-  enum class Role { Observations, Decisions, Status };
+  enum class Role { Observations, Decisions, Status, Tasks };
 
   /// One listened-to endpoint; its address is the listener's `arg`.
   struct Endpoint : cyclone::CycloneEndpoint {
@@ -144,6 +169,9 @@ class CycloneWorldAdapter final : public WorldAdapter {
       case Role::Status:
         take_status(e);
         break;
+      case Role::Tasks:
+        take_orders(e);
+        break;
     }
   }
 
@@ -154,6 +182,14 @@ class CycloneWorldAdapter final : public WorldAdapter {
       auto& e = *static_cast<Endpoint*>(arg);
       std::lock_guard lock(e.mutex);
       if (e.armed) e.owner->take_decisions(e);
+    });
+  }
+
+  static void orders_available(dds_entity_t, void* arg) {
+    cyclone::guarded("task orders", [&] {
+      auto& e = *static_cast<Endpoint*>(arg);
+      std::lock_guard lock(e.mutex);
+      if (e.armed) e.owner->take_orders(e);
     });
   }
 
@@ -231,6 +267,16 @@ class CycloneWorldAdapter final : public WorldAdapter {
     }
   }
 
+  void take_orders(const Endpoint& e) {
+    CSample<mitl_wire_TaskOrder> sample;
+    dds_instance_handle_t writer = 0;
+    for (Take t; (t = cyclone::take_next(e.entity, sample, writer)) != Take::Empty;) {
+      const auto from = cyclone::sender(guids_, e, writer, t);
+      auto* desk = desk_.load();
+      if (from && desk) desk->on_order(*from, cyclone::to_neutral(sample.get()));
+    }
+  }
+
   void take_status(const Endpoint& e) {
     CSample<mitl_wire_Status> sample;
     dds_instance_handle_t writer = 0;
@@ -248,6 +294,8 @@ class CycloneWorldAdapter final : public WorldAdapter {
   std::vector<std::unique_ptr<Endpoint>> endpoints_;  ///< stable addresses: listener arguments
   std::vector<dds_entity_t> obs_writers_;             ///< by robot id
   dds_entity_t control_writer_ = 0;
+  std::atomic<protocol::TaskDesk*> desk_{nullptr};  ///< set by attach_desk()
+  dds_entity_t task_reply_writer_ = 0;
   // Last member, so destroyed first: everything a listener callback touches outlives the
   // entities, also when attach() throws half-way.
   cyclone::CycloneParticipant participant_;

@@ -27,6 +27,9 @@ inline std::string obs_topic(const std::string& robot) { return "mitl/obs/" + ro
 inline std::string dec_topic(const std::string& robot) { return "mitl/dec/" + robot; }
 inline std::string status_topic(const std::string& robot) { return "mitl/status/" + robot; }
 inline const std::string kControlTopic = "mitl/control";
+/// Live tasks (protocol/task_desk.hpp): operators write orders, the world replies.
+inline const std::string kTaskTopic = "mitl/task";
+inline const std::string kTaskReplyTopic = "mitl/task_reply";
 
 using protocol::log_limited;
 using protocol::log_line;
@@ -75,6 +78,9 @@ std::uint32_t payload_cap(std::uint32_t generated) {
     return static_cast<std::uint32_t>(protocol::kMaxStatusSampleBytes);
   } else if constexpr (std::is_same_v<PubSubType, mitl_wire::ControlPubSubType>) {
     return static_cast<std::uint32_t>(protocol::kMaxControlSampleBytes);
+  } else if constexpr (std::is_same_v<PubSubType, mitl_wire::TaskOrderPubSubType> ||
+                       std::is_same_v<PubSubType, mitl_wire::TaskReplyPubSubType>) {
+    return static_cast<std::uint32_t>(protocol::kMaxTaskSampleBytes);
   } else {
     return generated;
   }

@@ -172,4 +172,38 @@ mitl_wire::Control to_fastdds(const wire::Control& s) {
   return out;
 }
 
+wire::TaskOrder to_neutral(const mitl_wire::TaskOrder& s) {
+  return {s.run_id(), s.robot(), s.seq(), s.mission(), s.nonce(), s.answers(), s.proof()};
+}
+
+wire::TaskReply to_neutral(const mitl_wire::TaskReply& s) {
+  return {s.run_id(), s.robot(), s.seq(), s.outcome(), s.tick(), s.reason(), s.nonce(), s.answers(), s.proof()};
+}
+
+mitl_wire::TaskOrder to_fastdds(const wire::TaskOrder& s) {
+  mitl_wire::TaskOrder out;
+  out.run_id(s.run_id);
+  out.robot(s.robot);
+  out.seq(s.seq);
+  out.mission(s.mission);
+  out.nonce(s.nonce);
+  out.answers(s.answers);
+  out.proof(s.proof);
+  return out;
+}
+
+mitl_wire::TaskReply to_fastdds(const wire::TaskReply& s) {
+  mitl_wire::TaskReply out;
+  out.run_id(s.run_id);
+  out.robot(s.robot);
+  out.seq(s.seq);
+  out.outcome(s.outcome);
+  out.tick(s.tick);
+  out.reason(s.reason);
+  out.nonce(s.nonce);
+  out.answers(s.answers);
+  out.proof(s.proof);
+  return out;
+}
+
 }  // namespace mitl::transport::detail

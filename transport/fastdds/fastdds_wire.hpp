@@ -18,4 +18,9 @@ namespace mitl::transport::detail {
 [[nodiscard]] mitl_wire::Status to_fastdds(const protocol::wire::Status& sample);
 [[nodiscard]] mitl_wire::Control to_fastdds(const protocol::wire::Control& sample);
 
+[[nodiscard]] protocol::wire::TaskOrder to_neutral(const mitl_wire::TaskOrder& sample);
+[[nodiscard]] protocol::wire::TaskReply to_neutral(const mitl_wire::TaskReply& sample);
+[[nodiscard]] mitl_wire::TaskOrder to_fastdds(const protocol::wire::TaskOrder& sample);
+[[nodiscard]] mitl_wire::TaskReply to_fastdds(const protocol::wire::TaskReply& sample);
+
 }  // namespace mitl::transport::detail

@@ -119,6 +119,27 @@ class FastDdsWorldAdapter final : public WorldAdapter {
     return obs_writers_[robot]->write(&w);
   }
 
+  void attach_desk(protocol::TaskDesk& desk) override {
+    desk_ = &desk;
+    auto* orders = make_topic(*participant_, kTaskTopic, register_type<mitl_wire::TaskOrderPubSubType>(*participant_));
+    auto* replies = make_topic(*participant_, kTaskReplyTopic, register_type<mitl_wire::TaskReplyPubSubType>(*participant_));
+    // Operators come and go: their orders are a stream (no history for late joiners), the
+    // replies too (an operator repeats its order until it hears one).
+    task_listener_ = std::make_unique<TaskListener>(*this);
+    dds::DataReader* r = subscriber_->create_datareader(orders, factory_.reader_qos(*subscriber_, TopicKind::Stream),
+                                                        task_listener_.get(), dds::StatusMask::data_available());
+    task_reply_writer_ =
+        publisher_->create_datawriter(replies, factory_.writer_qos(*publisher_, TopicKind::Stream), nullptr, dds::StatusMask::none());
+    if (!r || !task_reply_writer_) throw TransportError("world: cannot create the live-task endpoints");
+    readers_.push_back(r);
+  }
+
+  bool write_task_reply(const protocol::wire::TaskReply& sample) override {
+    if (!task_reply_writer_) return false;
+    mitl_wire::TaskReply w = to_fastdds(sample);
+    return task_reply_writer_->write(&w);
+  }
+
   bool write_control(const protocol::wire::Control& sample) override {
     if (!control_writer_) return false;
     mitl_wire::Control c = to_fastdds(sample);
@@ -132,8 +153,10 @@ class FastDdsWorldAdapter final : public WorldAdapter {
     obs_writers_.clear();
     readers_.clear();
     control_writer_ = nullptr;
+    task_reply_writer_ = nullptr;
     participant_.reset();
     session_ = nullptr;
+    desk_ = nullptr;
   }
 
  private:
@@ -152,6 +175,23 @@ class FastDdsWorldAdapter final : public WorldAdapter {
       if (!info.valid_data || !session_) continue;
       const auto from = participant_of(info.publication_handle);
       if (session_->hears_decision(robot, from)) session_->on_decision(robot, from, to_neutral(sample));
+    }
+  }
+
+  class TaskListener final : public dds::DataReaderListener {
+   public:
+    explicit TaskListener(FastDdsWorldAdapter& owner) : owner_(owner) {}
+    void on_data_available(dds::DataReader* reader) override { owner_.take_orders(*reader); }
+
+   private:
+    FastDdsWorldAdapter& owner_;
+  };
+
+  void take_orders(dds::DataReader& reader) {
+    mitl_wire::TaskOrder sample;
+    dds::SampleInfo info;
+    while (take_one(reader, sample, info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data && desk_) desk_->on_order(participant_of(info.publication_handle), to_neutral(sample));
     }
   }
 
@@ -174,6 +214,9 @@ class FastDdsWorldAdapter final : public WorldAdapter {
   std::vector<dds::DataWriter*> obs_writers_;  ///< by robot id
   std::vector<dds::DataReader*> readers_;
   dds::DataWriter* control_writer_ = nullptr;
+  protocol::TaskDesk* desk_ = nullptr;  ///< set by attach_desk()
+  std::unique_ptr<TaskListener> task_listener_;
+  dds::DataWriter* task_reply_writer_ = nullptr;
   // Last member, so destroyed first: everything a listener callback touches outlives the
   // entities even when attach() throws half-way.
   ParticipantPtr participant_;

@@ -14,6 +14,7 @@ namespace mitl::transport::detail {
 
 struct RunEntities {
   std::string obs_type, dec_type, status_type, control_type;  ///< registered type names
+  std::string task_order_type, task_reply_type;                 ///< live tasks (task_desk.hpp)
   eprosima::fastdds::dds::Publisher* publisher = nullptr;     ///< owned by the participant
   eprosima::fastdds::dds::Subscriber* subscriber = nullptr;   ///< owned by the participant
 };
@@ -27,6 +28,8 @@ inline RunEntities create_run_entities(eprosima::fastdds::dds::DomainParticipant
   e.dec_type = register_type<mitl_wire::DecisionPubSubType>(participant);
   e.status_type = register_type<mitl_wire::StatusPubSubType>(participant);
   e.control_type = register_type<mitl_wire::ControlPubSubType>(participant);
+  e.task_order_type = register_type<mitl_wire::TaskOrderPubSubType>(participant);
+  e.task_reply_type = register_type<mitl_wire::TaskReplyPubSubType>(participant);
   e.publisher = participant.create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   e.subscriber = participant.create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   if (!e.publisher || !e.subscriber) throw TransportError(who + ": cannot create publisher/subscriber");

@@ -15,6 +15,7 @@
 
 #include "mitl/protocol/agent_session.hpp"
 #include "mitl/protocol/participant_id.hpp"
+#include "mitl/protocol/task_desk.hpp"
 #include "mitl/protocol/world_session.hpp"
 #include "mitl/transport/dds_config.hpp"
 
@@ -22,13 +23,16 @@ namespace mitl::transport::detail {
 
 /// The world's participant: per robot R a writer of "mitl/obs/R" and readers of "mitl/dec/R"
 /// and "mitl/status/R"; one writer of "mitl/control".
-class WorldAdapter : public protocol::WorldWire {
+class WorldAdapter : public protocol::WorldWire, public protocol::TaskDeskWire {
  public:
   /// The GUID prefix of this adapter's participant.
   [[nodiscard]] virtual protocol::ParticipantId self() const = 0;
   /// Creates every endpoint; from now on listener callbacks call `session`'s on_*() methods.
   /// Throws TransportError when the middleware refuses.
   virtual void attach(protocol::WorldSession& session) = 0;
+  /// Creates the live-task endpoints (a reader of "mitl/task", a writer of "mitl/task_reply")
+  /// and hands every order to `desk`, which must outlive the adapter's close(). After attach().
+  virtual void attach_desk(protocol::TaskDesk& desk) = 0;
   /// Detaches the listeners and deletes every entity. Idempotent.
   virtual void close() = 0;
 };

@@ -2,6 +2,7 @@
 
 #include "adapter.hpp"
 #include "mitl/base/error.hpp"
+#include "mitl/protocol/run_proof.hpp"
 #include "mitl/protocol/world_session.hpp"
 
 namespace mitl::transport {
@@ -23,6 +24,13 @@ struct DdsBus::Impl {
     s.self = adapter->self();
     session = std::make_unique<protocol::WorldSession>(std::move(s), *adapter);
     adapter->attach(*session);
+    protocol::TaskDeskOptions d;
+    d.roster = options.roster;
+    d.secret = options.secret;
+    d.self = adapter->self();
+    d.nonce = protocol::fresh_nonce();
+    desk = std::make_unique<protocol::TaskDesk>(std::move(d), *adapter);
+    adapter->attach_desk(*desk);
   }
   ~Impl() {
     // The adapter first: once it is closed no callback reaches the session.
@@ -33,8 +41,14 @@ struct DdsBus::Impl {
   // The session is declared first so that the adapter is destroyed first, also when the
   // constructor throws half-way: no callback can then reach a destroyed session.
   std::unique_ptr<protocol::WorldSession> session;
+  std::unique_ptr<protocol::TaskDesk> desk;  // before the adapter, for the same reason
   std::unique_ptr<detail::WorldAdapter> adapter;
 };
+
+std::vector<protocol::TaskDesk::Order> DdsBus::take_task_orders() { return impl_->desk->take(); }
+void DdsBus::answer_task_order(const protocol::TaskDesk::Order& order, const Result<Tick, std::string>& outcome) {
+  impl_->desk->answer(order, outcome);
+}
 
 DdsBus::DdsBus(BusOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {}
 DdsBus::~DdsBus() = default;

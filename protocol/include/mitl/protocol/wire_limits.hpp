@@ -37,6 +37,9 @@ inline constexpr std::size_t kMaxStreamSampleBytes = 60000;
 inline constexpr std::size_t kMaxStatusSampleBytes = 160;
 /// Control: three fields.
 inline constexpr std::size_t kMaxControlSampleBytes = 64;
+/// TaskOrder and TaskReply (a formula or a reason, nonces and a proof): the reply's reason bound
+/// and the rest, with room.
+inline constexpr std::size_t kMaxTaskSampleBytes = 16384 + 512;
 
 /// Grid dimensions an inbound cell must lie in: 0 <= row < rows, 0 <= col < cols.
 struct GridSize {

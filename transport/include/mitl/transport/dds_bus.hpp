@@ -14,6 +14,7 @@
 #include "mitl/runtime/bus.hpp"
 #include "mitl/transport/dds_config.hpp"
 #include "mitl/protocol/run_secret.hpp"
+#include "mitl/protocol/task_desk.hpp"
 #include "mitl/protocol/wire_limits.hpp"
 #include "mitl/protocol/world_session.hpp"
 #include "mitl/transport/transport_error.hpp"
@@ -117,6 +118,12 @@ class DdsBus final : public AgentBus {
   [[nodiscard]] Vendor vendor() const;
   /// Robots whose agent was replaced by a new process and caught up (rejoin), in order.
   [[nodiscard]] std::vector<protocol::Rejoin> rejoins() const;
+
+  /// Live tasks (`mitl task`, protocol/task_desk.hpp): the orders operators proved since the
+  /// last call, in arrival order. Thread-safe; the world's loop calls it once per tick.
+  [[nodiscard]] std::vector<protocol::TaskDesk::Order> take_task_orders();
+  /// Tells the operator of `order` what became of it (World::give_task's result).
+  void answer_task_order(const protocol::TaskDesk::Order& order, const Result<Tick, std::string>& outcome);
 
   struct Impl;
 
