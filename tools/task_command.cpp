@@ -19,7 +19,7 @@ Runner add_task(CLI::App& app) {
       "task", "Give a running world a task: mitl task S --robot R \"FORMULA\" [--domain N] (proves $MITL_RUN_ID; "
               "runs mitl-operator, see its --help)");
   sub->prefix_command();  // every argument is mitl-operator's
-  return [sub] {
+  return [sub]() -> int {
     namespace fs = std::filesystem;
     std::vector<fs::path> candidates;
     if (const char* env = std::getenv("MITL_BIN_DIR")) candidates.push_back(fs::path(env) / "mitl-operator");

@@ -28,9 +28,9 @@ struct DdsOperator::Impl final : protocol::OperatorWire, dds::DataReaderListener
         protocol::TaskOperatorOptions{std::move(roster), secret, detail::participant_id(participant->guid().guidPrefix),
                                       protocol::fresh_nonce(), std::chrono::milliseconds(200)},
         *this);
-    reader = e.subscriber->create_datareader(replies, factory.reader_qos(*e.subscriber, detail::TopicKind::Stream), this,
+    reader = e.subscriber->create_datareader(replies, factory.reader_qos(*e.subscriber, TopicKind::Stream), this,
                                              dds::StatusMask::data_available());
-    writer = e.publisher->create_datawriter(orders, factory.writer_qos(*e.publisher, detail::TopicKind::Stream), nullptr,
+    writer = e.publisher->create_datawriter(orders, factory.writer_qos(*e.publisher, TopicKind::Stream), nullptr,
                                             dds::StatusMask::none());
     if (!reader || !writer) throw TransportError("operator: cannot create the live-task endpoints");
   }
@@ -51,11 +51,11 @@ struct DdsOperator::Impl final : protocol::OperatorWire, dds::DataReaderListener
     }
   }
 
-  detail::ParticipantFactory factory;
+  ParticipantFactory factory;
   std::unique_ptr<protocol::TaskOperator> op;
   dds::DataReader* reader = nullptr;
   dds::DataWriter* writer = nullptr;
-  detail::ParticipantPtr participant;  // last: destroyed first
+  ParticipantPtr participant;  // last: destroyed first
 };
 
 DdsOperator::DdsOperator(const DdsConfig& config, std::vector<std::string> roster, protocol::RunSecret secret)
