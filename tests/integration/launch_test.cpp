@@ -263,12 +263,15 @@ TEST_P(LaunchOver, OnlineTasksGiveTheSingleProcessTrace) {
 // Live tasks over DDS (issue 21): while a launch of the online case study without its tasks
 // runs, `mitl task` (mitl-operator, proving the run's secret) gives R4 and R2 a task each; the
 // world takes them at the next tick and says which; `mitl sim --tasks-from` of the launch's
-// trace then gives the launch's trace. R3 is stalled for 4 s at t = 5 (with rejoin, so it is
-// waited for) to keep the run alive while the operator discovers the world.
+// trace then gives the launch's trace.
 TEST_P(LaunchOver, TasksGivenLiveWithMitlTaskAreReproducedBySimTasksFrom) {
   const std::string online = slurp_file(fs::path(MITL_SOURCE_DIR) / "deploy/scenarios/case_study_online.yaml");
   const fs::path bare = dir_ / "bare.yaml";
-  std::ofstream(bare) << online.substr(0, online.find("\ntasks:")) << "\n";
+  // Without its tasks, and with a horizon far enough for the operator to find the world while
+  // the continual exchange goes on (a few seconds of rounds).
+  std::string head = online.substr(0, online.find("\ntasks:"));
+  head.replace(head.find("horizon: 250"), 12, "horizon: 1500");
+  std::ofstream(bare) << head << "\n";
   int domain = 100 + static_cast<int>((::getpid() * 3 + 11) % 120);
   for (int i = 0; i < 120 && !new_port_segments({}, domain).empty(); ++i) domain = 100 + (domain - 100 + 1) % 120;
   domains_.push_back(domain);
@@ -278,8 +281,7 @@ TEST_P(LaunchOver, TasksGivenLiveWithMitlTaskAreReproducedBySimTasksFrom) {
   Result launched;
   std::thread t([&] {
     launched = run("MITL_RUN_ID=" + secret + " " + kCli + " launch " + bare.string() + " --out " + out.string() +
-                   " --domain " + std::to_string(domain) + " --transport " + GetParam() +
-                   " --fault stall:R3@5:4 --rejoin-ms 10000");
+                   " --domain " + std::to_string(domain) + " --transport " + GetParam());
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   const std::string task = "MITL_RUN_ID=" + secret + " " + kCli + " task " + bare.string() + " --domain " + std::to_string(domain) +
