@@ -216,13 +216,15 @@ TEST_P(DdsRogueOver, GarbageOnEveryTopicChangesNothingAndCrashesNothing) {
   const bool rogue_lasted = !rogue.wait(0ms);
   rogue.signal(SIGTERM);
   const std::optional<int> rogue_code = rogue.wait(10s);
+  // A rogue that does not end is diagnosed from its stacks, before ~Child kills it.
+  const std::string rogue_stacks = rogue_code ? std::string() : mitl::testing::thread_backtraces(rogue.pid());
   const std::string launch_out = slurp(dir_ / "launch.out");
   const std::string rogue_out = slurp(dir_ / "rogue.out");
 
   // Nobody crashed, hung or hoarded.
   ASSERT_TRUE(launch_code) << "mitl launch did not finish within " << kLaunchBudget.count() << " s:\n" << launch_out;
   EXPECT_TRUE(rogue_lasted) << "the rogue ended before the run did:\n" << rogue_out;
-  EXPECT_EQ(rogue_code, std::optional<int>(0)) << rogue_out;
+  EXPECT_EQ(rogue_code, std::optional<int>(0)) << rogue_out << rogue_stacks;
   std::map<std::string, std::string> logs;
   for (const std::string name : {"world", "R0", "R1", "R2", "R3", "R4"}) {
     logs[name] = slurp(out / "logs" / (name + ".log"));

@@ -136,13 +136,11 @@ int main(int argc, char** argv) {
     });
   }
   return guarded([&] {
-    mitl::rogue::RogueReport report;
-    {
-      mitl::rogue::Rogue rogue(options);
-      std::cerr << "mitl-rogue: on domain " << options.dds.domain_id << ", " << options.roster.size()
-                << " robots, for " << duration_ms << " ms\n";
-      report = rogue.run(g_stop);
-    }  // participants deleted before the summary: it then also says the exit was clean
-    std::cout << mitl::rogue::summary(report) << std::endl;
-  });
+    mitl::rogue::Rogue rogue(options);
+    std::cerr << "mitl-rogue: on domain " << options.dds.domain_id << ", " << options.roster.size()
+              << " robots, for " << duration_ms << " ms\n";
+    // The summary before the participants are deleted: if Fast DDS ever holds the exit (a
+    // test then diagnoses the hang from the stacks), what was written is still on record.
+    std::cout << mitl::rogue::summary(rogue.run(g_stop)) << std::endl;
+  });  // ~Rogue deletes every entity; exit code 0 says that went through
 }
