@@ -66,8 +66,8 @@ int main(int argc, char** argv) {
   app.add_option("--startup-timeout-ms", startup_ms, "How long to wait for the world")->check(CLI::Range(100, 600000));
   // Above the world's default rejoin window (10 s) and deadline: while the world waits for a robot
   // that rejoins, the other robots hear nothing and must not give the run up.
-  app.add_option("--idle-timeout-ms", idle_ms, "How long to wait between ticks")
-      ->check(CLI::Range(100, 600000))
+  app.add_option("--idle-timeout-ms", idle_ms, "How long to wait between ticks (a paced run's quiet robot waits as long as its promise)")
+      ->check(CLI::Range(100, 86400000))
       ->capture_default_str();
   app.add_option("--world-timeout-ms", world_ms,
                  "When the world is gone, wait this long for a new one (mitl-world --resume) that proves the run's "

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "mitl/formula/mission.hpp"
 #include "mitl/protocol/run_secret.hpp"
 #include "mitl/transport/dds_operator.hpp"
 #include "mitl/transport/dds_options.hpp"
@@ -62,6 +63,28 @@ int main(int argc, char** argv) {
   if (!spec || spec->kind != mitl::RobotKind::Heavy) {
     std::cerr << "mitl task: --robot " << robot << " is not a heavy robot of " << scenario_path << "\n";
     return 2;
+  }
+  // What the world would refuse whatever its tick is refused here, before anything goes out:
+  // a scenario without a horizon, and a formula that does not parse or analyze (bad cells, an
+  // unknown robot in a collab term, ...). The rest (windows already past, a robot dropped) is
+  // the world's to say.
+  if (!sc->horizon) {
+    std::cerr << "mitl task: " << scenario_path << " has no horizon: a run of it takes no tasks\n";
+    return 2;
+  }
+  {
+    mitl::Scenario with = *sc;
+    mitl::TaskSpec t;
+    t.at = 0;
+    t.at_text = "0";
+    t.robot = robot;
+    t.mission = mission;
+    t.index = with.tasks.size();
+    const std::size_t k = mitl::insert_task(with.tasks, std::move(t));
+    if (auto m = mitl::analyze_task(with, k); !m) {
+      std::cerr << "mitl task: the formula: " << m.error().message << "\n";
+      return 2;
+    }
   }
   try {
     mitl::transport::DdsConfig config;

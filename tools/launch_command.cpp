@@ -26,6 +26,7 @@
 #include "command.hpp"
 #include "shm_ports.hpp"
 #include "mitl/experiment/fault_spec.hpp"
+#include "mitl/formula/verdict.hpp"
 #include "mitl/experiment/hosts_file.hpp"
 #include "mitl/protocol/run_secret.hpp"
 #include "netns_hosts.hpp"
@@ -50,6 +51,7 @@ struct LaunchOptions {
   int deadline_ms = 2000;
   bool no_journal = false;
   int progress_ms = 100;  ///< the world's --progress-ms
+  int pace_ms = 0;        ///< the world's --pace-ms
   int rejoin_ms = -1;  ///< -1: 10 s when a restart fault is given, else 0 (no rejoin)
 };
 
@@ -294,6 +296,7 @@ int run_launch(const LaunchOptions& o) {
   if (!o.agile_strategy.empty()) world.insert(world.end(), {"--agile-strategy", o.agile_strategy});
   world.insert(world.end(), {"--lookahead", o.lookahead});
   if (o.no_journal) world.push_back("--no-journal");
+  if (o.pace_ms > 0) world.insert(world.end(), {"--pace-ms", std::to_string(o.pace_ms)});
   // A restarted robot's new process rejoins: the world waits for it (docs/design.md §3a).
   const bool restarts = std::any_of(faults.begin(), faults.end(), [](const Fault& f) {
     return f.spec.kind == FaultKind::Restart && f.spec.robot != kWorldProcess;
@@ -413,7 +416,11 @@ int run_launch(const LaunchOptions& o) {
     argv.insert(argv.end(), {"--world-timeout-ms", world_restarts ? "10000" : "0"});
     // While the world waits for a rejoining robot (or is restarted), the others hear nothing:
     // they must not give the world up before it gives up on that robot.
-    const int idle = rejoin_ms > 0 || world_restarts ? std::max(10000, rejoin_ms) + o.deadline_ms + 10000 : 10000;
+    // A paced run is as long as its ticks say, and a robot quiet on a promise hears nothing
+    // until the promise ends: at most the whole run.
+    const long long paced = static_cast<long long>(o.pace_ms) * static_cast<long long>(default_end_tick(sc));
+    const long long idle = (rejoin_ms > 0 || world_restarts ? std::max(10000, rejoin_ms) + o.deadline_ms + 10000 : 10000) +
+                           std::min(paced, 3600000LL);
     argv.insert(argv.end(), {"--idle-timeout-ms", std::to_string(idle)});
     add_dds(argv, vendor_of(i));
     argv_of[r.name] = place(r.name, argv);
@@ -508,6 +515,9 @@ int run_launch(const LaunchOptions& o) {
       else if (decile != last_shown) std::cout << last_line << "\n";
       last_shown = decile;
     }
+    // Into a file or a pipe too, a line is out when it is printed (`| tee`, a test that waits
+    // for the run to be going): at most one flush per poll.
+    std::cout.flush();
     for (Fault& f : faults) {
       if ((f.process() || f.partitions()) && !f.fired && tick >= fault_tick(f.spec.at, sc.ticks_per_unit)) {
         f.fired = true;
@@ -609,7 +619,7 @@ int run_launch(const LaunchOptions& o) {
     std::cout << "the world was killed: " << trace << " rebuilt from " << journal << " ("
               << (j.value().complete ? std::string("complete") : "ticks 0.." + std::to_string(j.value().ticks - 1)) << ")\n";
     print_journal_lag(std::cout, faults, done_at, j.value().ticks);
-    const int code = print_run_summary(std::cout, sc, read_recording(trace), trace, wall);
+    const int code = print_run_summary(std::cout, with_trace_tasks(sc, trace, trace), read_recording(trace), trace, wall);
     return code;
   }
   if (world_code != 0 && world_code != 1) {
@@ -617,7 +627,8 @@ int run_launch(const LaunchOptions& o) {
     return world_code == 2 ? kBadInput : 70;
   }
   const std::string trace = (fs::path(o.out) / "trace.json").string();
-  return print_run_summary(std::cout, sc, read_recording(trace), trace, wall);
+  // With the tasks the world took live (`mitl task`) as well as the file's.
+  return print_run_summary(std::cout, with_trace_tasks(sc, trace, trace), read_recording(trace), trace, wall);
 }
 
 }  // namespace
@@ -636,6 +647,11 @@ Runner add_launch(CLI::App& app) {
                   "How long the world waits for a robot whose process is gone to rejoin as a new process (default: "
                   "10000 with a restart fault, else 0: no rejoin, the robot is dropped)")
       ->check(CLI::Range(0, 600000));
+  sub->add_option("--pace-ms", o->pace_ms,
+                  "Every tick takes at least this many ms of wall time (the world's --pace-ms; lockstep and the "
+                  "trace unchanged). 0: as fast as the agents answer")
+      ->check(CLI::Range(0, 60000))
+      ->capture_default_str();
   sub->add_flag("--no-journal", o->no_journal, "The world writes no journal (for measuring what it costs); kill:world then leaves no trace");
   sub->add_option("--transport", o->transport,
                   "DDS implementation of every process: fastdds, cyclone, or mixed (the world and R1, R3, ... on "

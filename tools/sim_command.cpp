@@ -18,6 +18,7 @@
 #include "mitl/world/lockstep.hpp"
 #include "mitl/trace/trace.hpp"
 #include "run_summary.hpp"
+#include "trace_reader.hpp"
 
 namespace mitl::cli {
 namespace {
@@ -37,42 +38,6 @@ struct SimOptions {
   std::string tasks_from;
 };
 
-/// --tasks-from TRACE: the tasks a run had, its scenario's and those given live (`mitl task`),
-/// read from its trace's "tasks" section: `sc` with them in place of its own. The trace must be
-/// of this scenario: every task of the file is among them.
-Scenario with_trace_tasks(Scenario sc, const std::string& trace_path) {
-  const std::string text = read_text_file(trace_path);
-  const auto j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) fail("--tasks-from " + trace_path + ": not a JSON trace");
-  std::vector<TaskSpec> tasks;
-  if (auto it = j.find("tasks"); it != j.end()) {
-    if (!it->is_array()) fail("--tasks-from " + trace_path + ": tasks: not an array");
-    for (std::size_t i = 0; i < it->size(); ++i) {
-      const auto& t = (*it)[i];
-      const std::string key = "--tasks-from " + trace_path + ": tasks[" + std::to_string(i) + "]";
-      if (!t.is_object() || !t.contains("at") || !t["at"].is_number_unsigned() || !t.contains("robot") ||
-          !t["robot"].is_string() || !t.contains("mission") || !t["mission"].is_string())
-        fail(key + ": needs at (a tick), robot and mission (strings)");
-      TaskSpec s;
-      s.at = t["at"].get<Tick>();
-      s.robot = t["robot"].get<std::string>();
-      s.mission = t["mission"].get<std::string>();
-      tasks.push_back(std::move(s));
-    }
-  }
-  for (const TaskSpec& own : sc.tasks) {
-    const bool there = std::any_of(tasks.begin(), tasks.end(), [&](const TaskSpec& t) {
-      return t.at == own.at && t.robot == own.robot && t.mission == own.mission;
-    });
-    if (!there)
-      fail("--tasks-from " + trace_path + ": the trace is not of this scenario: it lacks tasks[" + std::to_string(own.index) +
-           "] (" + own.robot + " at " + own.at_text + ")");
-  }
-  auto replaced = with_tasks(std::move(sc), std::move(tasks));
-  if (!replaced) fail("--tasks-from " + trace_path + ": " + replaced.error());
-  return std::move(replaced.value());
-}
-
 /// What one run of `mitl sim` starts from: a scenario file, or a journal to resume.
 struct Start {
   Scenario sc;
@@ -88,7 +53,7 @@ Start from_scenario(const SimOptions& o) {
   s.sc = load_or_fail(o.scenario);
   if (auto bad = first_invalid_formula(s.sc)) fail(*bad);
   if (!o.tasks_from.empty()) {
-    s.sc = with_trace_tasks(std::move(s.sc), o.tasks_from);
+    s.sc = with_trace_tasks(std::move(s.sc), o.tasks_from, "--tasks-from " + o.tasks_from);
     if (auto bad = first_invalid_formula(s.sc)) fail("--tasks-from " + o.tasks_from + ": " + bad->message);
     s.header.tasks = s.sc.tasks;
   }

@@ -12,6 +12,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <thread>
 #include <memory>
 
 #include "mitl/formula/mission.hpp"
@@ -59,6 +60,7 @@ int main(int argc, char** argv) {
   bool no_journal = false;
   int journal_ms = 50;
   int progress_ms = 100;
+  int pace_ms = 0;
   std::vector<long> progress_ticks;
   app.add_option("--scenario", scenario_path, "Scenario YAML file")->required();
   app.add_option("--out", out_dir, "Output directory for trace.json and the journal run.mcap")->required();
@@ -99,6 +101,12 @@ int main(int argc, char** argv) {
                  "How long a round waits for a robot whose agent is lost or late to rejoin: a new process for it "
                  "(same secret) is caught up and takes its place (0: no rejoin, the robot is dropped)")
       ->check(CLI::Range(0, 600000))
+      ->capture_default_str();
+  app.add_option("--pace-ms", pace_ms,
+                 "Every tick takes at least this many ms of wall time (lockstep kept: a slow robot is still "
+                 "waited for; the trace is the same). 0: as fast as the agents answer. For watching a run and "
+                 "for operators giving live tasks (mitl task)")
+      ->check(CLI::Range(0, 60000))
       ->capture_default_str();
   app.add_option("--wait-agents-ms", wait_ms, "How long to wait for every agent to be ready")
       ->check(CLI::Range(100, 3600000));
@@ -253,7 +261,12 @@ int main(int argc, char** argv) {
     header.end_tick = mitl::default_end_tick(sc);
     header.lockstep_from = lockstep_ticks;
     header.never_joined = missing;
-    if (resumed) header.scenario_yaml = resumed->header.scenario_yaml;
+    if (resumed) {
+      header.scenario_yaml = resumed->header.scenario_yaml;
+      // The dead world's live tasks are this run's from the start (the journal inserted them
+      // into the scenario's tasks): a journal of the resumed world must keep them too.
+      if (resumed->header.tasks || !resumed->given.empty()) header.tasks = sc.tasks;
+    }
     header.run_json = nlohmann::ordered_json{{"transport", dds.transport}, {"domain", dds.domain},
                                              {"run_tag", bus.run_tag()}, {"lookahead", lookahead}}
                           .dump();
@@ -327,9 +340,18 @@ int main(int argc, char** argv) {
     loop.lookahead = lookahead == "off" ? mitl::Lookahead::Off : mitl::Lookahead::On;
     loop.lockstep_from = lockstep_ticks;
     if (recorder) recorder->attach(loop);
-    // Live tasks (`mitl task`): the orders proven since the last tick, each given to the world
-    // now and answered with what became of it.
+    // Once per tick: the pace first (--pace-ms; a tick that took longer is not made up for),
+    // then live tasks (`mitl task`): the orders proven since the last tick, each given to the
+    // world now and answered with what became of it. Ticks the resumed world replays from the
+    // journal are neither paced nor given orders: their tasks are the journal's.
+    const mitl::Tick replay_end = resumed ? static_cast<mitl::Tick>(resumed->ticks) : 0;
+    auto next_tick_at = std::chrono::steady_clock::now();
     loop.give_tasks = [&](mitl::World& w) {
+      if (w.tick() < replay_end) return;
+      if (pace_ms > 0) {
+        std::this_thread::sleep_until(next_tick_at);
+        next_tick_at = std::max(next_tick_at + std::chrono::milliseconds(pace_ms), std::chrono::steady_clock::now());
+      }
       for (const auto& order : bus.take_task_orders()) {
         const auto taken = w.give_task(order.robot, order.mission);
         bus.answer_task_order(order, taken.ok() ? mitl::Result<mitl::Tick, std::string>(w.tick())

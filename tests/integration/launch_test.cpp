@@ -260,17 +260,17 @@ TEST_P(LaunchOver, OnlineTasksGiveTheSingleProcessTrace) {
   for (const auto& [robot, v] : b["verdict"].items()) EXPECT_TRUE(v["satisfied"].get<bool>()) << robot;
 }
 
-// Live tasks over DDS (issue 21): while a launch of the online case study without its tasks
-// runs, `mitl task` (mitl-operator, proving the run's secret) gives R4 and R2 a task each; the
-// world takes them at the next tick and says which; `mitl sim --tasks-from` of the launch's
-// trace then gives the launch's trace.
+// Live tasks over DDS (issue 21): while a paced launch (--pace-ms 1: at least 6.6 s for the
+// 6,611 ticks of a horizon of 600) of the online case study without its tasks runs, `mitl task`
+// (mitl-operator, proving the run's secret) gives R4 and R2 a task each; the world takes them at
+// its next tick and says which; an operator with another secret is not answered. `mitl sim
+// --tasks-from` of the launch's trace then gives the launch's trace, and every mission and task
+// holds (the tasks' windows are far enough after any tick they can arrive at).
 TEST_P(LaunchOver, TasksGivenLiveWithMitlTaskAreReproducedBySimTasksFrom) {
   const std::string online = slurp_file(fs::path(MITL_SOURCE_DIR) / "deploy/scenarios/case_study_online.yaml");
   const fs::path bare = dir_ / "bare.yaml";
-  // Without its tasks, and with a horizon far enough for the operator to find the world while
-  // the continual exchange goes on (a few seconds of rounds).
   std::string head = online.substr(0, online.find("\ntasks:"));
-  head.replace(head.find("horizon: 250"), 12, "horizon: 1500");
+  head.replace(head.find("horizon: 250"), 12, "horizon: 600");
   std::ofstream(bare) << head << "\n";
   int domain = 100 + static_cast<int>((::getpid() * 3 + 11) % 120);
   for (int i = 0; i < 120 && !new_port_segments({}, domain).empty(); ++i) domain = 100 + (domain - 100 + 1) % 120;
@@ -278,26 +278,47 @@ TEST_P(LaunchOver, TasksGivenLiveWithMitlTaskAreReproducedBySimTasksFrom) {
   const fs::path out = dir_ / "live";
   dirs_.push_back(out);
   const std::string secret = "0123456789abcdef0123456789abcdef";
+  // What no world would take is refused before anything goes out (exit 2, no DDS needed).
+  const Result bad = run("MITL_RUN_ID=" + secret + " " + kCli + " task " + bare.string() + " --robot R4 'F[300,320] R4@(99,99)'");
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("mitl task: the formula:"), std::string::npos) << bad.output;
+  const fs::path launch_out = dir_ / "live-launch.out";
   Result launched;
   std::thread t([&] {
     launched = run("MITL_RUN_ID=" + secret + " " + kCli + " launch " + bare.string() + " --out " + out.string() +
-                   " --domain " + std::to_string(domain) + " --transport " + GetParam());
+                   " --domain " + std::to_string(domain) + " --transport " + GetParam() + " --pace-ms 1 >" +
+                   launch_out.string() + " 2>&1");
   });
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  const std::string task = "MITL_RUN_ID=" + secret + " " + kCli + " task " + bare.string() + " --domain " + std::to_string(domain) +
-                           " --timeout-ms 20000 --robot ";
-  const Result a = run(task + "R4 'F[60,70] R4@W4.30 & F[100,115] R2@W2.12'");
-  const Result b = run(task + "R2 'G[80,82] R2@W2.40'");
-  const Result rogue = run("MITL_RUN_ID=ffffffffffffffffffffffffffffffff " + kCli + " task " + bare.string() + " --domain " +
-                           std::to_string(domain) + " --timeout-ms 1500 --robot R1 'G[150,152] R1@W1.5'");
+  // The operators go as soon as the run does (the launcher prints its first progress line):
+  // each asks until a world of the run answers.
+  for (int i = 0; i < 600 && slurp_file(launch_out).find("\ntick ") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const std::string task = "MITL_RUN_ID=" + secret + " " + kCli + " task " + bare.string() + " --domain " +
+                           std::to_string(domain) + " --timeout-ms 20000 --robot ";
+  // Three operators at once, as independent users would be.
+  Result a, b, rogue;
+  std::thread ta([&] { a = run(task + "R4 'F[300,320] R4@W4.30 & F[400,415] R2@W2.12'"); });
+  std::thread tb([&] { b = run(task + "R2 'G[350,352] R2@W2.40'"); });
+  rogue = run("MITL_RUN_ID=ffffffffffffffffffffffffffffffff " + kCli + " task " + bare.string() + " --domain " +
+              std::to_string(domain) + " --timeout-ms 1500 --robot R1 'G[150,152] R1@W1.5'");
+  ta.join();
+  tb.join();
   t.join();
-  ASSERT_EQ(launched.code, 0) << launched.output;
+  const std::string launch_text = slurp_file(launch_out);
+  ASSERT_EQ(launched.code, 0) << launch_text;
   EXPECT_EQ(a.code, 0) << a.output;
   EXPECT_NE(a.output.find("taken: R4 gets it at tick"), std::string::npos) << a.output;
   EXPECT_EQ(b.code, 0) << b.output;
   EXPECT_EQ(rogue.code, 5) << "an operator with another secret was answered: " << rogue.output;
   const auto dds = load(out / "trace.json");
   ASSERT_EQ(dds["tasks"].size(), 2u) << dds["tasks"].dump();
+  for (const auto& [robot, v] : dds["verdict"].items()) EXPECT_TRUE(v["satisfied"].get<bool>()) << robot << launch_text;
+  EXPECT_NE(launch_text.find("verdict: all missions and tasks hold"), std::string::npos) << launch_text;
+  // The pace held: 6,611 ticks of at least 1 ms each (a lower bound; sleeping can only add).
+  const auto wall_at = launch_text.find(" s wall)");
+  ASSERT_NE(wall_at, std::string::npos) << launch_text;
+  const auto open_at = launch_text.rfind('(', wall_at);
+  EXPECT_GE(std::stod(launch_text.substr(open_at + 1, wall_at - open_at - 1)), 6.6) << launch_text;
   const Result s = run(kCli + " sim " + bare.string() + " --tasks-from " + (out / "trace.json").string() + " --out " +
                        (dir_ / "sim-live").string());
   ASSERT_EQ(s.code, 0) << s.output;
