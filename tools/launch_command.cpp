@@ -275,8 +275,8 @@ int run_launch(const LaunchOptions& o) {
   // It goes to the children in their environment, which only this user can read; a command line
   // any local user can (/proc/PID/cmdline). 128 bits from the kernel's CSPRNG; without one no
   // run starts (the world and agents would refuse to run without a secret anyway).
-  // A $MITL_RUN_ID already set is kept: processes started by hand on other hosts with it (the
-  // README's recipe) join this run. Reusing a secret is safe for freshness (every process draws
+  // A $MITL_RUN_ID already set is kept: processes started by hand on other hosts with it (see
+  // docs/security.md) join this run. Reusing a secret is safe for freshness (every process draws
   // its own nonce, run_proof.hpp), not for secrecy: anyone who learns it once can join later runs.
   const protocol::RunSecretInput given = protocol::read_run_secret(std::nullopt);
   if (!given.error.empty()) throw Exit{2, "mitl launch: " + given.error};

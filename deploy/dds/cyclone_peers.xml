@@ -5,7 +5,7 @@
      discovery on the command line (the file does the rest). The alternative needs no file:
      the option "discovery peers" on every process (mitl launch passes it on) makes the world
      take participant index 0 and the agents announce themselves to it alone, which also spares
-     the agents announcing themselves to each other (README, Discovery for many processes).
+     the agents announcing themselves to each other (docs/dds.md, Discovery for many processes).
      As in cyclone.xml, the transport sets the lease, the endpoint QoS and security in code. -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <!-- "any": applies to whichever domain the process joins. -->

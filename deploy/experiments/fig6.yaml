@@ -1,4 +1,4 @@
-# The paper's Fig. 6 redone from raw data (README "Fig. 6 redone", docs/experiment.md):
+# The paper's Fig. 6 redone from raw data (docs/fig6.md, docs/experiment.md):
 # planning time of the decentralized method (Alg. 1 per robot, with all its syntheses) and of
 # the centralized baseline, for 2 and 4 heavy robots on work regions of 3x2 to 10x10 cells
 # without obstacles, 50 random missions per size in the style of the case study

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Screenshots of `mitl replay` on the paper's case study for the README: simulates
+# Screenshots of `mitl replay` on the paper's case study for docs/replay.md: simulates
 # deploy/scenarios/paper_case_study.yaml, writes the page and has headless Chromium save it at
 # three ticks into docs/replay/: early (R0 collecting from R2 over a link), mid-exchange (R0
 # delivering to R1 in round 2) and the end of the run (every term decided).

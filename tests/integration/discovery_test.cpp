@@ -1,4 +1,4 @@
-// Discovery without multicast (mitl/transport/discovery.hpp; README "Discovery for many
+// Discovery without multicast (mitl/transport/discovery.hpp; docs/dds.md, "Discovery for many
 // processes"): the case study over `mitl launch --discovery server` (Fast DDS: the world's
 // participant is the Discovery Server, the agents its clients) and `--transport cyclone
 // --discovery peers` (Cyclone static peers) gives the trace of simple discovery apart from "run",

@@ -591,7 +591,7 @@ TEST_F(Launch, MixedRequestOutcomesCrossTheWireUnchanged) {
 // for both vendors) authenticates every process, its signed permissions grant the relay pattern,
 // and the run is the undisturbed one. Mixed works because make_pki.sh gives the world the highest
 // GUID prefix, so every agent starts its handshake with the world: Fast DDS 2.9.1's own handshake
-// request (DH) is one Cyclone refuses (README, Known limits).
+// request (DH) is one Cyclone refuses (docs/limits.md).
 /// Secure launches: the run's PKI (deploy/dds/security/make_pki.sh; python3 orders the world's
 /// GUID prefix) in dir_/pki and the single-process trace in dir_/sim. Skips without the tools.
 class SecureLaunch : public Launch {

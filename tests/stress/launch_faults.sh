@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The stress of issue 19: every kill, stall and restart launch test, PASSES times in a row under
 # `ctest -j2`, with a CPU hog beside them (one busy loop per core, unless --no-hog). Before the
-# stall cascade was fixed (Fast DDS's shared-memory port lock, docs/design.md §3a and README
-# "Known limits") this failed about one pass in 60; prints each pass and the totals, exits 1 if
+# stall cascade was fixed (Fast DDS's shared-memory port lock, docs/design.md §3a and
+# docs/limits.md) this failed about one pass in 60; prints each pass and the totals, exits 1 if
 # any pass failed. Not part of CI (it takes about 2 minutes per pass on 2 cores).
 #
 #   tests/stress/launch_faults.sh [BUILD_DIR] [PASSES] [--no-hog]     (default: build, 50)

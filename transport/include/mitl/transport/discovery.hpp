@@ -1,6 +1,6 @@
 #pragma once
 /// \file discovery.hpp
-/// How the participants of a run find each other (README "Discovery for many processes",
+/// How the participants of a run find each other (docs/dds.md, "Discovery for many processes",
 /// deploy/dds/README.md). No DDS header here: world/ and agents/ parse and check the choice
 /// before the transport starts.
 #include <optional>
