@@ -52,7 +52,7 @@ struct Tally {
 
 std::string share(int x, int n) {
   std::ostringstream s;
-  const mitl::Interval ci = mitl::wilson_interval(static_cast<std::size_t>(x), static_cast<std::size_t>(n));
+  const mitl::ConfidenceInterval ci = mitl::wilson_interval(static_cast<std::size_t>(x), static_cast<std::size_t>(n));
   s << x << "/" << n << " (" << std::fixed << std::setprecision(0) << (n > 0 ? 100.0 * x / n : 0.0) << " %, ["
     << 100.0 * ci.lo << ", " << 100.0 * ci.hi << "])";
   return s.str();

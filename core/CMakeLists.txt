@@ -36,6 +36,7 @@ add_library(mitl_core STATIC
   src/planning/synth_brute_force.cpp
   src/exchange/decompose.cpp
   src/exchange/task_intake.cpp
+  src/exchange/task_arrivals.cpp
   src/exchange/agile_plan.cpp
   src/exchange/scenario_sweep.cpp
   src/exchange/sweep.cpp

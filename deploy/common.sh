@@ -11,7 +11,7 @@ MITL_PACKAGES=(
   libspdlog-dev libfmt-dev libeigen3-dev
   libfastrtps-dev libfastcdr-dev libtinyxml2-dev fastddsgen fastdds-tools cyclonedds-dev cyclonedds-tools
   zlib1g-dev iproute2 nftables procps python3 openssl
-  chromium fonts-dejavu-core
+  chromium fonts-dejavu-core ccache
 )
 
 mitl_install_deps() {
@@ -30,7 +30,15 @@ mitl_install_deps() {
 # mitl_build DIR [cmake args...]; MITL_TARGETS (optional) limits what is built.
 mitl_build() {
   local dir="$1"; shift
-  cmake -S "$MITL_ROOT" -B "$dir" -G Ninja "$@" >/dev/null
+  # ccache: a rebuild of what did not change (another clone, a CI run after a small change)
+  # costs a cache lookup, not a compile. Hashed on paths relative to the clone, so any clone
+  # of the tree hits; MITL_NO_CCACHE=1 compiles everything.
+  local launcher=()
+  if [ -z "${MITL_NO_CCACHE:-}" ] && command -v ccache >/dev/null; then
+    export CCACHE_BASEDIR="$MITL_ROOT" CCACHE_NOHASHDIR=1 CCACHE_MAXSIZE="${CCACHE_MAXSIZE:-8G}"
+    launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  fi
+  cmake -S "$MITL_ROOT" -B "$dir" -G Ninja "${launcher[@]}" "$@" >/dev/null
   # shellcheck disable=SC2086
   cmake --build "$dir" -j "$MITL_JOBS" ${MITL_TARGETS:+--target $MITL_TARGETS}
 }

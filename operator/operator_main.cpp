@@ -89,6 +89,7 @@ int main(int argc, char** argv) {
   try {
     mitl::transport::DdsConfig config;
     dds.apply_to(config);
+    config.security_identity = "operator";  // make_pki.sh's operator: mitl/task out, mitl/task_reply in
     std::vector<std::string> roster;
     for (const auto& r : sc->robots) roster.push_back(r.name);
     mitl::transport::DdsOperator op(config, roster, *secret.secret);

@@ -28,7 +28,7 @@ endfunction()
 
 # ---- unit: core ----
 foreach(t agile_plan campaign central decompose exchange_bound experiment_stats formula_parser formula_printer hosts_file link mission monitor multi_agile replan scenario
-          planning_campaign scenario_generator scenario_sweep soundness online_task sweep synth term_timeline timed_path trace trace_reader mcap)
+          planning_campaign scenario_generator scenario_sweep soundness online_task task_arrivals sweep synth term_timeline timed_path trace trace_reader mcap)
   mitl_add_test(${t}_test unit/core/${t}_test.cpp unit LIBS mitl::core mitl::world mitl::agents)
 endforeach()
 # ---- unit: world (with the agents over InMemoryBus) ----

@@ -1,5 +1,7 @@
 #include "cli_support.hpp"
 
+#include "mitl/exchange/task_arrivals.hpp"
+
 #include <sstream>
 
 #include <fstream>
@@ -12,6 +14,21 @@ Scenario load_or_fail(const std::string& path) {
   auto sc = load_scenario_file(path);
   if (!sc) fail(sc.error());
   return std::move(sc).value();
+}
+
+std::string scenario_text_with_arrivals(const std::string& path, const std::string& arrivals, std::uint64_t seed) {
+  const auto rate = parse_arrivals(arrivals);
+  if (!rate) fail("--arrivals: " + rate.error());
+  const Scenario sc = load_or_fail(path);
+  const auto extra = arrival_tasks_yaml(sc, rate.value(), seed);
+  if (!extra) fail("--arrivals " + arrivals + ": " + extra.error());
+  std::string text = read_text_file(path);
+  if (!text.empty() && text.back() != '\n') text += '\n';
+  text += extra.value();
+  auto loaded = load_scenario(text, path);
+  if (!loaded) fail("--arrivals " + arrivals + ": the scenario with its tasks does not load: " + loaded.error().format());
+  if (auto bad = first_invalid_formula(loaded.value())) fail("--arrivals " + arrivals + ": " + bad->message);
+  return text;
 }
 
 const RobotSpec& robot_or_fail(const Scenario& sc, const std::string& name) {

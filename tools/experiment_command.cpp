@@ -2,6 +2,7 @@
 // file, line and key when it is bad), expands the matrix, runs it (experiment_runner), and
 // writes results.csv, results.json, summary.md and SVG plots (docs/experiment.md).
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -76,7 +77,11 @@ double nice_step(double range, int parts) {
 }
 
 std::string render_plot(const Plot& p) {
-  const double left = 70, right = 190, top = 56, bottom = 60, width = 640, height = 416;
+  // The legend's column is as wide as its longest name (about 6.5 px a character at 11 px).
+  std::size_t longest = 0;
+  for (const PlotSeries& ser : p.series) longest = std::max(longest, ser.name.size());
+  const double right = std::max(190.0, 44 + 6.5 * static_cast<double>(longest));
+  const double left = 70, top = 56, bottom = 60, width = 450 + right, height = 416;
   const double pw = width - left - right, ph = height - top - bottom;
   SvgWriter w(width, height, p.title);
   w.text({left, 22}, p.title, {14, "#000", "start", true});
@@ -183,7 +188,8 @@ void write_plots(const Campaign& c, const std::vector<CellSummary>& cells, const
                  std::vector<std::string>& names) {
   const std::vector<SweptAxis> axes = swept_axes(c);
   const Layout l = layout_of(axes);
-  const std::string x_label = l.x ? l.x->name + (l.x->name == "loss" ? " (probability)" : "") : "";
+  const std::string x_label =
+      l.x ? l.x->name + (l.x->name == "loss" ? " (probability)" : l.x->name == "arrivals" ? " (tasks per time unit)" : "") : "";
   auto base = [&](std::string title, std::string y_label) {
     Plot p;
     p.title = std::move(title);
@@ -214,25 +220,37 @@ void write_plots(const Campaign& c, const std::vector<CellSummary>& cells, const
          cell.held_ci.hi, false});
   }
 
-  Plot exchange = base("Exchange time: median and 90th percentile (95% order-statistic CI)", "time units");
-  double top = 0;
-  for (std::size_t s = 0; s < series_names.size(); ++s) {
-    const std::string prefix = series_names[s] == "all" ? "" : series_names[s] + " ";
-    exchange.series.push_back({prefix + "median", {}, "", s});
-    exchange.series.push_back({prefix + "90th percentile", {}, "4 3", s});
-  }
-  for (const CellSummary& cell : cells) {
-    const std::size_t s = series_index(cell);
-    for (const auto& [q, k] : {std::pair{&cell.exchange_median, 0}, std::pair{&cell.exchange_p90, 1}}) {
-      if (!*q) continue;
-      const QuantileEstimate& e = **q;
-      top = std::max({top, e.value, e.hi.value_or(e.value)});
-      exchange.series[2 * s + static_cast<std::size_t>(k)].points.push_back({x_of(l, cell), e.value, e.lo, e.hi, k == 1});
+  // A plot of a median and a 90th percentile per cell (each with its interval), one pair of
+  // series per series name; `of` gives a cell's two estimates.
+  using Quantiles = std::pair<const std::optional<QuantileEstimate>*, const std::optional<QuantileEstimate>*>;
+  auto quantile_plot = [&](std::string title, const std::function<Quantiles(const CellSummary&)>& of,
+                           std::string empty_note) {
+    Plot p = base(std::move(title), "time units");
+    double top = 0;
+    for (std::size_t s = 0; s < series_names.size(); ++s) {
+      const std::string prefix = series_names[s] == "all" ? "" : series_names[s] + " ";
+      p.series.push_back({prefix + "median", {}, "", s});
+      p.series.push_back({prefix + "90th percentile", {}, "4 3", s});
     }
-  }
-  exchange.y_max = top > 0 ? top * 1.1 : 1;
-  std::erase_if(exchange.series, [](const PlotSeries& s) { return s.points.empty(); });
-  if (exchange.series.empty()) exchange.note = "no run exchanged requests";
+    for (const CellSummary& cell : cells) {
+      const std::size_t s = series_index(cell);
+      const auto [median, p90] = of(cell);
+      for (const auto& [q, k] : {std::pair{median, 0}, std::pair{p90, 1}}) {
+        if (!*q) continue;
+        const QuantileEstimate& e = **q;
+        top = std::max({top, e.value, e.hi.value_or(e.value)});
+        p.series[2 * s + static_cast<std::size_t>(k)].points.push_back({x_of(l, cell), e.value, e.lo, e.hi, k == 1});
+      }
+    }
+    p.y_max = top > 0 ? top * 1.1 : 1;
+    std::erase_if(p.series, [](const PlotSeries& x) { return x.points.empty(); });
+    if (p.series.empty()) p.note = std::move(empty_note);
+    return p;
+  };
+  Plot exchange = quantile_plot(
+      "Exchange time: median and 90th percentile (95% order-statistic CI)",
+      [](const CellSummary& cell) { return Quantiles{&cell.exchange_median, &cell.exchange_p90}; },
+      "no run exchanged requests");
 
   Plot latency = base("Drop detection latency after kill/stall faults (median, 95% CI)", "time units");
   double lat_top = 0;
@@ -249,6 +267,28 @@ void write_plots(const Campaign& c, const std::vector<CellSummary>& cells, const
 
   for (const auto& [name, plot] : {std::pair{"success.svg", &success}, std::pair{"exchange_time.svg", &exchange},
                                    std::pair{"detection_latency.svg", &latency}}) {
+    write_file_atomically((fs::path(dir) / name).string(), render_plot(*plot));
+    names.emplace_back(name);
+  }
+  if (std::none_of(cells.begin(), cells.end(), [](const CellSummary& cell) { return cell.tasks > 0; })) return;
+
+  // Online tasks: the share that held (Wilson interval over the cell's tasks, which are not
+  // independent within a run: an indication), and their requests' delivery latency.
+  Plot held = base("Online tasks that held (95% Wilson interval over tasks)", "share of tasks");
+  held.y_percent = true;
+  for (std::size_t s = 0; s < series_names.size(); ++s) held.series.push_back({series_names[s], {}, "", s});
+  for (const CellSummary& cell : cells) {
+    if (cell.tasks == 0) continue;
+    const ConfidenceInterval ci = wilson_interval(cell.tasks_held, cell.tasks);
+    held.series[series_index(cell)].points.push_back(
+        {x_of(l, cell), static_cast<double>(cell.tasks_held) / static_cast<double>(cell.tasks), ci.lo, ci.hi, false});
+  }
+  std::erase_if(held.series, [](const PlotSeries& s) { return s.points.empty(); });
+  Plot task_latency = quantile_plot(
+      "Task requests: delivery latency, median and 90th percentile (95% CI)",
+      [](const CellSummary& cell) { return Quantiles{&cell.task_latency_median, &cell.task_latency_p90}; },
+      "no task request was delivered");
+  for (const auto& [name, plot] : {std::pair{"tasks_held.svg", &held}, std::pair{"task_latency.svg", &task_latency}}) {
     write_file_atomically((fs::path(dir) / name).string(), render_plot(*plot));
     names.emplace_back(name);
   }

@@ -52,6 +52,7 @@ struct LaunchOptions {
   bool no_journal = false;
   int progress_ms = 100;  ///< the world's --progress-ms
   int pace_ms = 0;        ///< the world's --pace-ms
+  std::string arrivals;   ///< "poisson:RATE": online tasks drawn from --seed (task_arrivals.hpp)
   int rejoin_ms = -1;  ///< -1: 10 s when a restart fault is given, else 0 (no rejoin)
 };
 
@@ -688,7 +689,20 @@ Runner add_launch(CLI::App& app) {
                   "server: A.B.C.D:PORT for the world's discovery server (default 127.0.0.1 and a free port); peers: "
                   "the world's host (default 127.0.0.1)");
   sub->add_option("--bin-dir", o->bin_dir, "Directory with mitl-world, mitl-heavy, mitl-agile");
-  return [o] { return run_launch(*o); };
+  sub->add_option("--arrivals", o->arrivals,
+                  "poisson:RATE: add online tasks arriving at RATE per time unit, drawn for this scenario from "
+                  "--seed; every process runs OUT/scenario.yaml, the file with those tasks");
+  return [o] {
+    if (o->arrivals.empty()) return run_launch(*o);
+    // Every process must run the same tasks: they get the file with them, as the scenario.
+    LaunchOptions with = *o;
+    std::error_code ec;
+    fs::create_directories(o->out, ec);
+    if (ec) fail("--out: cannot create directory " + o->out + ": " + ec.message());
+    with.scenario = fs::absolute(fs::path(o->out) / "scenario.yaml").string();
+    std::ofstream(with.scenario, std::ios::binary) << scenario_text_with_arrivals(o->scenario, o->arrivals, o->seed);
+    return run_launch(with);
+  };
 }
 
 }  // namespace mitl::cli

@@ -36,6 +36,7 @@ struct SimOptions {
   int journal_ms = 50;
   std::string resume;
   std::string tasks_from;
+  std::string arrivals;  ///< "poisson:RATE": online tasks drawn from --seed (task_arrivals.hpp)
 };
 
 /// What one run of `mitl sim` starts from: a scenario file, or a journal to resume.
@@ -50,7 +51,19 @@ struct Start {
 
 Start from_scenario(const SimOptions& o) {
   Start s;
-  s.sc = load_or_fail(o.scenario);
+  // With --arrivals the run's scenario is the file plus the tasks drawn for it; it is written
+  // to OUT/scenario.yaml (a plain `mitl sim` of that file gives the same trace) and journaled.
+  std::string text;
+  if (!o.arrivals.empty()) {
+    if (!o.tasks_from.empty()) fail("--arrivals and --tasks-from: give one of them");
+    text = scenario_text_with_arrivals(o.scenario, o.arrivals, o.seed);
+    s.sc = std::move(load_scenario(text, o.scenario).value());
+    const std::string copy = (std::filesystem::path(o.out) / "scenario.yaml").string();
+    std::ofstream(copy, std::ios::binary) << text;
+  } else {
+    s.sc = load_or_fail(o.scenario);
+    text = read_text_file(o.scenario);
+  }
   if (auto bad = first_invalid_formula(s.sc)) fail(*bad);
   if (!o.tasks_from.empty()) {
     s.sc = with_trace_tasks(std::move(s.sc), o.tasks_from, "--tasks-from " + o.tasks_from);
@@ -65,7 +78,7 @@ Start from_scenario(const SimOptions& o) {
   JournalHeader& h = s.header;
   h.writer = "mitl sim";
   h.scenario_file = o.scenario;
-  h.scenario_yaml = read_text_file(o.scenario);
+  h.scenario_yaml = text;
   h.exchange = s.sc.exchange;
   h.agile_strategy = s.sc.agile_strategy;
   h.loss = s.faults.loss;
@@ -179,6 +192,9 @@ Runner add_sim(CLI::App& app) {
                   "Run the tasks of this trace (its scenario's and those given live with `mitl task`) instead of "
                   "the scenario's: a launch with live tasks is reproduced in one process")
       ->check(CLI::ExistingFile);
+  sub->add_option("--arrivals", o->arrivals,
+                  "poisson:RATE: add online tasks arriving at RATE per time unit, drawn for this scenario from "
+                  "--seed (docs/experiment.md); the scenario run is written to OUT/scenario.yaml");
   sub->add_option("--lookahead", o->lookahead,
                   "on: a round only where some robot's observation leaves its promise (the default); off: a round "
                   "every tick. The trace is the same apart from \"run\"")
@@ -187,7 +203,7 @@ Runner add_sim(CLI::App& app) {
   sub->add_option("--resume", o->resume,
                   "Continue the run whose journal DIR/run.mcap was cut short (the process died): its rounds are "
                   "replayed, then the run goes on; the trace is that of the run without the interruption")
-      ->excludes("--out", "--exchange", "--agile-strategy", "--loss", "--seed", "--lookahead", "--tasks-from");
+      ->excludes("--out", "--exchange", "--agile-strategy", "--loss", "--seed", "--lookahead", "--tasks-from", "--arrivals");
   return [o] { return run_sim(*o); };
 }
 

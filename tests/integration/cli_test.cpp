@@ -204,6 +204,36 @@ TEST(Cli, SimTasksFromATraceGivesItsTrace) {
   fs::remove_all(out);
 }
 
+// --arrivals poisson:RATE: tasks drawn for the file from --seed; the scenario run is written
+// to OUT/scenario.yaml, whose plain `mitl sim` gives the same trace; another seed other tasks;
+// a scenario with tasks of its own and a malformed rate are exit 2 naming the flag.
+TEST(Cli, SimArrivalsDrawsTasksAndWritesTheScenarioItRan) {
+  const fs::path out = fs::temp_directory_path() / ("mitl_sim_arrivals_" + std::to_string(::getpid()));
+  const Outcome a = mitl("sim " + kPaper + " --arrivals poisson:0.2 --seed 4 --out " + (out / "a").string());
+  ASSERT_EQ(a.code == 0 || a.code == 1, true) << a.out << a.err;
+  ASSERT_TRUE(fs::exists(out / "a" / "scenario.yaml"));
+  const Outcome b = mitl("sim " + (out / "a" / "scenario.yaml").string() + " --seed 4 --out " + (out / "b").string());
+  EXPECT_EQ(b.code, a.code) << b.out << b.err;
+  auto load = [](const fs::path& p) {
+    auto j = nlohmann::json::parse(std::ifstream(p));
+    j.erase("run");
+    return j;
+  };
+  const auto ta = load(out / "a" / "trace.json");
+  EXPECT_GT(ta["tasks"].size(), 3u);
+  EXPECT_EQ(ta, load(out / "b" / "trace.json"));
+  ASSERT_EQ(mitl("sim " + kPaper + " --arrivals poisson:0.2 --seed 5 --out " + (out / "c").string()).code == 2, false);
+  EXPECT_NE(ta["tasks"], load(out / "c" / "trace.json")["tasks"]);
+  const Outcome own = mitl("sim " + kRoot + "/deploy/scenarios/case_study_online.yaml --arrivals poisson:0.2 --out " +
+                           (out / "d").string());
+  EXPECT_EQ(own.code, 2);
+  EXPECT_NE(own.err.find("--arrivals"), std::string::npos) << own.err;
+  const Outcome bad = mitl("sim " + kPaper + " --arrivals poisson:fast --out " + (out / "e").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("is not poisson:RATE"), std::string::npos) << bad.err;
+  fs::remove_all(out);
+}
+
 /// A 5x5 region where R1 must visit all 24 other cells by tick `deadline` (24 moves needed).
 std::string tour_scenario(int deadline) {
   std::string terms;

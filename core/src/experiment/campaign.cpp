@@ -1,5 +1,7 @@
 #include "mitl/experiment/campaign.hpp"
 
+#include "mitl/exchange/task_arrivals.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
@@ -38,7 +40,7 @@ class CampaignParser {
     const Field root{doc, "", "", doc.Mark().line >= 0 ? doc.Mark() : YAML::Mark()};
     const std::vector<Field> top =
         detail::read_map(src_, root, {"name", "scenarios", "mode", "transport", "exchange", "agile_strategy", "lookahead", "faults",
-                                      "seeds", "jobs", "timeout_s", "deadline_ms", "hosts",
+                                      "seeds", "jobs", "timeout_s", "deadline_ms", "hosts", "arrivals",
                                       // mode planning (planning_study.hpp)
                                       "robots", "region_sizes", "instances", "seed", "central_deadline_s"});
     c_.file = src_.file();
@@ -59,6 +61,7 @@ class CampaignParser {
     c_.exchanges = read_choices(detail::find_entry(top, "exchange"), {"paper", "eager", "direct"}, "");
     c_.agile_strategies = read_choices(detail::find_entry(top, "agile_strategy"), {"partition", "staggered"}, "");
     c_.lookaheads = read_choices(detail::find_entry(top, "lookahead"), {"on", "off"}, "on");
+    if (const Field* f = detail::find_entry(top, "arrivals")) read_arrivals(*f);
     if (const Field* f = detail::find_entry(top, "faults")) read_faults(*f);
     const Field& seeds = require(top, "seeds");
     read_seeds(seeds);
@@ -99,7 +102,8 @@ class CampaignParser {
     PlanningCampaign p;
     p.line = mode.mark().line + 1;
     for (const char* key :
-         {"scenarios", "transport", "exchange", "agile_strategy", "lookahead", "faults", "seeds", "deadline_ms", "hosts"})
+         {"scenarios", "transport", "exchange", "agile_strategy", "lookahead", "faults", "seeds", "deadline_ms", "hosts",
+          "arrivals"})
       if (const Field* f = detail::find_entry(top, key))
         src_.fail_key(*f, std::string(key) + " is for modes sim and launch: mode planning generates its instances "
                                              "(robots, region_sizes, instances, seed)");
@@ -231,6 +235,24 @@ class CampaignParser {
     return out;
   }
 
+  // `arrivals`: rates of online tasks per time unit, 0 (none) to 100, written canonically.
+  void read_arrivals(const Field& f) {
+    const auto [line, column] = src_.content_start(f.mark());
+    c_.arrivals_line = line;
+    c_.arrivals_column = column;
+    std::vector<std::pair<std::string, int>> seen;
+    for (const Field& item : items(f)) {
+      const double rate = detail::read_number(src_, item, 0, 100);
+      // Fixed notation, trailing zeros cut: the text goes into ids and into poisson:RATE.
+      std::string text = std::to_string(rate);
+      text.erase(text.find_last_not_of('0') + 1);
+      if (text.back() == '.') text.pop_back();
+      if (rate > 0 && text == "0") src_.fail(item, "must be 0 or at least 0.000001 tasks per time unit");
+      c_.arrivals.push_back(text);
+      no_duplicate(seen, item, c_.arrivals.back());
+    }
+  }
+
   FaultSpec read_fault(const Field& item, FaultKind kind) {
     if (item.is_null() || !item.node.IsScalar())
       src_.fail(item, "must be a " + std::string(fault_kind_info(kind).name) + " fault " +
@@ -296,7 +318,8 @@ class CampaignParser {
 
   void check_size(const Field& seeds) {
     double runs = static_cast<double>(c_.scenarios.size() * c_.transports.size() * c_.exchanges.size() *
-                                      c_.agile_strategies.size() * c_.lookaheads.size() * c_.seeds.size());
+                                      c_.agile_strategies.size() * c_.lookaheads.size() * c_.seeds.size() *
+                                      std::max<std::size_t>(1, c_.arrivals.size()));
     for (const FaultAxis& a : c_.faults) runs *= static_cast<double>(a.values.size());
     if (runs > static_cast<double>(kMaxCampaignRuns))
       src_.fail_key(seeds, "the campaign expands to " + std::to_string(static_cast<long long>(runs)) +
@@ -369,6 +392,15 @@ Result<Campaign> load_campaign_file(const std::string& path) {
     for (const RobotSpec& r : sc->robots) {
       s.robots.push_back(r.name);
       if (r.kind == RobotKind::Heavy && !r.mission.empty()) s.mission_robots.push_back(r.name);
+    }
+    s.has_tasks = !sc->tasks.empty();
+    // Arrivals are drawn for the scenario as a run will draw them: what cannot take them is
+    // refused here, at the key, before anything runs.
+    for (const std::string& rate : c.arrivals) {
+      if (rate == "0") continue;
+      if (auto drawn = arrival_tasks_yaml(sc.value(), std::stod(rate), 1); !drawn)
+        return Result<Campaign>::failure(src.diagnostic_at(c.arrivals_line, c.arrivals_column, "arrivals",
+                                                           "scenario " + s.written + " cannot take arrivals: " + drawn.error()));
     }
   }
   if (!c.hosts.empty()) {

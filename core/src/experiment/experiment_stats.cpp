@@ -7,7 +7,7 @@
 
 namespace mitl {
 
-Interval wilson_interval(std::size_t successes, std::size_t n, double z) {
+ConfidenceInterval wilson_interval(std::size_t successes, std::size_t n, double z) {
   if (successes > n) throw InvalidArgument("wilson_interval: more successes than trials");
   if (!(z > 0)) throw InvalidArgument("wilson_interval: z must be positive");
   if (n == 0) return {0, 1};

@@ -29,6 +29,7 @@ std::string estimate(const std::optional<QuantileEstimate>& q) {
 
 std::vector<SweptAxis> swept_axes(const Campaign& c) {
   std::vector<SweptAxis> out;
+  if (c.arrivals.size() > 1) out.push_back({"arrivals", c.arrivals, true});
   for (const FaultAxis& a : c.faults) {
     if (a.values.size() < 2) continue;
     SweptAxis s{std::string(fault_kind_info(a.kind).name), {}, a.kind == FaultKind::Loss};
@@ -53,6 +54,7 @@ std::string axis_value(const Campaign& c, const RunConfig& run, const std::strin
   if (name == "exchange") return run.exchange;
   if (name == "agile_strategy") return run.agile_strategy;
   if (name == "lookahead") return run.lookahead;
+  if (name == "arrivals") return run.arrivals;
   for (std::size_t a = 0; a < c.faults.size(); ++a)
     if (fault_kind_info(c.faults[a].kind).name == name) return run.faults.at(a).text();
   throw InvalidArgument("axis_value: no axis named " + name);
@@ -87,6 +89,13 @@ std::vector<CellSummary> summarize(const Campaign& c, const std::vector<RunConfi
     cell.process_faults += static_cast<std::size_t>(r.metrics->process_faults);
     cell.faults_detected += static_cast<std::size_t>(r.metrics->faults_detected);
     if (r.metrics->detection_latency) cell.latencies.push_back(*r.metrics->detection_latency);
+    const RunMetrics& m = *r.metrics;
+    cell.tasks += static_cast<std::size_t>(m.tasks);
+    cell.tasks_taken += static_cast<std::size_t>(m.tasks_taken);
+    cell.tasks_held += static_cast<std::size_t>(m.tasks_held);
+    cell.task_requests += static_cast<std::size_t>(m.task_requests);
+    cell.task_delivered += static_cast<std::size_t>(m.task_delivered);
+    cell.task_latencies.insert(cell.task_latencies.end(), m.task_latencies.begin(), m.task_latencies.end());
   }
   for (std::size_t k = 0; k < cells.size(); ++k) {
     CellSummary& cell = cells[k];
@@ -97,6 +106,10 @@ std::vector<CellSummary> summarize(const Campaign& c, const std::vector<RunConfi
       cell.exchange_p90 = quantile_with_ci(exchange[k], 0.9);
     }
     if (!cell.latencies.empty()) cell.latency_median = quantile_with_ci(cell.latencies, 0.5);
+    if (!cell.task_latencies.empty()) {
+      cell.task_latency_median = quantile_with_ci(cell.task_latencies, 0.5);
+      cell.task_latency_p90 = quantile_with_ci(cell.task_latencies, 0.9);
+    }
   }
   return cells;
 }
@@ -109,6 +122,11 @@ std::string summary_markdown(const Campaign& c, const std::vector<RunConfig>& ru
   for (const auto& r : results) finished += r ? 1 : 0;
   bool process_faults = false;
   for (const CellSummary& cell : cells) process_faults = process_faults || cell.process_faults > 0;
+  bool tasks = false;
+  for (const CellSummary& cell : cells) tasks = tasks || cell.tasks > 0;
+  auto share = [](std::size_t part, std::size_t whole) {
+    return whole == 0 ? std::string("–") : percent(static_cast<double>(part) / static_cast<double>(whole));
+  };
 
   std::string out = "# Experiment " + c.name + "\n\n";
   out += "Campaign `" + c.file + "`, mode " + to_string(c.mode) + ": " + std::to_string(runs.size()) + " runs in " +
@@ -121,14 +139,20 @@ std::string summary_markdown(const Campaign& c, const std::vector<RunConfig>& ru
   if (process_faults)
     out += " Detected: kill/stall faults whose robot the world dropped; latency: drop tick minus fault tick "
            "(time units), median with its interval.";
+  if (tasks)
+    out += " Tasks: online tasks over the cell's runs; taken: their own part was accepted; held: the task's "
+           "formula holds on the run (Monitor); delivered: the requests they produced that reached their robot; "
+           "latency: delivery tick minus the task's tick (time units), pooled over the cell's requests.";
   out += "\n\n|";
   for (const SweptAxis& a : axes) out += " " + a.name + " |";
   out += " runs | held | held share [95% CI] | exchanged | exchange time median [95% CI] | p90 [95% CI] |";
   if (process_faults) out += " detected | detection latency median [95% CI] |";
+  if (tasks) out += " tasks | taken | held | delivered | latency median [95% CI] | p90 [95% CI] |";
   out += "\n|";
   for (std::size_t i = 0; i < axes.size(); ++i) out += "---|";
   out += "---:|---:|---|---:|---|---|";
   if (process_faults) out += "---:|---|";
+  if (tasks) out += "---:|---:|---:|---:|---|---|";
   out += "\n";
   for (const CellSummary& cell : cells) {
     out += "|";
@@ -143,6 +167,11 @@ std::string summary_markdown(const Campaign& c, const std::vector<RunConfig>& ru
     if (process_faults)
       out += " " + std::to_string(cell.faults_detected) + "/" + std::to_string(cell.process_faults) + " | " +
              estimate(cell.latency_median) + " |";
+    if (tasks)
+      out += " " + std::to_string(cell.tasks) + " | " + share(cell.tasks_taken, cell.tasks) + " | " +
+             share(cell.tasks_held, cell.tasks) + " | " + std::to_string(cell.task_delivered) + "/" +
+             std::to_string(cell.task_requests) + " | " + estimate(cell.task_latency_median) + " | " +
+             estimate(cell.task_latency_p90) + " |";
     out += "\n";
   }
   std::size_t failed = 0;

@@ -391,8 +391,8 @@ std::vector<PlanningCellSummary> summarize_planning(const Campaign& c, const std
   }
   for (PlanningCellSummary& s : cells) {
     const std::size_t measured = s.finished - s.failed;
-    const Interval d = wilson_interval(s.decentral_complete, measured);
-    const Interval k = wilson_interval(s.central_found + s.central_infeasible, s.central_run);
+    const ConfidenceInterval d = wilson_interval(s.decentral_complete, measured);
+    const ConfidenceInterval k = wilson_interval(s.central_found + s.central_infeasible, s.central_run);
     s.decentral_ci = {d.lo, d.hi};
     s.central_ci = {k.lo, k.hi};
   }

@@ -37,6 +37,22 @@ bool strategy_column(const Campaign& c) {
   return !c.agile_strategies.empty() && c.agile_strategies != std::vector<std::string>{""};
 }
 
+/// The arrivals column exists only for campaigns with the key.
+bool arrivals_column(const Campaign& c) { return !c.arrivals.empty(); }
+
+/// The task columns exist for campaigns that draw tasks or run scenarios with tasks of their own.
+bool task_columns(const Campaign& c) {
+  return std::any_of(c.arrivals.begin(), c.arrivals.end(), [](const std::string& a) { return a != "0"; }) ||
+         std::any_of(c.scenarios.begin(), c.scenarios.end(), [](const CampaignScenario& s) { return s.has_tasks; });
+}
+
+/// The q-quantile (nearest rank) of `v`; nullopt when empty.
+std::optional<double> quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nullopt;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
+
 std::vector<Value> row(const Campaign& c, const RunConfig& run, const RunResult& r,
                        const std::vector<std::string>& robots) {
   std::vector<Value> v;
@@ -47,6 +63,7 @@ std::vector<Value> row(const Campaign& c, const RunConfig& run, const RunResult&
   v.push_back(text(run.exchange));
   if (strategy_column(c)) v.push_back(text(run.agile_strategy));
   v.push_back(text(run.lookahead));
+  if (arrivals_column(c)) v.push_back(text(run.arrivals));
   for (const FaultValue& f : run.faults) v.push_back(text(f.text()));
   v.push_back(integer(static_cast<long long>(run.seed)));
   v.push_back(text(to_string(r.status)));
@@ -70,6 +87,15 @@ std::vector<Value> row(const Campaign& c, const RunConfig& run, const RunResult&
   v.push_back(count(&RunMetrics::lost_to_fault));
   v.push_back(m ? opt(m->rounds) : none());
   v.push_back(m ? opt(m->agent_steps) : none());
+  if (task_columns(c)) {
+    v.push_back(count(&RunMetrics::tasks));
+    v.push_back(count(&RunMetrics::tasks_taken));
+    v.push_back(count(&RunMetrics::tasks_held));
+    v.push_back(count(&RunMetrics::task_requests));
+    v.push_back(count(&RunMetrics::task_delivered));
+    v.push_back(m ? opt(quantile(m->task_latencies, 0.5)) : none());
+    v.push_back(m ? opt(quantile(m->task_latencies, 0.9)) : none());
+  }
   v.push_back(count(&RunMetrics::ticks));
   v.push_back(real(r.wall_s, 3));
   v.push_back(r.trace.empty() ? none() : text(r.trace));
@@ -86,12 +112,17 @@ std::vector<std::string> result_columns(const Campaign& c) {
   std::vector<std::string> cols = {"run", "scenario", "mode", "transport", "exchange"};
   if (strategy_column(c)) cols.emplace_back("agile_strategy");
   cols.emplace_back("lookahead");
+  if (arrivals_column(c)) cols.emplace_back("arrivals");
   for (const FaultAxis& a : c.faults) cols.emplace_back(fault_kind_info(a.kind).name);
   cols.insert(cols.end(), {"seed", "status", "exit_code", "all_held"});
   for (const std::string& r : mission_robots(c)) cols.push_back("verdict_" + r);
   cols.insert(cols.end(), {"collected", "delivered", "accepted", "rejected", "exchange_end_tick", "exchange_time",
                            "drops", "dropped", "process_faults", "faults_detected", "detection_latency", "lost",
-                           "lost_to_fault", "rounds", "agent_steps", "ticks", "wall_s", "trace"});
+                           "lost_to_fault", "rounds", "agent_steps"});
+  if (task_columns(c))
+    cols.insert(cols.end(), {"tasks", "tasks_taken", "tasks_held", "task_requests", "task_delivered",
+                             "task_latency_median", "task_latency_p90"});
+  cols.insert(cols.end(), {"ticks", "wall_s", "trace"});
   return cols;
 }
 

@@ -34,6 +34,10 @@ void finish(const Campaign& c, RunConfig& r) {
   readable += "-" + (r.exchange.empty() ? std::string("default") : r.exchange);
   if (!r.agile_strategy.empty()) readable += "-" + r.agile_strategy;
   if (r.lookahead != "on") readable += "-lookahead" + r.lookahead;
+  if (!r.arrivals.empty()) {
+    key += ";arrivals=" + r.arrivals;
+    if (r.arrivals != "0") readable += "-arrivals" + r.arrivals;
+  }
   // Fault kinds in their canonical order, so that reordering the campaign's keys keeps the ids.
   for (const FaultKindInfo& k : fault_kinds())
     for (std::size_t a = 0; a < c.faults.size(); ++a) {
@@ -80,11 +84,13 @@ std::vector<RunConfig> expand(const Campaign& c) {
   // A Campaign built in code may leave the strategies empty: that is the scenarios' own.
   const std::vector<std::string> strategies =
       c.agile_strategies.empty() ? std::vector<std::string>{""} : c.agile_strategies;
+  const std::vector<std::string> arrivals_axis = c.arrivals.empty() ? std::vector<std::string>{""} : c.arrivals;
   for (std::size_t s = 0; s < c.scenarios.size(); ++s)
     for (const std::string& transport : c.transports)
       for (const std::string& exchange : c.exchanges)
         for (const std::string& strategy : strategies)
-        for (const std::string& lookahead : c.lookaheads) {
+        for (const std::string& lookahead : c.lookaheads)
+        for (const std::string& arrivals : arrivals_axis) {
           std::fill(pick.begin(), pick.end(), 0);
           do {
             for (std::uint64_t seed : c.seeds) {
@@ -95,6 +101,7 @@ std::vector<RunConfig> expand(const Campaign& c) {
               r.exchange = exchange.empty() ? c.scenarios[s].exchange : exchange;
               r.agile_strategy = strategy;
               r.lookahead = lookahead;
+              r.arrivals = arrivals;
               for (std::size_t a = 0; a < c.faults.size(); ++a) r.faults.push_back(c.faults[a].values[pick[a]]);
               r.seed = seed;
               finish(c, r);
@@ -111,6 +118,7 @@ std::vector<std::string> run_arguments(const Campaign& c, const RunConfig& run, 
   if (!run.exchange.empty()) a.insert(a.end(), {"--exchange", run.exchange});
   if (!run.agile_strategy.empty()) a.insert(a.end(), {"--agile-strategy", run.agile_strategy});
   a.insert(a.end(), {"--lookahead", run.lookahead, "--seed", std::to_string(run.seed)});
+  if (!run.arrivals.empty() && run.arrivals != "0") a.insert(a.end(), {"--arrivals", "poisson:" + run.arrivals});
   if (c.mode == RunMode::Sim) {
     for (const FaultSpec& f : run.all_faults())
       if (f.kind == FaultKind::Loss) a.insert(a.end(), {"--loss", f.text});

@@ -5,6 +5,8 @@
 #include <set>
 #include <tuple>
 
+#include "trace/trace_json.hpp"
+
 namespace mitl {
 namespace {
 
@@ -78,6 +80,18 @@ RunMetrics measure_run(const TraceFile& trace, const std::vector<FaultSpec>& fau
     ++m.faults_detected;
     const double latency = static_cast<double>(d->second - at) / k;
     m.detection_latency = std::max(m.detection_latency.value_or(latency), latency);
+  }
+  // The tasks as the trace writer derives them (so as check_trace() checks them).
+  for (const auto& t : trace_detail::tasks_json(sc, rec)) {
+    ++m.tasks;
+    if (t["accepted"].get<bool>()) ++m.tasks_taken;
+    if (t.contains("holds") && t["holds"].get<bool>()) ++m.tasks_held;
+    for (const auto& q : t["requests"]) {
+      ++m.task_requests;
+      if (q["delivered"].is_null() || t["taken_at"].is_null()) continue;
+      ++m.task_delivered;
+      m.task_latencies.push_back(static_cast<double>(q["delivered"].get<Tick>() - t["taken_at"].get<Tick>()) / k);
+    }
   }
   const nlohmann::json run = nlohmann::json::parse(trace.run.json, nullptr, false);
   m.rounds = integer_field(run, "rounds");

@@ -31,6 +31,12 @@ Json metrics_json(const RunMetrics& m) {
           {"lost_to_fault", m.lost_to_fault},
           {"rounds", opt(m.rounds)},
           {"agent_steps", opt(m.agent_steps)},
+          {"tasks", m.tasks},
+          {"tasks_taken", m.tasks_taken},
+          {"tasks_held", m.tasks_held},
+          {"task_requests", m.task_requests},
+          {"task_delivered", m.task_delivered},
+          {"task_latencies", m.task_latencies},
           {"ticks", m.ticks},
           {"ticks_per_unit", m.ticks_per_unit}};
 }
@@ -60,6 +66,14 @@ RunMetrics metrics_from(const Json& j) {
   m.lost_to_fault = j.at("lost_to_fault").get<int>();
   m.rounds = opt_get<long long>(j, "rounds");
   m.agent_steps = opt_get<long long>(j, "agent_steps");
+  // The task fields came later: a result written before them has no tasks.
+  auto count = [&](const char* key) { return j.contains(key) ? j.at(key).get<int>() : 0; };
+  m.tasks = count("tasks");
+  m.tasks_taken = count("tasks_taken");
+  m.tasks_held = count("tasks_held");
+  m.task_requests = count("task_requests");
+  m.task_delivered = count("task_delivered");
+  if (j.contains("task_latencies")) m.task_latencies = j.at("task_latencies").get<std::vector<double>>();
   m.ticks = j.at("ticks").get<int>();
   m.ticks_per_unit = j.at("ticks_per_unit").get<int>();
   return m;

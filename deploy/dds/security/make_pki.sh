@@ -12,9 +12,11 @@
 # What the documents say:
 #   - only participants with a certificate of this CA join (unauthenticated ones are refused);
 #   - every mitl topic is access controlled and its data encrypted;
-#   - the world may write mitl/obs/* and mitl/control and read mitl/dec/* and mitl/status/*;
-#     robot N may write only mitl/dec/N and mitl/status/N, and read only mitl/obs/N and
-#     mitl/control (the relay pattern of docs/design.md §3a, enforced by the middleware).
+#   - the world may write mitl/obs/*, mitl/control and mitl/task_reply and read mitl/dec/*,
+#     mitl/status/* and mitl/task; robot N may write only mitl/dec/N and mitl/status/N, and
+#     read only mitl/obs/N and mitl/control (the relay pattern of docs/design.md §3a, enforced
+#     by the middleware); the operator (`mitl task --security OUT_DIR`, an identity made for
+#     every scenario) may write only mitl/task and read only mitl/task_reply.
 set -euo pipefail
 [[ $# -ge 2 ]] || { echo "usage: $0 OUT_DIR SCENARIO.yaml | OUT_DIR world R0 R1 ..." >&2; exit 2; }
 out="$1"; shift
@@ -24,7 +26,7 @@ if [[ $# -eq 1 && -f "$1" ]]; then
   # The robots of a scenario: the keys under "robots:" (two-space indent), as mitl reads them.
   mapfile -t robots < <(awk '/^robots:/ {in_r=1; next} /^[^ #]/ {in_r=0} in_r && /^  [A-Za-z0-9_]+:/ {sub(":.*", "", $1); print $1}' "$1")
   [[ ${#robots[@]} -gt 0 ]] || { echo "make_pki: $1: no robots found" >&2; exit 2; }
-  names=(world "${robots[@]}")
+  names=(world "${robots[@]}" operator)
 else
   names=("$@")
 fi
@@ -133,7 +135,9 @@ if [[ " ${names[*]} " == *" world "* ]]; then
 fi
 for n in "${names[@]}"; do
   if [[ "$n" == world ]]; then
-    pub=('mitl/obs/*' mitl/control); sub=('mitl/dec/*' 'mitl/status/*')
+    pub=('mitl/obs/*' mitl/control mitl/task_reply); sub=('mitl/dec/*' 'mitl/status/*' mitl/task)
+  elif [[ "$n" == operator ]]; then
+    pub=(mitl/task); sub=(mitl/task_reply)
   else
     pub=("mitl/dec/$n" "mitl/status/$n"); sub=("mitl/obs/$n" mitl/control)
   fi

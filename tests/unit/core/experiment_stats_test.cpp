@@ -27,22 +27,22 @@ TEST(Wilson, KnownValues) {
   for (const Case& c : {Case{8, 10, 0.4902, 0.9433}, Case{0, 10, 0.0, 0.2775}, Case{10, 10, 0.7225, 1.0},
                         Case{50, 100, 0.4038, 0.5962}, Case{30, 30, 0.8865, 1.0}, Case{1, 29, 0.0061, 0.1718},
                         Case{81, 263, 0.2553, 0.3662}}) {
-    const mitl::Interval i = wilson_interval(c.k, c.n);
+    const mitl::ConfidenceInterval i = wilson_interval(c.k, c.n);
     EXPECT_NEAR(i.lo, c.lo, 1e-4) << c.k << "/" << c.n;
     EXPECT_NEAR(i.hi, c.hi, 1e-4) << c.k << "/" << c.n;
   }
 }
 
 TEST(Wilson, EdgesAndMisuse) {
-  const mitl::Interval none = wilson_interval(0, 0);
+  const mitl::ConfidenceInterval none = wilson_interval(0, 0);
   EXPECT_EQ(none.lo, 0);
   EXPECT_EQ(none.hi, 1);
   // Symmetric: k of n and n-k of n mirror each other.
-  const mitl::Interval a = wilson_interval(3, 17), b = wilson_interval(14, 17);
+  const mitl::ConfidenceInterval a = wilson_interval(3, 17), b = wilson_interval(14, 17);
   EXPECT_NEAR(a.lo, 1 - b.hi, 1e-12);
   EXPECT_NEAR(a.hi, 1 - b.lo, 1e-12);
   // A wider z gives a wider interval.
-  const mitl::Interval w = wilson_interval(3, 17, 2.576);
+  const mitl::ConfidenceInterval w = wilson_interval(3, 17, 2.576);
   EXPECT_LT(w.lo, a.lo);
   EXPECT_GT(w.hi, a.hi);
   EXPECT_THROW((void)wilson_interval(3, 2), mitl::InvalidArgument);

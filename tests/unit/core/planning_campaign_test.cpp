@@ -272,7 +272,7 @@ TEST(PlanningCampaign, MeasurementRowsAndSummary) {
   EXPECT_EQ(s.central_found, 1u);
   EXPECT_EQ(s.central_timeout, 1u);
   EXPECT_EQ(s.central_ms, std::vector<double>{250});
-  const mitl::Interval half = mitl::wilson_interval(1, 2);
+  const mitl::ConfidenceInterval half = mitl::wilson_interval(1, 2);
   EXPECT_DOUBLE_EQ(s.central_ci.lo, half.lo);
   EXPECT_DOUBLE_EQ(s.central_ci.hi, half.hi);
   ASSERT_TRUE(s.paper.central_s.has_value());

@@ -33,6 +33,7 @@ struct CampaignScenario {
   std::vector<std::string> mission_robots;
   std::vector<std::string> robots;
   int ticks_per_unit = 1;
+  bool has_tasks = false;  ///< the scenario has online tasks of its own (the results then measure them)
 };
 
 /// One value of a swept fault kind: a set of faults applied together (`none` is the empty
@@ -87,6 +88,12 @@ struct Campaign {
   std::vector<std::string> agile_strategies;
   /// `lookahead` values (on | off), default {"on"}.
   std::vector<std::string> lookaheads;
+  /// `arrivals` values: online tasks drawn per run (task_arrivals.hpp, `--arrivals poisson:R`
+  /// of sim and launch), R in tasks per time unit as written canonically ("0.05"; "0": none).
+  /// Empty when absent: no column, and the run ids of a campaign without the key.
+  std::vector<std::string> arrivals;
+  int arrivals_line = 0;    ///< where the key is written (1-based; 0 when absent)
+  int arrivals_column = 0;
   std::vector<FaultAxis> faults;     ///< `faults` entries in file order
   std::vector<std::uint64_t> seeds;  ///< `seeds: N` is 1..N
   std::optional<int> jobs;           ///< `jobs`: parallel runs (the command's --jobs wins)
@@ -112,7 +119,8 @@ inline constexpr std::size_t kMaxCampaignRuns = 100000;
 /// cyclone, or a list), exchange (paper | eager, or a list), lookahead (on | off, or a list),
 /// faults (a mapping of fault kinds to a value or a list of values), seeds (required: a count N
 /// meaning 1..N, or a list of distinct non-negative integers), jobs, timeout_s, deadline_ms,
-/// hosts (launch only: a hosts file; required by the network faults partition, netloss, flap).
+/// hosts (launch only: a hosts file; required by the network faults partition, netloss, flap),
+/// arrivals (a rate of online tasks per time unit, 0..100, or a list: swept).
 /// `mode: planning` takes instead robots, region_sizes, instances (required), seed and
 /// central_deadline_s (docs/experiment.md), besides name, jobs and timeout_s (default
 /// max(300, 2 central_deadline_s + 60), at least central_deadline_s + 10).

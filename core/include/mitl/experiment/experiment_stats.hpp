@@ -11,8 +11,9 @@ namespace mitl {
 /// The normal quantile of a two-sided 95% interval.
 inline constexpr double kZ95 = 1.959963984540054;
 
-/// A closed interval [lo, hi].
-struct Interval {
+/// A closed interval [lo, hi] of a statistic (named apart from formula.hpp's mitl::Interval, a
+/// time window, so that both headers can meet in one translation unit).
+struct ConfidenceInterval {
   double lo = 0;
   double hi = 0;
 };
@@ -21,7 +22,7 @@ struct Interval {
 /// (p + z²/2n ± z sqrt(p(1-p)/n + z²/4n²)) / (1 + z²/n), clamped to [0, 1]. It stays inside
 /// [0, 1] and is not degenerate at 0 or n successes, unlike the Wald interval. n = 0 gives
 /// [0, 1]. Throws InvalidArgument when successes > n or z is not positive.
-[[nodiscard]] Interval wilson_interval(std::size_t successes, std::size_t n, double z = kZ95);
+[[nodiscard]] ConfidenceInterval wilson_interval(std::size_t successes, std::size_t n, double z = kZ95);
 
 /// P(B <= k) for B ~ Binomial(n, p), summed in log space (exact to rounding for any n we use).
 /// k < 0 gives 0, k >= n gives 1. Throws InvalidArgument when p is outside [0, 1].

@@ -22,8 +22,8 @@ struct SweptAxis {
   bool numeric = false;             ///< loss: the values are numbers (a plot's x axis can scale)
 };
 
-/// The swept axes: fault axes in file order first, then exchange, lookahead, transport and
-/// scenario.
+/// The swept axes: arrivals (numeric) first, then fault axes in file order, then exchange,
+/// agile strategy, lookahead, transport and scenario.
 [[nodiscard]] std::vector<SweptAxis> swept_axes(const Campaign& c);
 
 /// The value of axis `name` for `run`.
@@ -38,7 +38,7 @@ struct CellSummary {
   std::size_t finished = 0;  ///< of these, finished (with a result)
   std::size_t held = 0;      ///< finished runs in which every mission held (status held)
   std::size_t failed = 0;    ///< finished runs that failed or timed out
-  Interval held_ci;          ///< wilson_interval(held, finished)
+  ConfidenceInterval held_ci;          ///< wilson_interval(held, finished)
   std::size_t exchange_n = 0;  ///< finished runs with an exchange time
   std::optional<QuantileEstimate> exchange_median;  ///< of the exchange time (time units)
   std::optional<QuantileEstimate> exchange_p90;
@@ -46,6 +46,17 @@ struct CellSummary {
   std::size_t faults_detected = 0;  ///< of these, the robot was dropped
   std::vector<double> latencies;    ///< each finished run's detection latency (time units), matrix order
   std::optional<QuantileEstimate> latency_median;
+  /// Online tasks over the finished runs (RunMetrics): how many, whose own part was taken,
+  /// that held, the requests they produced and how many were delivered, and the delivery
+  /// latencies of all of them pooled (time units) with the median and 90th percentile.
+  std::size_t tasks = 0;
+  std::size_t tasks_taken = 0;
+  std::size_t tasks_held = 0;
+  std::size_t task_requests = 0;
+  std::size_t task_delivered = 0;
+  std::vector<double> task_latencies;
+  std::optional<QuantileEstimate> task_latency_median;
+  std::optional<QuantileEstimate> task_latency_p90;
 };
 
 /// The cells in order of their first run in the matrix. Precondition: results.size() ==

@@ -20,6 +20,8 @@ struct RunConfig {
   /// scenario's own strategy is then used, and the value is in neither the id nor the results).
   std::string agile_strategy;
   std::string lookahead;           ///< "on" / "off"
+  /// The campaign's `arrivals` value ("0.05"; "0": none); "" when it has no such key.
+  std::string arrivals;
   std::vector<FaultValue> faults;  ///< one value per Campaign::faults axis, in axis order
   std::uint64_t seed = 1;
   /// Every configuration value but the seed, canonically ("scenario=...;mode=...;...", fault

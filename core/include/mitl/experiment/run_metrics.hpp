@@ -43,6 +43,16 @@ struct RunMetrics {
   int lost_to_fault = 0;   ///< of these, lost to the loss fault
   std::optional<long long> rounds;       ///< run.rounds of the trace, when it says
   std::optional<long long> agent_steps;  ///< run.agent_steps, when it says
+  /// Online tasks (the trace's "tasks" section, docs/trace.md): how many the scenario had,
+  /// whose own part was taken, that hold by the Monitor, the requests they produced and how
+  /// many of these were delivered, and per delivered request its latency (delivered - taken_at,
+  /// time units), in task order.
+  int tasks = 0;
+  int tasks_taken = 0;
+  int tasks_held = 0;
+  int task_requests = 0;
+  int task_delivered = 0;
+  std::vector<double> task_latencies;
   int ticks = 0;                         ///< ticks of the run (its paths' length)
   int ticks_per_unit = 1;
 };
