@@ -15,7 +15,9 @@
 #include <utility>
 #include <vector>
 
+#include "mitl/formula/formula_parser.hpp"
 #include "mitl/formula/mission.hpp"
+#include "mitl/formula/monitor.hpp"
 #include "mitl/formula/term_timeline.hpp"
 #include "mitl/world/link_index.hpp"
 #include "replay_assets.hpp"
@@ -32,39 +34,55 @@ Diagnostic problem(std::string key, std::string message) {
   return d;
 }
 
+/// An analyzer's diagnostic as one about the trace: the dotted key of the part, no file or
+/// position (the formula is a string of the trace, not a line of a file).
+Diagnostic at_key(Diagnostic d, std::string key) {
+  d.file.clear();
+  d.key = std::move(key);
+  d.line = d.column = 0;
+  return d;
+}
+
 std::string off_map(const Grid& g, Cell c) {
   return to_string(c) + " is outside the " + std::to_string(g.rows()) + "x" + std::to_string(g.cols()) + " map";
 }
 
+/// The missions by roster position (none for an agile robot or a heavy one without), and the
+/// online tasks in the trace's order.
+struct Analyzed {
+  std::vector<std::optional<Mission>> missions;
+  std::vector<Mission> tasks;
+};
+
 /// What the reader leaves to consumers and the page relies on: every cell on the map (the link
-/// index and the canvas index cells), every mission in the fragment (the monitor needs it
-/// resolved). The first problem, or the analyzed missions by roster position.
-Result<std::vector<std::optional<Mission>>> check(const TraceFile& t) {
+/// index and the canvas index cells), every mission and task in the fragment (the monitor needs
+/// it resolved). The first problem, or the analyzed missions and tasks.
+Result<Analyzed> check(const TraceFile& t) {
   const Scenario& sc = t.scenario;
   const Grid& g = sc.grid;
   for (const auto& [name, c] : sc.cells)
-    if (!g.in_bounds(c)) return Result<std::vector<std::optional<Mission>>>::failure(problem("cells." + name, off_map(g, c)));
-  std::vector<std::optional<Mission>> missions;
+    if (!g.in_bounds(c)) return Result<Analyzed>::failure(problem("cells." + name, off_map(g, c)));
+  Analyzed out;
+  std::vector<std::optional<Mission>>& missions = out.missions;
   for (const RobotSpec& r : sc.robots) {
     const std::string key = "robots." + r.name;
-    if (!g.in_bounds(r.start)) return Result<std::vector<std::optional<Mission>>>::failure(problem(key + ".start", off_map(g, r.start)));
+    if (!g.in_bounds(r.start)) return Result<Analyzed>::failure(problem(key + ".start", off_map(g, r.start)));
     for (const TimedPath::Change& ch : t.recording.paths.at(r.name).changes())
       if (!g.in_bounds(ch.cell))
-        return Result<std::vector<std::optional<Mission>>>::failure(
+        return Result<Analyzed>::failure(
             problem(key + ".path", "at tick " + std::to_string(ch.tick) + ": " + off_map(g, ch.cell)));
     missions.emplace_back();
     if (r.kind != RobotKind::Heavy || r.mission.empty()) continue;
     auto m = analyze_mission(sc, r.name, r.mission, /*from_scenario=*/false);
-    if (!m) {
-      Diagnostic d = m.error();
-      d.file.clear();
-      d.key = key + ".mission";
-      d.line = d.column = 0;
-      return Result<std::vector<std::optional<Mission>>>::failure(std::move(d));
-    }
+    if (!m) return Result<Analyzed>::failure(at_key(m.error(), key + ".mission"));
     missions.back() = std::move(m.value());
   }
-  return missions;
+  for (std::size_t i = 0; i < sc.tasks.size(); ++i) {
+    auto m = analyze_task(sc, i);
+    if (!m) return Result<Analyzed>::failure(at_key(m.error(), "tasks[" + std::to_string(i) + "].mission"));
+    out.tasks.push_back(std::move(m.value()));
+  }
+  return out;
 }
 
 /// Every maximal stretch of ticks over which two robots are linked, as flat [a, b, first,
@@ -131,6 +149,146 @@ std::vector<Tick> link_intervals(const Scenario& sc, const std::vector<const Tim
 
 Json cell_json(Cell c) { return Json::array({c.row, c.col}); }
 
+/// The roster position of `name`, -1 for a name the trace does not have.
+int robot_index(const std::map<std::string, int>& index_of, const std::string& name) {
+  const auto it = index_of.find(name);
+  return it == index_of.end() ? -1 : it->second;
+}
+
+/// A term's atoms as [robot, row, col] each (robots as roster positions).
+Json atoms_json(const MissionTerm& term, const std::map<std::string, int>& index_of) {
+  Json atoms = Json::array();
+  for (const MissionAtom& a : term.atoms) atoms.push_back({robot_index(index_of, a.robot), a.cell.row, a.cell.col});
+  return atoms;
+}
+
+/// The robot a request is for: the robot of its first atom (a request is a conjunction of its
+/// recipient's own terms), "" when the text does not parse.
+std::string request_robot(const std::string& text) {
+  const auto f = parse_formula(text);
+  if (!f) return {};
+  std::vector<Formula> todo{f.value()};
+  while (!todo.empty()) {
+    const Formula n = todo.back();
+    todo.pop_back();
+    if (n->op == Op::Atom) return n->robot;
+    for (auto k = n->kids.rbegin(); k != n->kids.rend(); ++k) todo.push_back(*k);
+  }
+  return {};
+}
+
+/// One request a task produced, `text`, handed on at tick `from`. `collected` and `delivered`
+/// are the ticks of the first collect and deliver events carrying it at or after `from`, as
+/// the trace's "tasks" section defines them (docs/trace.md); `carriers` the agile robots that
+/// had it, [tick, robot] from the collect and each relay that handed it on, up to the
+/// delivery; `answer` the outcome of the recipient's first replan at or after the delivery
+/// that considered it (null while it has none).
+Json request_json(const std::vector<TraceEvent>& events, Tick from, const std::string& text,
+                  const std::map<std::string, int>& index_of) {
+  const auto carries = [&](const TraceEvent& e) {
+    return std::find(e.requests.begin(), e.requests.end(), text) != e.requests.end();
+  };
+  const TraceEvent* collect = nullptr;
+  const TraceEvent* deliver = nullptr;
+  for (const TraceEvent& e : events) {
+    if (e.tick < from) continue;
+    if (!collect && e.type == EventKind::Collect && carries(e)) collect = &e;
+    if (!deliver && e.type == EventKind::Deliver && carries(e)) deliver = &e;
+  }
+  Json carriers = Json::array();
+  if (collect) {
+    int holder = -2;
+    for (const TraceEvent& e : events) {
+      if (e.tick < collect->tick) continue;
+      if (deliver && e.tick >= deliver->tick) break;
+      if ((e.type == EventKind::Collect || e.type == EventKind::Relay) && carries(e) && robot_index(index_of, e.to) != holder) {
+        holder = robot_index(index_of, e.to);
+        carriers.push_back({e.tick, holder});
+      }
+    }
+  }
+  Json answer;  // null
+  for (const TraceEvent& e : events) {
+    if (!deliver || e.tick < deliver->tick || e.type != EventKind::Replan || e.robot != deliver->to) continue;
+    const auto at = std::find(e.requests.begin(), e.requests.end(), text);
+    const auto k = static_cast<std::size_t>(at - e.requests.begin());
+    if (at == e.requests.end() || k >= e.outcomes.size()) continue;
+    const RequestOutcome& o = e.outcomes[k];
+    answer = {{"tick", e.tick}, {"accepted", o.accepted}, {"reason", o.accepted ? "" : to_string(o.reason)}, {"detail", o.detail}};
+    break;
+  }
+  return {{"request", text},
+          {"for", robot_index(index_of, request_robot(text))},
+          {"collected", collect ? Json(collect->tick) : Json()},
+          {"delivered", deliver ? Json(deliver->tick) : Json()},
+          {"carriers", std::move(carriers)},
+          {"answer", std::move(answer)}};
+}
+
+/// The online tasks in the trace's order (docs/trace.md "Tasks"): arrival, robot, formula as
+/// written; its `task` event matched as the trace writer matches it (the first one of its
+/// robot at or after the arrival whose first request is the formula), giving `taken_at`
+/// (null: the run ended first), `accepted` and the own part's `reason` and `detail`; every
+/// term with its cells and the tick the monitor decides it, the formula's verdict `holds` and
+/// `decided_at` (the first violated term's decision, else the last decision); and per request
+/// it produced request_json().
+Json tasks_json(const TraceFile& t, const std::vector<Mission>& analyzed, const std::map<std::string, int>& index_of) {
+  const Scenario& sc = t.scenario;
+  const std::vector<TraceEvent>& events = t.recording.events;
+  const Monitor monitor(t.recording.paths, sc.ticks_per_unit);
+  std::vector<char> used(events.size(), 0);
+  Json out = Json::array();
+  for (std::size_t i = 0; i < sc.tasks.size(); ++i) {
+    const TaskSpec& task = sc.tasks[i];
+    Json j;
+    j["at"] = task.at;
+    j["robot"] = robot_index(index_of, task.robot);
+    j["mission"] = task.mission;
+    const TraceEvent* ev = nullptr;
+    for (std::size_t k = 0; k < events.size() && !ev; ++k) {
+      const TraceEvent& e = events[k];
+      if (!used[k] && e.type == EventKind::Task && e.robot == task.robot && e.tick >= task.at && !e.requests.empty() &&
+          e.requests[0] == task.mission) {
+        used[k] = 1;
+        ev = &e;
+      }
+    }
+    const RequestOutcome* own = ev && !ev->outcomes.empty() ? &ev->outcomes.front() : nullptr;
+    j["taken_at"] = ev ? Json(ev->tick) : Json();
+    j["accepted"] = ev != nullptr && ev->ok;
+    j["reason"] = own && !own->accepted ? to_string(own->reason) : "";
+    j["detail"] = own ? own->detail : "";
+
+    // Terms named as written (REGION.INDEX, named cells), judged resolved, as mission terms are.
+    const Mission& m = analyzed[i];
+    const std::vector<Formula> resolved = conjuncts(m.formula);
+    const auto written = parse_formula(task.mission);
+    const std::vector<Formula> texts = written ? conjuncts(written.value()) : resolved;
+    Json terms = Json::array();
+    Tick last = 0;
+    std::optional<Tick> failed;
+    for (std::size_t k = 0; k < resolved.size() && k < m.terms.size(); ++k) {
+      const TermTimeline tl = term_timeline(monitor, resolved[k], sc.ticks_per_unit);
+      if (tl.satisfied) last = std::max(last, tl.decided_at);
+      else failed = std::min(failed.value_or(tl.decided_at), tl.decided_at);
+      terms.push_back({{"term", to_string(k < texts.size() ? texts[k] : resolved[k])},
+                       {"kind", m.terms[k].kind == TermKind::Eventually ? "F" : "G"},
+                       {"atoms", atoms_json(m.terms[k], index_of)},
+                       {"status", tl.satisfied ? "satisfied" : "violated"},
+                       {"decided_at", tl.decided_at}});
+    }
+    j["terms"] = std::move(terms);
+    j["holds"] = !failed.has_value();
+    j["decided_at"] = failed.value_or(last);
+    Json requests = Json::array();
+    if (ev)
+      for (std::size_t q = 1; q < ev->requests.size(); ++q) requests.push_back(request_json(events, ev->tick, ev->requests[q], index_of));
+    j["requests"] = std::move(requests);
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
 /// The events, one array each: [tick, type, ...] with type the EventKind's position in
 /// "event_types" and robots as roster positions (-1: a name the trace does not have):
 ///   collect / deliver: [tick, type, from, to, seq, first, requests]
@@ -140,10 +298,7 @@ Json cell_json(Cell c) { return Json::array({c.row, c.col}); }
 ///   drop / invalid_move: [tick, type, robot, reason]
 /// `first` is 1 for the first copy of a message (sender, seq) and 0 for a retry.
 Json events_json(const TraceFile& t, const std::map<std::string, int>& index_of) {
-  const auto robot = [&](const std::string& name) {
-    const auto it = index_of.find(name);
-    return it == index_of.end() ? -1 : it->second;
-  };
+  const auto robot = [&](const std::string& name) { return robot_index(index_of, name); };
   std::set<std::tuple<int, std::string, std::uint32_t>> seen;  // (type, sender, seq)
   Json out = Json::array();
   for (const TraceEvent& e : t.recording.events) {
@@ -215,7 +370,7 @@ std::string html_escape(std::string_view s) {
 Result<std::string> replay_data(const TraceFile& t) {
   auto checked = check(t);
   if (!checked) return Result<std::string>::failure(checked.error());
-  const std::vector<std::optional<Mission>>& missions = checked.value();
+  const std::vector<std::optional<Mission>>& missions = checked.value().missions;
   const Scenario& sc = t.scenario;
   const std::size_t n = sc.robots.size();
   std::map<std::string, int> index_of;
@@ -278,13 +433,11 @@ Result<std::string> replay_data(const TraceFile& t) {
     const std::vector<TermTimeline>& tl = timelines.at(sc.robots[i].name);
     const std::vector<MissionTerm>& mt = missions[i]->terms;
     for (std::size_t k = 0; k < mt.size() && k < tl.size(); ++k) {
-      Json atoms = Json::array();
-      for (const MissionAtom& a : mt[k].atoms) atoms.push_back({index_of.at(a.robot), a.cell.row, a.cell.col});
       terms.push_back({{"robot", i},
                        {"term", tl[k].term},
                        {"kind", mt[k].kind == TermKind::Eventually ? "F" : "G"},
                        {"window", {mt[k].lo, mt[k].interval.unbounded() ? Json() : Json(mt[k].hi)}},
-                       {"atoms", std::move(atoms)},
+                       {"atoms", atoms_json(mt[k], index_of)},
                        {"status", tl[k].satisfied ? "satisfied" : "violated"},
                        {"decided_at", tl[k].decided_at}});
     }
@@ -295,6 +448,8 @@ Result<std::string> replay_data(const TraceFile& t) {
   for (int k = 0; k <= static_cast<int>(EventKind::Task); ++k) types.push_back(to_string(static_cast<EventKind>(k)));
   j["event_types"] = std::move(types);
   j["events"] = events_json(t, index_of);
+  // Only a trace with online tasks has the key, so the data of one without is as it was.
+  if (!sc.tasks.empty()) j["tasks"] = tasks_json(t, checked.value().tasks, index_of);
   Json verdict = Json::object();
   for (const auto& [robot, v] : t.recording.verdict) verdict[robot] = v.satisfied;
   j["trace_verdict"] = std::move(verdict);

@@ -10,8 +10,12 @@
 /// The data is one JSON object (docs/design.md §3, "replay_page"): the scenario part of the
 /// trace, each robot's path as its changes (flat [tick, row, col, ...]), the links as
 /// intervals, the events in a compact positional form and one entry per mission term with its
-/// verdict and decision tick. Its size follows the trace's compact encoding, never robots x
-/// ticks; the page expands positions per tick in the browser.
+/// verdict and decision tick; with online tasks also `tasks` (docs/replay.md "Online tasks"):
+/// per task its task event's tick and outcome, its terms' cells and decision ticks, and per
+/// request it made the ticks it was collected and delivered (as the trace's "tasks" section
+/// derives them), its carriers and the recipient's answer. A trace without tasks has no
+/// `tasks` key. Its size follows the trace's compact encoding, never robots x ticks; the page
+/// expands positions per tick in the browser.
 #include <string>
 
 #include "mitl/base/result.hpp"
@@ -23,7 +27,8 @@ namespace mitl::cli {
 /// of the part and no file name, when the trace holds what a replay cannot show although the
 /// reader accepted it: a named cell, a start or a path cell off the map (`cells.NAME`,
 /// `robots.R.start`, `robots.R.path`), a mission that does not analyze against the trace's
-/// scenario (`robots.R.mission`, the analyzer's message). Deterministic: the same trace gives
+/// scenario (`robots.R.mission`, the analyzer's message), a task's formula that does not
+/// (`tasks[i].mission`). Deterministic: the same trace gives
 /// the same bytes.
 Result<std::string> replay_data(const TraceFile& trace);
 

@@ -3,7 +3,10 @@
 // the page mirrors into its DOM: robot cells against the trace's paths, term statuses against
 // the monitor (pending before the tick it decides a term, decided from it on, the trace's
 // verdict at the end), links against the core link predicate, the counters against the
-// events. Bad input ends with exit 2 naming the file and the key.
+// events. Bad input ends with exit 2 naming the file and the key. The online case study
+// (deploy/scenarios/case_study_online.yaml) checks the task panel: every task and request as
+// the trace's "tasks" section and events record it, where each request is at a tick, seeking
+// by clicking a task; a trace without tasks has no trace of the panel.
 //
 // Chromium runs in a process group of its own with HOME and --user-data-dir in the test's temp
 // directory, under a timeout; the group and every process naming that directory (its crash
@@ -15,6 +18,7 @@
 #include <stdlib.h>  // mkdtemp
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -30,6 +34,8 @@
 #include <thread>
 #include <vector>
 
+#include "mitl/formula/mission.hpp"
+#include "mitl/formula/monitor.hpp"
 #include "mitl/formula/term_timeline.hpp"
 #include "mitl/model/link.hpp"
 #include "mitl/trace/trace_reader.hpp"
@@ -115,6 +121,25 @@ std::string chromium() {
   return {};
 }
 
+/// Ends a browser test without Chromium: skipped, or failed under MITL_REQUIRE_CHROMIUM=1.
+#define SKIP_WITHOUT_CHROMIUM()                                                                    \
+  do {                                                                                             \
+    if (chromium().empty()) {                                                                      \
+      const char* require = std::getenv("MITL_REQUIRE_CHROMIUM");                                  \
+      if (require && std::string(require) == "1") FAIL() << "MITL_REQUIRE_CHROMIUM=1 but chromium is not installed"; \
+      GTEST_SKIP() << "chromium is not installed (apt-get install chromium)";                     \
+    }                                                                                              \
+  } while (0)
+
+/// `text` with the entities a serialized DOM writes in attributes and text undone.
+std::string unescape(std::string text) {
+  for (const auto& [entity, c] : std::vector<std::pair<std::string, std::string>>{
+           {"&lt;", "<"}, {"&gt;", ">"}, {"&quot;", "\""}, {"&nbsp;", " "}, {"&amp;", "&"}})
+    for (auto at = text.find(entity); at != std::string::npos; at = text.find(entity, at + c.size()))
+      text.replace(at, entity.size(), c);
+  return text;
+}
+
 class ReplayTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -138,11 +163,23 @@ class ReplayTest : public ::testing::Test {
     return r;
   }
 
-  fs::path trace() {
-    const fs::path scenario = fs::path(MITL_SOURCE_DIR) / "deploy/scenarios/paper_case_study.yaml";
-    const Outcome sim = mitl("sim " + q(scenario) + " --out " + q(dir_ / "sim"));
+  /// The trace of `mitl sim SCENARIO` (the paper's case study by default), in DIR/OUT.
+  fs::path trace(const fs::path& scenario = fs::path(MITL_SOURCE_DIR) / "deploy/scenarios/paper_case_study.yaml",
+                 const std::string& out = "sim") {
+    const Outcome sim = mitl("sim " + q(scenario) + " --out " + q(dir_ / out));
     EXPECT_EQ(sim.code, 0) << sim.err;
-    return dir_ / "sim" / "trace.json";
+    return dir_ / out / "trace.json";
+  }
+
+  /// The online case study's trace (four tasks, deploy/scenarios/case_study_online.yaml).
+  fs::path online_trace() { return trace(fs::path(MITL_SOURCE_DIR) / "deploy/scenarios/case_study_online.yaml", "online"); }
+
+  /// The page of trace `tr`, written as DIR/NAME.
+  fs::path page_of(const fs::path& tr, const std::string& name) {
+    const fs::path page = dir_ / name;
+    const Outcome r = mitl("replay " + q(tr) + " --out " + q(page));
+    EXPECT_EQ(r.code, 0) << r.err;
+    return page;
   }
 
   /// The DOM of `page` opened at `#t=tick`, serialized by headless Chromium after its scripts
@@ -184,9 +221,71 @@ class ReplayTest : public ::testing::Test {
     return slurp(dom);
   }
 
+  /// What the page shows at each of `ticks` (distinct), from one browser run: opened at the
+  /// first, a script after the page's own then seeks to every other through the page's own
+  /// `#t=N` handling (hashchange) and copies the tick, the counters and the task panel as they
+  /// are then into a snapshot. By tick; what it could not take is missing (a test failure).
+  std::map<Tick, std::string> doms_at(const fs::path& page, const std::vector<Tick>& ticks) {
+    std::string list;
+    for (const Tick t : ticks) list += (list.empty() ? "" : ",") + std::to_string(t);
+    const fs::path copy = with_script(page, "ticks_" + std::to_string(runs_) + ".html", "(function () {\n"
+                     "  const ticks = [" + list + "];\n"
+                     "  const box = document.createElement('div');\n"
+                     "  document.body.appendChild(box);\n"
+                     "  const part = (id) => { const e = document.getElementById(id); return e ? e.outerHTML : ''; };\n"
+                     "  const snap = (t) => {\n"
+                     "    const d = document.createElement('div');\n"
+                     "    d.className = 'snapshot';\n"
+                     "    d.dataset.tick = String(t);\n"
+                     "    d.innerHTML = part('tick') + part('counters') + part('tasks-box');\n"
+                     "    box.appendChild(d);\n"
+                     "  };\n"
+                     "  let k = 0;\n"
+                     "  const next = () => {\n"
+                     "    snap(ticks[k]);\n"
+                     "    if (++k === ticks.length) { document.documentElement.dataset.snapshots = 'done'; return; }\n"
+                     "    window.addEventListener('hashchange', () => setTimeout(next, 0), { once: true });\n"
+                     "    window.location.hash = '#t=' + ticks[k];\n"
+                     "  };\n"
+                     "  next();\n"
+                     "}());");
+    const std::string dom = dom_at(copy, ticks.front());
+    EXPECT_NE(dom.find("data-snapshots=\"done\""), std::string::npos) << "the snapshots did not finish";
+    std::map<Tick, std::string> out;
+    const std::string mark = "<div class=\"snapshot\" data-tick=\"";
+    for (auto at = dom.find(mark); at != std::string::npos;) {
+      const auto next = dom.find(mark, at + 1);
+      const Tick t = std::stoll(dom.substr(at + mark.size()));
+      // Each snapshot as a page of its own for the helpers (data-ready is the page's).
+      out[t] = "<html data-ready=\"true\">" + dom.substr(at, next == std::string::npos ? std::string::npos : next - at);
+      at = next;
+    }
+    for (const Tick t : ticks) EXPECT_TRUE(out.count(t)) << "no snapshot of tick " << t;
+    return out;
+  }
+
+  /// A copy of `page`, DIR/NAME, with `script` run after the page's own (last in its body).
+  fs::path with_script(const fs::path& page, const std::string& name, const std::string& script) {
+    std::string html = slurp(page);
+    const auto end = html.rfind("</body>");
+    EXPECT_NE(end, std::string::npos);
+    html.insert(end == std::string::npos ? html.size() : end, "<script>" + script + "</script>\n");
+    spit(dir_ / name, html);
+    return dir_ / name;
+  }
+
   fs::path dir_;
   int runs_ = 0;
 };
+
+/// `dom` without the text of its script elements (the page's own script names every id it makes).
+std::string without_scripts(std::string dom) {
+  for (auto at = dom.find("<script"); at != std::string::npos; at = dom.find("<script", at + 1)) {
+    const auto end = dom.find("</script>", at);
+    dom.erase(at, end == std::string::npos ? std::string::npos : end - at);
+  }
+  return dom;
+}
 
 /// The page's state at one tick, as the test expects it from the trace and core.
 struct Expected {
@@ -258,11 +357,7 @@ void expect_state(const std::string& dom, Tick tick, const Expected& want) {
 }
 
 TEST_F(ReplayTest, TheCaseStudyPlaysBackInABrowser) {
-  if (chromium().empty()) {
-    const char* require = std::getenv("MITL_REQUIRE_CHROMIUM");
-    if (require && std::string(require) == "1") FAIL() << "MITL_REQUIRE_CHROMIUM=1 but chromium is not installed";
-    GTEST_SKIP() << "chromium is not installed (apt-get install chromium)";
-  }
+  SKIP_WITHOUT_CHROMIUM();
   const fs::path tr = trace();
   const fs::path page = dir_ / "page.html";
   const Outcome r = mitl("replay " + q(tr) + " --out " + q(page));
@@ -336,6 +431,320 @@ TEST_F(ReplayTest, TheCaseStudyPlaysBackInABrowser) {
   EXPECT_NE(hostile.find("Replay of &lt;/script&gt;&lt;!--&lt;script&gt;x"), std::string::npos);
 }
 
+// ---- the task panel (online tasks) ----
+
+/// One task of the page's panel as the DOM gives it: its <li>'s attributes, its markup, and
+/// the attributes of its requests' <li>s.
+struct PanelTask {
+  std::map<std::string, std::string> attrs;
+  std::string html;
+  std::vector<std::map<std::string, std::string>> requests;
+};
+
+/// The tasks of `<ol id="tasks">`, in page order.
+std::vector<PanelTask> panel_tasks(const std::string& dom) {
+  const std::string list = element(dom, "ol", "tasks");
+  const std::string mark = "<li class=\"task";
+  std::vector<PanelTask> out;
+  for (auto at = list.find(mark); at != std::string::npos;) {
+    const auto next = list.find(mark, at + 1);
+    PanelTask t;
+    t.html = list.substr(at, next == std::string::npos ? std::string::npos : next - at);
+    const auto lis = tags(t.html, "li");
+    t.attrs = lis.front();
+    for (const auto& li : lis)
+      if (li.count("class") && li.at("class") == "request") t.requests.push_back(li);
+    out.push_back(std::move(t));
+    at = next;
+  }
+  return out;
+}
+
+/// A tick in the trace's time units as the page writes it: "20", "22.18".
+std::string units(Tick t, int tpu) {
+  if (t % tpu == 0) return std::to_string(t / tpu);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", static_cast<double>(t) / tpu);
+  return buf;
+}
+
+std::string tick_or_empty(const Json& v) { return v.is_null() ? "" : std::to_string(v.get<Tick>()); }
+
+bool carries(const Json& event, const std::string& request) {
+  for (const Json& r : event["requests"])
+    if (r == request) return true;
+  return false;
+}
+
+/// What the trace says of every task at any tick, from its "tasks" section and its events,
+/// and of each task's formula from the monitor (core): the tick it is decided.
+class TraceTasks {
+ public:
+  explicit TraceTasks(const std::string& text) : j_(Json::parse(text)) {
+    auto read = mitl::read_trace(text);
+    EXPECT_TRUE(read.ok());
+    if (!read.ok()) return;
+    const mitl::TraceFile& t = read.value();
+    const mitl::Monitor monitor(t.recording.paths, t.scenario.ticks_per_unit);
+    for (std::size_t i = 0; i < t.scenario.tasks.size(); ++i) {
+      auto m = mitl::analyze_task(t.scenario, i);
+      EXPECT_TRUE(m.ok()) << "task " << i;
+      if (!m.ok()) return;
+      Tick last = 0, failed = -1;
+      for (const mitl::Formula& term : mitl::conjuncts(m.value().formula)) {
+        const mitl::TermTimeline tl = mitl::term_timeline(monitor, term, t.scenario.ticks_per_unit);
+        if (tl.satisfied) last = std::max(last, tl.decided_at);
+        else failed = failed < 0 ? tl.decided_at : std::min(failed, tl.decided_at);
+      }
+      decided_.push_back(failed < 0 ? last : failed);
+    }
+  }
+  const Json& json() const { return j_; }
+  /// The run's last tick.
+  Tick last() const { return j_["robots"].begin().value()["path"]["ticks"].get<Tick>() - 1; }
+  const Json& tasks() const { return j_["tasks"]; }
+  int tpu() const { return j_["ticks_per_unit"].get<int>(); }
+
+  /// The task event of task k (its robot, at taken_at, its formula first), or null.
+  Json task_event(std::size_t k) const {
+    const Json& task = tasks()[k];
+    for (const Json& e : j_["events"])
+      if (e["type"] == "task" && e["robot"] == task["robot"] && e["tick"] == task["taken_at"] &&
+          e["requests"][0] == task["mission"])
+        return e;
+    return nullptr;
+  }
+  /// "upcoming", "pending", then the monitor's verdict, which must be the trace's `holds`.
+  std::string status(std::size_t k, Tick tick) const {
+    const Json& task = tasks()[k];
+    if (tick < task["at"].get<Tick>()) return "upcoming";
+    if (tick < decided_.at(k)) return "pending";
+    return task["holds"].get<bool>() ? "satisfied" : "violated";
+  }
+  /// The deliver event of request q of task k, or null.
+  Json delivery(const Json& q) const {
+    for (const Json& e : j_["events"])
+      if (e["type"] == "deliver" && e["tick"] == q["delivered"] && carries(e, q["request"])) return e;
+    return nullptr;
+  }
+  /// "accepted", "rejected" or "" (no answer): the recipient's first replan at or after the
+  /// delivery that considered the request, and the reason of a rejection.
+  std::pair<std::string, std::string> answer(const Json& q) const {
+    const Json d = delivery(q);
+    if (d.is_null()) return {"", ""};
+    for (const Json& e : j_["events"]) {
+      if (e["type"] != "replan" || e["robot"] != d["to"] || e["tick"].get<Tick>() < d["tick"].get<Tick>()) continue;
+      for (const Json& o : e["outcomes"])
+        if (o["request"] == q["request"])
+          return o["accepted"].get<bool>() ? std::pair<std::string, std::string>{"accepted", ""}
+                                           : std::pair<std::string, std::string>{"rejected", o["reason"].get<std::string>()};
+    }
+    return {"", ""};
+  }
+  /// Where request q of task k is at `tick`: state and the robot that has it.
+  std::pair<std::string, std::string> where(std::size_t k, const Json& q, Tick tick) const {
+    const Json& task = tasks()[k];
+    if (task["taken_at"].is_null() || tick < task["taken_at"].get<Tick>()) return {"none", ""};
+    if (q["collected"].is_null() || tick < q["collected"].get<Tick>()) return {"waiting", task["robot"]};
+    if (q["delivered"].is_null() || tick < q["delivered"].get<Tick>()) {
+      std::string holder;
+      for (const Json& e : j_["events"]) {
+        const Tick t = e["tick"].get<Tick>();
+        if (t > tick) break;
+        if (t >= q["collected"].get<Tick>() && (e["type"] == "collect" || e["type"] == "relay") && carries(e, q["request"]))
+          holder = e["to"];
+      }
+      return {"carried", holder};
+    }
+    return {"delivered", delivery(q)["to"]};
+  }
+
+ private:
+  Json j_;
+  std::vector<Tick> decided_;
+};
+
+/// Compares the task panel Chromium gave for `tick` with what the trace says.
+void expect_tasks(const std::string& dom, const TraceTasks& trace, Tick tick) {
+  SCOPED_TRACE("tasks at tick " + std::to_string(tick));
+  ASSERT_NE(dom.find("data-ready=\"true\""), std::string::npos) << "the page's script did not run:\n" << dom.substr(0, 2000);
+  EXPECT_EQ(output(dom, "tick"), std::to_string(tick));
+  const Json& tasks = trace.tasks();
+  const std::vector<PanelTask> panel = panel_tasks(dom);
+  ASSERT_EQ(panel.size(), tasks.size());
+  int arrived = 0, en_route = 0;
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    SCOPED_TRACE("task " + std::to_string(k));
+    const Json& want = tasks[k];
+    const std::map<std::string, std::string>& got = panel[k].attrs;
+    const Tick at = want["at"].get<Tick>();
+    arrived += at <= tick ? 1 : 0;
+    EXPECT_EQ(got.at("data-at"), std::to_string(at));
+    EXPECT_EQ(got.at("data-robot"), want["robot"].get<std::string>());
+    EXPECT_EQ(got.at("data-taken-at"), tick_or_empty(want["taken_at"]));
+    EXPECT_EQ(got.at("data-accepted"), want["accepted"].get<bool>() ? "true" : "false");
+    EXPECT_EQ(got.at("data-holds"), want["holds"].get<bool>() ? "true" : "false");
+    EXPECT_EQ(got.at("data-status"), trace.status(k, tick));
+    if (tick <= at) {
+      EXPECT_EQ(got.at("data-arriving"), tick == at ? "true" : "false");
+    }
+    // What a reader sees: the arrival in time units and ticks, the formula as written, the
+    // own part's outcome with its reason.
+    const std::string text = unescape(panel[k].html);
+    EXPECT_NE(text.find("t=" + units(at, trace.tpu()) + " (tick " + std::to_string(at) + ")"), std::string::npos) << text;
+    EXPECT_NE(text.find(want["mission"].get<std::string>()), std::string::npos) << text;
+    const Json ev = trace.task_event(k);
+    ASSERT_FALSE(ev.is_null()) << "the trace has no task event for task " << k;
+    const Json& own = ev["outcomes"][0];
+    const std::string reason = own["accepted"].get<bool>() ? "" : own["reason"].get<std::string>();
+    EXPECT_EQ(got.at("data-reason"), reason);
+    const std::string taken = want["taken_at"].is_null() ? "" : "tick " + std::to_string(want["taken_at"].get<Tick>());
+    EXPECT_NE(text.find(want["accepted"].get<bool>() ? "own part taken at " + taken : "own part refused at " + taken + " (t="),
+              std::string::npos)
+        << text;
+    if (!reason.empty()) {
+      EXPECT_NE(text.find(": " + reason), std::string::npos) << text;
+    }
+
+    const Json& requests = want["requests"];
+    ASSERT_EQ(panel[k].requests.size(), requests.size());
+    for (std::size_t n = 0; n < requests.size(); ++n) {
+      SCOPED_TRACE("request " + std::to_string(n));
+      const Json& q = requests[n];
+      const auto& r = panel[k].requests[n];
+      EXPECT_EQ(unescape(r.at("data-request")), q["request"].get<std::string>());
+      EXPECT_EQ(r.at("data-collected"), tick_or_empty(q["collected"]));
+      EXPECT_EQ(r.at("data-delivered"), tick_or_empty(q["delivered"]));
+      const std::string latency = q["delivered"].is_null() || want["taken_at"].is_null()
+                                      ? ""
+                                      : std::to_string(q["delivered"].get<Tick>() - want["taken_at"].get<Tick>());
+      EXPECT_EQ(r.at("data-latency"), latency);
+      if (!latency.empty()) {
+        EXPECT_NE(text.find("latency " + latency + " ticks"), std::string::npos) << text;
+      }
+      for (const char* key : {"collected", "delivered"}) {
+        if (!q[key].is_null()) {
+          EXPECT_NE(text.find(std::string(key) + " at tick " + std::to_string(q[key].get<Tick>())), std::string::npos) << text;
+        }
+      }
+      const auto [answer, why] = trace.answer(q);
+      EXPECT_EQ(r.at("data-answer"), answer);
+      EXPECT_EQ(r.at("data-reason"), why);
+      const auto [state, holder] = trace.where(k, q, tick);
+      EXPECT_EQ(r.at("data-state"), state);
+      EXPECT_EQ(r.at("data-holder"), holder);
+      en_route += state == "waiting" || state == "carried" ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(output(dom, "tasksarrived"), std::to_string(arrived));
+  EXPECT_EQ(output(dom, "inflight"), std::to_string(en_route));
+}
+
+TEST_F(ReplayTest, TheTaskPanelShowsEveryTaskAsTheTraceRecordsIt) {
+  SKIP_WITHOUT_CHROMIUM();
+  const fs::path tr = online_trace();
+  const TraceTasks trace(slurp(tr));
+  const Json& tasks = trace.tasks();
+  ASSERT_EQ(tasks.size(), 4u) << "deploy/scenarios/case_study_online.yaml gives four tasks";
+  const fs::path page = page_of(tr, "online.html");
+  const Tick last = trace.last();
+
+  // The start (nothing arrived), every arrival (its request waits to be collected), the tick
+  // before, at and after each collection and delivery (on the agile robot from the collection,
+  // with its recipient from the delivery), the end (every task decided, every request
+  // delivered and answered).
+  std::set<Tick> ticks{0, last};
+  bool carried = false;
+  for (const Json& task : tasks) {
+    ticks.insert(task["at"].get<Tick>());
+    for (const Json& q : task["requests"]) {
+      ASSERT_FALSE(q["collected"].is_null() || q["delivered"].is_null()) << "the case study delivers every request";
+      const Tick c = q["collected"].get<Tick>(), d = q["delivered"].get<Tick>();
+      carried = carried || c < d;
+      for (const Tick t : {c - 1, c, c + 1, d - 1, d, d + 1}) ticks.insert(std::clamp<Tick>(t, 0, last));
+    }
+  }
+  ASSERT_TRUE(carried) << "some request should spend a tick on the agile robot";
+  // Each tick opened on its own (first and last), and all of them in one run, one after the
+  // other as a user seeks (the panel is updated where it changed).
+  expect_tasks(dom_at(page, *ticks.rbegin()), trace, *ticks.rbegin());
+  const std::vector<Tick> in_order(ticks.begin(), ticks.end());
+  const std::map<Tick, std::string> seen = doms_at(page, in_order);
+  for (const Tick tick : ticks)
+    if (seen.count(tick)) expect_tasks(seen.at(tick), trace, tick);
+  const std::vector<Tick> backwards(ticks.rbegin(), ticks.rend());
+  const std::map<Tick, std::string> back = doms_at(page, backwards);
+  for (const Tick tick : ticks)
+    if (back.count(tick)) expect_tasks(back.at(tick), trace, tick);
+}
+
+TEST_F(ReplayTest, ClickingATaskSeeksToItsArrival) {
+  SKIP_WITHOUT_CHROMIUM();
+  const fs::path tr = online_trace();
+  const fs::path page = page_of(tr, "online.html");
+  const TraceTasks trace(slurp(tr));
+  const Json& tasks = trace.tasks();
+  ASSERT_GE(tasks.size(), 3u);
+  const Tick last = trace.last();
+  // The page with a script after its own that clicks task k, as a user would, opened at `from`.
+  const auto clicked = [&](std::size_t k, Tick from) {
+    const std::string script = "document.querySelectorAll('#tasks li.task')[" + std::to_string(k) + "].click();";
+    return dom_at(with_script(page, "clicked_" + std::to_string(k) + ".html", script), from);
+  };
+  for (const auto& [k, from] : std::vector<std::pair<std::size_t, Tick>>{{2, last}, {1, 0}}) {
+    SCOPED_TRACE("click on task " + std::to_string(k) + " from tick " + std::to_string(from));
+    const Tick at = tasks[k]["at"].get<Tick>();
+    ASSERT_NE(at, from);
+    const std::string dom = clicked(k, from);
+    expect_tasks(dom, trace, at);
+    const std::vector<PanelTask> panel = panel_tasks(dom);
+    ASSERT_EQ(panel.size(), tasks.size());
+    for (std::size_t n = 0; n < panel.size(); ++n)
+      EXPECT_EQ(panel[n].attrs.at("class").find("selected") != std::string::npos, n == k) << panel[n].attrs.at("class");
+  }
+}
+
+TEST_F(ReplayTest, RefusedTasksAndRejectedRequestsShowWhy) {
+  SKIP_WITHOUT_CHROMIUM();
+  // The online case study with two tasks more for R2: one that conflicts with its task at
+  // t=30 (refused), one given to R1 that R2 cannot take (rejected at delivery).
+  const std::string yaml = slurp(fs::path(MITL_SOURCE_DIR) / "deploy/scenarios/case_study_online.yaml");
+  ASSERT_NE(yaml.rfind("\ntasks:\n"), std::string::npos);
+  spit(dir_ / "refusals.yaml", yaml + "  - {at: 35, robot: R2, mission: \"G[80,82] R2@W2.1\"}\n"
+                                       "  - {at: 40, robot: R1, mission: \"F[80,82] R2@W2.2\"}\n");
+  const fs::path tr = trace(dir_ / "refusals.yaml", "refusals");
+  const TraceTasks trace(slurp(tr));
+  bool refused = false, rejected = false;
+  for (const Json& task : trace.tasks()) {
+    refused = refused || !task["accepted"].get<bool>();
+    for (const Json& q : task["requests"]) rejected = rejected || trace.answer(q).first == "rejected";
+  }
+  ASSERT_TRUE(refused && rejected) << "the scenario should have a refused task and a rejected request";
+  const Tick last = trace.last();
+  const std::string dom = dom_at(page_of(tr, "refusals.html"), last);
+  expect_tasks(dom, trace, last);
+  EXPECT_NE(dom.find("rejected: conflict"), std::string::npos);
+}
+
+TEST_F(ReplayTest, ATraceWithoutTasksHasNoTaskPanel) {
+  SKIP_WITHOUT_CHROMIUM();
+  const fs::path tr = trace();
+  ASSERT_FALSE(Json::parse(slurp(tr)).contains("tasks"));
+  const fs::path page = page_of(tr, "page.html");
+  EXPECT_EQ(slurp(page).find("\"tasks\":"), std::string::npos) << "no task data in the page";
+  const std::string dom = without_scripts(dom_at(page, 200));
+  ASSERT_NE(dom.find("data-ready=\"true\""), std::string::npos);
+  EXPECT_EQ(output(dom, "tick"), "200");
+  for (const std::string absent : {"id=\"tasks-box\"", "id=\"tasks\"", "Online tasks", "task-legend", "id=\"tasksarrived\"",
+                                   "id=\"inflight\"", "online task"})
+    EXPECT_EQ(dom.find(absent), std::string::npos) << absent;
+  // The same page with tasks has them all: the markers above are the panel's.
+  const std::string with = without_scripts(dom_at(page_of(online_trace(), "online.html"), 0));
+  for (const std::string present : {"id=\"tasks-box\"", "id=\"tasks\"", "Online tasks", "task-legend", "id=\"tasksarrived\"",
+                                    "id=\"inflight\"", "online task"})
+    EXPECT_NE(with.find(present), std::string::npos) << present;
+}
+
 /// Expects exit 2 with stderr naming the file and containing `key`.
 void expect_bad(const Outcome& r, const fs::path& file, const std::string& key) {
   EXPECT_EQ(r.code, 2) << r.err;
@@ -368,6 +777,10 @@ TEST_F(ReplayTest, BadInputIsExitTwoNamingTheFileAndKey) {
   expect_bad(mitl("replay " + q(off_map) + " --out " + q(out)), off_map, "robots.R2.path");
   const fs::path bad_mission = damaged("mission.json", [](Json& j) { j["robots"]["R3"]["mission"] = "F[1,2] R3@"; });
   expect_bad(mitl("replay " + q(bad_mission) + " --out " + q(out)), bad_mission, "robots.R3.mission");
+  Json online = Json::parse(slurp(online_trace()));
+  online["tasks"][1]["mission"] = "F[1,2] R2@";
+  spit(dir_ / "task.json", online.dump());
+  expect_bad(mitl("replay " + q(dir_ / "task.json") + " --out " + q(out)), dir_ / "task.json", "tasks[1].mission");
   EXPECT_FALSE(fs::exists(out)) << "bad input writes nothing";
 
   const Outcome unwritable = mitl("replay " + q(tr) + " --out " + q(dir_ / "no_such_dir" / "page.html"));

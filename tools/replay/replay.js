@@ -7,8 +7,12 @@
 //
 // The state at the current tick is mirrored into the DOM for tests: <output id="tick">, the
 // counters, <table id="state"> (a row per robot with data-robot, data-row, data-col and a cell
-// per term with data-term-status) and <ul id="links">. `#t=N` in the URL opens at tick N,
-// paused.
+// per term with data-term-status) and <ul id="links">. A trace with online tasks also gets
+// the task panel, <ol id="tasks">: a <li class="task"> per task (data-at, data-robot,
+// data-taken-at, data-accepted, data-reason, data-status at the tick, data-arriving) with a
+// <li class="request"> per request it made (data-request, data-for, data-collected,
+// data-delivered, data-answer, data-reason, data-latency, data-state and data-holder at the
+// tick); a trace without tasks has none of it. `#t=N` in the URL opens at tick N, paused.
 (function () {
   'use strict';
 
@@ -110,6 +114,37 @@
   const statusAt = (term, t) => (t < term.decided_at ? 'pending' : term.status);
   const STATUS_COLOUR = { pending: '#c98a00', satisfied: '#2a9d3a', violated: '#d62728' };
   const STATUS_FILL = { pending: 'rgba(201,138,0,0.10)', satisfied: 'rgba(42,157,58,0.20)', violated: 'rgba(214,39,40,0.22)' };
+
+  // ---- online tasks (data.tasks only in a trace that has them) ----
+  // Every tick below comes from C++ (replay_page.cpp): the task event's, the first collect and
+  // deliver carrying each request, the carriers, the recipient's answer, the monitor's
+  // decision of each term. Here they are only compared with the current tick.
+  const tasks = data.tasks || [];
+  const TASK = '#c2185b';
+  const TASK_FILL = 'rgba(194,24,91,0.12)';
+  const PULSE = Math.max(8, 3 * tpu);  // ticks for which an arrival is marked at its robot
+  /** What a task is at tick t: upcoming, then pending until the monitor decides it. */
+  function taskStatusAt(task, t) {
+    if (t < task.at) return 'upcoming';
+    if (t < task.decided_at) return 'pending';
+    return task.holds ? 'satisfied' : 'violated';
+  }
+  /** Where request q of `task` is at tick t: [state, robot], state one of none (not made yet),
+   * waiting (with the task's robot, for a collector), carried (by an agile robot), delivered
+   * (to its recipient). */
+  function requestAt(task, q, t) {
+    if (task.taken_at === null || t < task.taken_at) return ['none', -1];
+    if (q.collected === null || t < q.collected) return ['waiting', task.robot];
+    if (q.delivered === null || t < q.delivered) {
+      let holder = -1;
+      for (const c of q.carriers) {
+        if (c[0] > t) break;
+        holder = c[1];
+      }
+      return ['carried', holder];
+    }
+    return ['delivered', q.for];
+  }
 
   // ---- colours: those of `mitl render` for small rosters, spread hues for large ones ----
   const PALETTE = ['#d62728', '#1f77b4', '#2ca02c', '#9467bd', '#ff7f0e', '#8c564b', '#e377c2', '#17becf', '#bcbd22', '#7f7f7f'];
@@ -218,6 +253,7 @@
   let tick = 0;
   let playing = false;
   let selected = -1;
+  let selectedTask = -1;
   let speed = 10;
   let lastFrame = 0;
   let carry = 0;
@@ -269,31 +305,49 @@
 
     // Term cells, nested when several share a cell.
     const depth = new Map();
-    const labelled = [];
+    const labelled = [];  // [atom, label, colour]
+    /** The box of atom a ([robot, row, col]) of an F or G term; false when too small to draw. */
+    function termBox(a, kind, stroke, fill, alpha) {
+      const key = a[1] * cols + a[2];
+      const d = Math.min(depth.get(key) || 0, 3);
+      depth.set(key, d + 1);
+      const inset = 1 + d * Math.max(1, cell * 0.09);
+      const x = a[2] * cell + inset;
+      const y = a[1] * cell + inset;
+      const s = cell - 2 * inset;
+      if (s <= 0) return false;
+      ctx.globalAlpha = alpha;
+      ctx.fillStyle = fill;
+      ctx.fillRect(x, y, s, s);
+      ctx.strokeStyle = stroke;
+      ctx.lineWidth = Math.max(1, Math.min(3, cell * 0.09));
+      ctx.setLineDash(kind === 'F' ? [Math.max(2, cell * 0.15), Math.max(1, cell * 0.08)] : []);
+      ctx.strokeRect(x, y, s, s);
+      ctx.setLineDash([]);
+      ctx.globalAlpha = 1;
+      return true;
+    }
+    const termLabel = (a, term) => robots[a[0]].name + ' ' + term.term.split(' ')[0];
     for (const term of terms) {
       const st = statusAt(term, t);
       const mine = selected < 0 || term.robot === selected || term.atoms.some((a) => a[0] === selected);
       for (const a of term.atoms) {
-        const key = a[1] * cols + a[2];
-        const d = Math.min(depth.get(key) || 0, 3);
-        depth.set(key, d + 1);
-        const inset = 1 + d * Math.max(1, cell * 0.09);
-        const x = a[2] * cell + inset;
-        const y = a[1] * cell + inset;
-        const s = cell - 2 * inset;
-        if (s <= 0) continue;
-        ctx.globalAlpha = mine ? 1 : 0.35;
-        ctx.fillStyle = STATUS_FILL[st];
-        ctx.fillRect(x, y, s, s);
-        ctx.strokeStyle = STATUS_COLOUR[st];
-        ctx.lineWidth = Math.max(1, Math.min(3, cell * 0.09));
-        ctx.setLineDash(term.kind === 'F' ? [Math.max(2, cell * 0.15), Math.max(1, cell * 0.08)] : []);
-        ctx.strokeRect(x, y, s, s);
-        ctx.setLineDash([]);
-        ctx.globalAlpha = 1;
-        if (mine && cell >= 22 && showLabels()) labelled.push([a, term, d]);
+        if (!termBox(a, term.kind, STATUS_COLOUR[st], STATUS_FILL[st], mine ? 1 : 0.35)) continue;
+        if (mine && cell >= 22 && showLabels()) labelled.push([a, termLabel(a, term), STATUS_COLOUR[st]]);
       }
     }
+    // A task's terms from its arrival until the monitor decides each.
+    tasks.forEach((task, k) => {
+      if (t < task.at) return;
+      const mine = selectedTask < 0 || selectedTask === k;
+      for (const term of task.terms) {
+        if (t >= term.decided_at) continue;
+        for (const a of term.atoms) {
+          if (!termBox(a, term.kind, TASK, TASK_FILL, mine ? 1 : 0.35)) continue;
+          if (mine && cell >= 22 && showLabels()) labelled.push([a, 'task ' + termLabel(a, term), TASK]);
+        }
+      }
+    });
 
     // Sensing ranges.
     if ($('ranges').checked) {
@@ -355,6 +409,31 @@
     ctx.strokeStyle = '#1a1a1a';
     ctx.lineWidth = Math.max(1.5, cell * 0.12);
     ctx.stroke();
+
+    // Task requests on their way at t: a dashed line from the robot holding one to the one it
+    // is for (every such line while there are few, else those of the selected task).
+    const onTheWay = [];  // [holder, state, task index, the robot it is for]
+    tasks.forEach((task, k) => {
+      for (const q of task.requests) {
+        const [state, holder] = requestAt(task, q, t);
+        if ((state === 'waiting' || state === 'carried') && holder >= 0) onTheWay.push([holder, state, k, q.for]);
+      }
+    });
+    for (const [holder, state, k, to] of onTheWay) {
+      if (state !== 'carried' || to < 0 || (selectedTask >= 0 ? selectedTask !== k : onTheWay.length > 6)) continue;
+      const a = cellAt(holder, t);
+      const b = cellAt(to, t);
+      ctx.globalAlpha = 0.6;
+      ctx.strokeStyle = TASK;
+      ctx.lineWidth = Math.max(1, cell * 0.06);
+      ctx.setLineDash([Math.max(2, cell * 0.2), Math.max(2, cell * 0.2)]);
+      ctx.beginPath();
+      ctx.moveTo(cx(a), cy(a));
+      ctx.lineTo(cx(b), cy(b));
+      ctx.stroke();
+      ctx.setLineDash([]);
+      ctx.globalAlpha = 1;
+    }
 
     // Messages of the last three ticks, fading.
     for (let k = eventsUpTo(t - 3); k < events.length && evTick[k] <= t; ++k) {
@@ -437,23 +516,82 @@
       }
     }
 
+    // A task's arrival: a ring widening from its robot and fading over PULSE ticks.
+    tasks.forEach((task, k) => {
+      if (t < task.at || t >= task.at + PULSE || task.robot < 0) return;
+      const c = cellAt(task.robot, t);
+      const phase = (t - task.at) / PULSE;
+      ctx.globalAlpha = (selectedTask < 0 || selectedTask === k ? 1 : 0.4) * (1 - 0.8 * phase);
+      ctx.strokeStyle = TASK;
+      ctx.lineWidth = Math.max(2, cell * 0.12);
+      ctx.beginPath();
+      ctx.arc(cx(c), cy(c), cell * (0.55 + 1.2 * phase), 0, 2 * Math.PI);
+      ctx.stroke();
+      if (cell >= 14) {
+        ctx.font = 'bold 10px "DejaVu Sans", sans-serif';
+        ctx.textAlign = 'center';
+        ctx.textBaseline = 'bottom';
+        ctx.lineWidth = 3;
+        ctx.strokeStyle = '#fff';
+        ctx.strokeText('task', cx(c), cy(c) - cell * 0.55);
+        ctx.fillStyle = TASK;
+        ctx.fillText('task', cx(c), cy(c) - cell * 0.55);
+      }
+      ctx.globalAlpha = 1;
+    });
+    // Requests on their way, as envelopes at the robot that has them: open (white) while they
+    // wait at their task's robot, filled while an agile robot carries them. Three at most a
+    // robot, then "+n".
+    const perRobot = new Map();
+    for (const [holder, state, k] of onTheWay) {
+      const n = perRobot.get(holder) || 0;
+      perRobot.set(holder, n + 1);
+      const c = cellAt(holder, t);
+      const s = Math.max(5, Math.min(12, cell * 0.34));
+      const x = cx(c) + cell * 0.2 + Math.min(n, 3) * s * 1.1;
+      const y = cy(c) - cell * 0.2 - s;
+      ctx.globalAlpha = selectedTask < 0 || selectedTask === k ? 1 : 0.4;
+      if (n >= 3) {
+        if (n === 3) {
+          ctx.font = 'bold 9px "DejaVu Sans", sans-serif';
+          ctx.textAlign = 'left';
+          ctx.textBaseline = 'top';
+          ctx.fillStyle = TASK;
+          ctx.fillText('+' + (onTheWay.filter((w) => w[0] === holder).length - 3), x, y);
+        }
+        ctx.globalAlpha = 1;
+        continue;
+      }
+      ctx.fillStyle = state === 'carried' ? TASK : '#fff';
+      ctx.strokeStyle = state === 'carried' ? '#000' : TASK;
+      ctx.lineWidth = 1.2;
+      ctx.fillRect(x, y, s, s * 0.72);
+      ctx.strokeRect(x, y, s, s * 0.72);
+      ctx.strokeStyle = state === 'carried' ? '#fff' : TASK;
+      ctx.beginPath();
+      ctx.moveTo(x, y);
+      ctx.lineTo(x + s / 2, y + s * 0.4);
+      ctx.lineTo(x + s, y);
+      ctx.stroke();
+      ctx.globalAlpha = 1;
+    }
+
     // Term labels last, so no robot hides them: atom robot and window, e.g. "R1 G[7,10]".
     const perCell = new Map();
     ctx.font = '9px "DejaVu Sans", sans-serif';
     ctx.textAlign = 'left';
     ctx.textBaseline = 'top';
-    for (const [a, term] of labelled) {
+    for (const [a, text, colourText] of labelled) {
       const key = a[1] * cols + a[2];
       const n = perCell.get(key) || 0;
       perCell.set(key, n + 1);
       if (n >= 3) continue;
-      const text = robots[a[0]].name + ' ' + term.term.split(' ')[0];
       const x = a[2] * cell + 2;
       const y = a[1] * cell + cell + 1 + n * 10;
       ctx.lineWidth = 3;
       ctx.strokeStyle = 'rgba(255,255,255,0.9)';
       ctx.strokeText(text, x, y);
-      ctx.fillStyle = STATUS_COLOUR[statusAt(term, t)];
+      ctx.fillStyle = colourText;
       ctx.fillText(text, x, y);
     }
   }
@@ -539,6 +677,198 @@
       panelRows[term.robot].querySelector('.terms').appendChild(chip);
       termCells.push([td, chip, when, '']);
     });
+  }
+
+  // The task panel: per task [its <li>, its status chip, per request [<li>, state text]].
+  const taskRows = [];
+  const robotName = (i) => (i >= 0 ? robots[i].name : '?');
+  const atTick = (t) => 'tick ' + t + ' (t=' + units(t) + ')';
+  const TASK_LEGEND = [
+    ['<circle cx="10" cy="10" r="7" fill="none" stroke="' + TASK + '" stroke-width="2.5"/>', 'task arrives (at its robot)'],
+    ['<rect x="3" y="3" width="14" height="14" fill="' + TASK_FILL + '" stroke="' + TASK + '" stroke-width="3"/>', 'task cell, pending'],
+    ['<rect x="3" y="5" width="14" height="10" fill="#fff" stroke="' + TASK + '" stroke-width="1.5"/><path d="M3 5 L10 11 L17 5" fill="none" stroke="' + TASK + '" stroke-width="1.5"/>', 'request waiting for collection'],
+    ['<rect x="3" y="5" width="14" height="10" fill="' + TASK + '" stroke="#000" stroke-width="1.5"/><path d="M3 5 L10 11 L17 5" fill="none" stroke="#fff" stroke-width="1.5"/>', 'request carried (agile robot)'],
+    ['<path d="M2 10 L18 10" stroke="' + TASK + '" stroke-width="2" stroke-dasharray="3 3"/>', 'carried request to its robot'],
+  ];
+
+  /** The task panel, the tasks' legend entries and counters; nothing for a trace without. */
+  function buildTasks() {
+    if (tasks.length === 0) return;
+    $('subtitle').textContent += ', ' + tasks.length + ' online task' + (tasks.length === 1 ? '' : 's');
+    for (const [id, label] of [['tasksarrived', 'tasks arrived'], ['inflight', 'requests en route']]) {
+      const div = document.createElement('div');
+      const dt = document.createElement('dt');
+      dt.textContent = label;
+      const dd = document.createElement('dd');
+      const out = document.createElement('output');
+      out.id = id;
+      out.textContent = '0';
+      dd.appendChild(out);
+      div.append(dt, dd);
+      $('counters').appendChild(div);
+    }
+    for (const [svg, label] of TASK_LEGEND) {
+      const li = document.createElement('li');
+      li.className = 'task-legend';
+      li.innerHTML = '<svg viewBox="0 0 20 20" aria-hidden="true">' + svg + '</svg>';
+      li.appendChild(document.createTextNode(label));
+      $('legend').appendChild(li);
+    }
+
+    const box = document.createElement('section');
+    box.id = 'tasks-box';
+    box.setAttribute('aria-label', 'Online tasks');
+    const h = document.createElement('h2');
+    h.textContent = 'Online tasks';
+    const hint = document.createElement('p');
+    hint.className = 'hint';
+    hint.textContent = 'Each task when its robot was given it, what became of its own part and of the requests it made ' +
+      'of other robots (latency: from the task to the delivery). Click a task to go to its arrival.';
+    const list = document.createElement('ol');
+    list.id = 'tasks';
+    tasks.forEach((task, k) => {
+      const li = document.createElement('li');
+      li.className = 'task';
+      li.tabIndex = 0;
+      li.setAttribute('role', 'button');
+      li.title = 'Go to tick ' + task.at;
+      li.dataset.index = String(k);
+      li.dataset.at = String(task.at);
+      li.dataset.robot = robotName(task.robot);
+      li.dataset.takenAt = task.taken_at === null ? '' : String(task.taken_at);
+      li.dataset.accepted = String(task.accepted);
+      li.dataset.reason = task.reason;
+      li.dataset.holds = String(task.holds);
+      li.dataset.decidedAt = String(task.decided_at);
+
+      const head = document.createElement('div');
+      head.className = 'task-head';
+      const when = document.createElement('span');
+      when.className = 'when';
+      when.textContent = 't=' + units(task.at) + ' (tick ' + task.at + ')';
+      const sw = document.createElement('span');
+      sw.className = 'swatch';
+      if (task.robot >= 0) sw.style.background = colour(task.robot);
+      const nm = document.createElement('span');
+      nm.className = 'name';
+      nm.textContent = robotName(task.robot);
+      const status = document.createElement('span');
+      status.className = 'task-status';
+      head.append(when, sw, nm, status);
+
+      const formula = document.createElement('div');
+      formula.className = 'formula';
+      formula.textContent = task.mission;
+
+      const own = document.createElement('div');
+      own.className = 'own';
+      if (task.taken_at === null) {
+        own.dataset.outcome = 'none';
+        own.textContent = 'not given: the run ended before ' + robotName(task.robot) + ' acted';
+      } else if (task.accepted) {
+        own.dataset.outcome = 'taken';
+        own.textContent = 'own part taken at ' + atTick(task.taken_at);
+      } else {
+        own.dataset.outcome = 'refused';
+        own.textContent = 'own part refused at ' + atTick(task.taken_at) + ': ' + task.reason + (task.detail ? ' (' + task.detail + ')' : '');
+      }
+      li.append(head, formula, own);
+
+      const reqRows = [];
+      if (task.requests.length > 0) {
+        const ul = document.createElement('ul');
+        ul.className = 'requests';
+        for (const q of task.requests) {
+          const r = document.createElement('li');
+          r.className = 'request';
+          r.dataset.request = q.request;
+          r.dataset.for = robotName(q.for);
+          r.dataset.collected = q.collected === null ? '' : String(q.collected);
+          r.dataset.delivered = q.delivered === null ? '' : String(q.delivered);
+          r.dataset.answer = q.answer === null ? '' : q.answer.accepted ? 'accepted' : 'rejected';
+          r.dataset.reason = q.answer === null ? '' : q.answer.reason;
+          const latency = q.delivered !== null && task.taken_at !== null ? q.delivered - task.taken_at : null;
+          r.dataset.latency = latency === null ? '' : String(latency);
+          const what = document.createElement('div');
+          what.className = 'formula';
+          what.textContent = q.request + '  for ' + robotName(q.for);
+          const life = document.createElement('div');
+          const steps = [];
+          steps.push(q.collected === null ? 'never collected'
+            : 'collected at ' + atTick(q.collected) + (q.carriers.length > 0 ? ' by ' + robotName(q.carriers[0][1]) : ''));
+          steps.push(q.delivered === null ? 'not delivered' : 'delivered at ' + atTick(q.delivered));
+          if (q.answer !== null) {
+            steps.push(q.answer.accepted ? 'accepted' : 'rejected: ' + q.answer.reason + (q.answer.detail ? ' (' + q.answer.detail + ')' : ''));
+          } else if (q.delivered !== null) {
+            steps.push('no answer recorded');
+          }
+          if (latency !== null) steps.push('latency ' + latency + ' ticks (' + units(latency) + ' time units)');
+          life.textContent = steps.join(' \u00b7 ');
+          const state = document.createElement('div');
+          state.className = 'req-state';
+          r.append(what, life, state);
+          ul.appendChild(r);
+          reqRows.push([r, state, '']);
+        }
+        li.appendChild(ul);
+      }
+      const go = (e) => {
+        e.preventDefault();
+        e.stopPropagation();
+        seekTask(k);
+      };
+      li.addEventListener('click', go);
+      li.addEventListener('keydown', (e) => { if (e.key === 'Enter' || e.key === ' ') go(e); });
+      list.appendChild(li);
+      taskRows.push([li, status, reqRows, '']);
+    });
+    box.append(h, hint, list);
+    $('side').insertBefore(box, $('log-box'));
+  }
+
+  /** The task panel and counters at tick t, touching only what changed. */
+  function updateTasks(t) {
+    if (tasks.length === 0) return;
+    let arrived = 0;
+    let onTheWay = 0;
+    tasks.forEach((task, k) => {
+      if (task.at <= t) ++arrived;
+      const [li, status, reqRows] = taskRows[k];
+      const st = taskStatusAt(task, t);
+      const arriving = t >= task.at && t < task.at + PULSE;
+      const key = st + (arriving ? '!' : '');
+      if (taskRows[k][3] !== key) {
+        taskRows[k][3] = key;
+        li.dataset.status = st;
+        li.dataset.arriving = String(arriving);
+        li.classList.toggle('arriving', arriving);
+        status.dataset.status = st;
+        status.textContent = st === 'upcoming' || st === 'pending' ? st : st + ' at tick ' + task.decided_at;
+      }
+      task.requests.forEach((q, n) => {
+        const [state, holder] = requestAt(task, q, t);
+        if (state === 'waiting' || state === 'carried') ++onTheWay;
+        const row = reqRows[n];
+        const rk = state + holder;
+        if (row[2] === rk) return;
+        row[2] = rk;
+        row[0].dataset.state = state;
+        row[0].dataset.holder = holder >= 0 ? robotName(holder) : '';
+        row[1].textContent = state === 'none' ? '' : state === 'waiting' ? 'now: waiting at ' + robotName(holder)
+          : state === 'carried' ? 'now: carried by ' + robotName(holder) : 'now: delivered to ' + robotName(holder);
+      });
+    });
+    $('tasksarrived').textContent = String(arrived);
+    $('inflight').textContent = String(onTheWay);
+  }
+
+  /** Clicking task k: seek to its arrival and single it out on the map (again: no longer). */
+  function seekTask(k) {
+    selectedTask = selectedTask === k ? -1 : k;
+    taskRows.forEach((row, n) => row[0].classList.toggle('selected', n === selectedTask));
+    if (tick === tasks[k].at) render();
+    else setTick(tasks[k].at);
+    if (!playing) writeHashSoon();
   }
 
   let lastLinksKey = null;
@@ -649,6 +979,7 @@
     const active = linksAt(tick);
     draw(tick, active);
     updateDom(tick, active);
+    updateTasks(tick);
   }
 
   function select(i) {
@@ -709,6 +1040,7 @@
 
   // ---- wiring ----
   buildPanels();
+  buildTasks();
   layout();
   const start = hashTick();
   tick = start === null ? 0 : start;
