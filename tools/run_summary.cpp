@@ -1,5 +1,7 @@
 #include "run_summary.hpp"
 
+#include "mitl/trace/task_outcomes.hpp"
+
 #include <iomanip>
 #include <set>
 #include <sstream>
@@ -101,16 +103,34 @@ int print_run_summary(std::ostream& out, const Scenario& sc, const Recording& re
   }
   // Each task judged by the Monitor on the recorded run, as a mission is (a task whose own part
   // was refused may still hold, or not).
+  // Per task also when it was taken up and, per request it produced, when that was delivered
+  // and its latency (docs/trace.md "Tasks": the same derivation as the trace's section).
   bool tasks_hold = true;
   if (!sc.tasks.empty() && !rec.truncated) {
-    const Monitor monitor(rec.paths, sc.ticks_per_unit);
+    const std::vector<TaskOutcome> outcomes = task_outcomes(sc, rec);
     for (std::size_t i = 0; i < sc.tasks.size(); ++i) {
-      const auto m = analyze_task(sc, i);
-      if (!m) continue;  // validated before the run
-      const bool ok = monitor.holds(m->formula, 0);
-      tasks_hold = tasks_hold && ok;
-      out << "task at t=" << sc.tasks[i].at_text << " for " << sc.tasks[i].robot << ": " << (ok ? "holds" : "VIOLATED")
-          << "  [" << sc.tasks[i].mission << "]\n";
+      const TaskOutcome& o = outcomes[i];
+      if (!o.holds) continue;  // validated before the run
+      tasks_hold = tasks_hold && *o.holds;
+      out << "task at t=" << sc.tasks[i].at_text << " for " << sc.tasks[i].robot << ": " << (*o.holds ? "holds" : "VIOLATED")
+          << "  [" << sc.tasks[i].mission << "]";
+      if (!o.taken_at) {
+        out << "; the run ended before it reached its robot";
+      } else {
+        out << "; taken up at " << when(*o.taken_at) << (o.accepted ? "" : " (own part refused)");
+        for (const TaskRequestOutcome& q : o.requests) {
+          out << "; request [" << q.request << "] ";
+          if (q.delivered)
+          {
+            std::ostringstream latency;
+            latency << std::setprecision(4) << static_cast<double>(*q.delivered - *o.taken_at) / k;
+            out << "delivered at " << when(*q.delivered) << ", latency " << latency.str() << " time units";
+          }
+          else
+            out << "not delivered";
+        }
+      }
+      out << "\n";
     }
   }
   if (rec.truncated && !rec.paths.empty())

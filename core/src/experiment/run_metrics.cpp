@@ -5,7 +5,7 @@
 #include <set>
 #include <tuple>
 
-#include "trace/trace_json.hpp"
+#include "mitl/trace/task_outcomes.hpp"
 
 namespace mitl {
 namespace {
@@ -82,15 +82,15 @@ RunMetrics measure_run(const TraceFile& trace, const std::vector<FaultSpec>& fau
     m.detection_latency = std::max(m.detection_latency.value_or(latency), latency);
   }
   // The tasks as the trace writer derives them (so as check_trace() checks them).
-  for (const auto& t : trace_detail::tasks_json(sc, rec)) {
+  for (const TaskOutcome& t : task_outcomes(sc, rec)) {
     ++m.tasks;
-    if (t["accepted"].get<bool>()) ++m.tasks_taken;
-    if (t.contains("holds") && t["holds"].get<bool>()) ++m.tasks_held;
-    for (const auto& q : t["requests"]) {
+    if (t.accepted) ++m.tasks_taken;
+    if (t.holds.value_or(false)) ++m.tasks_held;
+    for (const TaskRequestOutcome& q : t.requests) {
       ++m.task_requests;
-      if (q["delivered"].is_null() || t["taken_at"].is_null()) continue;
+      if (!q.delivered || !t.taken_at) continue;
       ++m.task_delivered;
-      m.task_latencies.push_back(static_cast<double>(q["delivered"].get<Tick>() - t["taken_at"].get<Tick>()) / k);
+      m.task_latencies.push_back(static_cast<double>(*q.delivered - *t.taken_at) / k);
     }
   }
   const nlohmann::json run = nlohmann::json::parse(trace.run.json, nullptr, false);

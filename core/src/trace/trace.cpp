@@ -2,6 +2,8 @@
 // checker trace_check.cpp.
 #include "mitl/trace/trace.hpp"
 
+#include "mitl/trace/task_outcomes.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -210,15 +212,37 @@ namespace trace_detail {
 /// none); `holds`: the task's formula on the recorded run, by the Monitor.
 Json tasks_json(const Scenario& sc, const Recording& rec) {
   Json out = Json::array();
+  const std::vector<TaskOutcome> outcomes = task_outcomes(sc, rec);
+  for (std::size_t i = 0; i < sc.tasks.size(); ++i) {
+    const TaskSpec& t = sc.tasks[i];
+    const TaskOutcome& o = outcomes[i];
+    auto tick = [](const std::optional<Tick>& x) { return x ? Json(*x) : Json(nullptr); };
+    Json j;
+    j["at"] = t.at;
+    j["robot"] = t.robot;
+    j["mission"] = t.mission;
+    j["taken_at"] = tick(o.taken_at);
+    j["accepted"] = o.accepted;
+    Json requests = Json::array();
+    for (const TaskRequestOutcome& q : o.requests)
+      requests.push_back(Json{{"request", q.request}, {"collected", tick(q.collected)}, {"delivered", tick(q.delivered)}});
+    j["requests"] = std::move(requests);
+    if (o.holds) j["holds"] = *o.holds;
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
+}  // namespace trace_detail
+
+std::vector<TaskOutcome> task_outcomes(const Scenario& sc, const Recording& rec) {
+  std::vector<TaskOutcome> out;
   std::vector<bool> used(rec.events.size(), false);  // task events already matched
   std::optional<Monitor> monitor;
   if (!rec.paths.empty() && !rec.truncated) monitor.emplace(rec.paths, sc.ticks_per_unit);
   for (std::size_t i = 0; i < sc.tasks.size(); ++i) {
     const TaskSpec& t = sc.tasks[i];
-    Json j;
-    j["at"] = t.at;
-    j["robot"] = t.robot;
-    j["mission"] = t.mission;
+    TaskOutcome o;
     const TraceEvent* ev = nullptr;
     for (std::size_t k = 0; k < rec.events.size() && !ev; ++k) {
       const TraceEvent& e = rec.events[k];
@@ -228,33 +252,28 @@ Json tasks_json(const Scenario& sc, const Recording& rec) {
         ev = &e;
       }
     }
-    j["taken_at"] = ev ? Json(ev->tick) : Json(nullptr);
-    j["accepted"] = ev != nullptr && ev->ok;
-    Json requests = Json::array();
     if (ev) {
+      o.taken_at = ev->tick;
+      o.accepted = ev->ok;
       for (std::size_t q = 1; q < ev->requests.size(); ++q) {
-        auto first = [&](EventKind kind) -> Json {
+        auto first = [&](EventKind kind) -> std::optional<Tick> {
           for (const TraceEvent& e : rec.events)
             if (e.type == kind && e.tick >= ev->tick &&
                 std::find(e.requests.begin(), e.requests.end(), ev->requests[q]) != e.requests.end())
               return e.tick;
-          return nullptr;
+          return std::nullopt;
         };
-        requests.push_back(Json{{"request", ev->requests[q]}, {"collected", first(EventKind::Collect)},
-                                {"delivered", first(EventKind::Deliver)}});
+        o.requests.push_back({ev->requests[q], first(EventKind::Collect), first(EventKind::Deliver)});
       }
     }
-    j["requests"] = std::move(requests);
     if (monitor) {
       const auto m = analyze_task(sc, i);
-      if (m) j["holds"] = monitor->holds(m->formula, 0);
+      if (m) o.holds = monitor->holds(m->formula, 0);
     }
-    out.push_back(std::move(j));
+    out.push_back(std::move(o));
   }
   return out;
 }
-
-}  // namespace trace_detail
 
 std::string write_trace(const Scenario& sc, const Recording& rec, const RunInfo& run) {
   Json j;
