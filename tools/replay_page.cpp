@@ -3,6 +3,8 @@
 // (tools/replay/embed_assets.cmake), so they stay ordinary HTML, CSS and JS files.
 #include "replay_page.hpp"
 
+#include "mitl/trace/task_outcomes.hpp"
+
 #include <algorithm>
 #include <array>
 #include <iterator>
@@ -236,7 +238,7 @@ Json tasks_json(const TraceFile& t, const std::vector<Mission>& analyzed, const 
   const Scenario& sc = t.scenario;
   const std::vector<TraceEvent>& events = t.recording.events;
   const Monitor monitor(t.recording.paths, sc.ticks_per_unit);
-  std::vector<char> used(events.size(), 0);
+  const std::vector<TaskOutcome> outcomes = task_outcomes(sc, t.recording);  // the trace writer's matching
   Json out = Json::array();
   for (std::size_t i = 0; i < sc.tasks.size(); ++i) {
     const TaskSpec& task = sc.tasks[i];
@@ -244,15 +246,7 @@ Json tasks_json(const TraceFile& t, const std::vector<Mission>& analyzed, const 
     j["at"] = task.at;
     j["robot"] = robot_index(index_of, task.robot);
     j["mission"] = task.mission;
-    const TraceEvent* ev = nullptr;
-    for (std::size_t k = 0; k < events.size() && !ev; ++k) {
-      const TraceEvent& e = events[k];
-      if (!used[k] && e.type == EventKind::Task && e.robot == task.robot && e.tick >= task.at && !e.requests.empty() &&
-          e.requests[0] == task.mission) {
-        used[k] = 1;
-        ev = &e;
-      }
-    }
+    const TraceEvent* ev = outcomes[i].event ? &events[*outcomes[i].event] : nullptr;
     const RequestOutcome* own = ev && !ev->outcomes.empty() ? &ev->outcomes.front() : nullptr;
     j["taken_at"] = ev ? Json(ev->tick) : Json();
     j["accepted"] = ev != nullptr && ev->ok;

@@ -250,6 +250,7 @@ std::vector<TaskOutcome> task_outcomes(const Scenario& sc, const Recording& rec)
           e.requests[0] == t.mission) {
         used[k] = true;
         ev = &e;
+        o.event = k;
       }
     }
     if (ev) {

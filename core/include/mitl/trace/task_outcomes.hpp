@@ -22,6 +22,7 @@ struct TaskRequestOutcome {
 /// One task of the scenario (scenario.tasks, arrival order).
 struct TaskOutcome {
   std::optional<Tick> taken_at;  ///< the tick of its `task` event; nullopt when the run ended first
+  std::optional<std::size_t> event;  ///< that event's index in the recording's events
   bool accepted = false;         ///< its own part was taken
   std::vector<TaskRequestOutcome> requests;
   /// The task's formula on the recorded run by the Monitor; nullopt for a truncated recording
