@@ -75,9 +75,9 @@ void AgileAgent::start_sweep(Cell from) {
 
 bool AgileAgent::continues() const {
   // Continual exchange (docs/design.md "Online tasks"): with a horizon, rounds follow each other
-  // until it, as long as a region of the chain has a heavy robot to collect from. Not with a
-  // partition meeting: the relays happen once (one meeting cell and deadline per run).
-  if (!sc_.horizon || now_ >= *sc_.horizon || ctx_->plan.meets()) return false;
+  // until it, as long as a region of the chain has a heavy robot to collect from. Partition
+  // robots meet once per round pair, meeting k by AgilePlan::meet_by + k period.
+  if (!sc_.horizon || now_ >= *sc_.horizon) return false;
   for (std::size_t i = 0; i < sc_.regions.size(); ++i)
     if (ctx_->chain[i] && !owner(static_cast<int>(i)).empty()) return true;
   return false;
@@ -85,6 +85,12 @@ bool AgileAgent::continues() const {
 
 void AgileAgent::begin_round1() {
   round_ = 1;
+  if (ctx_->plan.meets()) {
+    // The next meeting: new relays, new acknowledgements (a relay already heard for it stays).
+    ++meeting_;
+    relays_.clear();
+    relay_acked_.clear();
+  }
   for (std::size_t i = 0; i < sc_.regions.size(); ++i) {
     visited_[i] = !ctx_->chain[i];
     reopened_[i] = false;
@@ -168,7 +174,8 @@ void AgileAgent::next_region(Cell from) {
 void AgileAgent::reopen_for(const std::vector<Request>& requests) {
   // A bundle collected late (its robot was missed in round 1): the regions of round 2 it has
   // requests for come back once each, if this robot delivers there. Requests for another
-  // partition chain stay carried: the relays are over (docs/design.md §3b).
+  // partition chain stay carried: the relays of this pair are over; a continual exchange
+  // relays them at the next meeting (docs/design.md §3b, "Continual exchange").
   for (const Request& r : requests)
     for (std::size_t i = 0; i < sc_.regions.size(); ++i)
       if (owner(static_cast<int>(i)) == r.target && ctx_->deliver[i] && visited_[i] && !reopened_[i] &&
@@ -215,9 +222,11 @@ bool AgileAgent::meet(const Observation& obs, Decision& out) {
     out.outbox.push_back(requests_to(other, f->second));  // resent every tick in range until acknowledged
   }
   if (!route_.empty()) return false;
-  if (obs.tick >= ctx_->plan.leave_by) return true;  // a robot that never came: go without it
-  return std::all_of(ctx_->others.begin(), ctx_->others.end(),
-                     [&](const std::string& o) { return relay_heard_.count(o) && relay_acked_.count(o); });
+  if (obs.tick >= ctx_->plan.leave_by + meeting_ * ctx_->plan.period) return true;  // a robot that never came: go without it
+  return std::all_of(ctx_->others.begin(), ctx_->others.end(), [&](const std::string& o) {
+    const auto h = relay_heard_.find(o);
+    return h != relay_heard_.end() && h->second >= meeting_ && relay_acked_.count(o);
+  });
 }
 
 void AgileAgent::receive(const Observation& obs, Decision& out) {
@@ -228,7 +237,8 @@ void AgileAgent::receive(const Observation& obs, Decision& out) {
       // A bundle of requests from a heavy robot, or a relay from another agile robot: keep it
       // (once), always acknowledge.
       if (seen_.insert({msg.sender, msg.seq}).second) {
-        (from_agile ? relay_heard_ : collected_).insert(msg.sender);
+        if (from_agile) relay_heard_[msg.sender] = meeting_ + (round_ == 2 && mode_ != Mode::Meet ? 1 : 0);
+        else collected_.insert(msg.sender);
         carry(msg.requests);
         if (round_ == 2 && !from_agile && !ctx_->others.empty()) reopen_for(msg.requests);
       }

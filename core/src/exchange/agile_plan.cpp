@@ -151,6 +151,7 @@ AgilePlan agile_plan(const Scenario& sc) {
     plan.meeting = meeting_cell(sc, agiles);
     // Every robot collects its chain within its worst case, then flies to the meeting cell
     // from wherever it is.
+    Tick deliver_worst = 0, flight = 0;
     for (std::size_t k = 0; k < agiles.size(); ++k) {
       const RobotSpec& a = *agiles[k];
       const SweepBounds b = sweep_bounds(sc.grid, sc.regions, params_of(sc, a), effective_step_ticks(sc, a),
@@ -158,9 +159,14 @@ AgilePlan agile_plan(const Scenario& sc) {
       std::vector<bool> mine(sc.regions.size(), false);
       for (int i : plan.shares[k].chain) mine[static_cast<std::size_t>(i)] = true;
       const Tick collect = exchange_worst_case(b, mine, kMaxSweeps, kExchangeTimeout, 1);
-      plan.meet_by = std::max(plan.meet_by, collect + reach_ticks(sc, a, *plan.meeting));
+      const Tick reach = reach_ticks(sc, a, *plan.meeting);
+      plan.meet_by = std::max(plan.meet_by, collect + reach);
+      // Its chain is where it delivers, visited at most twice (as exchange_bounds() counts it).
+      deliver_worst = std::max(deliver_worst, exchange_worst_case(b, mine, kMaxSweeps, kExchangeTimeout, 2));
+      flight = std::max(flight, reach);
     }
     plan.leave_by = plan.meet_by + kRelayWindow;
+    plan.period = plan.leave_by + deliver_worst + 2 * flight;
   }
   return plan;
 }

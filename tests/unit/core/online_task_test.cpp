@@ -21,6 +21,7 @@
 #include "mitl/formula/formula_parser.hpp"
 #include "mitl/formula/mission.hpp"
 #include "mitl/formula/monitor.hpp"
+#include "mitl/exchange/agile_plan.hpp"
 #include "mitl/exchange/scenario_sweep.hpp"
 #include "mitl/formula/verdict.hpp"
 #include "mitl/trace/trace.hpp"
@@ -115,6 +116,9 @@ bool holds(const Scenario& sc, const std::map<std::string, TimedPath>& paths, co
 
 struct Tally {
   int latency_checked = 0;  ///< produced requests whose delivery the latency bound covers
+  /// Partition robots with a meeting (no bound claimed): produced requests with two meeting
+  /// periods left before the horizon, and of these the ones delivered.
+  int meeting_reachable = 0, meeting_delivered = 0;
   int skipped = 0, runs = 0, tasks = 0, own_accepted = 0, own_refused = 0, produced = 0, premise = 0, premise_with_tasks = 0;
 };
 
@@ -208,6 +212,23 @@ Tally check_family(const testing::SoundnessOptions& o, int runs) {
         }
       }
     }
+    // Partition robots meet once per round pair (AgilePlan::period): a request produced two
+    // periods before the horizon has a meeting and a delivery round ahead of it.
+    if (sw && !sw->latency_bound && (sw->exact_all_hold || sw->eq8_all_hold)) {
+      const AgilePlan plan = agile_plan(sc);
+      for (const TraceEvent& e : rec.events) {
+        if (!plan.meets() || e.type != EventKind::Task || e.tick + 2 * plan.period >= *sc.horizon) continue;
+        for (std::size_t i = 1; i < e.requests.size(); ++i) {
+          ++tally.meeting_reachable;
+          for (const TraceEvent& d : rec.events)
+            if (d.type == EventKind::Deliver && d.tick >= e.tick &&
+                std::find(d.requests.begin(), d.requests.end(), e.requests[i]) != d.requests.end()) {
+              ++tally.meeting_delivered;
+              break;
+            }
+        }
+      }
+    }
     const bool premise = every_plan && every_task_own &&
                          std::includes(accepted.begin(), accepted.end(), expected.begin(), expected.end());
     if (!premise) continue;
@@ -222,7 +243,9 @@ Tally check_family(const testing::SoundnessOptions& o, int runs) {
   }
   std::cout << "[ online " << (o.agiles == 1 ? std::string("1 agile") : std::to_string(o.agiles) + " agile, " + o.strategy + ", " + o.exchange) << " ] " << tally.runs << " runs (" << tally.skipped << " scenarios skipped: a task outside the fragment), " << tally.tasks << " tasks: own part accepted "
             << tally.own_accepted << ", refused " << tally.own_refused << "; " << tally.produced
-            << " requests produced (" << tally.latency_checked << " within reach of the latency bound)" << "; everything accepted in " << tally.premise << " runs (" << tally.premise_with_tasks
+            << " requests produced (" << tally.latency_checked << " within reach of the latency bound, "
+            << tally.meeting_delivered << " of " << tally.meeting_reachable << " delivered after a partition meeting)"
+            << "; everything accepted in " << tally.premise << " runs (" << tally.premise_with_tasks
             << " with tasks)\n";
   return tally;
 }
@@ -241,8 +264,8 @@ TEST(OnlineTasks, NothingAcceptedIsEverBrokenAndEverythingAcceptedHolds) {
 }
 
 // The same with two or three agile robots under both strategies and every exchange policy:
-// staggered robots keep making rounds until the horizon; partition robots, whose relays happen
-// once, make their two rounds (docs/design.md "Online tasks").
+// staggered robots keep making rounds until the horizon, partition robots too, meeting once
+// per round pair (docs/design.md "Online tasks").
 TEST(OnlineTasks, SeveralAgileRobotsBreakNothingEither) {
   const int runs = std::max(1, runs_from_env(1500) / 5);
   for (const char* strategy : {"staggered", "partition"})
@@ -254,6 +277,12 @@ TEST(OnlineTasks, SeveralAgileRobotsBreakNothingEither) {
       const Tally t = check_family(o, runs);
       EXPECT_EQ(t.runs + t.skipped, runs);
       EXPECT_GT(t.own_accepted, 0);
+      if (std::string(strategy) == "partition") {
+        // Continual rounds with a meeting per pair: every request with two periods ahead of it
+        // was delivered (1,500 runs: 159 of 159; one-shot meetings delivered none of them).
+        EXPECT_GT(t.meeting_reachable, 0) << strategy << " " << exchange;
+        EXPECT_EQ(t.meeting_delivered, t.meeting_reachable) << strategy << " " << exchange;
+      }
     }
 }
 

@@ -109,7 +109,11 @@ class AgileAgent : public PromisingAgent {
   std::map<std::string, Tick> due_;       ///< target → the earliest tick one of its requests needs
   std::map<std::string, InFlight> relays_;  ///< other agile robot → relay sent, not yet acked
   std::set<std::string> relay_acked_;     ///< other agile robots that acknowledged our relay
-  std::set<std::string> relay_heard_;     ///< other agile robots whose relay we hold
+  /// Other agile robot -> the meeting (0-based) its latest relay we hold is for: the one under
+  /// way, or, for a relay heard while delivering (its sender already at the next meeting of a
+  /// continual exchange), the next one.
+  std::map<std::string, int> relay_heard_;
+  int meeting_ = 0;                       ///< the meeting of this round pair (continual: one per pair)
   std::uint32_t next_seq_ = 1;
 };
 

@@ -57,6 +57,12 @@ struct AgilePlan {
   Tick meet_by = 0;
   /// Partition with K >= 2: the agile robots leave the meeting by this tick at the latest.
   Tick leave_by = 0;
+  /// Partition with K >= 2, continual exchange (a horizon): meeting k (0-based, one per round
+  /// pair) is by meet_by + k period and left by leave_by + k period. period = leave_by + the
+  /// delivery worst case + twice the longest flight to the meeting cell: a round pair after the
+  /// first starts wherever the last one ended, not at the start cells the bounds assume. A
+  /// slack, not a proof: a robot later than that relays at the next meeting instead.
+  Tick period = 0;
 
   /// The share of `robot`; nullptr when it is not an agile robot of the plan.
   [[nodiscard]] const AgileShare* share(const std::string& robot) const;
