@@ -292,7 +292,10 @@ int main(int argc, char** argv) {
       for (const auto& r : missing) std::cerr << " " << r;
       std::cerr << " (dropped)\n";
     }
+    // Round times over the rounds held (ticks where some agent was asked), not over every tick:
+    // with lookahead most ticks hold none and cost nanoseconds.
     std::vector<double> round_us;
+    std::optional<mitl::Tick> round_tick;  // the tick of the last round held (LoopOptions::on_round)
     auto last = std::chrono::steady_clock::now();
     std::size_t seen_events = 0;
     int collected = 0, delivered = 0, accepted = 0;
@@ -305,7 +308,8 @@ int main(int argc, char** argv) {
     auto on_tick = [&](const mitl::World& w) {
       if (recorder) recorder->on_tick(w);
       const auto now = std::chrono::steady_clock::now();
-      round_us.push_back(std::chrono::duration<double, std::micro>(now - last).count());
+      if (round_tick && *round_tick + 1 == w.tick())
+        round_us.push_back(std::chrono::duration<double, std::micro>(now - last).count());
       last = now;
       const auto& ev = w.events();  // not recording(): that syncs every path's length
       for (; seen_events < ev.size(); ++seen_events) {
@@ -340,6 +344,10 @@ int main(int argc, char** argv) {
     loop.lookahead = lookahead == "off" ? mitl::Lookahead::Off : mitl::Lookahead::On;
     loop.lockstep_from = lockstep_ticks;
     if (recorder) recorder->attach(loop);
+    loop.on_round = [&round_tick, journal = loop.on_round](mitl::Tick t, const auto& sent, const auto& decisions) {
+      round_tick = t;
+      if (journal) journal(t, sent, decisions);
+    };
     // Once per tick: the pace first (--pace-ms; a tick that took longer is not made up for),
     // then live tasks (`mitl task`): the orders proven since the last tick, each given to the
     // world now and answered with what became of it. Ticks the resumed world replays from the

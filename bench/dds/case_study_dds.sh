@@ -2,7 +2,7 @@
 # The DDS numbers of the paper case study, measured in one run so that they can be compared:
 # N times (alternating, so that machine load hits both alike)
 #   - `mitl launch` of the case study: wall time including discovery (what a user waits for),
-#     discovery, per-tick round median and p99 (from trace.json's "run"), peak RSS per process;
+#     discovery, round median and p99 over the rounds held (trace.json's "run"), peak RSS per process;
 #   - a raw Fast DDS ping-pong between two processes with the same QoS (64 B median).
 # Prints each run and the medians, and the ratio round median / ping-pong median.
 #

@@ -4,7 +4,7 @@
 # load hits all alike):
 #   - `mitl launch` of the case study with --transport fastdds|cyclone|mixed, each launch on a
 #     domain of its own: wall time including discovery (what a user waits for), discovery, run
-#     wall and per-tick round median and p99 (trace.json's "run");
+#     wall and round median and p99 over the rounds held (trace.json's "run");
 #   - the raw two-process ping-pong of the setup's pairing (bench/dds_pingpong, same QoS as the
 #     run's streams, 64 B median): Fast DDS <-> Fast DDS, Cyclone <-> Cyclone, and for mixed
 #     Fast DDS ping <-> Cyclone pong (the world is on Fast DDS, half its robots on Cyclone) and

@@ -141,6 +141,9 @@ TEST_P(LaunchOver, SixProcessesGiveTheSingleProcessTrace) {
   // The run's secret (the HMAC key of the proofs) is written nowhere, only its public tag.
   EXPECT_FALSE(b["run"].contains("run_id")) << b["run"].dump();
   EXPECT_TRUE(b["run"].contains("run_tag")) << b["run"].dump();
+  // Round times are over the rounds held: each is at least one exchange over DDS (tens of µs),
+  // not the nanoseconds of a tick that holds none (the median over every tick was 0.09 µs).
+  EXPECT_GT(b["run"]["round_us_median"].get<double>(), 10.0) << b["run"].dump();
   ASSERT_EQ(procs.size(), 6u) << procs.dump();  // world, R0, R1..R4
   std::set<int> pids;
   for (auto it = procs.begin(); it != procs.end(); ++it) pids.insert(static_cast<int>(it->get<double>()));
