@@ -576,8 +576,12 @@ int run_launch(const LaunchOptions& o) {
   group.wait_all(std::chrono::seconds(10));
   const int world_code = *group.child(world_name).exit_code;
   std::cout << "peak RSS (MB):";
-  for (const auto& [name, c] : group.children()) std::cout << " " << name << " " << c.peak_rss_kb / 1024.0;
-  std::cout << "\n";
+  {
+    std::ostringstream rss;  // a tenth of a MB: what ru_maxrss's page granularity can say
+    rss << std::fixed << std::setprecision(1);
+    for (const auto& [name, c] : group.children()) rss << " " << name << " " << c.peak_rss_kb / 1024.0;
+    std::cout << rss.str() << "\n";
+  }
   if (net) {
     std::cout << "exit codes:";
     for (const auto& [name, c] : group.children()) std::cout << " " << name << " " << *c.exit_code;
