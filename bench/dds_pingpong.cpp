@@ -96,6 +96,10 @@ class FastDdsEndpoint final : public PingEndpoint, public dds::DataReaderListene
     dds::TypeSupport type(new mitl_wire::PingPubSubType());
     type->auto_fill_type_information(false);
     type->auto_fill_type_object(false);
+    // The run's readers preallocate their history at the type's size (issue 20): for the
+    // unbounded payload of Ping that is fastddsgen's 100 elements, too small for the sizes
+    // measured here. Seq, length, the largest payload and CDR padding.
+    type->m_typeSize = std::max<std::uint32_t>(type->m_typeSize, 4 + 4 + 4096 + 8);
     type.register_type(participant_.get());
     auto* pub = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     auto* sub = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
