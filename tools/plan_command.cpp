@@ -1,6 +1,7 @@
 // `mitl plan`: single-robot synthesis of an own-terms-only mission.
 #include <chrono>
 #include <iostream>
+#include <optional>
 
 #include "cli_support.hpp"
 #include "command.hpp"
@@ -28,6 +29,11 @@ int run_central(const PlanOptions& o) {
   if (!setup) fail(setup.error());
   CentralOptions opt;
   opt.deadline_s = o.deadline_s;
+  // A joint search can take its whole budget: say every few seconds how far it got.
+  opt.progress = [&](std::uint64_t states, double seconds) {
+    std::cerr << "centralized: " << states << " joint states after " << static_cast<long long>(seconds) << " s (budget "
+              << o.deadline_s << " s)" << std::endl;
+  };
   const CentralResult res = synthesize_central(setup->problem, opt);
   const bool found = res.status == CentralStatus::Found;
   const bool over_budget = res.status == CentralStatus::TimedOut || res.status == CentralStatus::OutOfMemory;
@@ -50,6 +56,21 @@ int run_central(const PlanOptions& o) {
   } else {
     std::cout << "centralized: " << to_string(res.status) << " after " << res.states_explored << " joint states, "
               << static_cast<long long>(res.synthesis_us) << " us\n";
+    // The plan found: per robot its cell from each tick it changes (its last cell it keeps).
+    if (found)
+      for (std::size_t i = 0; i < res.paths.size(); ++i) {
+        const CentralRobot& r = setup->problem.robots[i];
+        std::cout << r.name << ":";
+        std::optional<Cell> prev;
+        for (std::size_t k = 0; k < res.paths[i].size(); ++k) {
+          const Cell c = r.wts->label(res.paths[i][k]);
+          if (prev && *prev == c) continue;
+          std::cout << (prev ? ", " : " ") << "(" << c.row << "," << c.col << ") from tick "
+                    << setup->problem.start_tick + static_cast<Tick>(k);
+          prev = c;
+        }
+        std::cout << "\n";
+      }
   }
   return found ? 0 : over_budget ? 3 : 1;
 }

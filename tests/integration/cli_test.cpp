@@ -165,6 +165,22 @@ TEST(Cli, CentralBaselineJson) {
   const Outcome t = mitl("plan " + kPaper + " --central --deadline-s 0.01 --json");
   EXPECT_EQ(t.code, 3) << t.out << t.err;
   EXPECT_TRUE(nlohmann::json::parse(t.out)["timed_out"].get<bool>());
+  // In text the plan it found: per robot its cells from the ticks it changes, ending where the
+  // JSON path ends.
+  const Outcome text = mitl("plan " + kRoot + "/deploy/scenarios/two_robots_small.yaml --central --deadline-s 30");
+  ASSERT_EQ(text.code, 0) << text.err;
+  for (const auto& [robot, path] : j["paths"].items()) {
+    const auto& last = path.back();
+    const std::string end = "(" + std::to_string(last[0].get<int>()) + "," + std::to_string(last[1].get<int>()) + ") from tick";
+    const auto line = text.out.find("\n" + robot + ": (");
+    ASSERT_NE(line, std::string::npos) << text.out;
+    const std::string row = text.out.substr(line + 1, text.out.find('\n', line + 1) - line - 1);
+    EXPECT_NE(row.rfind(end), std::string::npos) << row;
+  }
+  // A search that takes seconds says how far it got, on stderr.
+  const Outcome slow = mitl("plan " + kPaper + " --central --deadline-s 6");
+  EXPECT_EQ(slow.code, 3) << slow.out << slow.err;
+  EXPECT_NE(slow.err.find("joint states after 5 s (budget 6 s)"), std::string::npos) << slow.err;
 }
 
 TEST(Cli, SimPaperCaseStudyHolds) {

@@ -573,7 +573,14 @@ class Search {
 
   /// Polls the clock every few thousand units of work: cheap, and keeps overshoot small.
   void tick_clock() {
-    if ((++work_ & 4095) == 0 && Clock::now() > deadline_) status_ = Status::TimedOut;
+    if ((++work_ & 4095) != 0) return;
+    const auto now = Clock::now();
+    if (now > deadline_) status_ = Status::TimedOut;
+    if (options_.progress && now >= next_progress_) {
+      options_.progress(stored_, std::chrono::duration<double>(now - started_).count());
+      next_progress_ = now + std::chrono::duration_cast<Clock::duration>(
+                                 std::chrono::duration<double>(std::max(0.1, options_.progress_every_s)));
+    }
   }
 
   /// Appends the layer just built (`current_`, at `tick`) to the stored layers.
@@ -690,6 +697,10 @@ class Search {
   const Model& m_;
   const CentralOptions& options_;
   Clock::time_point deadline_;
+  Clock::time_point started_ = Clock::now();
+  /// The first report comes a period after the start: a quick search reports nothing.
+  Clock::time_point next_progress_ = started_ + std::chrono::duration_cast<Clock::duration>(
+                                                    std::chrono::duration<double>(std::max(0.1, options_.progress_every_s)));
   Tick last_tick_;                   ///< latest tick a returned path may cover
   std::deque<Key> keys_;             ///< every stored layer's states, layer after layer
   std::deque<std::uint32_t> parents_;  ///< per stored state: parent's index in the previous layer

@@ -17,6 +17,7 @@
 /// ticks >= start_tick are constrained: a window is clipped to start at start_tick, and a term
 /// whose window ended before start_tick imposes nothing.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,10 @@ struct CentralOptions {
   /// start_tick + max_path_ticks - 1, or whose unbounded F terms are only met later, is
   /// OutOfMemory. The same default as SynthesisLimits::max_path_ticks.
   Tick max_path_ticks = Tick{1} << 24;
+  /// Called about every `progress_every` of wall time while the search runs, with the joint
+  /// states stored so far and the seconds elapsed (from the search's thread; may be empty).
+  std::function<void(std::uint64_t states, double seconds)> progress;
+  double progress_every_s = 5;
 };
 
 enum class CentralStatus {
