@@ -112,7 +112,7 @@ int print_run_summary(std::ostream& out, const Scenario& sc, const Recording& re
       const TaskOutcome& o = outcomes[i];
       if (!o.holds) continue;  // validated before the run
       tasks_hold = tasks_hold && *o.holds;
-      out << "task at t=" << sc.tasks[i].at_text << " for " << sc.tasks[i].robot << ": " << (*o.holds ? "holds" : "VIOLATED")
+      out << "task at " << when(sc.tasks[i].at) << " for " << sc.tasks[i].robot << ": " << (*o.holds ? "holds" : "VIOLATED")
           << "  [" << sc.tasks[i].mission << "]";
       if (!o.taken_at) {
         out << "; the run ended before it reached its robot";
