@@ -23,11 +23,27 @@ std::optional<Tick> exchange_end_tick(const Scenario& sc, const Recording& rec) 
   if (sc.agile() == nullptr) return std::nullopt;
   bool replanned = false;
   Tick last = -1;
+  // A message counts once, at its first copy; an acknowledgement once per message it answers,
+  // and only one that tells an agile robot its delivery or relay arrived: a retry, a late
+  // duplicate ack, or the ack that finally tells a heavy robot its bundle was collected long
+  // ago (it only stops its resending) carries nothing for the exchange.
+  std::set<std::tuple<EventKind, std::string, std::uint32_t>> messages;
+  std::set<std::tuple<std::string, std::string, std::uint32_t>> acks;
   for (const TraceEvent& e : rec.events) {
-    if (e.type == EventKind::Replan) replanned = true;
-    if (e.type == EventKind::Collect || e.type == EventKind::Deliver || e.type == EventKind::Relay ||
-        e.type == EventKind::Ack || e.type == EventKind::Replan)
-      last = std::max(last, e.tick);
+    bool news = false;
+    switch (e.type) {
+      case EventKind::Replan: replanned = news = true; break;
+      case EventKind::Collect:
+      case EventKind::Deliver:
+      case EventKind::Relay: news = messages.insert({e.type, e.from, e.seq}).second; break;
+      case EventKind::Ack: {
+        const RobotSpec* to = sc.robot(e.to);
+        news = to != nullptr && to->kind == RobotKind::Agile && acks.insert({e.from, e.to, e.ack_seq}).second;
+        break;
+      }
+      default: break;
+    }
+    if (news) last = std::max(last, e.tick);
   }
   if (!replanned) return std::nullopt;
   return last;

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <tuple>
 #include <sstream>
 #include <string>
 
@@ -374,18 +375,61 @@ TEST(RunMetrics, MeasuresTheCaseStudy) {
   EXPECT_GT(m.collected, 0);
   EXPECT_EQ(m.delivered, m.accepted + m.rejected);
   ASSERT_TRUE(m.exchange_end.has_value());
-  mitl::Tick last = -1;
-  for (const mitl::TraceEvent& e : t.recording.events)
-    if (e.type == mitl::EventKind::Collect || e.type == mitl::EventKind::Deliver || e.type == mitl::EventKind::Ack ||
-        e.type == mitl::EventKind::Replan)
-      last = std::max(last, e.tick);
+  // The last event that carried something new: a replan, the first copy of a message, the
+  // first ack of one. Under 30 % loss some retry or duplicate ack comes later and must not count.
+  mitl::Tick last = -1, last_any = -1;
+  std::set<std::tuple<int, std::string, std::uint32_t>> first;
+  for (const mitl::TraceEvent& e : t.recording.events) {
+    const bool message = e.type == mitl::EventKind::Collect || e.type == mitl::EventKind::Deliver;
+    const bool ack = e.type == mitl::EventKind::Ack;
+    if (ack && t.scenario.robot(e.to)->kind != mitl::RobotKind::Agile) continue;  // a collected bundle's ack
+    if (!message && !ack && e.type != mitl::EventKind::Replan) continue;
+    last_any = std::max(last_any, e.tick);
+    const bool fresh = message ? first.insert({static_cast<int>(e.type), e.from, e.seq}).second
+                       : ack   ? first.insert({-1, e.from + ">" + e.to, e.ack_seq}).second
+                               : true;
+    if (fresh) last = std::max(last, e.tick);
+  }
   EXPECT_EQ(*m.exchange_end, last);
+  EXPECT_LE(last, last_any);
   EXPECT_DOUBLE_EQ(*m.exchange_time, static_cast<double>(last) / t.scenario.ticks_per_unit);
   EXPECT_GT(m.lost_to_fault, 0);
   EXPECT_TRUE(m.rounds.has_value());  // read from "run"
   EXPECT_FALSE(m.agent_steps.has_value());
   EXPECT_TRUE(m.dropped.empty());
   EXPECT_FALSE(m.detection_latency.has_value());
+}
+
+// Issue 24: a retry or a late duplicate ack does not move the exchange's end (with --loss 0.5
+// --seed 16 the summary said t=62.36 while the last delivery was at tick 171).
+TEST(RunMetrics, RetriesAndDuplicateAcksDoNotMoveTheExchangeEnd) {
+  const mitl::TraceFile t = case_study_trace(0, 1);
+  mitl::Recording rec = t.recording;
+  auto copy_of = [&](mitl::EventKind kind) {
+    for (auto it = rec.events.rbegin(); it != rec.events.rend(); ++it)
+      if (it->type == kind) return *it;
+    ADD_FAILURE() << "no " << mitl::to_string(kind) << " event";
+    return mitl::TraceEvent{};
+  };
+  const std::optional<mitl::Tick> end = mitl::exchange_end_tick(t.scenario, rec);
+  ASSERT_TRUE(end.has_value());
+  // Far later: the same ack again, and the last delivery's bundle sent again.
+  mitl::TraceEvent ack = copy_of(mitl::EventKind::Ack), deliver = copy_of(mitl::EventKind::Deliver);
+  // ... and the first ack that reaches a heavy robot for its bundle, collected long before.
+  mitl::TraceEvent bundle_ack = ack;
+  bundle_ack.from = "R0";
+  bundle_ack.to = "R1";
+  bundle_ack.ack_seq = 777;
+  bundle_ack.tick = *end + 400;
+  rec.events.push_back(bundle_ack);
+  ack.tick = deliver.tick = *end + 500;
+  rec.events.push_back(ack);
+  rec.events.push_back(deliver);
+  EXPECT_EQ(mitl::exchange_end_tick(t.scenario, rec), end);
+  // A message that is new does move it.
+  deliver.seq += 1000;
+  rec.events.push_back(deliver);
+  EXPECT_EQ(mitl::exchange_end_tick(t.scenario, rec), std::optional<mitl::Tick>(*end + 500));
 }
 
 TEST(RunMetrics, DetectionLatencyFromTheDropEvent) {

@@ -15,9 +15,11 @@
 
 namespace mitl {
 
-/// The tick at which the request exchange ended: the last collect, deliver, ack or replan
-/// event (an ack can follow the last replan). nullopt when the scenario has no agile robot or
-/// no robot ever replanned (nothing was exchanged). `mitl sim`'s summary prints it against the
+/// The tick at which the request exchange ended: the last replan, or first copy of a collect,
+/// deliver or relay message, or first acknowledgement to an agile robot of a delivery or relay
+/// (an ack can follow the last replan). Retries, duplicate acks and the ack of a collected
+/// bundle (it only stops a heavy robot's resending) do not move it. nullopt when the scenario has no
+/// agile robot or no robot ever replanned (nothing was exchanged). `mitl sim`'s summary prints it against the
 /// worst-case bound; experiments report it as the exchange time.
 [[nodiscard]] std::optional<Tick> exchange_end_tick(const Scenario& sc, const Recording& rec);
 
