@@ -82,7 +82,9 @@ void bm_central(benchmark::State& st, int robots, int r, int c) {
   const Instance in = make_instance(robots, r, c);
   // About 16 bytes per stored state plus the hash table of the widest layer: 400M states stay
   // well inside 24 GB.
-  const mitl::CentralOptions options{60.0, 400'000'000};
+  mitl::CentralOptions options;
+  options.deadline_s = 60.0;
+  options.max_states = 400'000'000;
   mitl::CentralResult res;
   for (auto _ : st) {
     res = mitl::synthesize_central(in.problem, options);

@@ -211,7 +211,13 @@ bool reference_feasible(const CentralProblem& p) {
   }
 }
 
-CentralOptions generous() { return CentralOptions{30.0, 50'000'000}; }
+CentralOptions options(double deadline_s, std::size_t max_states) {
+  CentralOptions o;
+  o.deadline_s = deadline_s;
+  o.max_states = max_states;
+  return o;
+}
+CentralOptions generous() { return options(30.0, 50'000'000); }
 
 TEST(Central, MeetInWindow) {
   const Grid g = open_grid(3, 5);
@@ -386,7 +392,7 @@ TEST(Central, TinyDeadlineTimesOut) {
   const Grid g = open_grid(10, 10);
   const Wts w = Wts::from_grid(g, 1);
   const auto t0 = std::chrono::steady_clock::now();
-  const CentralResult r = synthesize_central(big_instance(w), CentralOptions{0.01, 1'000'000'000});
+  const CentralResult r = synthesize_central(big_instance(w), options(0.01, 1'000'000'000));
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(r.status, CentralStatus::TimedOut);
   EXPECT_LT(s, 2.0);
@@ -396,7 +402,7 @@ TEST(Central, TinyDeadlineTimesOut) {
 TEST(Central, TinyMaxStatesIsOutOfMemory) {
   const Grid g = open_grid(10, 10);
   const Wts w = Wts::from_grid(g, 1);
-  const CentralResult r = synthesize_central(big_instance(w), CentralOptions{60.0, 1000});
+  const CentralResult r = synthesize_central(big_instance(w), options(60.0, 1000));
   EXPECT_EQ(r.status, CentralStatus::OutOfMemory);
   EXPECT_LE(r.states_explored, 1000u);
 }
