@@ -3,6 +3,7 @@
 #include "mitl/trace/task_outcomes.hpp"
 
 #include <iomanip>
+#include <map>
 #include <set>
 #include <sstream>
 #include <tuple>
@@ -26,11 +27,17 @@ int print_run_summary(std::ostream& out, const Scenario& sc, const Recording& re
   };
   std::set<std::tuple<std::string, std::string, std::uint32_t>> shown;  // retries repeat a message
   for (const TraceEvent& e : rec.events) {
-    if ((e.type == EventKind::Collect || e.type == EventKind::Deliver) && !shown.insert({to_string(e.type), e.from, e.seq}).second) continue;
+    if ((e.type == EventKind::Collect || e.type == EventKind::Deliver || e.type == EventKind::Relay) &&
+        !shown.insert({to_string(e.type), e.from, e.seq}).second)
+      continue;
+    // Who carried what: with several agile robots the collector, the relays and the deliverer
+    // differ.
     if (e.type == EventKind::Collect && !e.requests.empty()) {
-      out << "collected " << e.requests.size() << " request(s) from " << e.from << " at " << when(e.tick) << "\n";
+      out << e.to << " collected " << e.requests.size() << " request(s) from " << e.from << " at " << when(e.tick) << "\n";
+    } else if (e.type == EventKind::Relay && !e.requests.empty()) {
+      out << e.from << " relayed " << e.requests.size() << " request(s) to " << e.to << " at " << when(e.tick) << "\n";
     } else if (e.type == EventKind::Deliver && !e.requests.empty()) {
-      out << "delivered " << e.requests.size() << " request(s) to " << e.to << " at " << when(e.tick) << "\n";
+      out << e.from << " delivered " << e.requests.size() << " request(s) to " << e.to << " at " << when(e.tick) << "\n";
     } else if (e.type == EventKind::Replan) {
       if (e.outcomes.size() == e.requests.size()) {
         // One line per delivered request: which were taken, and why the others were not.
@@ -64,8 +71,19 @@ int print_run_summary(std::ostream& out, const Scenario& sc, const Recording& re
       else out << e.robot << ": no solution (conflict: " << e.mission << ")\n";
     }
   }
-  // The exchange ends with its last event of any kind (an ack can follow the last replan);
-  // `mitl experiment` reports the same tick as the exchange time.
+  // Messages the radio did not carry, by reason (retries repeat them until they get through).
+  std::map<std::string, int> lost;
+  int lost_all = 0;
+  for (const TraceEvent& e : rec.events)
+    if (e.type == EventKind::Lost) ++lost[e.reason], ++lost_all;
+  if (lost_all > 0) {
+    out << "messages lost: " << lost_all << " (";
+    bool first = true;
+    for (const auto& [reason, n] : lost) out << (first ? "" : ", ") << n << " " << reason, first = false;
+    out << "); retries resend a message until it is acknowledged\n";
+  }
+  // The exchange ends with the last event that carried something new (exchange_end_tick(): an
+  // ack can follow the last replan); `mitl experiment` reports the same tick as the exchange time.
   if (const std::optional<Tick> end = exchange_end_tick(sc, rec)) {
     const Tick last_event = *end;
     // The bounds only (the exact evasion checks are `mitl check`'s business); the fastest heavy
