@@ -108,11 +108,11 @@ std::vector<Mark> mission_marks(const TraceModel& m, const std::string& owner, c
 void draw_map(SvgWriter& w, const TraceModel& m, const std::string& title, bool starts) {
   draw_grid_map(w, m.sc.grid, m.sc.regions, m.sc.cells, title);
   if (starts)
-    for (std::size_t i = 0; i < m.sc.robots.size(); ++i) draw_robot_disc(w, m.sc.robots[i].start, m.sc.robots[i].name, robot_colour(i));
+    for (std::size_t i = 0; i < m.sc.robots.size(); ++i) draw_robot_disc(w, m.sc.robots[i].start, m.sc.robots[i].name, robot_colour(i, m.sc.robots.size()));
 }
 
-Style path_style(const RobotSpec& r, std::size_t i) {
-  return r.kind == RobotKind::Heavy ? Style{"none", robot_colour(i), 2.5, "", 0.85} : Style{"none", robot_colour(i), 2, "6 4", 0.85};
+Style path_style(const RobotSpec& r, std::size_t i, std::size_t n) {
+  return r.kind == RobotKind::Heavy ? Style{"none", robot_colour(i, n), 2.5, "", 0.85} : Style{"none", robot_colour(i, n), 2, "6 4", 0.85};
 }
 
 /// The marks in their robots' colours; several in one cell nest and stack their labels.
@@ -121,7 +121,7 @@ void draw_marks(SvgWriter& w, const TraceModel& m, const std::vector<Mark>& mark
   for (const Mark& mk : marks) {
     std::size_t i = 0;
     while (i < m.sc.robots.size() && m.sc.robots[i].name != mk.robot) ++i;
-    draw_cell_marker(w, mk.cell, std::min(depth[mk.cell]++, 3), robot_colour(i),  // deeper insets would vanish
+    draw_cell_marker(w, mk.cell, std::min(depth[mk.cell]++, 3), robot_colour(i, m.sc.robots.size()),  // deeper insets would vanish
                      (with_robot ? mk.robot + " " : std::string()) + mk.window);
   }
 }
@@ -161,8 +161,8 @@ std::string robot_picture(const TraceModel& m, std::size_t i) {
     w.begin_group(panel * static_cast<double>(k), 0);
     draw_map(w, m, title, false);
     draw_marks(w, m, marks, false);
-    w.polyline(path_points(m.paths[i], t0, t1), path_style(r, i), r.name);
-    draw_arrival_labels(w, m.paths[i], t0, t1, robot_colour(i));
+    w.polyline(path_points(m.paths[i], t0, t1), path_style(r, i, m.sc.robots.size()), r.name);
+    draw_arrival_labels(w, m.paths[i], t0, t1, robot_colour(i, m.sc.robots.size()));
     w.text({kLeft, map_height(m.sc.grid) - 10},
            "labels: arrival ticks " + std::to_string(t0) + ".." + std::to_string(t1) + " (" +
                std::to_string(m.sc.ticks_per_unit) + " ticks per time unit)",
@@ -181,12 +181,12 @@ std::string overview_picture(const TraceModel& m) {
     if (r.kind == RobotKind::Heavy) draw_marks(w, m, mission_marks(m, r.name, r.mission, "robots." + r.name + ".mission"), true);
   }
   for (std::size_t i = 0; i < m.sc.robots.size(); ++i)
-    w.polyline(path_points(m.paths[i], 0, static_cast<Tick>(m.paths[i].size()) - 1), path_style(m.sc.robots[i], i),
+    w.polyline(path_points(m.paths[i], 0, static_cast<Tick>(m.paths[i].size()) - 1), path_style(m.sc.robots[i], i, m.sc.robots.size()),
                m.sc.robots[i].name);
   std::vector<LegendEntry> rows;
   for (std::size_t i = 0; i < m.sc.robots.size(); ++i) {
     const RobotSpec& r = m.sc.robots[i];
-    rows.push_back({LegendEntry::Symbol::Line, path_style(r, i),
+    rows.push_back({LegendEntry::Symbol::Line, path_style(r, i, m.sc.robots.size()),
                     r.name + (r.kind == RobotKind::Heavy ? "  heavy, " + r.region : std::string("  agile"))});
   }
   rows.push_back({LegendEntry::Symbol::Square, {"none", "#000", 2, "", 1}, "mission cell, window in time units"});
@@ -206,7 +206,7 @@ std::string snapshot_picture(const TraceModel& m, Tick t) {
   for (std::size_t i = 0; i < n; ++i) {
     const Point p = cell_centre(at(i));
     const double rad = m.sc.robots[i].sensing_radius * kCell;
-    const Style range{robot_colour(i), robot_colour(i), 1, "3 2", 0.25};
+    const Style range{robot_colour(i, m.sc.robots.size()), robot_colour(i, m.sc.robots.size()), 1, "3 2", 0.25};
     if (m.sc.metric == SensingMetric::Euclidean) w.circle(p, rad, range);
     else w.rect(p.x - rad, p.y - rad, 2 * rad, 2 * rad, range);
   }
@@ -220,8 +220,8 @@ std::string snapshot_picture(const TraceModel& m, Tick t) {
       }
   std::vector<LegendEntry> rows;
   for (std::size_t i = 0; i < n; ++i) {
-    draw_robot_disc(w, at(i), m.sc.robots[i].name, robot_colour(i));
-    rows.push_back({LegendEntry::Symbol::Disc, {robot_colour(i), "#000", 1, "", 1},
+    draw_robot_disc(w, at(i), m.sc.robots[i].name, robot_colour(i, m.sc.robots.size()));
+    rows.push_back({LegendEntry::Symbol::Disc, {robot_colour(i, m.sc.robots.size()), "#000", 1, "", 1},
                     m.sc.robots[i].name + " " + to_string(at(i)) + "  r=" + svg_num(m.sc.robots[i].sensing_radius) +
                         (links[i].empty() ? "" : "  linked:" + links[i])});
   }

@@ -23,6 +23,7 @@
 #include "mitl/formula/term_timeline.hpp"
 #include "mitl/world/link_index.hpp"
 #include "replay_assets.hpp"
+#include "svg_writer.hpp"
 
 namespace mitl::cli {
 namespace {
@@ -407,6 +408,7 @@ Result<std::string> replay_data(const TraceFile& t) {
     o["kind"] = r.kind == RobotKind::Heavy ? "heavy" : "agile";
     o["sensing_radius"] = r.sensing_radius;
     o["step_ticks"] = r.step_ticks;
+    o["colour"] = robot_colour(i, n);  // as `mitl render` draws robot i
     o["region"] = r.region;
     o["mission"] = r.mission;
     std::vector<Tick> flat;

@@ -129,6 +129,27 @@ const std::string& robot_colour(std::size_t i) {
   return palette[i % palette.size()];
 }
 
+std::string robot_colour(std::size_t i, std::size_t n) {
+  if (n <= 10) return robot_colour(i);
+  // hsl(h, 65%, 42%) to RGB (CSS Color 3, "hsl-to-rgb").
+  const double h = std::fmod(static_cast<double>(i) * 137.508, 360.0) / 360.0;
+  const double l = 0.42, s = 0.65;
+  const double m2 = l <= 0.5 ? l * (s + 1) : l + s - l * s;
+  const double m1 = 2 * l - m2;
+  const auto hue = [&](double x) {
+    if (x < 0) x += 1;
+    if (x > 1) x -= 1;
+    if (x * 6 < 1) return m1 + (m2 - m1) * x * 6;
+    if (x * 2 < 1) return m2;
+    if (x * 3 < 2) return m1 + (m2 - m1) * (2.0 / 3 - x) * 6;
+    return m1;
+  };
+  char buf[8];
+  const auto byte = [](double v) { return static_cast<int>(std::lround(std::clamp(v, 0.0, 1.0) * 255)); };
+  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", byte(hue(h + 1.0 / 3)), byte(hue(h)), byte(hue(h - 1.0 / 3)));
+  return buf;
+}
+
 void draw_grid_map(SvgWriter& w, const Grid& g, const std::vector<Region>& regions,
                    const std::map<std::string, Cell>& cells, std::string_view title) {
   w.text({kLeft, 20}, title, {14, "#000", "start", true});

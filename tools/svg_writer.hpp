@@ -82,8 +82,12 @@ inline constexpr double kLeft = 34;  ///< room for the row numbers
 inline constexpr double kTop = 52;   ///< room for the title and the column numbers
 inline constexpr double kLegend = 210;  ///< width of a legend column right of the map
 
-/// Colour of the i-th robot (trace order); ten distinct ones, then they repeat.
+/// Colour of the i-th series (plots); ten distinct ones, then they repeat.
 const std::string& robot_colour(std::size_t i);
+/// Colour of the i-th robot (trace order) of a roster of n: the ten of robot_colour() while
+/// n <= 10, else hues spread by the golden angle (hsl(i * 137.508, 65%, 42%)) as "#rrggbb".
+/// `mitl render` and `mitl replay` (its page and legend) both colour robot i with it.
+std::string robot_colour(std::size_t i, std::size_t n);
 /// Centre of cell c on the canvas.
 inline Point cell_centre(Cell c) { return {kLeft + (c.col + 0.5) * kCell, kTop + (c.row + 0.5) * kCell}; }
 /// Canvas size of a map of g with its margins and a footer line.

@@ -32,6 +32,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "mitl/formula/mission.hpp"
@@ -237,7 +238,7 @@ class ReplayTest : public ::testing::Test {
                      "    const d = document.createElement('div');\n"
                      "    d.className = 'snapshot';\n"
                      "    d.dataset.tick = String(t);\n"
-                     "    d.innerHTML = part('tick') + part('counters') + part('tasks-box');\n"
+                     "    d.innerHTML = part('tick') + part('counters') + part('tasks-box') + part('relays') + part('map');\n"
                      "    box.appendChild(d);\n"
                      "  };\n"
                      "  let k = 0;\n"
@@ -743,6 +744,139 @@ TEST_F(ReplayTest, ATraceWithoutTasksHasNoTaskPanel) {
   for (const std::string present : {"id=\"tasks-box\"", "id=\"tasks\"", "Online tasks", "task-legend", "id=\"tasksarrived\"",
                                     "id=\"inflight\"", "online task"})
     EXPECT_NE(with.find(present), std::string::npos) << present;
+}
+
+/// The relay events of the trace `j` (JSON) as the page lists them: per tick, in trace order,
+/// "FROM>TO#SEQ:REQUESTS".
+std::map<Tick, std::vector<std::string>> trace_relays(const Json& j) {
+  std::map<Tick, std::vector<std::string>> out;
+  for (const Json& e : j["events"])
+    if (e["type"] == "relay")
+      out[e["tick"].get<Tick>()].push_back(e["from"].get<std::string>() + ">" + e["to"].get<std::string>() + "#" +
+                                           std::to_string(e["seq"].get<long long>()) + ":" +
+                                           std::to_string(e["requests"].size()));
+  return out;
+}
+
+/// The attributes of the canvas `<canvas id="map">` in `dom`.
+std::map<std::string, std::string> canvas_of(const std::string& dom) {
+  for (auto& c : tags(dom, "canvas"))
+    if (c["id"] == "map") return c;
+  ADD_FAILURE() << "no canvas in the page";
+  return {};
+}
+
+TEST_F(ReplayTest, RelaysBetweenAgileRobotsAreListedAndDrawnAtTheirTicks) {
+  SKIP_WITHOUT_CHROMIUM();
+  const fs::path tr = trace(fs::path(MITL_SOURCE_DIR) / "deploy/scenarios/three_agile.yaml", "three");
+  const Json j = Json::parse(slurp(tr));
+  const std::map<Tick, std::vector<std::string>> relays = trace_relays(j);
+  ASSERT_FALSE(relays.empty()) << "three_agile.yaml's agile robots relay at their meeting";
+  auto read = mitl::read_trace(slurp(tr));
+  ASSERT_TRUE(read.ok());
+  const auto& paths = read.value().recording.paths;
+  const Tick last = paths.begin()->second.ticks() - 1;
+  // A relay whose two robots stand on the same cell (the meeting): drawn all the same.
+  Tick same_cell = -1;
+  for (const Json& e : j["events"])
+    if (e["type"] == "relay" && same_cell < 0) {
+      const Tick t = e["tick"].get<Tick>();
+      if (paths.at(e["from"].get<std::string>()).at(t) == paths.at(e["to"].get<std::string>()).at(t)) same_cell = t;
+    }
+  ASSERT_GE(same_cell, 0) << "the partition strategy relays on one meeting cell";
+
+  // Every relay tick, the tick before the first (nothing yet), a few after the last (fading,
+  // then gone) and the end.
+  std::set<Tick> ticks{0, last, relays.begin()->first - 1};
+  for (const auto& [t, list] : relays) ticks.insert(t);
+  for (Tick d = 1; d <= 5; ++d) ticks.insert(std::min(last, relays.rbegin()->first + d));
+  const fs::path page = page_of(tr, "three.html");
+  const std::map<Tick, std::string> seen = doms_at(page, std::vector<Tick>(ticks.begin(), ticks.end()));
+  for (const Tick t : ticks) {
+    SCOPED_TRACE("tick " + std::to_string(t));
+    if (!seen.count(t)) continue;
+    const std::string& dom = seen.at(t);
+    EXPECT_EQ(output(dom, "tick"), std::to_string(t));
+    std::vector<std::string> listed;
+    for (const auto& li : tags(element(dom, "ul", "relays"), "li")) {
+      EXPECT_EQ(li.at("data-tick"), std::to_string(t));
+      listed.push_back(li.at("data-from") + ">" + li.at("data-to") + "#" + li.at("data-seq") + ":" + li.at("data-requests"));
+    }
+    EXPECT_EQ(listed, relays.count(t) ? relays.at(t) : std::vector<std::string>{});
+    // Drawn: one arc per sender, receiver and tick over the last three ticks, t-2..t (a retry within a
+    // tick draws none more).
+    std::set<std::tuple<std::string, std::string, Tick>> arcs;
+    for (const auto& [at, list] : relays)
+      if (at <= t && at > t - 3)
+        for (const std::string& r : list) arcs.insert({r.substr(0, r.find('>')), r.substr(r.find('>') + 1, r.find('#') - r.find('>') - 1), at});
+    EXPECT_EQ(canvas_of(dom)["data-relays-drawn"], std::to_string(arcs.size()));
+  }
+  ASSERT_TRUE(seen.count(same_cell));
+  EXPECT_NE(canvas_of(seen.at(same_cell))["data-relays-drawn"], "0") << "a relay on a shared cell is drawn";
+
+  // The legend has the relay entry, and collect / deliver do not name one agile robot.
+  const std::string dom = without_scripts(dom_at(page, same_cell));
+  EXPECT_NE(dom.find("id=\"legend-relay\""), std::string::npos);
+  EXPECT_NE(dom.find("relay (agile to agile)"), std::string::npos);
+  EXPECT_NE(dom.find("collect (to an agile robot)"), std::string::npos);
+  // A trace without relays (the paper's case study, one agile robot) has no relay entry.
+  const std::string one = without_scripts(dom_at(page_of(trace(), "one.html"), 0));
+  ASSERT_NE(one.find("data-ready=\"true\""), std::string::npos);
+  EXPECT_EQ(one.find("legend-relay"), std::string::npos);
+  EXPECT_NE(one.find("collect (to R0)"), std::string::npos);
+}
+
+TEST_F(ReplayTest, EachRobotHasTheColourRenderGivesIt) {
+  SKIP_WITHOUT_CHROMIUM();
+  const fs::path tr = trace(fs::path(MITL_SOURCE_DIR) / "deploy/scenarios/three_agile.yaml", "three");
+  const Json j = Json::parse(slurp(tr));
+  // `mitl render`'s overview: one polyline per robot, its id the robot, its stroke the colour.
+  const fs::path pictures = dir_ / "pictures";
+  const Outcome r = mitl("render " + q(tr) + " --out " + q(pictures));
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::map<std::string, std::string> render;
+  for (const auto& p : tags(slurp(pictures / "overview.svg"), "polyline")) render[p.at("id")] = p.at("stroke");
+  ASSERT_EQ(render.size(), j["robots"].size());
+  std::set<std::string> distinct;
+  for (const auto& [robot, c] : render) distinct.insert(c);
+  EXPECT_EQ(distinct.size(), render.size()) << "one colour per robot";
+
+  const std::string dom = dom_at(page_of(tr, "three.html"), 0);
+  std::map<std::string, std::string> state, legend;
+  for (const auto& tr_ : tags(element(dom, "table", "state"), "tr"))
+    if (tr_.count("data-robot")) state[tr_.at("data-robot")] = tr_.at("data-colour");
+  for (const auto& li : tags(element(dom, "ul", "legend"), "li"))
+    if (li.count("data-robot")) legend[li.at("data-robot")] = li.at("data-colour");
+  EXPECT_EQ(state, render) << "the page's robots (markers, trails, panel) in render's colours";
+  EXPECT_EQ(legend, render) << "the legend's robots in render's colours";
+}
+
+TEST_F(ReplayTest, ASmallMapGetsACanvasThatFits) {
+  SKIP_WITHOUT_CHROMIUM();
+  // A 5x5 map (written here) and the 8x8 of two_robots_small.yaml: the cell size comes from the
+  // room the page has, between 2 and 64 px; the map fills at least 80 % of that room's smaller
+  // side unless cells of 64 px are reached, and never more than the room.
+  spit(dir_ / "five.yaml", "name: five-by-five\nmap: |\n  .....\n  .#...\n  .....\n  ...#.\n  .....\n"
+                           "regions:\n  A: {rows: [0, 4], cols: [0, 2]}\n  B: {rows: [0, 4], cols: [3, 4]}\n"
+                           "robots:\n  R0: {kind: agile, start: [2, 2], sensing_radius: 1, hatch: 2}\n"
+                           "  R1: {kind: heavy, start: [0, 0], region: A, sensing_radius: 1, mission: \"F[2,6] R1@A.5\"}\n"
+                           "  R2: {kind: heavy, start: [4, 4], region: B, sensing_radius: 1, mission: \"G[4,6] R2@B.3\"}\n");
+  for (const auto& [scenario, side] : std::vector<std::pair<fs::path, int>>{
+           {dir_ / "five.yaml", 5}, {fs::path(MITL_SOURCE_DIR) / "deploy/scenarios/two_robots_small.yaml", 8}}) {
+    SCOPED_TRACE(scenario.string());
+    const fs::path tr = trace(scenario, "small" + std::to_string(side));
+    const std::string dom = dom_at(page_of(tr, "small" + std::to_string(side) + ".html"), 0);
+    ASSERT_NE(dom.find("data-ready=\"true\""), std::string::npos);
+    auto c = canvas_of(dom);
+    const int cell = std::stoi(c["data-cell"]);
+    const double room = std::min(std::stod(c["data-avail-width"]), std::stod(c["data-avail-height"]));
+    EXPECT_GE(room, 320);
+    EXPECT_LE(cell, 64);
+    EXPECT_LE(cell * side, room);
+    EXPECT_GE(cell * side, std::min(0.8 * room, 64.0 * side)) << "cell " << cell << " px, room " << room << " px";
+    const std::string style = c["style"];
+    EXPECT_NE(style.find("width: " + std::to_string(22 + side * cell + 2) + "px"), std::string::npos) << style;
+  }
 }
 
 /// Expects exit 2 with stderr naming the file and containing `key`.

@@ -7,7 +7,10 @@
 //
 // The state at the current tick is mirrored into the DOM for tests: <output id="tick">, the
 // counters, <table id="state"> (a row per robot with data-robot, data-row, data-col and a cell
-// per term with data-term-status) and <ul id="links">. A trace with online tasks also gets
+// per term with data-term-status; data-colour, the robot's colour, as `mitl render` draws it),
+// <ul id="links">, <ul id="relays"> (the relay events of the tick: data-tick, data-from, data-to,
+// data-seq, data-first, data-requests) and on the canvas data-cell (the cell size in CSS px) and
+// data-relays-drawn (relay arcs drawn in the frame, the last three ticks'). A trace with online tasks also gets
 // the task panel, <ol id="tasks">: a <li class="task"> per task (data-at, data-robot,
 // data-taken-at, data-accepted, data-reason, data-status at the tick, data-arriving) with a
 // <li class="request"> per request it made (data-request, data-for, data-collected,
@@ -146,9 +149,13 @@
     return ['delivered', q.for];
   }
 
-  // ---- colours: those of `mitl render` for small rosters, spread hues for large ones ----
+  // ---- colours: each robot's comes from C++ (robot_colour(i, n) in tools/svg_writer.hpp), the
+  // one `mitl render` gives it; the palette and hues below only for a page without them ----
   const PALETTE = ['#d62728', '#1f77b4', '#2ca02c', '#9467bd', '#ff7f0e', '#8c564b', '#e377c2', '#17becf', '#bcbd22', '#7f7f7f'];
-  const colour = (i) => (N <= PALETTE.length ? PALETTE[i] : 'hsl(' + ((i * 137.508) % 360).toFixed(1) + ',65%,42%)');
+  const colour = (i) => robots[i].colour ||
+    (N <= PALETTE.length ? PALETTE[i] : 'hsl(' + ((i * 137.508) % 360).toFixed(1) + ',65%,42%)');
+  const RELAY = '#2a9d8f';
+  const hasRelays = events.some((e) => e[1] === EV.relay);
   const regionColour = (k) => (data.regions.length <= PALETTE.length ? PALETTE[(k + 1) % PALETTE.length]
                                                                       : 'hsl(' + ((k * 97.3) % 360).toFixed(1) + ',45%,50%)');
 
@@ -160,10 +167,14 @@
   let pad = 22;
   let dpr = 1;
 
+  // The cell size fits the map into the room beside the side panel (at least 320 px either
+  // way): CELL_MIN px at the least (very large maps), CELL_MAX at the most (small ones).
+  const CELL_MIN = 2;
+  const CELL_MAX = 64;
   function layout() {
-    const availW = Math.max(240, window.innerWidth - 440);
-    const availH = Math.max(240, window.innerHeight - 60);
-    cell = Math.max(2, Math.min(40, Math.floor(Math.min(availW / cols, availH / rows))));
+    const availW = Math.max(320, window.innerWidth - 440);
+    const availH = Math.max(320, window.innerHeight - 60);
+    cell = Math.max(CELL_MIN, Math.min(CELL_MAX, Math.floor(Math.min(availW / cols, availH / rows))));
     pad = 22;
     dpr = window.devicePixelRatio || 1;
     const w = pad + cols * cell + 2;
@@ -174,6 +185,9 @@
     }
     canvas.style.width = w + 'px';
     canvas.style.height = h + 'px';
+    canvas.dataset.cell = String(cell);
+    canvas.dataset.availWidth = String(availW);
+    canvas.dataset.availHeight = String(availH);
     drawStatic();
   }
 
@@ -249,6 +263,74 @@
   const cx = (idx) => ((idx % cols) + 0.5) * cell;
   const cy = (idx) => (Math.floor(idx / cols) + 0.5) * cell;
 
+  // ---- where each robot is drawn at tick t: robots sharing a cell (a meeting, an agile robot
+  // flying over) side by side around its centre, so each stays visible and the messages
+  // between them have a length. [x, y, r] per robot, r the marker's radius. ----
+  const agileLast = [];
+  for (let i = 0; i < N; ++i) if (robots[i].kind !== 'agile') agileLast.push(i);
+  for (let i = 0; i < N; ++i) if (robots[i].kind === 'agile') agileLast.push(i);
+  function placeAt(t) {
+    const sharing = new Map();
+    for (const i of agileLast) {
+      const c = cellAt(i, t);
+      sharing.set(c, (sharing.get(c) || 0) + 1);
+    }
+    const placed = new Map();
+    const out = new Array(N);
+    for (const i of agileLast) {
+      const c = cellAt(i, t);
+      const many = sharing.get(c);
+      const slot = placed.get(c) || 0;
+      placed.set(c, slot + 1);
+      const r0 = Math.max(2, cell * (many > 2 ? 0.2 : many > 1 ? 0.26 : 0.36));
+      const off = cell * (many > 2 ? 0.27 : 0.22);
+      const angle = Math.PI * (0.75 + (2 * slot) / many);
+      out[i] = [cx(c) + (many > 1 ? Math.cos(angle) * off : 0), cy(c) + (many > 1 ? Math.sin(angle) * off : 0), r0, many];
+    }
+    return out;
+  }
+
+  /** A relay: an arc from (x0, y0) to (x1, y1) bulging to its left, with its head at the end,
+   * and a badge (a ring with a double arrow) on the midpoint; visible when both ends share a cell. */
+  function relayArc(x0, y0, x1, y1, width) {
+    let dx = x1 - x0;
+    let dy = y1 - y0;
+    let len = Math.hypot(dx, dy);
+    if (len < 0.5) { dx = 1; dy = 0; len = 1; }
+    const ux = dx / len;
+    const uy = dy / len;
+    const bulge = Math.max(6, cell * 0.35, len * 0.3);
+    const mx = (x0 + x1) / 2 + uy * bulge;
+    const my = (y0 + y1) / 2 - ux * bulge;
+    ctx.strokeStyle = RELAY;
+    ctx.lineWidth = width;
+    ctx.beginPath();
+    ctx.moveTo(x0, y0);
+    ctx.quadraticCurveTo(mx, my, x1, y1);
+    ctx.stroke();
+    // The head along the curve's tangent at its end (from the control point).
+    let tx = x1 - mx;
+    let ty = y1 - my;
+    const tl = Math.hypot(tx, ty) || 1;
+    tx /= tl;
+    ty /= tl;
+    arrowHead(x1, y1, tx, ty, Math.max(4, Math.min(9, cell * 0.25)), RELAY);
+    const bx = (x0 + x1) / 2 + uy * bulge * 0.5;
+    const by = (y0 + y1) / 2 - ux * bulge * 0.5;
+    const br = Math.max(5, Math.min(9, cell * 0.2));
+    ctx.fillStyle = '#fff';
+    ctx.beginPath();
+    ctx.arc(bx, by, br, 0, 2 * Math.PI);
+    ctx.fill();
+    ctx.lineWidth = 1.5;
+    ctx.stroke();
+    ctx.font = 'bold ' + Math.round(br * 1.3) + 'px "DejaVu Sans", sans-serif';
+    ctx.textAlign = 'center';
+    ctx.textBaseline = 'middle';
+    ctx.fillStyle = RELAY;
+    ctx.fillText('\u21c4', bx, by + 0.5);
+  }
+
   // ---- state ----
   let tick = 0;
   let playing = false;
@@ -289,11 +371,16 @@
       ctx.stroke();
       return;
     }
-    ctx.fillStyle = colourText;
+    arrowHead(bx, by, ux, uy, head, colourText);
+  }
+
+  /** A filled head of `size` px with its tip at (x, y), pointing along the unit vector (ux, uy). */
+  function arrowHead(x, y, ux, uy, size, fill) {
+    ctx.fillStyle = fill;
     ctx.beginPath();
-    ctx.moveTo(bx, by);
-    ctx.lineTo(bx - ux * head - uy * head * 0.55, by - uy * head + ux * head * 0.55);
-    ctx.lineTo(bx - ux * head + uy * head * 0.55, by - uy * head - ux * head * 0.55);
+    ctx.moveTo(x, y);
+    ctx.lineTo(x - ux * size - uy * size * 0.55, y - uy * size + ux * size * 0.55);
+    ctx.lineTo(x - ux * size + uy * size * 0.55, y - uy * size - ux * size * 0.55);
     ctx.closePath();
     ctx.fill();
   }
@@ -435,45 +522,45 @@
       ctx.globalAlpha = 1;
     }
 
-    // Messages of the last three ticks, fading.
+    // Messages of the last three ticks, fading, between where their robots were drawn at the
+    // message's tick (apart when they shared a cell). Relays are arcs with a badge.
+    const places = new Map();
+    const placeOf = (i, at) => {
+      if (!places.has(at)) places.set(at, placeAt(at));
+      return places.get(at)[i];
+    };
+    let relaysDrawn = 0;
+    const relaysShown = new Set();  // (from, to, tick): a retry in the same tick draws no second arc
     for (let k = eventsUpTo(t - 3); k < events.length && evTick[k] <= t; ++k) {
       const e = events[k];
       const type = e[1];
       if (type !== EV.collect && type !== EV.deliver && type !== EV.relay && type !== EV.ack && type !== EV.lost) continue;
       if (e[2] < 0 || e[3] < 0) continue;
-      const a = cellAt(e[2], e[0]);
-      const b = cellAt(e[3], e[0]);
+      const [ax, ay] = placeOf(e[2], e[0]);
+      const [bx, by] = placeOf(e[3], e[0]);
       ctx.globalAlpha = 1 - (t - e[0]) / 3.5;
       const w = Math.max(1.5, cell * 0.1);
-      if (type === EV.collect) arrow(cx(a), cy(a), cx(b), cy(b), '#ff7f0e', w, false, false);
-      else if (type === EV.deliver) arrow(cx(a), cy(a), cx(b), cy(b), '#7b2cbf', w, false, false);
-      else if (type === EV.relay) arrow(cx(a), cy(a), cx(b), cy(b), '#2a9d8f', w, false, false);
-      else if (type === EV.ack) arrow(cx(a), cy(a), cx(b), cy(b), '#777', Math.max(1, w * 0.5), false, false);
-      else arrow(cx(a), cy(a), cx(b), cy(b), '#d62728', w, true, true);
+      if (type === EV.collect) arrow(ax, ay, bx, by, '#ff7f0e', w, false, false);
+      else if (type === EV.deliver) arrow(ax, ay, bx, by, '#7b2cbf', w, false, false);
+      else if (type === EV.relay) {
+        const key = e[2] + ',' + e[3] + ',' + e[0];
+        if (!relaysShown.has(key)) {
+          relaysShown.add(key);
+          relayArc(ax, ay, bx, by, w);
+          ++relaysDrawn;
+        }
+      } else if (type === EV.ack) arrow(ax, ay, bx, by, '#777', Math.max(1, w * 0.5), false, false);
+      else arrow(ax, ay, bx, by, '#d62728', w, true, true);
       ctx.globalAlpha = 1;
     }
+    canvas.dataset.relaysDrawn = String(relaysDrawn);
 
-    // Robots, the agile one last (it flies over the others).
-    const order = [];
-    for (let i = 0; i < N; ++i) if (robots[i].kind !== 'agile') order.push(i);
-    for (let i = 0; i < N; ++i) if (robots[i].kind === 'agile') order.push(i);
+    // Robots, the agile ones last (they fly over the others).
     const names = showLabels() && (N <= 40 || cell >= 16);
-    // Robots sharing a cell (a meeting, the agile robot flying over) are drawn side by side.
-    const sharing = new Map();
-    for (const i of order) {
-      const c = cellAt(i, t);
-      sharing.set(c, (sharing.get(c) || 0) + 1);
-    }
-    const placed = new Map();
-    for (const i of order) {
-      const c = cellAt(i, t);
-      const many = sharing.get(c);
-      const slot = placed.get(c) || 0;
-      placed.set(c, slot + 1);
-      const r0 = Math.max(2, cell * (many > 1 ? 0.26 : 0.36));
-      const angle = Math.PI * (0.75 + (2 * slot) / many);
-      const x = cx(c) + (many > 1 ? Math.cos(angle) * cell * 0.22 : 0);
-      const y = cy(c) + (many > 1 ? Math.sin(angle) * cell * 0.22 : 0);
+    if (!places.has(t)) places.set(t, placeAt(t));
+    const here = places.get(t);
+    for (const i of agileLast) {
+      const [x, y, r0] = here[i];
       const gone = dropped(i, t);
       ctx.fillStyle = gone ? '#bbbbbb' : colour(i);
       ctx.strokeStyle = '#000';
@@ -626,12 +713,14 @@
       $('speed').appendChild(o);
     }
     if (N > 40) $('trails').value = 'recent';
+    buildLegend();
 
     const missions = $('missions');
     for (let i = 0; i < N; ++i) {
       const r = robots[i];
       const tr = document.createElement('tr');
       tr.dataset.robot = r.name;
+      tr.dataset.colour = colour(i);
       const th = document.createElement('th');
       th.scope = 'row';
       th.textContent = r.name;
@@ -677,6 +766,37 @@
       panelRows[term.robot].querySelector('.terms').appendChild(chip);
       termCells.push([td, chip, when, '']);
     });
+  }
+
+  /** The legend's parts that depend on the trace: the collect and deliver entries name the agile
+   * robot when there is one, a relay entry when the trace has relays, one entry per robot in its
+   * colour (up to 24 robots; the missions panel has every robot's swatch too). */
+  function buildLegend() {
+    const agile = robots.filter((r) => r.kind === 'agile');
+    const only = agile.length === 1 ? agile[0].name : null;
+    $('legend-collect').lastChild.textContent = only ? 'collect (to ' + only + ')' : 'collect (to an agile robot)';
+    $('legend-deliver').lastChild.textContent = only ? 'deliver (from ' + only + ')' : 'deliver (from an agile robot)';
+    const legend = $('legend');
+    if (hasRelays) {
+      const li = document.createElement('li');
+      li.id = 'legend-relay';
+      li.className = 'relay-legend';
+      li.innerHTML = '<svg viewBox="0 0 20 20" aria-hidden="true"><path d="M3 15 Q10 1 17 15" fill="none" stroke="' + RELAY +
+        '" stroke-width="2.5"/><path d="M17 15 L12.5 12 L17.5 10 Z" fill="' + RELAY + '"/></svg>';
+      li.appendChild(document.createTextNode('relay (agile to agile)'));
+      legend.insertBefore(li, $('legend-deliver').nextSibling);
+    }
+    if (N > 24) return;
+    for (let i = 0; i < N; ++i) {
+      const li = document.createElement('li');
+      li.className = 'robot-legend';
+      li.dataset.robot = robots[i].name;
+      li.dataset.colour = colour(i);
+      const shape = robots[i].kind === 'agile' ? '<path d="M10 2 L18 10 L10 18 L2 10 Z"' : '<circle cx="10" cy="10" r="7"';
+      li.innerHTML = '<svg viewBox="0 0 20 20" aria-hidden="true">' + shape + ' fill="' + colour(i) + '" stroke="#000"/></svg>';
+      li.appendChild(document.createTextNode(robots[i].name + (robots[i].kind === 'agile' ? ' (agile)' : '')));
+      legend.appendChild(li);
+    }
   }
 
   // The task panel: per task [its <li>, its status chip, per request [<li>, state text]].
@@ -948,6 +1068,23 @@
         li.textContent = robots[L[k]].name + ' \u2014 ' + robots[L[k + 1]].name;
         ul.appendChild(li);
       }
+    }
+
+    // The relays of this tick (every copy, as the trace has them), for tests.
+    const relayList = $('relays');
+    relayList.textContent = '';
+    for (let k = eventsUpTo(t - 1); k < events.length && evTick[k] <= t; ++k) {
+      const e = events[k];
+      if (e[1] !== EV.relay || e[0] !== t) continue;
+      const li = document.createElement('li');
+      li.dataset.tick = String(e[0]);
+      li.dataset.from = robotName(e[2]);
+      li.dataset.to = robotName(e[3]);
+      li.dataset.seq = String(e[4]);
+      li.dataset.first = String(e[5] === 1);
+      li.dataset.requests = String(e[6]);
+      li.textContent = describe(e);
+      relayList.appendChild(li);
     }
 
     // The latest dozen log-worthy events at or before t.
