@@ -221,6 +221,7 @@ int main(int argc, char** argv) {
     // accepting agents that prove nothing (a wrong proof is still refused).
     opt.require_agent_run_id = !insecure;
     opt.rejoin_window = std::chrono::milliseconds(rejoin_ms);
+    opt.live_tasks = sc.horizon.has_value();  // only a scenario with a horizon takes tasks
     mitl::transport::DdsBus bus(opt);
     // Resuming: robots dropped before the journal ends are not waited for (their processes
     // are gone); the replay drops them again at their ticks.

@@ -24,6 +24,7 @@ struct DdsBus::Impl {
     s.self = adapter->self();
     session = std::make_unique<protocol::WorldSession>(std::move(s), *adapter);
     adapter->attach(*session);
+    if (!options.live_tasks) return;
     protocol::TaskDeskOptions d;
     d.roster = options.roster;
     d.secret = options.secret;
@@ -45,9 +46,11 @@ struct DdsBus::Impl {
   std::unique_ptr<detail::WorldAdapter> adapter;
 };
 
-std::vector<protocol::TaskDesk::Order> DdsBus::take_task_orders() { return impl_->desk->take(); }
+std::vector<protocol::TaskDesk::Order> DdsBus::take_task_orders() {
+  return impl_->desk ? impl_->desk->take() : std::vector<protocol::TaskDesk::Order>{};
+}
 void DdsBus::answer_task_order(const protocol::TaskDesk::Order& order, const Result<Tick, std::string>& outcome) {
-  impl_->desk->answer(order, outcome);
+  if (impl_->desk) impl_->desk->answer(order, outcome);
 }
 
 DdsBus::DdsBus(BusOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {}

@@ -47,6 +47,10 @@ struct BusOptions {
   bool require_agent_run_id = false;
   /// Rejoin window (0: off): see protocol::WorldSessionOptions::rejoin_window.
   std::chrono::milliseconds rejoin_window{0};
+  /// Live tasks (`mitl task`): create the task topics' endpoints and a TaskDesk. Only for a
+  /// scenario with a horizon, the only kind that takes tasks: a world without them has no
+  /// endpoints an operator (or anyone else) could talk to.
+  bool live_tasks = false;
 };
 
 /// World side of the relay pattern. Per robot R it writes "mitl/obs/R", reads "mitl/dec/R"
